@@ -1,0 +1,1 @@
+"""Hydra configs, importable as `fishrl.conf` so installed entry points find them."""

@@ -1,0 +1,21 @@
+# fishrl-simulate: the fish model open loop.
+#   fishrl-simulate input=file input.path=U.csv duration=20 precision=float64 out=T.csv
+defaults:
+  - fish: paper        # model parameters (Table 1 as printed)
+  - sim: default       # time step, integrator, backend
+  - input: step        # open-loop input: step | square | sine | file
+  - _self_
+
+duration: 20.0         # simulated time (s)
+precision: float32     # float32 | float64
+pose: [0.0, 0.0, 0.0]  # initial x (cm), y (cm), theta (rad); the fish starts at rest
+out: ${hydra:runtime.output_dir}/trajectory.csv  # CSV path; its PNG is written beside it
+plot: true
+torch_threads: 1
+
+hydra:
+  run:
+    dir: outputs/simulate/${now:%Y-%m-%d_%H-%M-%S}
+  sweep:
+    dir: multirun/simulate/${now:%Y-%m-%d_%H-%M-%S}
+    subdir: ${hydra.job.num}

@@ -1,0 +1,124 @@
+"""`fishrl-simulate`: run the fish model open loop and write its trajectory (CSV) and a plot (PNG).
+
+    fishrl-simulate                                   # 25 V step on u2 for 20 s
+    fishrl-simulate input=square input.one_sided=true input.amplitude=10 duration=30
+    fishrl-simulate input=file input.path=U.csv duration=20 precision=float64 out=T.csv
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from pathlib import Path
+from typing import Any
+
+import hydra
+import pandas as pd
+import torch
+from hydra.utils import instantiate
+from omegaconf import DictConfig, OmegaConf
+
+from fishrl.errors import ConfigError, PhysicsError
+from fishrl.physics import FishParams, FishSimulator, SimConfig
+from fishrl.physics.dynamics import outputs
+from fishrl.physics.muscle import muscle_voltages
+from fishrl.physics.params import ParamView
+from fishrl.physics.state import STATE_FIELDS, rest_state
+
+log = logging.getLogger(__name__)
+
+CSV_COLUMNS = (
+    ("t",) + STATE_FIELDS + ("psi1", "psi2", "psi1_dot", "psi2_dot", "u1", "u2")
+)
+
+
+def trajectory_table(sim: FishSimulator, traj: torch.Tensor, actions: torch.Tensor) -> pd.DataFrame:
+    """One row per physics step of fish 0: time, state, joint angles and rates, and the input.
+
+    `traj` is `(n, B, 14)` from `FishSimulator.rollout`, `actions` the `(n_actions, B, 2)` inputs;
+    u1, u2 are the inputs in effect from each row's time on, after clipping to +-V_max.
+    """
+    n = traj.shape[0]
+    states = traj[:, 0]
+    p = ParamView(sim.table[:1].expand(n, -1))
+    out = outputs(states, p)
+    step = torch.arange(n)
+    k = torch.clamp(step // sim.sim.steps_per_action, max=actions.shape[0] - 1)
+    u = muscle_voltages(actions[k, 0].to(sim.dtype), p.V_max)
+    data = {"t": (step.double() * sim.sim.t_s).numpy().round(12)}
+    data.update({name: states[:, i].double().numpy() for i, name in enumerate(STATE_FIELDS)})
+    for name in ("psi1", "psi2", "psi1_dot", "psi2_dot"):
+        data[name] = getattr(out, name).double().numpy()
+    data["u1"] = (u[:, 1] - u[:, 0]).double().numpy()
+    data["u2"] = (u[:, 3] - u[:, 2]).double().numpy()
+    return pd.DataFrame(data, columns=list(CSV_COLUMNS))
+
+
+def simulate(
+    fish: FishParams,
+    sim: SimConfig,
+    signal: Any,
+    duration: float,
+    pose: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    out: str | Path | None = None,
+    plot: bool = True,
+) -> pd.DataFrame:
+    """Simulate one fish under an open-loop `signal` for `duration` s from rest at `pose`.
+
+    Writes the CSV (and its PNG beside it) when `out` is given. If the physics fails, the rows
+    computed so far are still written before the error is raised.
+    """
+    if not duration > 0:
+        raise ConfigError(f"duration = {duration!r} must be a positive number of seconds.")
+    n_steps = round(duration / sim.t_s)
+    if abs(n_steps * sim.t_s - duration) > 1e-9 * max(1.0, duration):
+        raise ConfigError(f"duration = {duration} s is not a multiple of sim.t_s = {sim.t_s} s.")
+    n_actions = math.ceil(n_steps / sim.steps_per_action) + 1  # +1: the input shown at t = duration
+    actions = signal.actions(n_actions, sim.t_a)
+    simulator = FishSimulator(fish, sim, batch_size=1)
+    state = rest_state(1, simulator.dtype, *pose)
+    failure = None
+    try:
+        traj = simulator.rollout(state, actions.unsqueeze(1), n_steps)
+    except PhysicsError as err:
+        failure, traj = err, err.trajectory
+    table = trajectory_table(simulator, traj, actions.unsqueeze(1))
+    if out is not None:
+        out = Path(out)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        table.to_csv(out, index=False)
+        log.info("wrote %s (%d rows)", out, len(table))
+        if plot:
+            from fishrl.plots import plot_trajectory
+
+            png = plot_trajectory(table, out.with_suffix(".png"))
+            log.info("wrote %s", png)
+    if failure is not None:
+        raise PhysicsError(f"{failure} The {len(table)} rows before it were written to {out}.") from failure
+    return table
+
+
+def run(cfg: DictConfig) -> pd.DataFrame:
+    """Build the parts from a composed config and simulate (the CLI body, importable)."""
+    fish = FishParams.from_config(OmegaConf.to_container(cfg.fish, resolve=True))
+    sim = SimConfig.from_config(OmegaConf.to_container(cfg.sim, resolve=True), precision=cfg.precision)
+    signal = instantiate(cfg.input)
+    pose = tuple(float(v) for v in cfg.pose)
+    if len(pose) != 3:
+        raise ConfigError(f"pose = {list(pose)} must be [x (cm), y (cm), theta (rad)].")
+    torch.set_num_threads(int(cfg.torch_threads))
+    return simulate(fish, sim, signal, float(cfg.duration), pose, cfg.out, bool(cfg.plot))
+
+
+@hydra.main(version_base="1.3", config_path="conf", config_name="simulate")
+def main(cfg: DictConfig) -> None:
+    table = run(cfg)
+    last = table.iloc[-1]
+    log.info(
+        "t = %.2f s: x = %.3f cm, y = %.3f cm, theta = %.2f deg, psi2 = %.2f deg",
+        last.t, last.x, last.y, math.degrees(last.theta), math.degrees(last.psi2),
+    )
+
+
+if __name__ == "__main__":
+    main()
