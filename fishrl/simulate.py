@@ -1,8 +1,8 @@
 """`fishrl-simulate`: run the fish model open loop and write its trajectory (CSV) and a plot (PNG).
 
-    fishrl-simulate                                   # 25 V step on u2 for 20 s
-    fishrl-simulate input=square input.one_sided=true input.amplitude=10 duration=30
-    fishrl-simulate input=file input.path=U.csv duration=20 precision=float64 out=T.csv
+fishrl-simulate                                   # 25 V step on u2 for 20 s
+fishrl-simulate input=square input.one_sided=true input.amplitude=10 duration=30
+fishrl-simulate input=file input.path=U.csv duration=20 precision=float64 out=T.csv
 """
 
 from __future__ import annotations
@@ -27,9 +27,7 @@ from fishrl.physics.state import STATE_FIELDS, rest_state
 
 log = logging.getLogger(__name__)
 
-CSV_COLUMNS = (
-    ("t",) + STATE_FIELDS + ("psi1", "psi2", "psi1_dot", "psi2_dot", "u1", "u2")
-)
+CSV_COLUMNS = ("t",) + STATE_FIELDS + ("psi1", "psi2", "psi1_dot", "psi2_dot", "u1", "u2")
 
 
 def trajectory_table(sim: FishSimulator, traj: torch.Tensor, actions: torch.Tensor) -> pd.DataFrame:
@@ -116,7 +114,11 @@ def main(cfg: DictConfig) -> None:
     last = table.iloc[-1]
     log.info(
         "t = %.2f s: x = %.3f cm, y = %.3f cm, theta = %.2f deg, psi2 = %.2f deg",
-        last.t, last.x, last.y, math.degrees(last.theta), math.degrees(last.psi2),
+        last.t,
+        last.x,
+        last.y,
+        math.degrees(last.theta),
+        math.degrees(last.psi2),
     )
 
 

@@ -5,3 +5,6 @@ integrator: rk4    # rk4 (default) | euler
 precision: float32 # float32 (default) | float64
 backend: auto      # auto (numba when it imports) | numba (fused kernel) | eager (torch reference)
 num_threads: 1     # kernel threads; 1 is best when another process shares a 2-core machine
+# Readings of the paper (docs/reproduction.md); the defaults are the SPEC's.
+angle_of_attack: atan2  # atan2 (SPEC) | atan (literal tan^-1(v_y/v_x))
+heating: per_muscle     # per_muscle (SPEC: V_i^2) | pair_input (literal u_pair^2 for both muscles)

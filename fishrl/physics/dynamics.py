@@ -16,14 +16,26 @@ from fishrl.physics.params import ParamView
 from fishrl.physics.state import TEMPERATURES, unpack
 
 
-def state_derivative(state: torch.Tensor, volts: torch.Tensor, p: ParamView) -> torch.Tensor:
-    """d(state)/dt for `(B, 14)` states under `(B, 4)` muscle voltages."""
+def state_derivative(
+    state: torch.Tensor,
+    volts: torch.Tensor,
+    p: ParamView,
+    angle_of_attack: str = "atan2",
+    heating: str = "per_muscle",
+) -> torch.Tensor:
+    """d(state)/dt for `(B, 14)` states under `(B, 4)` muscle voltages.
+
+    `angle_of_attack` and `heating` select the reading of the paper (`SimConfig`).
+    """
     s = unpack(state)
-    dT_dot = muscle.heating_rate(state[:, TEMPERATURES], volts, p)
+    heat = muscle.heating_voltages(volts, heating)
+    dT_dot = muscle.heating_rate(state[:, TEMPERATURES], heat, p)
     a_ddot = muscle.pair_acceleration(s.dT1, s.dT2, s.a, s.a_dot, p)
     b_ddot = muscle.pair_acceleration(s.dT3, s.dT4, s.b, s.b_dot, p)
     psi1, psi2, psi1_dot, psi2_dot = geometry.joint_kinematics(s.a, s.a_dot, s.b, s.b_dot, p)
-    fx, fy, tau = hydrodynamics.body_forces(s.vx, s.vy, s.omega, psi1, psi2, psi1_dot, psi2_dot, p)
+    fx, fy, tau = hydrodynamics.body_forces(
+        s.vx, s.vy, s.omega, psi1, psi2, psi1_dot, psi2_dot, p, angle_of_attack
+    )
     body = rigid_body.body_derivative(s.theta, s.vx, s.vy, s.omega, fx, fy, tau, p)
     muscles = torch.stack([s.a_dot, a_ddot, s.b_dot, b_ddot], dim=-1)
     return torch.cat([torch.stack(body, dim=-1), muscles, dT_dot], dim=-1)
@@ -40,9 +52,9 @@ class Outputs(NamedTuple):
     speed: torch.Tensor
 
 
-def outputs(state: torch.Tensor, p: ParamView) -> Outputs:
+def outputs(state: torch.Tensor, p: ParamView, angle_of_attack: str = "atan2") -> Outputs:
     s = unpack(state)
     psi1, psi2, psi1_dot, psi2_dot = geometry.joint_kinematics(s.a, s.a_dot, s.b, s.b_dot, p)
-    alpha = hydrodynamics.angle_of_attack(s.vx, s.vy)
+    alpha = hydrodynamics.angle_of_attack(s.vx, s.vy, angle_of_attack)
     speed = torch.sqrt(s.vx * s.vx + s.vy * s.vy)
     return Outputs(psi1, psi2, psi1_dot, psi2_dot, alpha, speed)

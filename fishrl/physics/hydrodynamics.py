@@ -7,9 +7,16 @@ import torch
 from fishrl.physics.params import ParamView
 
 
-def angle_of_attack(vx: torch.Tensor, vy: torch.Tensor) -> torch.Tensor:
-    """alpha = atan2(vy, vx) (0 at rest): atan2, not atan, so drag opposes motion in any direction."""
-    return torch.atan2(vy, vx)
+def angle_of_attack(vx: torch.Tensor, vy: torch.Tensor, reading: str = "atan2") -> torch.Tensor:
+    """alpha = atan2(vy, vx) (0 at rest): atan2, not atan, so drag opposes motion in any direction.
+
+    reading='atan' is the paper's literal tan^-1(v_y / v_x) in (-pi/2, pi/2) (sign(vy) pi/2 at
+    v_x = 0, 0 at rest), kept as an ablation.
+    """
+    if reading == "atan2":
+        return torch.atan2(vy, vx)
+    safe = torch.where(vx == 0, torch.ones_like(vx), vx)
+    return torch.where(vx == 0, torch.sign(vy) * (torch.pi / 2), torch.atan(vy / safe))
 
 
 def body_forces(
@@ -21,10 +28,11 @@ def body_forces(
     psi1_dot: torch.Tensor,
     psi2_dot: torch.Tensor,
     p: ParamView,
+    reading: str = "atan2",
 ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
     """(F_x, F_y, tau_z): thrust of both flapping links, drag, lift and quadratic yaw damping."""
     speed_sq = vx * vx + vy * vy
-    alpha = angle_of_attack(vx, vy)
+    alpha = angle_of_attack(vx, vy, reading)
     drag = (p.K_D + p.K_Da * alpha * alpha) * speed_sq
     lift = p.K_L * alpha * speed_sq
     yaw_damping = -p.K_M * omega * omega.abs()

@@ -97,7 +97,7 @@ def _joint(d, d_dot, rest, inv_2lalb, inv_lalb, eps_sq):
 
 
 @numba.njit(cache=True, inline="always", fastmath=_FAST)
-def _derivative(s, v1, v2, v3, v4, c, out):
+def _derivative(s, v1, v2, v3, v4, c, use_atan2, out):
     """d(state)/dt of one fish into `out`, as `dynamics.state_derivative` (c = `_constants`)."""
     theta, vx, vy, om = s[2], s[3], s[4], s[5]
     a, a_dot, b, b_dot = s[6], s[7], s[8], s[9]
@@ -112,13 +112,20 @@ def _derivative(s, v1, v2, v3, v4, c, out):
     sin1, sin2, psi1_dot, psi2_dot = sign1 * abs_sin1, sign2 * abs_sin2, sign1 * rate1, sign2 * rate2
     # hydrodynamics (Eqs 9-16); cos/sin of alpha = atan2(vy, vx) are vx/v, vy/v (1, 0 at rest)
     speed_sq = vx * vx + vy * vy
-    alpha = math.atan2(vy, vx)
-    speed = math.sqrt(speed_sq)
-    if speed > 0.0:
-        inv_speed = 1.0 / speed
-        cos_a, sin_a = vx * inv_speed, vy * inv_speed
-    else:
-        cos_a, sin_a = 1.0, 0.0
+    if use_atan2:
+        alpha = math.atan2(vy, vx)
+        speed = math.sqrt(speed_sq)
+        if speed > 0.0:
+            inv_speed = 1.0 / speed
+            cos_a, sin_a = vx * inv_speed, vy * inv_speed
+        else:
+            cos_a, sin_a = 1.0, 0.0
+    else:  # the paper's literal arctan of the ratio (ablation)
+        if vx != 0.0:
+            alpha = math.atan(vy / vx)
+        else:
+            alpha = _sign(vy) * (0.5 * math.pi)
+        cos_a, sin_a = math.cos(alpha), math.sin(alpha)
     drag = (c[12] + c[13] * alpha * alpha) * speed_sq
     lift = c[14] * alpha * speed_sq
     thrust1 = c[15] * psi1_dot * psi1_dot
@@ -146,7 +153,7 @@ def _derivative(s, v1, v2, v3, v4, c, out):
 
 
 @numba.njit(cache=True, fastmath=_FAST)
-def _advance_fish(i, state, action, params, n_steps, dt, use_rk4, traj):
+def _advance_fish(i, state, action, params, n_steps, dt, use_rk4, use_atan2, per_muscle, traj):
     """Advance fish i by n_steps under its held action; write each step into traj if it has rows."""
     p = params[i]
     c = _constants(p)
@@ -154,6 +161,9 @@ def _advance_fish(i, state, action, params, n_steps, dt, use_rk4, traj):
     u1 = min(max(action[i, 0], -vmax), vmax)
     u2 = min(max(action[i, 1], -vmax), vmax)
     v1, v2, v3, v4 = max(-u1, 0.0), max(u1, 0.0), max(-u2, 0.0), max(u2, 0.0)
+    if not per_muscle:  # the paper's literal u_pair^2 heats both muscles of a pair (ablation)
+        v1 = v2 = abs(u1)
+        v3 = v4 = abs(u2)
     s = np.empty(14)
     tmp = np.empty(14)
     k1 = np.empty(14)
@@ -166,17 +176,17 @@ def _advance_fish(i, state, action, params, n_steps, dt, use_rk4, traj):
     half = 0.5 * dt
     sixth = dt / 6.0
     for step in range(n_steps):
-        _derivative(s, v1, v2, v3, v4, c, k1)
+        _derivative(s, v1, v2, v3, v4, c, use_atan2, k1)
         if use_rk4:
             for j in range(14):
                 tmp[j] = s[j] + half * k1[j]
-            _derivative(tmp, v1, v2, v3, v4, c, k2)
+            _derivative(tmp, v1, v2, v3, v4, c, use_atan2, k2)
             for j in range(14):
                 tmp[j] = s[j] + half * k2[j]
-            _derivative(tmp, v1, v2, v3, v4, c, k3)
+            _derivative(tmp, v1, v2, v3, v4, c, use_atan2, k3)
             for j in range(14):
                 tmp[j] = s[j] + dt * k3[j]
-            _derivative(tmp, v1, v2, v3, v4, c, k4)
+            _derivative(tmp, v1, v2, v3, v4, c, use_atan2, k4)
             for j in range(14):
                 s[j] = s[j] + sixth * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
         else:
@@ -190,12 +200,12 @@ def _advance_fish(i, state, action, params, n_steps, dt, use_rk4, traj):
 
 
 @numba.njit(cache=True, fastmath=_FAST)
-def advance_serial(state, action, params, n_steps, dt, use_rk4, traj):
+def advance_serial(state, action, params, n_steps, dt, use_rk4, use_atan2, per_muscle, traj):
     for i in range(state.shape[0]):
-        _advance_fish(i, state, action, params, n_steps, dt, use_rk4, traj)
+        _advance_fish(i, state, action, params, n_steps, dt, use_rk4, use_atan2, per_muscle, traj)
 
 
 @numba.njit(cache=True, parallel=True, fastmath=_FAST)
-def advance_parallel(state, action, params, n_steps, dt, use_rk4, traj):
+def advance_parallel(state, action, params, n_steps, dt, use_rk4, use_atan2, per_muscle, traj):
     for i in numba.prange(state.shape[0]):
-        _advance_fish(i, state, action, params, n_steps, dt, use_rk4, traj)
+        _advance_fish(i, state, action, params, n_steps, dt, use_rk4, use_atan2, per_muscle, traj)

@@ -23,6 +23,14 @@ def muscle_voltages(u: torch.Tensor, v_max: torch.Tensor) -> torch.Tensor:
     return torch.stack([neg[:, 0], pos[:, 0], neg[:, 1], pos[:, 1]], dim=-1)
 
 
+def heating_voltages(volts: torch.Tensor, reading: str = "per_muscle") -> torch.Tensor:
+    """Voltages that heat each muscle: its own (SPEC) or, read literally, |u_pair| for both."""
+    if reading == "per_muscle":
+        return volts
+    pair = volts[:, 0::2] + volts[:, 1::2]  # |u1|, |u2|
+    return pair.repeat_interleave(2, dim=-1)
+
+
 def heating_rate(dT: torch.Tensor, volts: torch.Tensor, p: ParamView) -> torch.Tensor:
     """Eq 6 per muscle: d(dT_i)/dt = (V_i^2 - lambda R_m dT_i) / (C_th R_m); `(B, 4)`."""
     lam, r, c = p.lam.unsqueeze(-1), p.R_m.unsqueeze(-1), p.C_th.unsqueeze(-1)

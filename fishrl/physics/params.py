@@ -80,7 +80,9 @@ class FishParams:
     V_max: float = 25.0
     """Largest voltage on one muscle (V); inputs are clipped to [-V_max, V_max]."""
     psi_dot_eps: float = 0.05
-    """Regularization of the flap rate at psi = 0 (SPEC 'Geometry'): sqrt(sin^2 psi + eps^2)."""
+    """Regularization of the flap rate at psi = 0 (SPEC 'Geometry'): sqrt(sin^2 psi + eps^2).
+
+    Must be > 0: at eps = 0 the rate is 0/0 at rest (the paper's literal Eqs 17-18)."""
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -111,8 +113,9 @@ class FishParams:
         for key in data:
             if key not in valid:
                 raise ConfigError(unknown_key_message("fish", key, valid))
-        return cls(**{k: float(v) if isinstance(v, int) and not isinstance(v, bool) else v
-                      for k, v in data.items()})
+        return cls(
+            **{k: float(v) if isinstance(v, int) and not isinstance(v, bool) else v for k, v in data.items()}
+        )
 
     def replace(self, **changes: Any) -> FishParams:
         return dataclasses.replace(self, **changes)
@@ -136,7 +139,6 @@ _RULES: dict[str, str | None] = {
     "c_m": _NON_NEGATIVE,
     "K_D": _NON_NEGATIVE,
     "T0": None,
-    "psi_dot_eps": _NON_NEGATIVE,
 }
 
 PARAM_NAMES: tuple[str, ...] = tuple(f.name for f in fields(FishParams))
@@ -180,14 +182,15 @@ def param_table(
 class ParamView:
     """Attribute access to the columns of a `(B, P)` table: `p.J_z` is a `(B,)` tensor."""
 
-    __slots__ = ("table",)
+    __slots__ = ("table", "_columns")
 
     def __init__(self, table: torch.Tensor) -> None:
         self.table = table
+        self._columns = dict(zip(PARAM_NAMES, table.unbind(-1)))
 
     def __getattr__(self, name: str) -> torch.Tensor:
         try:
-            return self.table[:, PARAM_INDEX[name]]
+            return self._columns[name]
         except KeyError:
             raise AttributeError(name) from None
 
@@ -195,6 +198,8 @@ class ParamView:
 INTEGRATORS = ("rk4", "euler")
 PRECISIONS = {"float32": torch.float32, "float64": torch.float64}
 BACKENDS = ("auto", "numba", "eager")
+ANGLE_OF_ATTACK = ("atan2", "atan")
+HEATING = ("per_muscle", "pair_input")
 
 
 @dataclass(frozen=True)
@@ -213,6 +218,12 @@ class SimConfig:
     """'numba' (fused kernel), 'eager' (torch reference) or 'auto' (numba when it imports)."""
     num_threads: int = 1
     """Threads for the fused kernel (1 is fastest when another process shares a 2-core machine)."""
+    angle_of_attack: str = "atan2"
+    """Reading of alpha = tan^-1(v_y / v_x): 'atan2' (SPEC: drag opposes motion in every
+    direction) or 'atan' (the paper's literal arctan of the ratio, alpha in (-pi/2, pi/2))."""
+    heating: str = "per_muscle"
+    """Reading of Eq 6: 'per_muscle' (SPEC: muscle i heats from its own V_i^2) or 'pair_input'
+    (the paper's literal u_pair^2 for both muscles of a pair; the pair's forces then cancel)."""
 
     def __post_init__(self) -> None:
         for key in ("t_s", "t_a"):
@@ -235,6 +246,9 @@ class SimConfig:
             )
         if self.backend not in BACKENDS:
             raise ConfigError(f"sim.backend = {self.backend!r} is unknown; choose one of {BACKENDS}.")
+        for key, allowed in (("angle_of_attack", ANGLE_OF_ATTACK), ("heating", HEATING)):
+            if getattr(self, key) not in allowed:
+                raise ConfigError(f"sim.{key} = {getattr(self, key)!r} is unknown; choose one of {allowed}.")
         if not isinstance(self.num_threads, int) or self.num_threads < 1:
             raise ConfigError(f"sim.num_threads = {self.num_threads!r} must be an integer >= 1.")
 

@@ -52,6 +52,7 @@ class FishSimulator:
         self.backend = self._resolve_backend(self.sim.backend)
         self._stepper = STEPPERS[self.sim.integrator]
         self._no_record = None
+        self._readings = (self.sim.angle_of_attack, self.sim.heating)
 
     @staticmethod
     def _resolve_backend(name: str) -> str:
@@ -64,11 +65,11 @@ class FishSimulator:
     # ------------------------------------------------------------------ model
     def derivative(self, state: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
         """d(state)/dt under the (clipped) action; the eager reference."""
-        return state_derivative(state, muscle_voltages(action, self.p.V_max), self.p)
+        return state_derivative(state, muscle_voltages(action, self.p.V_max), self.p, *self._readings)
 
     def outputs(self, state: torch.Tensor) -> Outputs:
         """Joint angles and rates, angle of attack and speed of each fish."""
-        return outputs(state, self.p)
+        return outputs(state, self.p, self.sim.angle_of_attack)
 
     # ------------------------------------------------------------------ time stepping
     def advance(
@@ -89,7 +90,7 @@ class FishSimulator:
         volts = muscle_voltages(action, self.p.V_max)
 
         def f(s: torch.Tensor) -> torch.Tensor:
-            return state_derivative(s, volts, self.p)
+            return state_derivative(s, volts, self.p, *self._readings)
 
         traj = []
         for _ in range(n_steps):
@@ -98,9 +99,7 @@ class FishSimulator:
                 traj.append(state)
         return state, (torch.stack(traj) if record else None)
 
-    def rollout(
-        self, state: torch.Tensor, actions: torch.Tensor, n_steps: int | None = None
-    ) -> torch.Tensor:
+    def rollout(self, state: torch.Tensor, actions: torch.Tensor, n_steps: int | None = None) -> torch.Tensor:
         """Open-loop run: `actions` is `(n_actions, B, 2)`, each held for one action step.
 
         Returns the `(n_steps + 1, B, 14)` states at every physics step from t = 0 (default
@@ -153,6 +152,8 @@ class FishSimulator:
             n_steps,
             float(self.sim.t_s),
             self.sim.integrator == "rk4",
+            self.sim.angle_of_attack == "atan2",
+            self.sim.heating == "per_muscle",
             traj.numpy(),
         )
         return out, (traj if record else None)
