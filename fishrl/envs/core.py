@@ -1,0 +1,228 @@
+"""The environment's logic for a batch of fish, shared by the TorchRL and gymnasium front ends.
+
+`FishCore` owns time: it holds each fish's physics state, step count, previous body mask and
+target, and turns an action into the next observation, the reward and its terms, and the episode
+flags. It is plain tensors in and out (no TorchRL or gymnasium types), so both wrappers stay thin.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+
+from fishrl.errors import ConfigError
+from fishrl.physics import FishParams, FishSimulator, SimConfig, rest_state
+from fishrl.physics.muscle import muscle_voltages
+from fishrl.physics.params import PARAM_INDEX
+from fishrl.physics.simulator import nonfinite_fish
+from fishrl.physics.state import BODY_VELOCITY, IDX
+from fishrl.render import BodyRenderer, BodyShape, RenderConfig, overlay
+from fishrl.reward import TERMS, LQRReward
+from fishrl.tasks import Task, wrap_angle
+
+OBS_MODES = ("pixels", "state")
+VECTOR_FIELDS = ("theta_error", "vx", "vy", "omega", "omega_target", "speed_target", "alpha_target")
+STATE_EXTRA_FIELDS = ("psi1", "psi1_dot", "psi2", "psi2_dot")
+MAX_YAW_RATE = 1.0e3  # rad/s: far beyond anything the model reaches (|omega| < 50); a blow-up
+
+
+@dataclass
+class ObsConfig:
+    """What the agent sees (config group `obs`)."""
+
+    mode: str = "pixels"
+    """'pixels' (image + vector, the paper) or 'state' (the image replaced by psi1, psi1_dot,
+    psi2, psi2_dot: ablations and fast training)."""
+    size: int = 128
+    rho: float = 5.0
+    filler: str = "numba"
+    shape: BodyShape = field(default_factory=BodyShape)
+
+    def __post_init__(self) -> None:
+        if self.mode not in OBS_MODES:
+            raise ConfigError(f"obs.mode = {self.mode!r} is unknown; choose one of {OBS_MODES} (obs=pixels|state).")
+
+    @property
+    def render(self) -> RenderConfig:
+        return RenderConfig(size=self.size, rho=self.rho, filler=self.filler, shape=self.shape)
+
+    @property
+    def vector_fields(self) -> tuple[str, ...]:
+        return VECTOR_FIELDS + (STATE_EXTRA_FIELDS if self.mode == "state" else ())
+
+
+@dataclass
+class EnvConfig:
+    """Batching and episode length (config group `env`)."""
+
+    num_envs: int = 1
+    t_total: float = 300.0
+    """Episode length (s); truncation after t_total / t_a action steps."""
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.num_envs, int) or self.num_envs < 1:
+            raise ConfigError(f"env.num_envs = {self.num_envs!r} must be an integer >= 1.")
+        if not self.t_total > 0:
+            raise ConfigError(f"env.t_total = {self.t_total!r} must be > 0 seconds.")
+
+
+class FishCore:
+    """Batched fish environment logic (see module docstring)."""
+
+    def __init__(
+        self,
+        task: Task,
+        reward: LQRReward,
+        fish: FishParams | torch.Tensor | None = None,
+        sim: SimConfig | None = None,
+        obs: ObsConfig | None = None,
+        env: EnvConfig | None = None,
+    ) -> None:
+        self.env_cfg = env or EnvConfig()
+        self.batch_size = self.env_cfg.num_envs
+        if task.batch_size != self.batch_size:
+            raise ConfigError(f"task has batch {task.batch_size} but env.num_envs = {self.batch_size}.")
+        self.task, self.reward = task, reward
+        self.obs_cfg = obs or ObsConfig()
+        self.sim = FishSimulator(fish if fish is not None else FishParams(), sim or SimConfig(), self.batch_size)
+        self.renderer = BodyRenderer(self.obs_cfg.render) if self.obs_cfg.mode == "pixels" else None
+        self.max_steps = max(1, round(self.env_cfg.t_total / self.sim.sim.t_a))
+        self.generator = torch.Generator().manual_seed(self.env_cfg.seed)
+        b, size = self.batch_size, self.obs_cfg.size
+        self.state = rest_state(b, self.sim.dtype)
+        self.steps = torch.zeros(b, dtype=torch.long)
+        self.theta_star = torch.zeros(b, dtype=torch.float64)
+        self.prev_mask = np.zeros((b, size, size), dtype=np.uint8)
+        self.pixels = np.zeros((b, size, size), dtype=np.uint8)
+        self.terminated = torch.zeros(b, dtype=torch.bool)
+        self.truncated = torch.zeros(b, dtype=torch.bool)
+        self.last_action = torch.zeros(b, 2, dtype=torch.float64)
+        self.faults = 0
+
+    # ------------------------------------------------------------------ API
+    @property
+    def vector_dim(self) -> int:
+        return len(self.obs_cfg.vector_fields)
+
+    def seed(self, seed: int) -> None:
+        self.generator.manual_seed(int(seed))
+
+    def reset(self, mask: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
+        """Start new episodes for the fish in `mask` (all when None); returns everyone's observation."""
+        mask = torch.ones(self.batch_size, dtype=torch.bool) if mask is None else mask.reshape(-1).bool()
+        n = int(mask.sum())
+        if n:
+            pose = self.task.reset(mask, self.generator)
+            self.state[mask] = rest_state(n, self.sim.dtype, pose[:, 0], pose[:, 1], pose[:, 2])
+            self.steps[mask] = 0
+            self.terminated[mask] = False
+            self.truncated[mask] = False
+            self.last_action[mask] = 0.0
+            self.theta_star = torch.where(mask, self.task.target_heading(self._pose()), self.theta_star)
+            if self.renderer is not None:
+                idx = mask.nonzero().flatten().numpy()
+                body = self._masks(idx)
+                self.prev_mask[idx] = body
+                self.pixels[idx] = overlay(body, body)
+        zeros = torch.zeros(self.batch_size, dtype=torch.float32)
+        info = {f"reward_{t}": zeros for t in TERMS}
+        info.update(self._task_info(), physics_fault=torch.zeros(self.batch_size, dtype=torch.bool))
+        return {**self.observe(), "info": info}
+
+    def step(self, action: torch.Tensor) -> dict[str, torch.Tensor]:
+        """Advance every fish by one action step (t_a) under `action` `(B, 2)` in V."""
+        action = torch.as_tensor(action).reshape(self.batch_size, 2)
+        new_state, _ = self.sim.advance(self.state, action)
+        fault = nonfinite_fish(new_state)
+        bad = torch.zeros(self.batch_size, dtype=torch.bool)
+        bad[fault] = True
+        bad |= new_state[:, IDX["omega"]].abs() > MAX_YAW_RATE
+        if bad.any():  # fail those episodes instead of feeding NaN to the learner
+            self.faults += int(bad.sum())
+            new_state[bad] = rest_state(int(bad.sum()), self.sim.dtype)
+        self.state = new_state
+        self.steps += 1
+        self.last_action = action.double()
+        self.theta_star = self.task.target_heading(self._pose())
+        out = self.sim.outputs(self.state)
+        heading_error = wrap_angle(self.theta_star - self.state[:, IDX["theta"]].double())
+        targets = self.task.targets
+        volts = muscle_voltages(action.double(), self.sim.p.V_max.double())
+        clipped = torch.stack([volts[:, 1] - volts[:, 0], volts[:, 3] - volts[:, 2]], -1)
+        reward, terms = self.reward(
+            heading_error,
+            targets.omega - self.state[:, IDX["omega"]].double(),
+            targets.alpha - out.alpha.double(),
+            targets.speed - out.speed.double(),
+            volts,
+            clipped,
+        )
+        reward = torch.where(bad, torch.zeros_like(reward), reward)
+        self.terminated = self.task.terminated(heading_error, out.speed.double()) | bad
+        self.truncated = (self.steps >= self.max_steps) & ~self.terminated
+        if self.renderer is not None:
+            body = self._masks(None)
+            self.pixels = overlay(body, self.prev_mask)
+            self.prev_mask = body
+        info = {f"reward_{t}": torch.where(bad, 0.0, v).float() for t, v in terms.items()}
+        info.update(self._task_info(), physics_fault=bad)
+        return {**self.observe(), "reward": reward.float(), "info": info}
+
+    def observe(self) -> dict[str, torch.Tensor]:
+        s = self.state
+        targets = self.task.targets
+        b = self.batch_size
+        heading_error = wrap_angle(self.theta_star - s[:, IDX["theta"]].double())
+        cols = [heading_error.float(), *s[:, BODY_VELOCITY].float().unbind(-1)]
+        cols += [torch.full((b,), v, dtype=torch.float32) for v in (targets.omega, targets.speed, targets.alpha)]
+        if self.obs_cfg.mode == "state":
+            o = self.sim.outputs(s)
+            cols += [o.psi1.float(), o.psi1_dot.float(), o.psi2.float(), o.psi2_dot.float()]
+        obs = {"observation": torch.stack(cols, -1)}
+        if self.renderer is not None:
+            obs["pixels"] = torch.from_numpy(self.pixels.copy()).unsqueeze(1)
+        return obs
+
+    # ------------------------------------------------------------------ helpers
+    def _pose(self) -> torch.Tensor:
+        return self.state[:, : IDX["theta"] + 1].double()
+
+    def _masks(self, idx: np.ndarray | None) -> np.ndarray:
+        """Body masks of all fish, or of the fish at `idx`."""
+        out = self.sim.outputs(self.state)
+        table = self.sim.table.double().numpy()
+        args = [out.psi1.double().numpy(), out.psi2.double().numpy()]
+        args += [table[:, PARAM_INDEX[k]] for k in ("l1", "l2", "l3")]
+        if idx is not None:
+            args = [a[idx] for a in args]
+        return self.renderer.masks(*args)
+
+    def _task_info(self) -> dict[str, torch.Tensor]:
+        theta = self.state[:, IDX["theta"]].double()
+        info = {
+            "theta_error": wrap_angle(self.theta_star - theta).float(),
+            "theta_target": self.theta_star.float(),
+            "x": self.state[:, IDX["x"]].float(),
+            "y": self.state[:, IDX["y"]].float(),
+            "theta": theta.float(),
+        }
+        for key, value in self.task.info().items():
+            info[key] = value.float()
+        return info
+
+
+def info_keys(task: Task) -> tuple[str, ...]:
+    """Names of the per-step info entries for this task (reward terms, pose, task extras)."""
+    return (
+        *(f"reward_{t}" for t in TERMS),
+        "theta_error",
+        "theta_target",
+        "x",
+        "y",
+        "theta",
+        *task.info().keys(),
+        "physics_fault",
+    )

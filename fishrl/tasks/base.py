@@ -1,0 +1,63 @@
+"""What every task does: sample the initial pose, give the target heading, decide termination.
+
+A task object holds the per-fish task state of a batch (e.g. the current waypoint) and is driven
+by the environment: `reset(mask)` at episode starts, `target_heading(pose)` after every action
+step (it may advance internal state, e.g. switch waypoints), `terminated(...)` after the reward.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import torch
+
+
+def wrap_angle(angle: torch.Tensor) -> torch.Tensor:
+    """Wrap to (-pi, pi]."""
+    wrapped = torch.remainder(angle + math.pi, 2 * math.pi) - math.pi
+    return torch.where(wrapped == -math.pi, torch.full_like(wrapped, math.pi), wrapped)
+
+
+@dataclass
+class TargetOutputs:
+    """y* = [theta*, omega*, alpha*, v*] (rad, rad/s, rad, cm/s); the SPEC's yaw targets."""
+
+    omega: float = 0.0
+    alpha: float = 0.0
+    speed: float = 2.0
+
+
+class Task:
+    """Base class; subclasses fill `initial_pose` and `target_heading`."""
+
+    name = "task"
+
+    def __init__(self, batch_size: int, targets: TargetOutputs, threshold_deg: float,
+                 terminate_on_target: bool, terminate_on_speed: bool) -> None:
+        self.batch_size = batch_size
+        self.targets = targets
+        self.threshold = math.radians(threshold_deg)
+        self.terminate_on_target = terminate_on_target
+        self.terminate_on_speed = terminate_on_speed
+
+    def reset(self, mask: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
+        """Reset the task state of the fish in `mask` and return their `(n, 3)` initial poses."""
+        raise NotImplementedError
+
+    def target_heading(self, pose: torch.Tensor) -> torch.Tensor:
+        """theta* `(B,)` for the `(B, 3)` poses [x, y, theta]."""
+        raise NotImplementedError
+
+    def terminated(self, heading_error: torch.Tensor, speed: torch.Tensor) -> torch.Tensor:
+        """The paper's terminalCondition: |theta_e| <= threshold or v_total >= v* (each a knob)."""
+        done = torch.zeros_like(speed, dtype=torch.bool)
+        if self.terminate_on_target:
+            done |= heading_error.abs() <= self.threshold
+        if self.terminate_on_speed:
+            done |= speed >= self.targets.speed
+        return done
+
+    def info(self) -> dict[str, torch.Tensor]:
+        """Per-fish task quantities to log (e.g. waypoints reached, cross-track error)."""
+        return {}

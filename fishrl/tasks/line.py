@@ -1,0 +1,71 @@
+"""Line following (Section 6.2, Fig 10B, Eq 23).
+
+Line g1 x + g2 y + g3 = 0; CTE = (g1 x + g2 y + g3) / sqrt(g1^2 + g2^2) (cm);
+theta* = atan2(-g1, g2) + sign * 2 deg * clip(CTE, -10, 10) with sign = -1 as printed. The printed
+sign converges: a fish on the positive side (CTE > 0) turns towards -n, back to the line
+(`tests/test_tasks.py` checks it with a heading controller). `correction_sign` is the knob.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import torch
+
+from fishrl.errors import ConfigError
+from fishrl.tasks.base import TargetOutputs, Task
+
+
+@dataclass
+class LineConfig:
+    g: list[float] = field(default_factory=lambda: [0.0, 1.0, 0.0])
+    """[g1, g2, g3]: the line g1 x + g2 y + g3 = 0 (default: the x axis, followed towards +x)."""
+    gain_deg_per_cm: float = 2.0
+    cte_clip: float = 10.0
+    """|CTE| saturation (cm)."""
+    correction_sign: float = -1.0
+    init_poses: list[list[float]] = field(
+        default_factory=lambda: [[0.0, 10.0, 0.0], [0.0, -10.0, 0.0], [0.0, 5.0, -90.0], [0.0, -5.0, 135.0]]
+    )
+    """[x (cm), y (cm), theta (deg)] cycled over the batch."""
+    threshold_deg: float = 10.0
+    terminate_on_target: bool = False
+    terminate_on_speed: bool = False
+    targets: TargetOutputs = field(default_factory=TargetOutputs)
+
+
+class LineTask(Task):
+    name = "line"
+
+    def __init__(self, batch_size: int, cfg: LineConfig | None = None) -> None:
+        cfg = cfg or LineConfig()
+        super().__init__(batch_size, cfg.targets, cfg.threshold_deg, cfg.terminate_on_target,
+                         cfg.terminate_on_speed)
+        if len(cfg.g) != 3 or math.hypot(cfg.g[0], cfg.g[1]) == 0:
+            raise ConfigError(f"task.g = {cfg.g} must be [g1, g2, g3] with (g1, g2) != (0, 0).")
+        self.cfg = cfg
+        self.g = torch.tensor(cfg.g, dtype=torch.float64)
+        self.last_cte = torch.zeros(batch_size, dtype=torch.float64)
+
+    def cross_track_error(self, pose: torch.Tensor) -> torch.Tensor:
+        g1, g2, g3 = self.g
+        return (g1 * pose[:, 0].double() + g2 * pose[:, 1].double() + g3) / torch.hypot(g1, g2)
+
+    def reset(self, mask: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
+        idx = mask.nonzero().flatten()
+        table = torch.tensor(self.cfg.init_poses, dtype=torch.float64)
+        pose = table[idx % len(table)].clone()
+        pose[:, 2] = torch.deg2rad(pose[:, 2])
+        self.last_cte[mask] = self.cross_track_error(pose)
+        return pose
+
+    def target_heading(self, pose: torch.Tensor) -> torch.Tensor:
+        g1, g2, _ = self.g
+        cte = self.cross_track_error(pose)
+        self.last_cte = cte
+        correction = math.radians(self.cfg.gain_deg_per_cm) * cte.clamp(-self.cfg.cte_clip, self.cfg.cte_clip)
+        return torch.atan2(-g1, g2) + self.cfg.correction_sign * correction
+
+    def info(self) -> dict[str, torch.Tensor]:
+        return {"cte": self.last_cte.clone()}
