@@ -45,9 +45,7 @@ def measure(batch: int, sim_cfg: SimConfig, min_seconds: float) -> dict:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--batch", type=int, nargs="+", default=[1, 64, 1024, 4096, 16384])
     parser.add_argument("--backend", default="numba", choices=["numba", "eager"])
     parser.add_argument("--precision", default="float32", choices=["float32", "float64"])

@@ -11,6 +11,7 @@ precision: float32     # float32 | float64
 pose: [0.0, 0.0, 0.0]  # initial x (cm), y (cm), theta (rad); the fish starts at rest
 out: ${hydra:runtime.output_dir}/trajectory.csv  # CSV path; its PNG is written beside it
 plot: true
+render: false          # true: also an animation (GIF) of path | observation and a contact sheet
 torch_threads: 1
 
 hydra:

@@ -63,9 +63,7 @@ class SquareInput:
 
     def actions(self, n_actions: int, t_a: float) -> torch.Tensor:
         if self.period <= 0 or not 0 < self.duty < 1:
-            raise ConfigError(
-                f"input.period = {self.period} must be > 0 and input.duty = {self.duty} in (0, 1)."
-            )
+            raise ConfigError(f"input.period = {self.period} must be > 0 and input.duty = {self.duty} in (0, 1).")
         phase = np.mod(_action_times(n_actions, t_a) + 1e-9, self.period) / self.period
         high = phase < self.duty
         low = 0.0 if self.one_sided else -self.amplitude
@@ -110,8 +108,7 @@ class FileInput:
         missing = {"t", "u1", "u2"} - set(table.columns)
         if missing:
             raise ConfigError(
-                f"{path} lacks column(s) {sorted(missing)}; it has {list(table.columns)}. "
-                "The header must be t,u1,u2."
+                f"{path} lacks column(s) {sorted(missing)}; it has {list(table.columns)}. The header must be t,u1,u2."
             )
         if table[["t", "u1", "u2"]].isna().any().any():
             raise ConfigError(f"{path} has empty or non-numeric cells in t, u1 or u2.")

@@ -41,9 +41,7 @@ class RewardConfig:
                 f"needs {want} ([V1, V2, V3, V4] or [u1, u2]); e.g. reward=paper_inputs."
             )
         if any(q < 0 for q in [*self.Q, *self.R]) or not self.eta > 0:
-            raise ConfigError(
-                f"reward: eta = {self.eta} must be > 0 and Q = {list(self.Q)}, R = {list(self.R)} >= 0."
-            )
+            raise ConfigError(f"reward: eta = {self.eta} must be > 0 and Q = {list(self.Q)}, R = {list(self.R)} >= 0.")
 
 
 class LQRReward:

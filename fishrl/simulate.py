@@ -60,6 +60,7 @@ def simulate(
     pose: tuple[float, float, float] = (0.0, 0.0, 0.0),
     out: str | Path | None = None,
     plot: bool = True,
+    render: bool = False,
 ) -> pd.DataFrame:
     """Simulate one fish under an open-loop `signal` for `duration` s from rest at `pose`.
 
@@ -91,6 +92,12 @@ def simulate(
 
             png = plot_trajectory(table, out.with_suffix(".png"))
             log.info("wrote %s", png)
+        if render:
+            from fishrl.render.animation import run_contact_sheet, write_animation
+
+            gif = write_animation(table, out.with_name(out.stem + "_animation.gif"), t_a=sim.t_a)
+            sheet = run_contact_sheet(table, out.with_name(out.stem + "_observations.png"), t_a=sim.t_a)
+            log.info("wrote %s and %s", gif, sheet)
     if failure is not None:
         raise PhysicsError(f"{failure} The {len(table)} rows before it were written to {out}.") from failure
     return table
@@ -105,7 +112,7 @@ def run(cfg: DictConfig) -> pd.DataFrame:
     if len(pose) != 3:
         raise ConfigError(f"pose = {list(pose)} must be [x (cm), y (cm), theta (rad)].")
     torch.set_num_threads(int(cfg.torch_threads))
-    return simulate(fish, sim, signal, float(cfg.duration), pose, cfg.out, bool(cfg.plot))
+    return simulate(fish, sim, signal, float(cfg.duration), pose, cfg.out, bool(cfg.plot), bool(cfg.render))
 
 
 @hydra.main(version_base="1.3", config_path="conf", config_name="simulate")

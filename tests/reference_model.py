@@ -105,9 +105,7 @@ def rollout_adaptive(actions, t_a=0.5, rtol=1e-10, atol=1e-12):
     s = np.zeros(14)
     out = []
     for u in actions:
-        sol = solve_ivp(
-            lambda t, z, u=u: derivative(z, u), (0.0, t_a), s, method="DOP853", rtol=rtol, atol=atol
-        )
+        sol = solve_ivp(lambda t, z, u=u: derivative(z, u), (0.0, t_a), s, method="DOP853", rtol=rtol, atol=atol)
         s = sol.y[:, -1]
         out.append(s.copy())
     return np.array(out)

@@ -54,9 +54,7 @@ def test_file_input_zero_order_hold_and_agreement(tmp_path):
     u.to_csv(tmp_path / "U.csv", index=False)
     out = tmp_path / "T.csv"
     table = run(
-        simulate_cfg(
-            "input=file", f"input.path={tmp_path / 'U.csv'}", "duration=20", "precision=float64", f"out={out}"
-        )
+        simulate_cfg("input=file", f"input.path={tmp_path / 'U.csv'}", "duration=20", "precision=float64", f"out={out}")
     )
     assert len(table) == 2001
     # each row's input is the file's row at or before it (held for t_a = 0.5 s = 50 steps)
@@ -73,9 +71,7 @@ def test_file_input_zero_order_hold_and_agreement(tmp_path):
 
 
 def test_sparse_file_rows_hold_until_the_next(tmp_path):
-    pd.DataFrame({"t": [1.0, 3.0], "u1": [5.0, -7.0], "u2": [40.0, 0.0]}).to_csv(
-        tmp_path / "U.csv", index=False
-    )
+    pd.DataFrame({"t": [1.0, 3.0], "u1": [5.0, -7.0], "u2": [40.0, 0.0]}).to_csv(tmp_path / "U.csv", index=False)
     table = run(
         simulate_cfg(
             "input=file",
@@ -102,11 +98,7 @@ def test_sparse_file_rows_hold_until_the_next(tmp_path):
 def test_bad_input_files_are_refused(tmp_path, content, message):
     (tmp_path / "U.csv").write_text(content)
     with pytest.raises(ConfigError, match=message):
-        run(
-            simulate_cfg(
-                "input=file", f"input.path={tmp_path / 'U.csv'}", "duration=1", f"out={tmp_path / 'T.csv'}"
-            )
-        )
+        run(simulate_cfg("input=file", f"input.path={tmp_path / 'U.csv'}", "duration=1", f"out={tmp_path / 'T.csv'}"))
 
 
 def test_missing_file_and_bad_values(tmp_path):
@@ -151,3 +143,23 @@ def test_console_script_end_to_end(tmp_path):
     table = pd.read_csv(out)
     assert 150 < abs(math.degrees(table.theta.iloc[-1])) < 220
     assert (tmp_path / "run" / ".hydra" / "config.yaml").exists()
+
+
+def test_render_writes_animation_and_contact_sheet(tmp_path):
+    import imageio.v3 as iio
+
+    out = tmp_path / "T.csv"
+    run(simulate_cfg("input=sine", "duration=5", f"out={out}", "render=true"))
+    frames = iio.imread(tmp_path / "T_animation.gif")
+    assert frames.shape[0] == 11 and frames.shape[1:] == (256, 512, 3)  # one frame per action step
+    assert frames[0].std() > 0 and not np.array_equal(frames[0], frames[-1])
+    assert (tmp_path / "T_observations.png").stat().st_size > 2000
+
+
+def test_curvature_gallery(tmp_path):
+    import cv2
+
+    from fishrl.render.animation import curvature_gallery
+
+    img = cv2.imread(str(curvature_gallery(tmp_path / "g.png")), cv2.IMREAD_GRAYSCALE)
+    assert img.shape[0] > 5 * 256 and set(np.unique(img)) >= {0, 128, 255}

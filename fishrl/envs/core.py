@@ -93,6 +93,7 @@ class FishCore:
         self.generator = torch.Generator().manual_seed(self.env_cfg.seed)
         b, size = self.batch_size, self.obs_cfg.size
         self.state = rest_state(b, self.sim.dtype)
+        self.out = self.sim.outputs(self.state)  # joint angles etc. of `state`, computed once per step
         self.steps = torch.zeros(b, dtype=torch.long)
         self.theta_star = torch.zeros(b, dtype=torch.float64)
         self.prev_mask = np.zeros((b, size, size), dtype=np.uint8)
@@ -121,6 +122,7 @@ class FishCore:
             self.terminated[mask] = False
             self.truncated[mask] = False
             self.last_action[mask] = 0.0
+            self.out = self.sim.outputs(self.state)
             self.theta_star = torch.where(mask, self.task.target_heading(self._pose()), self.theta_star)
             if self.renderer is not None:
                 idx = mask.nonzero().flatten().numpy()
@@ -147,7 +149,7 @@ class FishCore:
         self.steps += 1
         self.last_action = action.double()
         self.theta_star = self.task.target_heading(self._pose())
-        out = self.sim.outputs(self.state)
+        self.out = out = self.sim.outputs(self.state)
         heading_error = wrap_angle(self.theta_star - self.state[:, IDX["theta"]].double())
         targets = self.task.targets
         volts = muscle_voltages(action.double(), self.sim.p.V_max.double())
@@ -179,7 +181,7 @@ class FishCore:
         cols = [heading_error.float(), *s[:, BODY_VELOCITY].float().unbind(-1)]
         cols += [torch.full((b,), v, dtype=torch.float32) for v in (targets.omega, targets.speed, targets.alpha)]
         if self.obs_cfg.mode == "state":
-            o = self.sim.outputs(s)
+            o = self.out
             cols += [o.psi1.float(), o.psi1_dot.float(), o.psi2.float(), o.psi2_dot.float()]
         obs = {"observation": torch.stack(cols, -1)}
         if self.renderer is not None:
@@ -192,7 +194,7 @@ class FishCore:
 
     def _masks(self, idx: np.ndarray | None) -> np.ndarray:
         """Body masks of all fish, or of the fish at `idx`."""
-        out = self.sim.outputs(self.state)
+        out = self.out
         table = self.sim.table.double().numpy()
         args = [out.psi1.double().numpy(), out.psi2.double().numpy()]
         args += [table[:, PARAM_INDEX[k]] for k in ("l1", "l2", "l3")]

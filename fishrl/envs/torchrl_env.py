@@ -31,8 +31,11 @@ class FishEnv(EnvBase):
         info = {}
         for key in info_keys(core.task):
             dtype = torch.bool if key == "physics_fault" else torch.float32
-            info[key] = (Categorical(2, shape=(b,), dtype=torch.bool) if dtype == torch.bool
-                         else Unbounded(shape=(b,), dtype=dtype))
+            info[key] = (
+                Categorical(2, shape=(b,), dtype=torch.bool)
+                if dtype == torch.bool
+                else Unbounded(shape=(b,), dtype=dtype)
+            )
         obs["info"] = Composite(info, shape=(b,))
         self.observation_spec = Composite(obs, shape=(b,))
         v_max = float(core.sim.p.V_max.min())

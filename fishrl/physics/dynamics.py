@@ -33,9 +33,7 @@ def state_derivative(
     a_ddot = muscle.pair_acceleration(s.dT1, s.dT2, s.a, s.a_dot, p)
     b_ddot = muscle.pair_acceleration(s.dT3, s.dT4, s.b, s.b_dot, p)
     psi1, psi2, psi1_dot, psi2_dot = geometry.joint_kinematics(s.a, s.a_dot, s.b, s.b_dot, p)
-    fx, fy, tau = hydrodynamics.body_forces(
-        s.vx, s.vy, s.omega, psi1, psi2, psi1_dot, psi2_dot, p, angle_of_attack
-    )
+    fx, fy, tau = hydrodynamics.body_forces(s.vx, s.vy, s.omega, psi1, psi2, psi1_dot, psi2_dot, p, angle_of_attack)
     body = rigid_body.body_derivative(s.theta, s.vx, s.vy, s.omega, fx, fy, tau, p)
     muscles = torch.stack([s.a_dot, a_ddot, s.b_dot, b_ddot], dim=-1)
     return torch.cat([torch.stack(body, dim=-1), muscles, dT_dot], dim=-1)

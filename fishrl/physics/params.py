@@ -113,9 +113,7 @@ class FishParams:
         for key in data:
             if key not in valid:
                 raise ConfigError(unknown_key_message("fish", key, valid))
-        return cls(
-            **{k: float(v) if isinstance(v, int) and not isinstance(v, bool) else v for k, v in data.items()}
-        )
+        return cls(**{k: float(v) if isinstance(v, int) and not isinstance(v, bool) else v for k, v in data.items()})
 
     def replace(self, **changes: Any) -> FishParams:
         return dataclasses.replace(self, **changes)
@@ -237,13 +235,9 @@ class SimConfig:
                 f"(t_a / t_s = {ratio:.6g}); choose t_s = t_a / n, e.g. sim.t_s={self.t_a / 50:g}."
             )
         if self.integrator not in INTEGRATORS:
-            raise ConfigError(
-                f"sim.integrator = {self.integrator!r} is unknown; choose one of {INTEGRATORS}."
-            )
+            raise ConfigError(f"sim.integrator = {self.integrator!r} is unknown; choose one of {INTEGRATORS}.")
         if self.precision not in PRECISIONS:
-            raise ConfigError(
-                f"precision = {self.precision!r} is unknown; choose one of {tuple(PRECISIONS)}."
-            )
+            raise ConfigError(f"precision = {self.precision!r} is unknown; choose one of {tuple(PRECISIONS)}.")
         if self.backend not in BACKENDS:
             raise ConfigError(f"sim.backend = {self.backend!r} is unknown; choose one of {BACKENDS}.")
         for key, allowed in (("angle_of_attack", ANGLE_OF_ATTACK), ("heating", HEATING)):

@@ -110,8 +110,7 @@ class FishSimulator:
         n_steps = actions.shape[0] * per_action if n_steps is None else int(n_steps)
         if n_steps > actions.shape[0] * per_action:
             raise ConfigError(
-                f"{n_steps} physics steps need {math.ceil(n_steps / per_action)} actions; "
-                f"got {actions.shape[0]}."
+                f"{n_steps} physics steps need {math.ceil(n_steps / per_action)} actions; got {actions.shape[0]}."
             )
         traj = [state.to(self.dtype).unsqueeze(0)]
         done = 0

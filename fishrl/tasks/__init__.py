@@ -31,4 +31,13 @@ def make_task(cfg: Mapping[str, Any] | None, batch_size: int) -> Task:
     return task_cls(batch_size, build(cfg_cls, data, "task"))
 
 
-__all__ = ["TASKS", "LineTask", "TargetOutputs", "Task", "WaypointsTask", "YawTask", "make_task", "wrap_angle"]
+__all__ = [
+    "TASKS",
+    "LineTask",
+    "TargetOutputs",
+    "Task",
+    "WaypointsTask",
+    "YawTask",
+    "make_task",
+    "wrap_angle",
+]

@@ -33,8 +33,14 @@ class Task:
 
     name = "task"
 
-    def __init__(self, batch_size: int, targets: TargetOutputs, threshold_deg: float,
-                 terminate_on_target: bool, terminate_on_speed: bool) -> None:
+    def __init__(
+        self,
+        batch_size: int,
+        targets: TargetOutputs,
+        threshold_deg: float,
+        terminate_on_target: bool,
+        terminate_on_speed: bool,
+    ) -> None:
         self.batch_size = batch_size
         self.targets = targets
         self.threshold = math.radians(threshold_deg)

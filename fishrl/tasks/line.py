@@ -40,8 +40,7 @@ class LineTask(Task):
 
     def __init__(self, batch_size: int, cfg: LineConfig | None = None) -> None:
         cfg = cfg or LineConfig()
-        super().__init__(batch_size, cfg.targets, cfg.threshold_deg, cfg.terminate_on_target,
-                         cfg.terminate_on_speed)
+        super().__init__(batch_size, cfg.targets, cfg.threshold_deg, cfg.terminate_on_target, cfg.terminate_on_speed)
         if len(cfg.g) != 3 or math.hypot(cfg.g[0], cfg.g[1]) == 0:
             raise ConfigError(f"task.g = {cfg.g} must be [g1, g2, g3] with (g1, g2) != (0, 0).")
         self.cfg = cfg

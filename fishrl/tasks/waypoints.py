@@ -36,8 +36,7 @@ class WaypointsTask(Task):
 
     def __init__(self, batch_size: int, cfg: WaypointsConfig | None = None) -> None:
         cfg = cfg or WaypointsConfig()
-        super().__init__(batch_size, cfg.targets, cfg.threshold_deg, cfg.terminate_on_target,
-                         cfg.terminate_on_speed)
+        super().__init__(batch_size, cfg.targets, cfg.threshold_deg, cfg.terminate_on_target, cfg.terminate_on_speed)
         if not cfg.waypoints or any(len(w) != 2 for w in cfg.waypoints):
             raise ConfigError(f"task.waypoints = {cfg.waypoints} must be a non-empty list of [x, y] in cm.")
         if not cfg.radius > 0:

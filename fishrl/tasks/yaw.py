@@ -34,8 +34,7 @@ class YawTask(Task):
 
     def __init__(self, batch_size: int, cfg: YawConfig | None = None) -> None:
         cfg = cfg or YawConfig()
-        super().__init__(batch_size, cfg.targets, cfg.threshold_deg, cfg.terminate_on_target,
-                         cfg.terminate_on_speed)
+        super().__init__(batch_size, cfg.targets, cfg.threshold_deg, cfg.terminate_on_target, cfg.terminate_on_speed)
         self.cfg = cfg
         self.theta_star = torch.full((batch_size,), math.radians(cfg.target_deg), dtype=torch.float64)
 

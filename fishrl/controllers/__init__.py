@@ -1,0 +1,5 @@
+"""Classical controllers evaluated through the same code as learned policies."""
+
+from fishrl.controllers.heading import StrokeHeadingController
+
+__all__ = ["StrokeHeadingController"]

@@ -1,0 +1,135 @@
+"""Animations and contact sheets of a run: the fish's path beside its observation images.
+
+python -m fishrl.render.animation docs/figures/observations.png   # a gallery of curvatures
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pandas as pd
+
+from fishrl.render.renderer import BodyRenderer, overlay
+
+PANEL = 256
+
+
+def observation_frames(psi1: np.ndarray, psi2: np.ndarray, renderer: BodyRenderer | None = None) -> np.ndarray:
+    """Eq 21 images `(T, H, W)` uint8 for a sequence of joint angles sampled every t_o."""
+    renderer = renderer or BodyRenderer()
+    masks = renderer.masks(psi1, psi2)
+    previous = np.concatenate([masks[:1], masks[:-1]])
+    return overlay(masks, previous)
+
+
+def _label(img: np.ndarray, text: str, org=(6, 18), scale=0.45) -> None:
+    cv2.putText(img, text, org, cv2.FONT_HERSHEY_SIMPLEX, scale, (255, 255, 255), 1, cv2.LINE_AA)
+
+
+def _path_panel(table: pd.DataFrame, upto: int, renderer: BodyRenderer, bounds) -> np.ndarray:
+    """World view: the path so far and the fish outline at row `upto` (head red)."""
+    (x0, x1), (y0, y1) = bounds
+    scale = (PANEL - 20) / max(x1 - x0, y1 - y0)
+    cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
+
+    def to_px(x, y):
+        return np.stack([PANEL / 2 + (x - cx) * scale, PANEL / 2 - (y - cy) * scale], -1)
+
+    img = np.full((PANEL, PANEL, 3), 30, np.uint8)
+    path = to_px(table.x.to_numpy()[: upto + 1], table.y.to_numpy()[: upto + 1])
+    cv2.polylines(img, [np.round(path * 16).astype(np.int32)], False, (120, 200, 255), 1, cv2.LINE_AA, shift=4)
+    row = table.iloc[upto]
+    body = renderer.polygons([row.psi1], [row.psi2])[0]
+    c, s = np.cos(row.theta), np.sin(row.theta)
+    wx = row.x + c * body[:, 0] - s * body[:, 1]
+    wy = row.y + s * body[:, 0] + c * body[:, 1]
+    poly = np.round(to_px(wx, wy) * 16).astype(np.int32)
+    cv2.fillPoly(img, [poly], (230, 230, 230), cv2.LINE_AA, shift=4)
+    nose = to_px(np.array([row.x + c * body[:, 0].max()]), np.array([row.y + s * body[:, 0].max()]))[0]
+    cv2.circle(img, tuple(int(v) for v in nose), 3, (60, 60, 255), -1)
+    _label(img, f"t = {row.t:6.1f} s  theta = {np.degrees(row.theta):7.1f} deg")
+    return img
+
+
+def _bounds(table: pd.DataFrame, margin: float = 10.0):
+    return (
+        (table.x.min() - margin, table.x.max() + margin),
+        (table.y.min() - margin, table.y.max() + margin),
+    )
+
+
+def write_animation(
+    table: pd.DataFrame, path: str | Path, t_a: float = 0.5, fps: float = 8.0, max_frames: int = 400
+) -> Path:
+    """GIF (or MP4 by suffix) of a `fishrl-simulate` table: world view | observation image."""
+    import imageio.v3 as iio
+
+    path = Path(path)
+    renderer = BodyRenderer()
+    per = max(1, int(round(t_a / float(table.t.iloc[1] - table.t.iloc[0]))))
+    rows = np.arange(0, len(table), per)
+    rows = rows[:: max(1, int(np.ceil(len(rows) / max_frames)))]
+    obs = observation_frames(table.psi1.to_numpy()[rows], table.psi2.to_numpy()[rows], renderer)
+    bounds = _bounds(table)
+    frames = []
+    for k, r in enumerate(rows):
+        right = cv2.cvtColor(cv2.resize(obs[k], (PANEL, PANEL), interpolation=cv2.INTER_NEAREST), cv2.COLOR_GRAY2RGB)
+        _label(right, "observation z(t)")
+        frames.append(np.concatenate([_path_panel(table, int(r), renderer, bounds)[..., ::-1], right], 1))
+    if path.suffix.lower() == ".gif":
+        iio.imwrite(path, np.stack(frames), duration=1000.0 / fps, loop=0)
+    else:
+        iio.imwrite(path, np.stack(frames), fps=fps)
+    return path
+
+
+def contact_sheet(images: np.ndarray, labels: list[str], path: str | Path, cols: int = 6, zoom: int = 2) -> Path:
+    """A grid of uint8 images with a label under each, as a PNG."""
+    path = Path(path)
+    h, w = images.shape[1:3]
+    cell_h, cell_w = h * zoom + 22, w * zoom + 4
+    rows = int(np.ceil(len(images) / cols))
+    sheet = np.full((rows * cell_h, cols * cell_w), 40, np.uint8)
+    for i, (img, text) in enumerate(zip(images, labels)):
+        r, c = divmod(i, cols)
+        big = cv2.resize(img, (w * zoom, h * zoom), interpolation=cv2.INTER_NEAREST)
+        sheet[r * cell_h + 2 : r * cell_h + 2 + h * zoom, c * cell_w + 2 : c * cell_w + 2 + w * zoom] = big
+        cv2.putText(
+            sheet,
+            text,
+            (c * cell_w + 6, r * cell_h + h * zoom + 17),
+            cv2.FONT_HERSHEY_SIMPLEX,
+            0.42,
+            255,
+            1,
+            cv2.LINE_AA,
+        )
+    cv2.imwrite(str(path), sheet)
+    return path
+
+
+def run_contact_sheet(table: pd.DataFrame, path: str | Path, n: int = 18, t_a: float = 0.5) -> Path:
+    per = max(1, int(round(t_a / float(table.t.iloc[1] - table.t.iloc[0]))))
+    rows = np.arange(0, len(table), per)
+    obs = observation_frames(table.psi1.to_numpy()[rows], table.psi2.to_numpy()[rows])
+    pick = np.linspace(0, len(rows) - 1, min(n, len(rows))).round().astype(int)
+    labels = [f"t={table.t.iloc[rows[k]]:.1f}s" for k in pick]
+    return contact_sheet(obs[pick], labels, path)
+
+
+def curvature_gallery(path: str | Path) -> Path:
+    """Masks over a grid of joint angles (psi1 rows x psi2 columns), each overlaid on the straight body."""
+    renderer = BodyRenderer()
+    values = np.radians([-45, -25, 0, 25, 45])
+    p1, p2 = np.meshgrid(values, values, indexing="ij")
+    masks = renderer.masks(p1.ravel(), p2.ravel())
+    straight = renderer.masks([0.0], [0.0]).repeat(len(masks), 0)
+    labels = [f"psi1={np.degrees(a):+.0f} psi2={np.degrees(b):+.0f}" for a, b in zip(p1.ravel(), p2.ravel())]
+    return contact_sheet(overlay(masks, straight), labels, path, cols=5)
+
+
+if __name__ == "__main__":
+    print(curvature_gallery(sys.argv[1] if len(sys.argv) > 1 else "observations.png"))

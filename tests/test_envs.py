@@ -1,0 +1,156 @@
+"""Env contracts: TorchRL specs, gymnasium's checker, determinism, partial resets, memory, faults."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch
+from gymnasium.utils.env_checker import check_env
+from torchrl.envs.utils import check_env_specs
+
+import fishrl.envs
+from fishrl.envs.factory import make_core, make_env
+from fishrl.reward import TERMS
+
+TASKS = ["yaw", "waypoints", "line"]
+OBS = ["pixels", "state"]
+
+
+@pytest.mark.parametrize("obs", OBS)
+@pytest.mark.parametrize("task", TASKS)
+def test_check_env_specs(task, obs):
+    env = make_env(task={"name": task}, obs={"mode": obs}, env={"num_envs": 3})
+    check_env_specs(env, seed=0)
+    td = env.rollout(5, break_when_any_done=False)
+    assert td["next", "observation"].shape == (3, 5, 7 if obs == "pixels" else 11)
+    assert ("pixels" in td.keys()) == (obs == "pixels")
+
+
+@pytest.mark.parametrize("obs", OBS)
+@pytest.mark.parametrize("env_id", sorted(fishrl.envs.ENV_IDS))
+def test_gymnasium_check_env(env_id, obs):
+    env = gym.make(env_id, obs=obs)
+    check_env(env.unwrapped, skip_render_check=True)
+    assert env.spec.max_episode_steps == 600
+
+
+def test_reward_terms_sum_to_the_reward():
+    env = make_env(task={"name": "yaw", "terminate_on_target": False}, env={"num_envs": 4})
+    td = env.rollout(20, break_when_any_done=False)
+    nxt = td["next"]
+    total = sum(nxt["info", f"reward_{t}"].double() for t in TERMS)
+    torch.testing.assert_close(total, nxt["reward"].squeeze(-1).double(), rtol=1e-5, atol=1e-12)
+    assert (nxt["reward"] < 0).all()
+
+
+def test_same_seed_same_trajectory_different_seed_different():
+    def rollout(seed):
+        env = make_env(obs={"mode": "state"}, env={"num_envs": 3})
+        env.set_seed(seed)
+        torch.manual_seed(seed)
+        return env.rollout(10, break_when_any_done=False)
+
+    a, b, c = rollout(1), rollout(1), rollout(2)
+    assert torch.equal(a["observation"], b["observation"]) and torch.equal(a["next", "reward"], b["next", "reward"])
+    assert not torch.equal(a["observation"][:, 0], c["observation"][:, 0])
+
+
+def test_partial_reset_leaves_the_other_fish_untouched():
+    env = make_env(task={"name": "yaw", "terminate_on_target": False}, env={"num_envs": 3})
+    td = env.reset()
+    for _ in range(4):
+        td["action"] = torch.full((3, 2), 20.0)
+        td = env.step(td)["next"].clone()
+    before = env.core.state.clone()
+    mask = torch.tensor([[False], [True], [False]])
+    td["_reset"] = mask  # TorchRL's partial-reset protocol: the other fish keep td's entries
+    out = env.reset(td.clone())
+    after = env.core.state
+    assert torch.equal(after[[0, 2]], before[[0, 2]])
+    assert after[1, 3:].abs().max() == 0  # fish 1 back at rest
+    assert torch.equal(out["observation"][[0, 2]], td["observation"][[0, 2]])
+    assert torch.equal(out["pixels"][[0, 2]], td["pixels"][[0, 2]])
+    assert env.core.steps.tolist() == [4, 0, 4]
+
+
+def test_observations_do_not_share_memory():
+    env = make_env(env={"num_envs": 2})
+    td0 = env.reset()
+    td0["action"] = torch.full((2, 2), 25.0)
+    td1 = env.step(td0.clone())["next"]
+    assert td1["pixels"].data_ptr() != td0["pixels"].data_ptr()
+    snapshot = td1["pixels"].clone()
+    td1["action"] = torch.full((2, 2), -25.0)
+    env.step(td1.clone())
+    assert torch.equal(td1["pixels"], snapshot)  # stepping again does not overwrite old observations
+    gym_env = gym.make("fishrl/FishYaw-v0")
+    o0, _ = gym_env.reset(seed=0)
+    o1, *_ = gym_env.step(np.array([0.0, 25.0], dtype=np.float32))
+    assert not np.shares_memory(o0["image"], o1["image"])
+    assert not np.array_equal(o0["image"], o1["image"])
+
+
+def test_no_constant_observation_entries_except_targets():
+    env = make_env(task={"name": "yaw", "terminate_on_target": False}, obs={"mode": "state"}, env={"num_envs": 8})
+    env.set_seed(0)
+    td = env.rollout(30, break_when_any_done=False)
+    std = td["next", "observation"].reshape(-1, 11).std(0)
+    assert (std[[0, 1, 2, 3, 7, 8, 9, 10]] > 0).all()
+    assert (std[4:7] == 0).all()  # the targets omega*, v*, alpha*
+
+
+def test_pixel_observation_shows_the_previous_body():
+    env = make_env(env={"num_envs": 1}, task={"name": "yaw", "terminate_on_target": False})
+    td = env.reset()
+    assert set(td["pixels"].unique().tolist()) == {0, 255}  # after reset: no previous body
+    td["action"] = torch.tensor([[0.0, 25.0]])
+    nxt = env.step(td)["next"]
+    assert set(nxt["pixels"].unique().tolist()) == {0, 128, 255}
+
+
+def test_physics_fault_fails_the_episode_not_the_learner():
+    env = make_env(
+        fish={"J_z": 1e-30, "K_M": 0.0},
+        task={"name": "yaw", "terminate_on_target": False},
+        obs={"mode": "state"},
+        env={"num_envs": 2},
+    )
+    td = env.reset()
+    faults = []
+    for _ in range(10):
+        td["action"] = torch.tensor([[0.0, 25.0], [0.0, -25.0]])
+        nxt = env.step(td)["next"]
+        assert torch.isfinite(nxt["observation"]).all() and torch.isfinite(nxt["reward"]).all()
+        faults.append(nxt["info", "physics_fault"])
+        td = nxt.clone()
+        if nxt["done"].any():
+            td["_reset"] = nxt["done"].clone()
+            td = env.reset(td)
+    assert torch.stack(faults).any()
+    assert env.core.faults > 0
+
+
+def test_waypoints_env_reports_progress():
+    core = make_core(
+        task={"name": "waypoints", "waypoints": [[0.0, 0.5], [5.0, 5.0]]},
+        obs={"mode": "state"},
+        env={"num_envs": 1},
+    )
+    out = core.reset()
+    assert out["info"]["waypoint"].item() == 1  # the start is within 1 cm of the first waypoint
+
+
+def test_third_party_library_trains_unmodified():
+    """Stable-Baselines3 TD3 learns for a few hundred steps on the gymnasium envs as registered."""
+    sb3 = pytest.importorskip("stable_baselines3")
+    env = gym.make("fishrl/FishYaw-v0", obs="state")
+    model = sb3.TD3("MlpPolicy", env, learning_starts=50, batch_size=32, buffer_size=1000, seed=0, device="cpu")
+    model.learn(total_timesteps=200)
+    action, _ = model.predict(env.reset(seed=0)[0], deterministic=True)
+    assert env.action_space.contains(action)
+    image_env = gym.make("fishrl/FishLine-v0")
+    model = sb3.DDPG(
+        "MultiInputPolicy", image_env, learning_starts=20, batch_size=8, buffer_size=200, seed=0, device="cpu"
+    )
+    model.learn(total_timesteps=40)

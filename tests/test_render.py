@@ -1,0 +1,136 @@
+"""Body-curvature images: invariants of Phi and Eq 21, agreement with OpenCV, and learnability."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import torch
+
+from fishrl.errors import ConfigError
+from fishrl.render import BodyRenderer, RenderConfig, overlay
+from fishrl.render.outline import N_CONTROL, periodic_spline_matrix
+from fishrl.render.raster import fill_opencv
+from fishrl.render.renderer import overlay_float
+
+RNG = np.random.default_rng(0)
+ANGLES = RNG.uniform(-0.82, 0.82, size=(64, 2))  # |psi| <= 47 deg, the model's range
+
+
+@pytest.fixture(scope="module")
+def renderer():
+    return BodyRenderer()
+
+
+def test_mirror_symmetry_is_exact(renderer):
+    """psi -> -psi flips the image top to bottom, pixel for pixel."""
+    m = renderer.masks(ANGLES[:, 0], ANGLES[:, 1])
+    mirrored = renderer.masks(-ANGLES[:, 0], -ANGLES[:, 1])
+    assert np.array_equal(mirrored, m[:, ::-1, :])
+    straight = renderer.masks([0.0], [0.0])[0]
+    assert np.array_equal(straight, straight[::-1])
+
+
+def test_body_area_stays_in_a_narrow_band(renderer):
+    areas = renderer.masks(ANGLES[:, 0], ANGLES[:, 1]).sum(axis=(1, 2))
+    straight = renderer.masks([0.0], [0.0]).sum()
+    # the body's area hardly changes with bending (about 1,060 px at 5 px/cm)
+    assert 900 < straight < 1300
+    assert np.abs(areas / straight - 1).max() < 0.05
+
+
+def test_image_changes_with_each_angle(renderer):
+    base = renderer.masks([0.2], [0.3])[0]
+    for d1, d2 in [(math.radians(2), 0.0), (0.0, math.radians(2))]:
+        moved = renderer.masks([0.2 + d1], [0.3 + d2])[0]
+        assert (moved != base).sum() >= 3, (d1, d2)
+    # the fish lies inside the frame with a margin, head to the right
+    assert base[:, :5].sum() == 0 and base[:, -5:].sum() == 0
+    cols = np.nonzero(base.any(axis=0))[0]
+    assert cols.min() > 10 and cols.max() < 118
+
+
+def test_overlay_has_the_three_levels_of_eq_21(renderer):
+    now = renderer.masks([0.0], [0.6])[0]
+    before = renderer.masks([0.0], [-0.6])[0]
+    z = overlay(now, before)
+    assert set(np.unique(z)) == {0, 128, 255}
+    assert np.array_equal(z == 255, now == 1)
+    np.testing.assert_allclose(z / 255.0, overlay_float(now, before), atol=0.0021)
+    # 0.5 exactly where only the previous body was
+    assert np.array_equal(z == 128, (before == 1) & (now == 0))
+
+
+def test_numba_filler_agrees_with_opencv(renderer):
+    polys = renderer.polygons(ANGLES[:8, 0], ANGLES[:8, 1])
+    ours = renderer.masks(ANGLES[:8, 0], ANGLES[:8, 1])
+    cv = fill_opencv(polys, 128, 5.0)
+    differ = (ours != cv).sum(axis=(1, 2))
+    # they differ only on boundary pixels (OpenCV also fills pixels its edges touch)
+    perimeter = np.array(
+        [np.abs(np.diff(m.astype(int), axis=0)).sum() + np.abs(np.diff(m.astype(int), axis=1)).sum() for m in ours]
+    )
+    assert (differ <= 1.2 * perimeter).all() and (differ > 0).any()
+    assert ((ours == 1) & (cv == 0)).sum() <= 0.02 * ours.sum()
+
+
+def test_closed_spline_interpolates_its_control_points():
+    w = periodic_spline_matrix(N_CONTROL, 96)
+    per = 96 // N_CONTROL
+    np.testing.assert_allclose(w[::per], np.eye(N_CONTROL), atol=1e-12)
+    np.testing.assert_allclose(w.sum(axis=1), 1.0, atol=1e-12)  # affine: translations commute
+
+
+def test_link_lengths_change_the_image(renderer):
+    a = renderer.masks([0.3], [0.3], 5.0, 5.0, 5.0)
+    b = renderer.masks([0.3], [0.3], 5.0, 5.0, 7.0)
+    assert b.sum() > a.sum()
+
+
+def test_bad_render_config():
+    with pytest.raises(ConfigError, match="render.filler"):
+        RenderConfig(filler="skimage")
+    with pytest.raises(ConfigError, match="render.rho"):
+        RenderConfig(rho=0.0)
+
+
+def test_a_small_cnn_learns_the_joint_angles_from_frames(renderer):
+    """The image carries the curvature: a small CNN regresses psi1, psi2 to under 2 degrees."""
+    torch.manual_seed(0)
+    rng = np.random.default_rng(1)
+    n_train, n_test = 3000, 500
+    psi = rng.uniform(-0.82, 0.82, size=(n_train + n_test, 2))
+    prev = rng.uniform(-0.82, 0.82, size=(n_train + n_test, 2))
+    frames = overlay(renderer.masks(psi[:, 0], psi[:, 1]), renderer.masks(prev[:, 0], prev[:, 1]))
+    x = torch.nn.functional.avg_pool2d(torch.from_numpy(frames).float().unsqueeze(1) / 255.0, 2)
+    y = torch.from_numpy(psi).float()
+    net = torch.nn.Sequential(
+        torch.nn.Conv2d(1, 16, 5, stride=2, padding=2),
+        torch.nn.ReLU(),
+        torch.nn.Conv2d(16, 32, 3, stride=2, padding=1),
+        torch.nn.ReLU(),
+        torch.nn.Conv2d(32, 32, 3, stride=2, padding=1),
+        torch.nn.ReLU(),
+        torch.nn.Conv2d(32, 32, 3, stride=2, padding=1),
+        torch.nn.ReLU(),
+        torch.nn.Flatten(),
+        torch.nn.Linear(32 * 4 * 4, 128),
+        torch.nn.ReLU(),
+        torch.nn.Linear(128, 2),
+    )
+    opt = torch.optim.Adam(net.parameters(), 2e-3)
+    for _ in range(6):
+        perm = torch.randperm(n_train)
+        for i in range(0, n_train, 64):
+            idx = perm[i : i + 64]
+            loss = torch.nn.functional.mse_loss(net(x[idx]), y[idx])
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+    with torch.no_grad():
+        err_deg = torch.rad2deg((net(x[n_train:]) - y[n_train:]).abs().mean(0))
+    assert (err_deg < 2.0).all(), err_deg
+    # a constant guess is far worse: the check is not vacuous
+    baseline = torch.rad2deg((y[n_train:] - y[:n_train].mean(0)).abs().mean(0))
+    assert (baseline > 15).all()

@@ -1,0 +1,140 @@
+"""Tasks and reward: waypoint switching, the CTE formula, line convergence, termination, Eq 22."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+import torch
+
+from fishrl.controllers import StrokeHeadingController
+from fishrl.envs.factory import make_core
+from fishrl.errors import ConfigError
+from fishrl.reward import LQRReward, RewardConfig
+from fishrl.tasks import LineTask, WaypointsTask, YawTask, make_task, wrap_angle
+from fishrl.tasks.line import LineConfig
+from fishrl.tasks.waypoints import WaypointsConfig
+from fishrl.tasks.yaw import YawConfig
+
+
+def test_wrap_angle_range():
+    a = torch.tensor([0.0, math.pi, -math.pi, 3 * math.pi, -3 * math.pi + 1e-3, 7.0, -7.0], dtype=torch.float64)
+    w = wrap_angle(a)
+    assert (w > -math.pi).all() and (w <= math.pi).all()
+    assert w[1] == pytest.approx(math.pi) and w[2] == pytest.approx(math.pi)
+    torch.testing.assert_close(torch.cos(w), torch.cos(a))
+
+
+def test_waypoint_switches_within_1cm():
+    task = WaypointsTask(3, WaypointsConfig(waypoints=[[10.0, 0.0], [10.0, 10.0]], radius=1.0))
+    task.reset(torch.ones(3, dtype=torch.bool), torch.Generator())
+    pose = torch.tensor(
+        [[9.05, 0.0, 0.0], [8.95, 0.0, 0.0], [10.0, 1.0, 0.0]], dtype=torch.float64
+    )  # exactly 1 cm: not yet
+    theta_star = task.target_heading(pose)
+    assert task.current.tolist() == [1, 0, 0]
+    assert theta_star[0] == pytest.approx(math.atan2(10.0, 0.95))  # aims at the next one at once
+    assert theta_star[1] == pytest.approx(0.0)
+    # cyclic: after the last waypoint comes the first
+    task.target_heading(torch.tensor([[10.0, 9.5, 0.0]] * 3, dtype=torch.float64))
+    assert task.current[0].item() == 0 and task.reached[0].item() == 2
+
+
+def test_cross_track_error_formula_and_target_heading():
+    task = LineTask(2, LineConfig(g=[1.0, -2.0, 3.0]))
+    pose = torch.tensor([[1.0, 2.0, 0.0], [-4.0, 30.0, 0.0]], dtype=torch.float64)
+    cte = task.cross_track_error(pose)
+    expected = [(1 - 4 + 3) / math.sqrt(5), (-4 - 60 + 3) / math.sqrt(5)]
+    torch.testing.assert_close(cte, torch.tensor(expected, dtype=torch.float64))
+    theta = task.target_heading(pose)
+    base = math.atan2(-1.0, -2.0)
+    assert theta[0].item() == pytest.approx(base)
+    assert theta[1].item() == pytest.approx(base + math.radians(2.0) * 10.0)  # CTE clipped at -10
+
+
+def test_line_following_converges_with_a_heading_controller():
+    """The printed sign of the CTE correction converges (SPEC: flip it if it diverges)."""
+    core = make_core(task={"name": "line"}, obs={"mode": "state"}, env={"num_envs": 4, "t_total": 300})
+    out = core.reset()
+    start = out["info"]["cte"].abs().clone()
+    controller = StrokeHeadingController(amplitude=25.0)
+    for _ in range(600):
+        out = core.step(controller(out["observation"]))
+    end = out["info"]["cte"].abs()
+    assert (start >= 5).all() and (end < 2.0).all(), end
+    assert (out["info"]["x"] > 50).all()  # and it swims along the line (+x)
+    # the flipped sign diverges
+    flipped = make_core(
+        task={"name": "line", "correction_sign": 1.0},
+        obs={"mode": "state"},
+        env={"num_envs": 4, "t_total": 300},
+    )
+    out = flipped.reset()
+    controller.reset()
+    for _ in range(600):
+        out = flipped.step(controller(out["observation"]))
+    assert (out["info"]["cte"].abs() > end + 3).all()
+
+
+def test_yaw_termination_rule():
+    task = YawTask(4, YawConfig(threshold_deg=10.0))
+    err = torch.tensor([math.radians(9.9), math.radians(10.5), math.radians(-9.0), 0.5], dtype=torch.float64)
+    speed = torch.tensor([0.1, 0.1, 0.1, 2.0], dtype=torch.float64)
+    assert task.terminated(err, speed).tolist() == [True, False, True, True]
+    hold = YawTask(4, YawConfig(terminate_on_target=False))
+    assert hold.terminated(err, speed).tolist() == [False, False, False, True]
+
+
+def test_yaw_initial_headings_uniform_and_fixed():
+    g = torch.Generator().manual_seed(0)
+    task = YawTask(2000)
+    pose = task.reset(torch.ones(2000, dtype=torch.bool), g)
+    assert pose[:, :2].abs().max() == 0
+    assert pose[:, 2].min() > -math.pi and pose[:, 2].max() < math.pi and pose[:, 2].std() > 1.7
+    fixed = YawTask(3, YawConfig(init_theta_deg=[-178.0]))
+    assert torch.rad2deg(fixed.reset(torch.ones(3, dtype=torch.bool), g)[:, 2]).tolist() == pytest.approx([-178.0] * 3)
+
+
+def test_unknown_task_and_keys():
+    with pytest.raises(ConfigError, match="task.name = 'swim'"):
+        make_task({"name": "swim"}, 1)
+    with pytest.raises(ConfigError, match="unknown key 'task.treshold_deg'.*threshold_deg"):
+        make_task({"name": "yaw", "treshold_deg": 5}, 1)
+
+
+def test_reward_terms_and_eq_22():
+    cfg = RewardConfig()
+    reward = LQRReward(cfg)
+    err = torch.tensor([0.5, -3.0], dtype=torch.float64)
+    omega_e = torch.tensor([0.2, -1.0], dtype=torch.float64)
+    alpha_e = torch.tensor([0.01, 0.3], dtype=torch.float64)
+    speed_e = torch.tensor([1.9, 1.5], dtype=torch.float64)
+    volts = torch.tensor([[10.0, 0.0, 0.0, 25.0], [0.0, 5.0, 20.0, 0.0]], dtype=torch.float64)
+    u = torch.tensor([[-10.0, 25.0], [5.0, -20.0]], dtype=torch.float64)
+    total, terms = reward(err, omega_e, alpha_e, speed_e, volts, u)
+    torch.testing.assert_close(sum(terms.values()), total)
+    q = torch.tensor(cfg.Q, dtype=torch.float64)
+    y_e = torch.stack([err, omega_e, alpha_e, speed_e], -1)
+    r = torch.tensor(cfg.R, dtype=torch.float64)
+    expected = -cfg.eta * ((y_e**2 * q).sum(-1) + (volts**2 * r).sum(-1))
+    torch.testing.assert_close(total, expected)
+    # R on voltages weighs V1 and V3 only; on inputs, both inputs
+    assert terms["effort"][0].item() == pytest.approx(-cfg.eta * 0.001 * 100)
+    on_inputs = LQRReward(RewardConfig(R=[0.001, 0.001], effort_on="inputs"))
+    _, t2 = on_inputs(err, omega_e, alpha_e, speed_e, volts, u)
+    assert t2["effort"][0].item() == pytest.approx(-cfg.eta * 0.001 * (100 + 625))
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"Q": [1.0, 2.0]}, "reward.Q has 2 entries"),
+        ({"R": [0.001, 0.001]}, "reward.R has 2 entries"),
+        ({"effort_on": "inputs"}, "needs 2"),
+        ({"effort_on": "power"}, "reward.effort_on"),
+        ({"eta": 0.0}, "eta = 0.0 must be > 0"),
+    ],
+)
+def test_bad_reward_config(kwargs, message):
+    with pytest.raises(ConfigError, match=message):
+        RewardConfig(**kwargs)
