@@ -180,10 +180,11 @@ class FishCore:
         heading_error = wrap_angle(self.theta_star - s[:, IDX["theta"]].double())
         cols = [heading_error.float(), *s[:, BODY_VELOCITY].float().unbind(-1)]
         cols += [torch.full((b,), v, dtype=torch.float32) for v in (targets.omega, targets.speed, targets.alpha)]
-        if self.obs_cfg.mode == "state":
-            o = self.out
-            cols += [o.psi1.float(), o.psi1_dot.float(), o.psi2.float(), o.psi2_dot.float()]
-        obs = {"observation": torch.stack(cols, -1)}
+        o = self.out
+        joints = [o.psi1.float(), o.psi1_dot.float(), o.psi2.float(), o.psi2_dot.float()]
+        state = torch.stack(cols + joints, -1)
+        # `state` is the privileged physical state (vector + joint angles and rates) for critics
+        obs = {"observation": state.clone() if self.obs_cfg.mode == "state" else torch.stack(cols, -1), "state": state}
         if self.renderer is not None:
             obs["pixels"] = torch.from_numpy(self.pixels.copy()).unsqueeze(1)
         return obs

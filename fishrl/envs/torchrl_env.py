@@ -1,6 +1,8 @@
 """A native batched TorchRL environment over `FishCore` (partial resets, seeding, specs).
 
-Keys: `pixels` (B, 1, 128, 128) uint8 (obs=pixels only), `observation` (B, n) float32, `action`
+Keys: `pixels` (B, 1, 128, 128) uint8 (obs=pixels only), `observation` (B, n) float32 (what the
+actor sees), `state` (B, 11) float32 (the vector plus psi1, psi1_dot, psi2, psi2_dot: privileged
+input for critics), `action`
 (B, 2) in [-V_max, V_max] V, `reward` (B, 1), `done`/`terminated`/`truncated` (B, 1) bool, and
 `info/<name>` (B,) for each reward term, the pose, the heading error and task extras.
 """
@@ -12,7 +14,7 @@ from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
-from fishrl.envs.core import FishCore, info_keys
+from fishrl.envs.core import STATE_EXTRA_FIELDS, VECTOR_FIELDS, FishCore, info_keys
 
 
 class FishEnv(EnvBase):
@@ -24,7 +26,10 @@ class FishEnv(EnvBase):
         super().__init__(device="cpu", batch_size=torch.Size([core.batch_size]))
         self.core = core
         b = core.batch_size
-        obs = {"observation": Unbounded(shape=(b, core.vector_dim), dtype=torch.float32)}
+        obs = {
+            "observation": Unbounded(shape=(b, core.vector_dim), dtype=torch.float32),
+            "state": Unbounded(shape=(b, len(VECTOR_FIELDS) + len(STATE_EXTRA_FIELDS)), dtype=torch.float32),
+        }
         if core.renderer is not None:
             size = core.obs_cfg.size
             obs["pixels"] = Bounded(low=0, high=255, shape=(b, 1, size, size), dtype=torch.uint8)

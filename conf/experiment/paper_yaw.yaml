@@ -1,0 +1,20 @@
+# @package _global_
+# Table 1 as printed: 300 s episodes, early termination, 5000 episodes (<= 3,000,000 frames),
+# pixels, CNN actor, 300x400 networks, 1,000,000-transition buffer on disk (~33 GB).
+#   fishrl-train experiment=paper_yaw
+# Feeds Figs 7-10 as the paper made them. Expected wall time: see docs/performance.md.
+defaults:
+  - override /obs: pixels
+  - override /buffer: memmap
+name: paper_yaw
+env:
+  num_envs: 1
+  t_total: 300.0
+collector:
+  frames_per_batch: 1
+  total_frames: 3000000
+  init_random_frames: 128
+logger:
+  interval_frames: 2000
+checkpoint:
+  interval_frames: 20000

@@ -1,0 +1,36 @@
+# fishrl-train: DDPG on the batched fish env. The defaults list is the table of contents.
+#   fishrl-train experiment=debug | fast_yaw | fast_yaw_hold | paper_yaw
+defaults:
+  - _self_
+  - fish: paper          # model parameters (Table 1 as printed)          -> fishrl/physics/params.py
+  - sim: default         # time step, integrator, precision, backend     -> fishrl/physics/params.py
+  - task: yaw            # yaw | waypoints | line                          -> fishrl/tasks/
+  - reward: paper        # Eq 22 weights: paper | paper_inputs             -> fishrl/reward.py
+  - obs: pixels          # pixels (image + vector) | state                 -> fishrl/envs/core.py
+  - env: default         # fish per batched env, episode length            -> fishrl/envs/core.py
+  - agent: ddpg          # networks and Table 1 hyper-parameters           -> fishrl/agents/ddpg.py
+  - collector: default   # frames per batch, total frames, random warm-up  -> fishrl/train.py
+  - buffer: memory       # replay storage: memory | memmap                 -> fishrl/train.py
+  - logger: csv          # csv | tensorboard | mlflow | wandb | none       -> fishrl/tracking.py
+  - experiment: null     # a preset: debug, fast_yaw, fast_yaw_hold, paper_yaw
+  - debug: null          # tiny settings for smoke tests
+
+name: ${task.name}_${obs.mode}   # experiment name in the trackers
+seed: 0
+torch_threads: 1       # on 2-core machines one thread per process is often several times faster
+progress_bar: true
+resume: null           # a run directory or a training_state.pt to continue
+run_dir: ${hydra:runtime.output_dir}
+checkpoint:
+  interval_frames: 10000   # policy.pt + training_state.pt every this many env frames (and at the end)
+
+hydra:
+  run:
+    dir: outputs/train/${name}/${now:%Y-%m-%d_%H-%M-%S}
+  sweep:
+    dir: multirun/train/${now:%Y-%m-%d_%H-%M-%S}
+    subdir: ${hydra.job.num}_${hydra.job.override_dirname}
+  job:
+    config:
+      override_dirname:
+        exclude_keys: [experiment, resume, seed]

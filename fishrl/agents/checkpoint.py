@@ -1,0 +1,82 @@
+"""Checkpoints: the policy alone (evaluation, no Hydra needed) and the full training state.
+
+Both are written atomically (to a temporary file, then renamed) and read with
+`torch.load(weights_only=True)`, which cannot execute code.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import torch
+from tensordict.nn import TensorDictModule
+
+from fishrl.agents.ddpg import PolicySpec, make_actor
+
+POLICY_FORMAT = "fishrl-policy-v1"
+STATE_FORMAT = "fishrl-training-state-v1"
+
+
+class CheckpointError(RuntimeError):
+    """A checkpoint is missing, corrupt, or from another model configuration."""
+
+
+def atomic_save(obj: Any, path: str | Path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        torch.save(obj, tmp)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+    return path
+
+
+def safe_load(path: str | Path, expected_format: str) -> dict:
+    path = Path(path)
+    if not path.is_file():
+        raise CheckpointError(f"checkpoint {path} does not exist; give the path of a {expected_format} file.")
+    try:
+        data = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as err:  # noqa: BLE001 - any unpickling failure means a bad file
+        raise CheckpointError(f"checkpoint {path} is corrupt or partial ({type(err).__name__}: {err}).") from err
+    if not isinstance(data, dict) or data.get("format") != expected_format:
+        found = data.get("format") if isinstance(data, dict) else type(data).__name__
+        raise CheckpointError(f"{path} is not a {expected_format} checkpoint (found {found!r}).")
+    return data
+
+
+def save_policy(path: str | Path, actor: TensorDictModule, spec: PolicySpec, meta: dict | None = None) -> Path:
+    return atomic_save(
+        {"format": POLICY_FORMAT, "spec": spec.to_dict(), "state_dict": actor.module.state_dict(), "meta": meta or {}},
+        path,
+    )
+
+
+def load_policy(path: str | Path) -> tuple[TensorDictModule, PolicySpec, dict]:
+    """Rebuild the actor from a policy checkpoint: `(actor, spec, meta)`."""
+    data = safe_load(path, POLICY_FORMAT)
+    spec = PolicySpec.from_dict(data["spec"])
+    actor = make_actor(spec)
+    try:
+        actor.module.load_state_dict(data["state_dict"])
+    except RuntimeError as err:
+        raise CheckpointError(f"{path}: weights do not fit the saved architecture ({err}).") from err
+    actor.eval()
+    return actor, spec, data.get("meta", {})
+
+
+def check_policy_fits(spec: PolicySpec, vector_dim: int, image_size: int | None, path: str | Path = "") -> None:
+    """Refuse a policy trained for another observation (obs mode, image size, vector length)."""
+    if spec.vector_dim != vector_dim or spec.image_size != image_size:
+        raise CheckpointError(
+            f"policy {path} was trained with obs={spec.obs_mode} (vector {spec.vector_dim}, image "
+            f"{spec.image_size}) but this env gives vector {vector_dim}, image {image_size}; "
+            f"evaluate it with obs={spec.obs_mode}."
+        )

@@ -1,0 +1,169 @@
+"""Evaluation suites (SPEC "Tasks and what the paper reports"), for learned and classical policies.
+
+A policy is any callable `(TensorDict of observations) -> (B, 2) actions`; `policy_from_checkpoint`
+and `baseline_policy` make one. Every suite runs all its cases in one batch.
+
+- `yaw_grid` (Figs 8-9): from theta = 0 to every target in (-180, 180] deg at 10 deg steps, 60 s.
+- `yaw_manoeuvre` (Fig 7): from (0, 0, -178 deg) to theta* = 0.
+- `waypoints` (Fig 10A), `line` (Fig 10B): the yaw policy with a moving theta*.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+import torch
+from tensordict import TensorDict
+
+from fishrl.envs.factory import make_core
+
+Policy = Callable[[TensorDict], torch.Tensor]
+
+
+@dataclass
+class Rollout:
+    """Per-step records of a batched evaluation: arrays `(T + 1, B)` from t = 0."""
+
+    t: np.ndarray
+    frames: dict[str, np.ndarray]
+
+    def table(self, case_names: list[str]) -> pd.DataFrame:
+        """Long format: one row per (case, time)."""
+        parts = []
+        for b, name in enumerate(case_names):
+            d = {"case": name, "t": self.t}
+            d.update({k: v[:, b] for k, v in self.frames.items()})
+            parts.append(pd.DataFrame(d))
+        return pd.concat(parts, ignore_index=True)
+
+
+def run_policy(core, policy: Policy, n_steps: int, set_targets=None) -> Rollout:
+    """Roll `policy` for `n_steps` action steps on `core` (no auto-reset: episodes run to the end)."""
+    out = core.reset()
+    if set_targets is not None:
+        set_targets(core)
+        out = {**core.observe(), "info": core._task_info()}
+    if hasattr(policy, "reset"):
+        policy.reset()
+    keys = ["x", "y", "theta", "theta_error", "theta_target"]
+    frames: dict[str, list] = {k: [out["info"][k].double().numpy()] for k in keys}
+    extra = [k for k in ("cte", "waypoint", "waypoints_reached") if k in out["info"]]
+    for k in extra:
+        frames[k] = [out["info"][k].double().numpy()]
+    frames.update(
+        u1=[np.zeros(core.batch_size)],
+        u2=[np.zeros(core.batch_size)],
+        psi1=[core.out.psi1.double().numpy()],
+        psi2=[core.out.psi2.double().numpy()],
+        reward=[np.zeros(core.batch_size)],
+    )
+    for _ in range(n_steps):
+        obs = TensorDict({k: v for k, v in out.items() if k != "info"}, batch_size=[core.batch_size])
+        with torch.no_grad():
+            action = policy(obs)
+        out = core.step(action)
+        for k in keys + extra:
+            frames[k].append(out["info"][k].double().numpy())
+        frames["u1"].append(action[:, 0].double().numpy())
+        frames["u2"].append(action[:, 1].double().numpy())
+        frames["psi1"].append(core.out.psi1.double().numpy())
+        frames["psi2"].append(core.out.psi2.double().numpy())
+        frames["reward"].append(out["reward"].double().numpy())
+    t = np.arange(n_steps + 1) * core.sim.sim.t_a
+    return Rollout(t, {k: np.stack(v) for k, v in frames.items()})
+
+
+def settling_metrics(t: np.ndarray, err_deg: np.ndarray, threshold_deg: float = 10.0) -> dict:
+    """Settling time = first time |theta_e| <= threshold; steady-state error = theta_e after it."""
+    inside = np.abs(err_deg) <= threshold_deg
+    if not inside.any():
+        return {
+            "settled": False,
+            "settling_time_s": math.nan,
+            "sse_mean_deg": math.nan,
+            "sse_min_deg": math.nan,
+            "sse_max_deg": math.nan,
+            "sse_abs_max_deg": math.nan,
+        }
+    k = int(np.argmax(inside))
+    after = err_deg[k:]
+    return {
+        "settled": True,
+        "settling_time_s": float(t[k]),
+        "sse_mean_deg": float(after.mean()),
+        "sse_min_deg": float(after.min()),
+        "sse_max_deg": float(after.max()),
+        "sse_abs_max_deg": float(np.abs(after).max()),
+    }
+
+
+def grid_targets_deg(step: float = 10.0) -> np.ndarray:
+    """Targets in (-180, 180] at `step` deg: -170, ..., 180."""
+    return np.arange(-180.0 + step, 180.0 + 1e-9, step)
+
+
+def yaw_grid(
+    policy: Policy,
+    obs_mode: str = "state",
+    fish=None,
+    sim=None,
+    duration_s: float = 60.0,
+    step_deg: float = 10.0,
+    threshold_deg: float = 10.0,
+) -> tuple[pd.DataFrame, Rollout]:
+    """Figs 8-9: one row per target (target_deg, settled, settling_time_s, sse_*)."""
+    targets = grid_targets_deg(step_deg)
+    n = len(targets)
+    core = make_core(
+        fish=fish,
+        sim=sim,
+        obs={"mode": obs_mode},
+        task={
+            "name": "yaw",
+            "init_theta_deg": [0.0],
+            "terminate_on_target": False,
+            "terminate_on_speed": False,
+            "threshold_deg": threshold_deg,
+        },
+        env={"num_envs": n, "t_total": duration_s},
+    )
+
+    def set_targets(c):
+        c.task.set_targets(torch.deg2rad(torch.tensor(targets, dtype=torch.float64)))
+        c.theta_star = c.task.theta_star.clone()
+
+    steps = int(round(duration_s / core.sim.sim.t_a))
+    roll = run_policy(core, policy, steps, set_targets)
+    rows = []
+    err = np.degrees(roll.frames["theta_error"])
+    for b, target in enumerate(targets):
+        rows.append({"target_deg": float(target), **settling_metrics(roll.t, err[:, b], threshold_deg)})
+    return pd.DataFrame(rows), roll
+
+
+def baseline_policy(**kwargs) -> Policy:
+    from fishrl.controllers import StrokeHeadingController
+
+    controller = StrokeHeadingController(**kwargs)
+
+    def policy(td: TensorDict) -> torch.Tensor:
+        return controller(td["observation"])
+
+    policy.reset = controller.reset
+    return policy
+
+
+def policy_from_checkpoint(path) -> tuple[Policy, str]:
+    """A deterministic policy from `policy.pt`, and the obs mode it needs."""
+    from fishrl.agents.checkpoint import load_policy
+
+    actor, spec, _ = load_policy(path)
+
+    def policy(td: TensorDict) -> torch.Tensor:
+        return actor(td.clone(False))["action"]
+
+    return policy, spec.obs_mode

@@ -1,0 +1,414 @@
+"""`fishrl-train`: DDPG on the batched fish env, assembled from TorchRL parts.
+
+Reads like the algorithm: logger, seeds, env, agent (actor, critic, OU noise, DDPGLoss, SoftUpdate,
+Adam), collector, replay buffer, then the loop: collect -> extend -> update (one gradient step per
+env step) -> log -> checkpoint. `train(cfg)` is importable and returns the final metrics.
+
+    fishrl-train experiment=debug                    # seconds
+    fishrl-train experiment=fast_yaw                 # ~30 min on a 2-core CPU
+    fishrl-train experiment=paper_yaw                # the paper's settings (days)
+    fishrl-train experiment=fast_yaw resume=outputs/train/<run>   # continue a killed run
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import random
+import signal
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import hydra
+import numpy as np
+import torch
+from omegaconf import DictConfig, OmegaConf, open_dict
+from tensordict import TensorDict
+from torchrl.collectors import Collector
+from torchrl.data import LazyMemmapStorage, LazyTensorStorage, TensorDictReplayBuffer
+from torchrl.data.replay_buffers.samplers import RandomSampler
+from torchrl.envs import Compose, InitTracker, RewardSum, StepCounter, TransformedEnv
+from tqdm import tqdm
+
+from fishrl.agents.checkpoint import STATE_FORMAT, CheckpointError, atomic_save, safe_load, save_policy
+from fishrl.agents.ddpg import AgentConfig, DDPGAgent, make_ddpg_agent
+from fishrl.config import build, to_plain
+from fishrl.envs.factory import make_env
+from fishrl.errors import ConfigError
+from fishrl.reward import TERMS
+from fishrl.tracking import LoggerConfig, MetricsLog, make_torchrl_logger, plot_learning_curve
+
+log = logging.getLogger(__name__)
+
+STORAGES = ("memory", "memmap")
+
+
+@dataclass
+class CollectorConfig:
+    frames_per_batch: int = 64
+    """Env frames per collector iteration (a multiple of env.num_envs)."""
+    total_frames: int = 100_000
+    init_random_frames: int = 1_000
+    """Uniformly random actions before learning starts (and no updates until then)."""
+
+    def __post_init__(self) -> None:
+        if self.frames_per_batch < 1 or self.total_frames < 1:
+            raise ConfigError("collector.frames_per_batch and collector.total_frames must be >= 1.")
+
+
+@dataclass
+class BufferConfig:
+    size: int = 1_000_000
+    storage: str = "memory"
+    """'memory' (LazyTensorStorage) or 'memmap' (LazyMemmapStorage on disk, for image buffers
+    larger than RAM: 32.8 KB per pixel transition, so 1,000,000 need ~33 GB)."""
+    scratch_dir: str | None = None
+    """Where memmap storage lives (default: <run_dir>/buffer)."""
+    checkpoint: bool = True
+    """Save the buffer's contents with each training checkpoint (memory storage only; memmap
+    storage is already on disk). False: a resumed run refills it from scratch."""
+
+    def __post_init__(self) -> None:
+        if self.storage not in STORAGES:
+            raise ConfigError(f"buffer.storage = {self.storage!r} is unknown; choose one of {STORAGES}.")
+        if self.size < 1:
+            raise ConfigError(f"buffer.size = {self.size} must be >= 1.")
+
+
+@dataclass
+class CheckpointConfig:
+    interval_frames: int = 10_000
+    """Write policy.pt and training_state.pt every this many env frames (and at the end)."""
+
+
+# ---------------------------------------------------------------------------- factories
+def make_train_env(cfg: DictConfig) -> TransformedEnv:
+    env = make_env(cfg.fish, cfg.sim, cfg.task, cfg.reward, cfg.obs, cfg.env)
+    return TransformedEnv(env, Compose(InitTracker(), StepCounter(), RewardSum()))
+
+
+def make_replay_buffer(cfg: BufferConfig, batch_size: int, run_dir: Path) -> TensorDictReplayBuffer:
+    if cfg.storage == "memmap":
+        storage = LazyMemmapStorage(cfg.size, scratch_dir=cfg.scratch_dir or str(run_dir / "buffer"), existsok=True)
+    else:
+        storage = LazyTensorStorage(cfg.size)
+    return TensorDictReplayBuffer(storage=storage, sampler=RandomSampler(), batch_size=batch_size)
+
+
+def make_collector(cfg: CollectorConfig, env, policy, frames_done: int) -> Collector:
+    n = env.batch_size.numel()
+    if cfg.frames_per_batch % n:
+        raise ConfigError(
+            f"collector.frames_per_batch = {cfg.frames_per_batch} is not a multiple of env.num_envs = {n}."
+        )
+    return Collector(
+        env,
+        policy,
+        frames_per_batch=cfg.frames_per_batch,
+        total_frames=max(cfg.frames_per_batch, cfg.total_frames - frames_done),
+        init_random_frames=max(0, cfg.init_random_frames - frames_done),
+    )
+
+
+def _seed_everything(seed: int) -> None:
+    random.seed(seed)
+    np.random.seed(seed % 2**32)
+    torch.manual_seed(seed)
+
+
+# ---------------------------------------------------------------------------- state
+def _rng_state() -> dict:
+    np_state = np.random.get_state()
+    return {
+        "torch": torch.get_rng_state(),
+        "numpy_keys": torch.from_numpy(np_state[1].astype(np.int64)),
+        "numpy_pos": int(np_state[2]),
+        "python": json.dumps(random.getstate()[1]),
+    }
+
+
+def _set_rng_state(state: dict) -> None:
+    torch.set_rng_state(state["torch"])
+    np.random.set_state(("MT19937", state["numpy_keys"].numpy().astype(np.uint32), state["numpy_pos"], 0, 0.0))
+    random.setstate((3, tuple(json.loads(state["python"])), None))
+
+
+def model_signature(cfg: DictConfig) -> dict:
+    """What a checkpoint must match to be resumed or evaluated: the networks and what they see."""
+    return {"obs": to_plain(cfg.obs), "actor": to_plain(cfg.agent.actor), "critic": to_plain(cfg.agent.critic)}
+
+
+def _find_resume(resume: str) -> Path:
+    path = Path(resume)
+    if path.is_dir():
+        path = path / "checkpoints" / "training_state.pt"
+    return path
+
+
+class _Stop:
+    """SIGTERM/SIGINT: finish the current iteration, checkpoint, and exit cleanly."""
+
+    def __init__(self) -> None:
+        self.requested = False
+        self._old = {}
+
+    def __enter__(self):
+        for sig in (signal.SIGTERM, signal.SIGINT):
+            try:
+                self._old[sig] = signal.signal(sig, self._handler)
+            except ValueError:  # not the main thread
+                pass
+        return self
+
+    def _handler(self, signum, frame):
+        self.requested = True
+        log.warning("received signal %s: checkpointing and stopping after this iteration", signum)
+
+    def __exit__(self, *exc):
+        for sig, old in self._old.items():
+            signal.signal(sig, old)
+
+
+# ---------------------------------------------------------------------------- update
+def make_update(agent: DDPGAgent, reward_scale: float, compile: bool = False):
+    """One DDPG gradient step on a sampled batch -> (loss_actor, loss_critic) tensors.
+
+    With `compile`, the loss, backward and both Adam steps run as one `torch.compile`d graph
+    (~1.5x more updates/s on CPU, ~1 min to compile). The target update stays outside.
+    """
+
+    def step(batch: TensorDict) -> tuple[torch.Tensor, torch.Tensor]:
+        if reward_scale != 1.0:
+            batch = batch.clone(False)
+            batch.set(("next", "reward"), batch.get(("next", "reward")) * reward_scale)
+        loss_td = agent.loss(batch)
+        loss_critic, loss_actor = loss_td["loss_value"], loss_td["loss_actor"]
+        # the actor loss reads the critic through detached parameters, so one backward serves both
+        agent.optim_critic.zero_grad(set_to_none=True)
+        agent.optim_actor.zero_grad(set_to_none=True)
+        (loss_actor + loss_critic).backward()
+        agent.optim_critic.step()
+        agent.optim_actor.step()
+        return loss_actor.detach(), loss_critic.detach()
+
+    return torch.compile(step) if compile else step
+
+
+def update(agent: DDPGAgent, step_fn, batch: TensorDict) -> tuple[float, float]:
+    """A gradient step, a refusal of non-finite losses, and the soft target update."""
+    loss_actor, loss_critic = step_fn(batch)
+    for name, value in (("critic", loss_critic), ("actor", loss_actor)):
+        if not torch.isfinite(value):
+            rew = batch.get(("next", "reward"))
+            raise FloatingPointError(
+                f"loss/{name} is {value.item()} (non-finite) at this update. Batch rewards: min "
+                f"{rew.min().item():.3g}, max {rew.max().item():.3g}, all finite: {bool(torch.isfinite(rew).all())}; "
+                f"observations all finite: {bool(torch.isfinite(batch.get('observation')).all())}. "
+                "Lower agent.lr_critic or agent.reward_scale, or check the fish parameters."
+            )
+    agent.target_updater.step()
+    return loss_actor.item(), loss_critic.item()
+
+
+def transition_keys(agent: DDPGAgent) -> list:
+    """What the loss reads from a transition; the rest (info, counters) stays out of the buffer."""
+    obs = set(agent.actor.in_keys) | set(k for k in agent.critic.in_keys if k != "action")
+    keys = list(obs) + ["action"]
+    keys += [("next", k) for k in obs] + [("next", k) for k in ("reward", "done", "terminated")]
+    return keys
+
+
+def _batch_stats(data: TensorDict) -> dict[str, float]:
+    nxt = data.get("next")
+    done = nxt.get("done").squeeze(-1)
+    stats = {f"reward/{t}": nxt.get(("info", f"reward_{t}")).mean().item() for t in TERMS}
+    stats["train/step_reward"] = nxt.get("reward").mean().item()
+    stats["train/physics_faults"] = nxt.get(("info", "physics_fault")).float().sum().item()
+    if done.any():
+        stats["train/episode_reward"] = nxt.get("episode_reward")[done].mean().item()
+        stats["train/episode_length"] = nxt.get("step_count")[done].float().mean().item()
+        stats["train/success"] = nxt.get("terminated").squeeze(-1)[done].float().mean().item()
+        stats["train/episodes"] = float(done.sum().item())
+    return stats
+
+
+# ---------------------------------------------------------------------------- train
+def train(cfg: DictConfig, run_dir: str | Path | None = None) -> dict[str, Any]:
+    """Train DDPG per `cfg` (a composed `conf/train.yaml`); returns the final metrics."""
+    run_dir = Path(run_dir or cfg.run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    with open_dict(cfg):
+        cfg.run_dir = str(run_dir)
+    ckpt_dir = run_dir / "checkpoints"
+    torch.set_num_threads(int(cfg.torch_threads))
+    agent_cfg = build(AgentConfig, cfg.agent, "agent")
+    collector_cfg = build(CollectorConfig, cfg.collector, "collector")
+    buffer_cfg = build(BufferConfig, cfg.buffer, "buffer")
+    logger_cfg = build(LoggerConfig, cfg.logger, "logger")
+    ckpt_cfg = build(CheckpointConfig, cfg.checkpoint, "checkpoint")
+    (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
+    (run_dir / "command.txt").write_text(" ".join(sys.argv) + "\n")
+
+    _seed_everything(int(cfg.seed))
+    env = make_train_env(cfg)
+    env.set_seed(int(cfg.seed))
+    agent = make_ddpg_agent(env, agent_cfg)
+    buffer = make_replay_buffer(buffer_cfg, agent_cfg.batch_size, run_dir)
+    counters = {"frames": 0, "updates": 0, "episodes": 0, "iteration": 0}
+
+    metrics_log = MetricsLog(run_dir, None)
+    if cfg.get("resume"):
+        path = _find_resume(str(cfg.resume))
+        state = safe_load(path, STATE_FORMAT)
+        if state["signature"] != json.loads(json.dumps(model_signature(cfg))):
+            raise CheckpointError(
+                f"{path} was trained with another model/obs config:\n  saved: {state['signature']}\n"
+                f"  now:   {model_signature(cfg)}\nResume with the same obs and agent settings."
+            )
+        agent.loss.load_state_dict(state["loss"])
+        agent.optim_actor.load_state_dict(state["optim_actor"])
+        agent.optim_critic.load_state_dict(state["optim_critic"])
+        agent.ou.load_state_dict(state["ou"])
+        counters.update(state["counters"])
+        _set_rng_state(state["rng"])
+        env.base_env.core.generator.set_state(state["env_rng"])
+        buffer_dir = path.parent / "buffer"
+        if buffer_cfg.storage == "memory" and buffer_dir.exists():
+            buffer.loads(buffer_dir)
+        metrics_log.truncate(counters["frames"])
+        log.info("resumed from %s at %d frames (%d updates)", path, counters["frames"], counters["updates"])
+
+    logger = make_torchrl_logger(logger_cfg, run_dir, cfg.get("name", "fishrl"))
+    metrics_log.logger = logger
+    if logger is not None and hasattr(logger, "log_hparams"):
+        try:
+            logger.log_hparams(OmegaConf.to_container(cfg, resolve=True))
+        except Exception:  # noqa: BLE001 - hparams are a convenience
+            pass
+
+    def save_checkpoint() -> None:
+        meta = {"frames": counters["frames"], "task": to_plain(cfg.task), "run_dir": str(run_dir)}
+        save_policy(ckpt_dir / "policy.pt", agent.actor, agent.spec, meta)
+        if buffer_cfg.checkpoint and buffer_cfg.storage == "memory" and len(buffer):
+            buffer.dumps(ckpt_dir / "buffer")
+        atomic_save(
+            {
+                "format": STATE_FORMAT,
+                "signature": json.loads(json.dumps(model_signature(cfg))),
+                "loss": agent.loss.state_dict(),
+                "optim_actor": agent.optim_actor.state_dict(),
+                "optim_critic": agent.optim_critic.state_dict(),
+                "ou": agent.ou.state_dict(),
+                "counters": dict(counters),
+                "rng": _rng_state(),
+                "env_rng": env.base_env.core.generator.get_state(),
+            },
+            ckpt_dir / "training_state.pt",
+        )
+
+    collector = make_collector(collector_cfg, env, agent.exploration_policy, counters["frames"])
+    keys = transition_keys(agent)
+    step_fn = make_update(agent, agent_cfg.reward_scale, agent_cfg.compile)
+    total = collector_cfg.total_frames
+    start_frames = counters["frames"]
+    pending: dict[str, list[float]] = {}
+    last_log = counters["frames"]
+    last_ckpt = counters["frames"]
+    update_debt = 0.0
+    t_start = time.perf_counter()
+    t_collect = t_update = 0.0
+    latest_reward = float("nan")
+    bar = tqdm(
+        total=total,
+        initial=counters["frames"],
+        unit="frames",
+        dynamic_ncols=True,
+        disable=not cfg.get("progress_bar", True),
+    )
+    t0 = time.perf_counter()
+    with _Stop() as stop:
+        for data in collector:
+            t_collect += time.perf_counter() - t0
+            frames = data.numel()
+            buffer.extend(data.reshape(-1).select(*keys))
+            counters["frames"] += frames
+            counters["iteration"] += 1
+            stats = _batch_stats(data)
+            counters["episodes"] += int(stats.get("train/episodes", 0))
+            for k, v in stats.items():
+                pending.setdefault(k, []).append(v)
+            t1 = time.perf_counter()
+            if counters["frames"] >= collector_cfg.init_random_frames and len(buffer) >= agent_cfg.batch_size:
+                update_debt += frames * agent_cfg.utd_ratio
+                while update_debt >= 1:
+                    la, lc = update(agent, step_fn, buffer.sample())
+                    pending.setdefault("loss/actor", []).append(la)
+                    pending.setdefault("loss/critic", []).append(lc)
+                    counters["updates"] += 1
+                    update_debt -= 1
+                agent.ou.step(frames)
+            collector.update_policy_weights_()
+            t_update += time.perf_counter() - t1
+            if "train/episode_reward" in stats:
+                latest_reward = stats["train/episode_reward"]
+            bar.update(frames)
+            elapsed = time.perf_counter() - t_start
+            bar.set_postfix(
+                fps=f"{(counters['frames'] - start_frames) / max(elapsed, 1e-9):.0f}",
+                ep_reward=f"{latest_reward:.3g}",
+                updates=counters["updates"],
+            )
+            finished = counters["frames"] >= total or stop.requested
+            if counters["frames"] - last_log >= logger_cfg.interval_frames or finished:
+                row = {k: float(np.mean(v)) for k, v in pending.items() if k != "train/episodes"}
+                row.update(
+                    {
+                        "train/episodes_total": counters["episodes"],
+                        "train/updates": counters["updates"],
+                        "time/collect": t_collect,
+                        "time/update": t_update,
+                        "time/fps": (counters["frames"] - start_frames) / max(elapsed, 1e-9),
+                        "time/updates_per_s": counters["updates"] / max(t_update, 1e-9) if t_update else 0.0,
+                    }
+                )
+                metrics_log.log(row, counters["frames"])
+                pending = {}
+                last_log = counters["frames"]
+                plot_learning_curve(metrics_log.path, run_dir / "learning_curve.png")
+            if counters["frames"] - last_ckpt >= ckpt_cfg.interval_frames or finished:
+                save_checkpoint()
+                last_ckpt = counters["frames"]
+            if finished:
+                break
+            t0 = time.perf_counter()
+    bar.close()
+    collector.shutdown()
+    final = {
+        "frames": counters["frames"],
+        "updates": counters["updates"],
+        "episodes": counters["episodes"],
+        "wall_s": time.perf_counter() - t_start,
+        "stopped_early": stop.requested,
+    }
+    if metrics_log.rows:
+        final.update({k: v for k, v in metrics_log.rows[-1].items() if isinstance(v, float)})
+    (run_dir / "final_metrics.json").write_text(json.dumps(final, indent=2, default=float))
+    if logger is not None and hasattr(logger, "experiment") and logger_cfg.backend == "wandb":
+        logger.experiment.finish()
+    return final
+
+
+@hydra.main(version_base="1.3", config_path="conf", config_name="train")
+def main(cfg: DictConfig) -> float | None:
+    from hydra.core.hydra_config import HydraConfig
+
+    final = train(cfg, HydraConfig.get().runtime.output_dir)
+    log.info("final metrics: %s", json.dumps(final, default=float))
+    return final.get("train/episode_reward")
+
+
+if __name__ == "__main__":
+    main()
