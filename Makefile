@@ -14,13 +14,14 @@ $(STAMP): pyproject.toml
 	$(BIN)/pip install -q --upgrade pip
 	# torch 2.13.0 is the CPU build on local disk; anything else downloads a multi-GB CUDA build.
 	$(BIN)/pip install -q torch==2.13.0
-	$(BIN)/pip install -q -e '.[dev,sweeps]'
+	$(BIN)/pip install -q -e '.[dev,sweeps,tracking]'
 	touch $(STAMP)
 
 venv: $(STAMP)  ## build the virtual environment (.venv)
 
-demo: $(STAMP)  ## the main job on a small default: simulate a 25 V step, write CSV + PNG
+demo: $(STAMP)  ## the main job on small defaults: simulate a 25 V step, then train the debug experiment
 	$(BIN)/fishrl-simulate out=outputs/demo/trajectory.csv
+	$(BIN)/fishrl-train experiment=debug hydra.run.dir=outputs/train/debug
 
 test: $(STAMP)  ## lint and run the whole test suite
 	$(BIN)/ruff check fishrl tests benchmarks
@@ -33,8 +34,10 @@ format: $(STAMP)  ## ruff format + autofix
 	$(BIN)/ruff format fishrl tests benchmarks
 	$(BIN)/ruff check --fix fishrl tests benchmarks
 
-bench: $(STAMP)  ## physics throughput table (docs/performance.md)
+bench: $(STAMP)  ## throughput tables (docs/performance.md)
 	$(BIN)/python benchmarks/physics.py
+	$(BIN)/python benchmarks/env.py
+	$(BIN)/python benchmarks/train.py
 
 clean:  ## remove the venv and outputs
 	rm -rf $(VENV) outputs multirun

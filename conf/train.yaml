@@ -18,8 +18,9 @@ defaults:
 name: ${task.name}_${obs.mode}   # experiment name in the trackers
 seed: 0
 torch_threads: 1       # on 2-core machines one thread per process is often several times faster
+skip_completed: true   # a multirun job whose status.json says complete is not run again
 progress_bar: true
-resume: null           # a run directory or a training_state.pt to continue
+resume: null           # auto (latest good checkpoint in run_dir) | a run directory | a training_state.pt
 run_dir: ${hydra:runtime.output_dir}
 checkpoint:
   interval_frames: 10000   # policy.pt + training_state.pt every this many env frames (and at the end)

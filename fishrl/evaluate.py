@@ -20,6 +20,7 @@ import torch
 from tensordict import TensorDict
 
 from fishrl.envs.factory import make_core
+from fishrl.errors import ConfigError
 
 Policy = Callable[[TensorDict], torch.Tensor]
 
@@ -145,6 +146,90 @@ def yaw_grid(
     return pd.DataFrame(rows), roll
 
 
+def yaw_manoeuvre(
+    policy: Policy,
+    obs_mode: str = "state",
+    fish=None,
+    sim=None,
+    duration_s: float = 60.0,
+    start_deg: float = -178.0,
+    target_deg: float = 0.0,
+    threshold_deg: float = 10.0,
+) -> tuple[pd.DataFrame, Rollout]:
+    """Fig 7: one fish from (0, 0, start_deg) to target_deg."""
+    core = make_core(
+        fish=fish,
+        sim=sim,
+        obs={"mode": obs_mode},
+        task={
+            "name": "yaw",
+            "init_theta_deg": [start_deg],
+            "target_deg": target_deg,
+            "terminate_on_target": False,
+            "terminate_on_speed": False,
+            "threshold_deg": threshold_deg,
+        },
+        env={"num_envs": 1, "t_total": duration_s},
+    )
+    roll = run_policy(core, policy, int(round(duration_s / core.sim.sim.t_a)))
+    err = np.degrees(roll.frames["theta_error"][:, 0])
+    row = {"start_deg": start_deg, "target_deg": target_deg, **settling_metrics(roll.t, err, threshold_deg)}
+    return pd.DataFrame([row]), roll
+
+
+def waypoints(
+    policy: Policy, obs_mode: str = "state", fish=None, sim=None, duration_s: float = 600.0, task: dict | None = None
+) -> tuple[pd.DataFrame, Rollout]:
+    """Fig 10A: time to each waypoint (visited cyclically) from the origin."""
+    task_cfg = {"name": "waypoints", **(task or {})}
+    core = make_core(
+        fish=fish, sim=sim, obs={"mode": obs_mode}, task=task_cfg, env={"num_envs": 1, "t_total": duration_s}
+    )
+    roll = run_policy(core, policy, int(round(duration_s / core.sim.sim.t_a)))
+    reached = roll.frames["waypoints_reached"][:, 0]
+    points = core.task.points.numpy()
+    rows = []
+    for k in range(int(reached.max())):
+        i = int(np.argmax(reached >= k + 1))
+        w = k % len(points)
+        rows.append(
+            {"visit": k + 1, "waypoint": w + 1, "x_w": points[w, 0], "y_w": points[w, 1], "time_s": float(roll.t[i])}
+        )
+    table = pd.DataFrame(rows, columns=["visit", "waypoint", "x_w", "y_w", "time_s"])
+    return table, roll
+
+
+def line(
+    policy: Policy, obs_mode: str = "state", fish=None, sim=None, duration_s: float = 300.0, task: dict | None = None
+) -> tuple[pd.DataFrame, Rollout]:
+    """Fig 10B: several initial poses; final and mean |CTE| (the mean over the second half)."""
+    from fishrl.tasks.line import LineConfig
+
+    task_cfg = {"name": "line", **(task or {})}
+    poses = task_cfg.get("init_poses", LineConfig().init_poses)
+    core = make_core(
+        fish=fish, sim=sim, obs={"mode": obs_mode}, task=task_cfg, env={"num_envs": len(poses), "t_total": duration_s}
+    )
+    roll = run_policy(core, policy, int(round(duration_s / core.sim.sim.t_a)))
+    cte = roll.frames["cte"]
+    half = len(roll.t) // 2
+    rows = [
+        {
+            "x0": p[0],
+            "y0": p[1],
+            "theta0_deg": p[2],
+            "initial_abs_cte_cm": float(abs(cte[0, b])),
+            "final_abs_cte_cm": float(abs(cte[-1, b])),
+            "mean_abs_cte_cm": float(np.abs(cte[half:, b]).mean()),
+        }
+        for b, p in enumerate(poses)
+    ]
+    return pd.DataFrame(rows), roll
+
+
+SUITES = {"yaw_grid": yaw_grid, "yaw_manoeuvre": yaw_manoeuvre, "waypoints": waypoints, "line": line}
+
+
 def baseline_policy(**kwargs) -> Policy:
     from fishrl.controllers import StrokeHeadingController
 
@@ -158,12 +243,54 @@ def baseline_policy(**kwargs) -> Policy:
 
 
 def policy_from_checkpoint(path) -> tuple[Policy, str]:
-    """A deterministic policy from `policy.pt`, and the obs mode it needs."""
+    """A deterministic policy from `policy.pt` (or a run directory), and the obs mode it needs."""
+    from pathlib import Path
+
     from fishrl.agents.checkpoint import load_policy
 
+    path = Path(path)
+    if path.is_dir():
+        path = path / "checkpoints" / "policy.pt"
     actor, spec, _ = load_policy(path)
 
     def policy(td: TensorDict) -> torch.Tensor:
         return actor(td.clone(False))["action"]
 
     return policy, spec.obs_mode
+
+
+def evaluate(
+    suite: str, policy: Policy, obs_mode: str, out_dir, label: str, fish=None, sim=None, **kwargs
+) -> pd.DataFrame:
+    """Run one suite and write `<suite>.csv`, its trajectories and `eval_meta.json` into `out_dir`."""
+    import json
+    from pathlib import Path
+
+    if suite not in SUITES:
+        raise ConfigError(f"eval.suite = {suite!r} is unknown; choose one of {sorted(SUITES)}.")
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    table, roll = SUITES[suite](policy, obs_mode=obs_mode, fish=fish, sim=sim, **kwargs)
+    table.to_csv(out_dir / f"{suite}.csv", index=False)
+    names = case_names(suite, table, roll)
+    traj = roll.table(names)
+    traj.to_csv(out_dir / f"{suite}_trajectories.csv", index=False)
+    try:
+        import pyarrow  # noqa: F401
+
+        table.to_parquet(out_dir / f"{suite}.parquet")
+        traj.to_parquet(out_dir / f"{suite}_trajectories.parquet")
+    except ImportError:
+        pass
+    meta = {"suite": suite, "policy": label, "obs_mode": obs_mode, "kwargs": kwargs}
+    (out_dir / "eval_meta.json").write_text(json.dumps(meta, indent=2, default=str))
+    return table
+
+
+def case_names(suite: str, table: pd.DataFrame, roll: Rollout) -> list[str]:
+    n = next(iter(roll.frames.values())).shape[1]
+    if suite == "yaw_grid":
+        return [f"{t:g}" for t in table.target_deg]
+    if suite == "line":
+        return [f"({r.x0:g},{r.y0:g},{r.theta0_deg:g})" for r in table.itertuples()]
+    return [str(i) for i in range(n)]

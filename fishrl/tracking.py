@@ -39,14 +39,19 @@ def make_torchrl_logger(cfg: LoggerConfig, run_dir: Path, exp_name: str):
         return get_logger("csv", logger_name=str(run_dir / "torchrl"), experiment_name=exp_name)
     if cfg.backend == "tensorboard":
         return get_logger("tensorboard", logger_name=str(run_dir / "tensorboard"), experiment_name=exp_name)
-    if cfg.backend == "mlflow":
+    if cfg.backend == "mlflow":  # get_logger would give a file store, which MLflow now refuses
+        from torchrl.record.loggers.mlflow import MLFlowLogger
+
         uri = cfg.mlflow_uri or f"sqlite:///{(run_dir / 'mlflow.db').resolve()}"
-        return get_logger("mlflow", logger_name=str(run_dir), experiment_name=exp_name, tracking_uri=uri)
+        return MLFlowLogger(exp_name=exp_name, tracking_uri=uri, artifact_location=str(run_dir / "mlflow_artifacts"))
     import os
 
     os.environ.setdefault("WANDB_MODE", cfg.wandb_mode)
     return get_logger(
-        "wandb", logger_name=str(run_dir), experiment_name=exp_name, project=cfg.project, mode=cfg.wandb_mode
+        "wandb",
+        logger_name=str(run_dir),
+        experiment_name=exp_name,
+        wandb_kwargs={"project": cfg.project, "mode": cfg.wandb_mode},
     )
 
 

@@ -39,6 +39,8 @@ from fishrl.config import build, to_plain
 from fishrl.envs.factory import make_env
 from fishrl.errors import ConfigError
 from fishrl.reward import TERMS
+from fishrl.runs import hydra_job
+from fishrl.schema import validate_train
 from fishrl.tracking import LoggerConfig, MetricsLog, make_torchrl_logger, plot_learning_curve
 
 log = logging.getLogger(__name__)
@@ -141,11 +143,34 @@ def model_signature(cfg: DictConfig) -> dict:
     return {"obs": to_plain(cfg.obs), "actor": to_plain(cfg.agent.actor), "critic": to_plain(cfg.agent.critic)}
 
 
-def _find_resume(resume: str) -> Path:
-    path = Path(resume)
-    if path.is_dir():
-        path = path / "checkpoints" / "training_state.pt"
-    return path
+STATE_FILE, PREVIOUS_FILE = "training_state.pt", "training_state.prev.pt"
+
+
+def load_resume_state(resume: str, run_dir: Path) -> tuple[dict, Path] | None:
+    """The training state to resume from: `resume=auto` takes the latest good checkpoint in this run
+    directory (none: a fresh start); a path (run directory or file) must hold a good one. Corrupt
+    or partial files are reported and skipped, never loaded."""
+    auto = str(resume) == "auto"
+    base = run_dir if auto else Path(resume)
+    if base.is_dir():
+        candidates = [base / "checkpoints" / STATE_FILE, base / "checkpoints" / PREVIOUS_FILE]
+    else:
+        candidates = [base]
+    errors = []
+    for path in candidates:
+        if not path.exists():
+            continue
+        try:
+            return safe_load(path, STATE_FORMAT), path
+        except CheckpointError as err:
+            log.warning("skipping checkpoint: %s", err)
+            errors.append(str(err))
+    if auto:
+        if errors:
+            log.warning("resume=auto: no good checkpoint in %s; starting afresh", run_dir)
+        return None
+    detail = "; ".join(errors) if errors else f"no {STATE_FILE} at {base}"
+    raise CheckpointError(f"cannot resume from {resume!r}: {detail}. Give a run directory or a {STATE_FILE}.")
 
 
 class _Stop:
@@ -242,6 +267,7 @@ def train(cfg: DictConfig, run_dir: str | Path | None = None) -> dict[str, Any]:
     run_dir.mkdir(parents=True, exist_ok=True)
     with open_dict(cfg):
         cfg.run_dir = str(run_dir)
+    validate_train(cfg)  # every group, before any work
     ckpt_dir = run_dir / "checkpoints"
     torch.set_num_threads(int(cfg.torch_threads))
     agent_cfg = build(AgentConfig, cfg.agent, "agent")
@@ -260,9 +286,11 @@ def train(cfg: DictConfig, run_dir: str | Path | None = None) -> dict[str, Any]:
     counters = {"frames": 0, "updates": 0, "episodes": 0, "iteration": 0}
 
     metrics_log = MetricsLog(run_dir, None)
-    if cfg.get("resume"):
-        path = _find_resume(str(cfg.resume))
-        state = safe_load(path, STATE_FORMAT)
+    loaded = load_resume_state(str(cfg.resume), run_dir) if cfg.get("resume") else None
+    if loaded is None and run_dir.joinpath("metrics.csv").exists():
+        metrics_log.truncate(0)  # a fresh start in a used folder: old rows would mix runs
+    if loaded is not None:
+        state, path = loaded
         if state["signature"] != json.loads(json.dumps(model_signature(cfg))):
             raise CheckpointError(
                 f"{path} was trained with another model/obs config:\n  saved: {state['signature']}\n"
@@ -290,7 +318,11 @@ def train(cfg: DictConfig, run_dir: str | Path | None = None) -> dict[str, Any]:
             pass
 
     def save_checkpoint() -> None:
+        """Atomic writes; the previous training state is kept as a fallback for resume=auto."""
         meta = {"frames": counters["frames"], "task": to_plain(cfg.task), "run_dir": str(run_dir)}
+        latest = ckpt_dir / STATE_FILE
+        if latest.exists():
+            latest.replace(ckpt_dir / PREVIOUS_FILE)
         save_policy(ckpt_dir / "policy.pt", agent.actor, agent.spec, meta)
         if buffer_cfg.checkpoint and buffer_cfg.storage == "memory" and len(buffer):
             buffer.dumps(ckpt_dir / "buffer")
@@ -306,7 +338,7 @@ def train(cfg: DictConfig, run_dir: str | Path | None = None) -> dict[str, Any]:
                 "rng": _rng_state(),
                 "env_rng": env.base_env.core.generator.get_state(),
             },
-            ckpt_dir / "training_state.pt",
+            latest,
         )
 
     collector = make_collector(collector_cfg, env, agent.exploration_policy, counters["frames"])
@@ -401,13 +433,16 @@ def train(cfg: DictConfig, run_dir: str | Path | None = None) -> dict[str, Any]:
     return final
 
 
-@hydra.main(version_base="1.3", config_path="conf", config_name="train")
-def main(cfg: DictConfig) -> float | None:
-    from hydra.core.hydra_config import HydraConfig
-
-    final = train(cfg, HydraConfig.get().runtime.output_dir)
+@hydra_job
+def _train_job(cfg: DictConfig, job_dir: Path) -> dict:
+    final = train(cfg, job_dir)
     log.info("final metrics: %s", json.dumps(final, default=float))
-    return final.get("train/episode_reward")
+    return final
+
+
+@hydra.main(version_base="1.3", config_path="conf", config_name="train")
+def main(cfg: DictConfig) -> None:
+    _train_job(cfg)
 
 
 if __name__ == "__main__":

@@ -128,3 +128,16 @@ def test_final_metrics_json(tmp_path):
     train(train_cfg("experiment=debug", "collector.total_frames=32", "logger=none"), tmp_path)
     final = json.loads((tmp_path / "final_metrics.json").read_text())
     assert final["frames"] == 32 and "loss/critic" in final
+
+
+@pytest.mark.parametrize(
+    ("backend", "package"), [("tensorboard", "tensorboard"), ("mlflow", "mlflow"), ("wandb", "wandb")]
+)
+def test_tracking_backends(tmp_path, backend, package, monkeypatch):
+    pytest.importorskip(package)
+    monkeypatch.setenv("WANDB_MODE", "offline")
+    monkeypatch.setenv("WANDB_DIR", str(tmp_path))
+    train(train_cfg("experiment=debug", "collector.total_frames=32", f"logger={backend}"), tmp_path)
+    written = {p.name for p in tmp_path.rglob("*")}
+    expected = {"tensorboard": "tensorboard", "mlflow": "mlflow.db", "wandb": "wandb"}[backend]
+    assert any(expected in name for name in written), sorted(written)[:20]

@@ -1,0 +1,5 @@
+# Figs 8-9: from theta = 0 to every target in (-180, 180] deg at 10 deg steps, 60 s each, one batch.
+suite: yaw_grid
+duration_s: 60.0
+step_deg: 10.0
+threshold_deg: 10.0

@@ -1,0 +1,6 @@
+# Fig 7: from (0, 0, -178 deg) to theta* = 0.
+suite: yaw_manoeuvre
+duration_s: 60.0
+start_deg: -178.0
+target_deg: 0.0
+threshold_deg: 10.0

@@ -1,0 +1,252 @@
+"""`fishrl-figures`: the paper's Figs 7-10 from evaluation results, beside what the paper reports.
+
+    fishrl-figures results=[outputs/eval/yaw_grid/<run>,outputs/eval/yaw_grid/<baseline>] out=docs/figures
+
+Each results folder is one `fishrl-eval` run (it holds `eval_meta.json`); folders of the same suite
+from different policies are drawn together. Also writes `paper_comparison.md`.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from pathlib import Path
+
+import hydra
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+from omegaconf import DictConfig  # noqa: E402
+
+from fishrl.errors import ConfigError  # noqa: E402
+
+log = logging.getLogger(__name__)
+
+# What the paper reports (Section 6 and Figs 7-10), drawn in for comparison.
+PAPER = {
+    "fig7_time_to_target_s": 13.0,
+    "fig8_settling_180_s": 20.0,
+    "fig9_sse_bound_deg": 5.0,
+}
+
+
+def load_results(dirs: list[str | Path]) -> dict[str, dict[str, dict]]:
+    """{suite: {policy label: {"table": DataFrame, "traj": DataFrame, "dir": Path}}}."""
+    out: dict[str, dict[str, dict]] = {}
+    for d in dirs:
+        d = Path(d)
+        meta_path = d / "eval_meta.json"
+        if not meta_path.exists():
+            raise ConfigError(f"{d} is not a fishrl-eval result folder (no eval_meta.json); run fishrl-eval first.")
+        meta = json.loads(meta_path.read_text())
+        suite, label = meta["suite"], meta["policy"]
+        out.setdefault(suite, {})[label] = {
+            "table": pd.read_csv(d / f"{suite}.csv"),
+            "traj": pd.read_csv(d / f"{suite}_trajectories.csv"),
+            "dir": d,
+        }
+    return out
+
+
+def _save(fig, out: Path, name: str, formats=("png", "pdf")) -> list[Path]:
+    paths = []
+    for fmt in formats:
+        p = out / f"{name}.{fmt}"
+        fig.savefig(p, dpi=130, bbox_inches="tight")
+        paths.append(p)
+    plt.close(fig)
+    return paths
+
+
+def fig7(results: dict[str, dict], out: Path) -> list[Path]:
+    """Four panels per policy: u2, path, tail angle psi2, yaw with the target."""
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7.5))
+    for label, r in results.items():
+        tr = r["traj"]
+        axes[0, 0].step(tr.t, tr.u2, where="post", label=label, lw=1)
+        axes[0, 1].plot(tr.x, tr.y, label=label)
+        axes[1, 0].plot(tr.t, np.degrees(tr.psi2), label=label, lw=1)
+        axes[1, 1].plot(tr.t, np.degrees(np.unwrap(tr.theta)), label=f"{label}: theta")
+    tr = next(iter(results.values()))["traj"]
+    axes[1, 1].plot(tr.t, np.degrees(tr.theta_target), "k--", label="theta*")
+    axes[1, 1].axvline(PAPER["fig7_time_to_target_s"], color="r", ls=":", label="paper: target reached at 13 s")
+    axes[0, 0].set(xlabel="t (s)", ylabel="u2 (V)", title="(A) control input u2")
+    axes[0, 1].set(xlabel="x (cm)", ylabel="y (cm)", title="(B) trajectory")
+    axes[0, 1].set_aspect("equal", adjustable="datalim")
+    axes[1, 0].set(xlabel="t (s)", ylabel="psi2 (deg)", title="(C) tail angle")
+    axes[1, 1].set(xlabel="t (s)", ylabel="theta (deg)", title="(D) yaw")
+    for ax in axes.flat:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle("Fig 7: yaw manoeuvre from -178 deg to 0 deg")
+    return _save(fig, out, "fig7_yaw_manoeuvre")
+
+
+def fig8(results: dict[str, dict], out: Path) -> list[Path]:
+    fig, ax = plt.subplots(figsize=(9, 4.5))
+    for label, r in results.items():
+        t = r["table"]
+        ax.plot(t.target_deg, t.settling_time_s, "o-", ms=4, label=label)
+        unsettled = t[~t.settled.astype(bool)]
+        if len(unsettled):
+            ax.plot(unsettled.target_deg, np.full(len(unsettled), 62.0), "x", color="r", label=f"{label}: not settled")
+    ax.plot([-180, 180], [PAPER["fig8_settling_180_s"]] * 2, "k:", label="paper: ~20 s at +-180 deg")
+    ax.set(xlabel="target angle (deg)", ylabel="settling time (s)", title="Fig 8: settling time (|theta_e| <= 10 deg)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return _save(fig, out, "fig8_settling_time")
+
+
+def fig9(results: dict[str, dict], out: Path) -> list[Path]:
+    fig, ax = plt.subplots(figsize=(9, 4.5))
+    width = 10.0 / (len(results) + 1)
+    for i, (label, r) in enumerate(results.items()):
+        t = r["table"]
+        x = t.target_deg + (i - (len(results) - 1) / 2) * width
+        lower = t.sse_mean_deg - t.sse_min_deg
+        upper = t.sse_max_deg - t.sse_mean_deg
+        ax.errorbar(x, t.sse_mean_deg, yerr=[lower, upper], fmt="s", ms=4, capsize=2, label=label)
+    bound = PAPER["fig9_sse_bound_deg"]
+    ax.axhspan(-bound, bound, color="g", alpha=0.12, label="paper: |SSE| <= 5 deg")
+    ax.set(
+        xlabel="target angle (deg)",
+        ylabel="steady-state error (deg)",
+        title="Fig 9: error after settling (mean, bars: min/max)",
+    )
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return _save(fig, out, "fig9_steady_state_error")
+
+
+def fig10(results: dict[str, dict], out: Path, suite: str) -> list[Path]:
+    fig, axes = plt.subplots(1, len(results), figsize=(6 * len(results), 5.5), squeeze=False)
+    for ax, (label, r) in zip(axes[0], results.items()):
+        tr = r["traj"]
+        for case, g in tr.groupby("case", sort=False):
+            ax.plot(g.x, g.y, lw=1, label=f"start {case}" if suite == "line" else None)
+            ax.plot(g.x.iloc[0], g.y.iloc[0], "ko", ms=3)
+        if suite == "waypoints":
+            meta = json.loads((r["dir"] / "eval_meta.json").read_text())
+            pts = np.array(
+                meta["kwargs"].get("task", {}).get("waypoints", [[16, 16], [-16, 16], [-16, -16], [16, -16]])
+            )
+            ax.plot(*np.vstack([pts, pts[:1]]).T, "r--", lw=0.8)
+            for k, (x, y) in enumerate(pts):
+                ax.add_patch(plt.Circle((x, y), 1.0, color="r", alpha=0.3))
+                ax.annotate(f"w{k + 1}", (x, y), textcoords="offset points", xytext=(5, 5))
+        else:
+            xs = np.array([tr.x.min() - 5, tr.x.max() + 5])
+            ax.plot(xs, 0 * xs, "r--", lw=0.8, label="target line")
+            ax.legend(fontsize=7)
+        ax.set(xlabel="x (cm)", ylabel="y (cm)", title=f"{label}")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.grid(alpha=0.3)
+    name = "fig10a_waypoints" if suite == "waypoints" else "fig10b_line"
+    fig.suptitle("Fig 10A: waypoint following" if suite == "waypoints" else "Fig 10B: line following")
+    return _save(fig, out, name)
+
+
+def comparison_table(res: dict[str, dict[str, dict]]) -> str:
+    lines = [
+        "# Ours vs the paper",
+        "",
+        "| quantity | paper | " + " | ".join(_labels(res)) + " |",
+        "|---|---|" + "---|" * len(_labels(res)),
+    ]
+
+    def row(name, paper, fn):
+        vals = []
+        for label in _labels(res):
+            try:
+                vals.append(fn(label))
+            except (KeyError, IndexError, ValueError):
+                vals.append("—")
+        lines.append(f"| {name} | {paper} | " + " | ".join(vals) + " |")
+
+    def grid(label):
+        return res["yaw_grid"][label]["table"]
+
+    row(
+        "Fig 7: time to target from -178 deg (s)",
+        "~13",
+        lambda lb: _fmt(res["yaw_manoeuvre"][lb]["table"].settling_time_s.iloc[0]),
+    )
+    row(
+        "Fig 8: targets settled within 60 s",
+        "36 / 36 (all plotted)",
+        lambda lb: f"{int(grid(lb).settled.sum())} / {len(grid(lb))}",
+    )
+    row(
+        "Fig 8: settling time at 180 deg (s)",
+        "~20",
+        lambda lb: _fmt(grid(lb).set_index("target_deg").settling_time_s.loc[180.0]),
+    )
+    row("Fig 8: median settling time (s)", "grows with abs(target)", lambda lb: _fmt(grid(lb).settling_time_s.median()))
+    row("Fig 9: max abs(mean SSE) over targets (deg)", "<= 5", lambda lb: _fmt(grid(lb).sse_mean_deg.abs().max()))
+    row(
+        "Fig 9: targets with abs(mean SSE) <= 5 deg",
+        "all",
+        lambda lb: f"{int((grid(lb).sse_mean_deg.abs() <= 5).sum())} / {len(grid(lb))}",
+    )
+    row(
+        "Fig 9: median swing after settling, max abs(error) (deg)",
+        "error bars a few deg",
+        lambda lb: _fmt(grid(lb).sse_abs_max_deg.median()),
+    )
+    row("Fig 10A: waypoints reached", "all four, cyclically", lambda lb: str(len(res["waypoints"][lb]["table"])))
+    row(
+        "Fig 10B: final abs(CTE), worst start (cm)",
+        "converges",
+        lambda lb: _fmt(res["line"][lb]["table"].final_abs_cte_cm.max()),
+    )
+    lines += [
+        "",
+        "Generated by `fishrl-figures` from the folders: "
+        + ", ".join(sorted({str(r["dir"]) for s in res.values() for r in s.values()}))
+        + ".",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def _labels(res) -> list[str]:
+    seen = []
+    for s in res.values():
+        for label in s:
+            if label not in seen:
+                seen.append(label)
+    return seen
+
+
+def _fmt(v) -> str:
+    return "not settled" if v is None or (isinstance(v, float) and np.isnan(v)) else f"{float(v):.1f}"
+
+
+def make_figures(result_dirs: list[str | Path], out: str | Path) -> list[Path]:
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    res = load_results(result_dirs)
+    written: list[Path] = []
+    if "yaw_manoeuvre" in res:
+        written += fig7(res["yaw_manoeuvre"], out)
+    if "yaw_grid" in res:
+        written += fig8(res["yaw_grid"], out) + fig9(res["yaw_grid"], out)
+    for suite in ("waypoints", "line"):
+        if suite in res:
+            written += fig10(res[suite], out, suite)
+    md = out / "paper_comparison.md"
+    md.write_text(comparison_table(res))
+    written.append(md)
+    return written
+
+
+@hydra.main(version_base="1.3", config_path="conf", config_name="figures")
+def main(cfg: DictConfig) -> None:
+    for p in make_figures(list(cfg.results), cfg.out):
+        log.info("wrote %s", p)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,157 @@
+"""`fishrl-report SWEEP_DIR`: a Hydra multirun folder -> one pandas table and a comparison plot.
+
+Each job folder contributes one row: its overrides (one column per key), its status (complete,
+failed with the error, running/killed) and its results (`final_metrics.json` of a training job, or
+the summary of an evaluation job). Rows that differ only in `seed` are aggregated to mean +- std.
+
+    fishrl-report multirun/train/2026-12-13_10-00-00 [--metric train/episode_reward]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import pandas as pd
+
+from fishrl.runs import read_status
+
+SEED_KEYS = ("seed",)
+
+
+def _overrides(job: Path) -> dict[str, str]:
+    path = job / ".hydra" / "overrides.yaml"
+    if not path.exists():
+        return {}
+    import yaml
+
+    items = yaml.safe_load(path.read_text()) or []
+    out = {}
+    for item in items:
+        key, _, value = str(item).lstrip("+~").partition("=")
+        out[key] = value
+    return out
+
+
+def _eval_summary(job: Path) -> dict[str, float]:
+    meta_path = job / "eval_meta.json"
+    if not meta_path.exists():
+        return {}
+    meta = json.loads(meta_path.read_text())
+    table = pd.read_csv(job / f"{meta['suite']}.csv")
+    out: dict[str, float] = {}
+    if meta["suite"] == "yaw_grid":
+        out = {
+            "eval/settled": float(table.settled.sum()),
+            "eval/settling_time_median_s": table.settling_time_s.median(),
+            "eval/sse_abs_mean_deg": table.sse_mean_deg.abs().mean(),
+        }
+    elif meta["suite"] == "yaw_manoeuvre":
+        out = {"eval/settling_time_s": float(table.settling_time_s.iloc[0])}
+    elif meta["suite"] == "waypoints":
+        out = {"eval/waypoints_reached": float(len(table))}
+    elif meta["suite"] == "line":
+        out = {"eval/final_abs_cte_max_cm": table.final_abs_cte_cm.max()}
+    return out
+
+
+def collect(sweep_dir: str | Path) -> pd.DataFrame:
+    """One row per job folder under `sweep_dir` (folders holding `.hydra/`)."""
+    sweep_dir = Path(sweep_dir)
+    rows = []
+    for hydra_dir in sorted(sweep_dir.rglob(".hydra")):
+        job = hydra_dir.parent
+        status = read_status(job)
+        row = {
+            "job": str(job.relative_to(sweep_dir)),
+            **_overrides(job),
+            "status": status.get("status", "unknown"),
+            "error": status.get("error", ""),
+        }
+        final = job / "final_metrics.json"
+        if final.exists():
+            row.update({k: v for k, v in json.loads(final.read_text()).items() if isinstance(v, (int, float))})
+        row.update(_eval_summary(job))
+        rows.append(row)
+    if not rows:
+        raise FileNotFoundError(f"{sweep_dir} holds no Hydra job folders (.hydra/); is it a multirun directory?")
+    return pd.DataFrame(rows)
+
+
+def aggregate(jobs: pd.DataFrame) -> pd.DataFrame:
+    """Mean, std and count over seeds of every numeric column, per setting (complete jobs only)."""
+    done = jobs[jobs.status == "complete"]
+    settings = [
+        c
+        for c in jobs.columns
+        if c not in ("job", "status", "error") and c not in SEED_KEYS and not pd.api.types.is_numeric_dtype(jobs[c])
+    ]
+    numeric = [c for c in done.columns if pd.api.types.is_numeric_dtype(done[c])]
+    if done.empty or not numeric:
+        return pd.DataFrame()
+    if not settings:
+        settings = ["_all"]
+        done = done.assign(_all="all")
+    grouped = done.groupby(settings, dropna=False)[numeric]
+    out = grouped.agg(["mean", "std", "count"])
+    out.columns = [f"{a}:{b}" for a, b in out.columns]
+    return out.reset_index()
+
+
+def plot(summary: pd.DataFrame, metric: str, path: Path) -> Path | None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    if summary.empty or f"{metric}:mean" not in summary:
+        return None
+    label_cols = [c for c in summary.columns if ":" not in c]
+    labels = summary[label_cols].astype(str).agg(" ".join, axis=1)
+    fig, ax = plt.subplots(figsize=(max(5, 1.2 * len(summary)), 4))
+    ax.bar(range(len(summary)), summary[f"{metric}:mean"], yerr=summary[f"{metric}:std"].fillna(0), capsize=4)
+    ax.set_xticks(range(len(summary)), labels, rotation=30, ha="right", fontsize=8)
+    ax.set_ylabel(f"{metric} (mean +- std over seeds)")
+    ax.grid(alpha=0.3, axis="y")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def report(sweep_dir: str | Path, metric: str | None = None) -> tuple[pd.DataFrame, pd.DataFrame]:
+    sweep_dir = Path(sweep_dir)
+    jobs = collect(sweep_dir)
+    summary = aggregate(jobs)
+    jobs.to_csv(sweep_dir / "report_jobs.csv", index=False)
+    summary.to_csv(sweep_dir / "report.csv", index=False)
+    if metric is None:
+        for candidate in ("eval/settled", "train/episode_reward", "frames"):
+            if f"{candidate}:mean" in summary:
+                metric = candidate
+                break
+    if metric:
+        plot(summary, metric, sweep_dir / "report.png")
+    return jobs, summary
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("sweep_dir")
+    parser.add_argument("--metric", default=None, help="column to plot (default: eval/settled or train/episode_reward)")
+    args = parser.parse_args(argv)
+    jobs, summary = report(args.sweep_dir, args.metric)
+    with pd.option_context("display.width", 200, "display.max_columns", 30):
+        print(jobs[[c for c in jobs.columns if c != "error" or jobs[c].astype(bool).any()]].to_string(index=False))
+        print()
+        print(summary.to_string(index=False) if not summary.empty else "no complete jobs")
+    failed = int((jobs.status == "failed").sum())
+    print(
+        f"\n{len(jobs)} jobs: {int((jobs.status == 'complete').sum())} complete, {failed} failed; "
+        f"written: {Path(args.sweep_dir) / 'report.csv'}"
+    )
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,77 @@
+"""Run bookkeeping shared by the CLIs: a status file per job, crash capture, skipping finished jobs.
+
+In a Hydra multirun one failing job must not stop (or corrupt) the rest of the sweep: the wrapper
+writes the traceback to `<job>/error.txt` and `status.json` = failed, and lets the launcher go on.
+A single run still exits non-zero. A job whose `status.json` says complete is skipped when the
+sweep is run again (`skip_completed=true`, the default).
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import logging
+import time
+import traceback
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from omegaconf import DictConfig
+
+log = logging.getLogger(__name__)
+
+STATUS = "status.json"
+
+
+def read_status(job_dir: Path) -> dict:
+    try:
+        return json.loads((job_dir / STATUS).read_text())
+    except (OSError, ValueError):
+        return {}
+
+
+def write_status(job_dir: Path, status: str, **extra: Any) -> None:
+    job_dir.mkdir(parents=True, exist_ok=True)
+    tmp = job_dir / (STATUS + ".tmp")
+    tmp.write_text(
+        json.dumps({"status": status, "time": time.strftime("%Y-%m-%d %H:%M:%S"), **extra}, indent=2, default=str)
+    )
+    tmp.replace(job_dir / STATUS)
+
+
+def hydra_job(fn: Callable[[DictConfig, Path], Any]) -> Callable[[DictConfig], Any]:
+    """Wrap `fn(cfg, job_dir)` for a `@hydra.main`: status, crash capture, skip finished jobs."""
+
+    @functools.wraps(fn)
+    def wrapper(cfg: DictConfig) -> Any:
+        from hydra.core.hydra_config import HydraConfig
+        from hydra.types import RunMode
+
+        hc = HydraConfig.get()
+        job_dir = Path(hc.runtime.output_dir)
+        multirun = hc.mode == RunMode.MULTIRUN
+        if multirun and cfg.get("skip_completed", True) and read_status(job_dir).get("status") == "complete":
+            log.info("skipping %s: already complete", job_dir)
+            return read_status(job_dir).get("result")
+        write_status(job_dir, "running", overrides=list(hc.overrides.task))
+        try:
+            result = fn(cfg, job_dir)
+        except BaseException as err:  # noqa: BLE001 - recorded, then re-raised or contained
+            (job_dir / "error.txt").write_text(traceback.format_exc())
+            write_status(job_dir, "failed", error=f"{type(err).__name__}: {err}", overrides=list(hc.overrides.task))
+            log.error(
+                "job %s failed: %s: %s (traceback in %s)", job_dir, type(err).__name__, err, job_dir / "error.txt"
+            )
+            if not multirun or isinstance(err, KeyboardInterrupt):
+                raise
+            return None
+        write_status(
+            job_dir,
+            "complete",
+            overrides=list(hc.overrides.task),
+            result=result if isinstance(result, (int, float, str, dict)) else None,
+        )
+        return result
+
+    return wrapper

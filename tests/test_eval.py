@@ -1,0 +1,181 @@
+"""Evaluation suites, the baseline, figures from a small results folder, sweeps and fishrl-report."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from hydra import compose, initialize_config_dir
+from hydra.core.global_hydra import GlobalHydra
+
+from fishrl.agents import CheckpointError
+from fishrl.eval_cli import run_eval
+from fishrl.evaluate import baseline_policy, grid_targets_deg, settling_metrics, yaw_grid
+from fishrl.figures import make_figures
+from fishrl.report import report
+
+ROOT = Path(__file__).resolve().parents[1]
+CONF = ROOT / "conf"
+BIN = Path(sys.executable).parent
+
+
+def eval_cfg(*overrides: str):
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        return compose("evaluate", overrides=list(overrides))
+
+
+def test_grid_targets():
+    t = grid_targets_deg()
+    assert len(t) == 36 and t[0] == -170 and t[-1] == 180
+
+
+def test_settling_metrics():
+    t = np.arange(6) * 0.5
+    m = settling_metrics(t, np.array([50.0, 20.0, 9.0, -4.0, 6.0, 2.0]))
+    assert m["settled"] and m["settling_time_s"] == 1.0
+    assert m["sse_min_deg"] == -4.0 and m["sse_max_deg"] == 9.0 and m["sse_mean_deg"] == pytest.approx(13 / 4)
+    assert not settling_metrics(t, np.full(6, 30.0))["settled"]
+
+
+def test_baseline_settles_every_target_of_the_grid():
+    table, roll = yaw_grid(baseline_policy())
+    assert list(table.columns)[:6] == [
+        "target_deg",
+        "settled",
+        "settling_time_s",
+        "sse_mean_deg",
+        "sse_min_deg",
+        "sse_max_deg",
+    ]
+    assert table.settled.all() and (table.settling_time_s < 20).all()
+    big = table[table.target_deg.abs() >= 150].settling_time_s.mean()
+    small = table[(table.target_deg.abs() <= 40) & (table.target_deg.abs() >= 20)].settling_time_s.mean()
+    assert big > small  # settling time grows with the turn, as in Fig 8
+    assert roll.frames["theta"].shape == (121, 36)
+
+
+@pytest.mark.parametrize("suite", ["yaw_grid", "yaw_manoeuvre", "waypoints", "line"])
+def test_fishrl_eval_baseline_writes_tables(tmp_path, suite):
+    overrides = ["policy=baseline", f"eval={suite}"]
+    if suite == "waypoints":
+        overrides += ["controller=stroke_fast", "eval.duration_s=200"]
+    if suite == "line":
+        overrides += ["controller=stroke_fast", "eval.duration_s=100"]
+    table = run_eval(eval_cfg(*overrides), tmp_path)
+    assert (tmp_path / f"{suite}.csv").exists() and (tmp_path / f"{suite}_trajectories.csv").exists()
+    assert json.loads((tmp_path / "eval_meta.json").read_text())["suite"] == suite
+    if suite == "yaw_manoeuvre":
+        assert table.settled.iloc[0] and table.settling_time_s.iloc[0] < 20
+    if suite == "waypoints":
+        assert len(table) >= 1 and table.waypoint.iloc[0] == 1
+    if suite == "line":
+        assert (table.final_abs_cte_cm < table.initial_abs_cte_cm).all()
+
+
+def test_eval_refuses_missing_or_mismatched_checkpoints(tmp_path):
+    with pytest.raises(CheckpointError, match="does not exist"):
+        run_eval(eval_cfg(f"policy={tmp_path / 'missing.pt'}"), tmp_path)
+    bad = tmp_path / "bad.pt"
+    bad.write_bytes(b"not a checkpoint")
+    with pytest.raises(CheckpointError, match="corrupt or partial"):
+        run_eval(eval_cfg(f"policy={bad}"), tmp_path)
+
+
+def _fake_results(root: Path) -> list[Path]:
+    """A small results folder per suite, as fishrl-eval writes them, for the figure tests."""
+    dirs = []
+    for suite in ("yaw_grid", "yaw_manoeuvre", "waypoints", "line"):
+        d = root / suite
+        overrides = ["policy=baseline", f"eval={suite}", "eval.duration_s=30"]
+        if suite == "yaw_grid":
+            overrides.append("eval.step_deg=60")
+        run_eval(eval_cfg(*overrides), d)
+        dirs.append(d)
+    return dirs
+
+
+def test_figures_from_a_small_results_folder(tmp_path):
+    written = make_figures(_fake_results(tmp_path / "res"), tmp_path / "figs")
+    names = {p.name for p in written}
+    for stem in (
+        "fig7_yaw_manoeuvre",
+        "fig8_settling_time",
+        "fig9_steady_state_error",
+        "fig10a_waypoints",
+        "fig10b_line",
+    ):
+        assert f"{stem}.png" in names and f"{stem}.pdf" in names
+        assert (tmp_path / "figs" / f"{stem}.png").stat().st_size > 10_000
+    md = (tmp_path / "figs" / "paper_comparison.md").read_text()
+    assert "| Fig 7: time to target from -178 deg (s) | ~13 |" in md and "baseline" in md
+
+
+def _run(cmd: list[str], cwd: Path, timeout: int = 600) -> subprocess.CompletedProcess:
+    return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
+
+
+@pytest.mark.parametrize("launcher", ["joblib", "submitit_local"])
+def test_sweep_over_two_seeds_runs_and_is_reported(tmp_path, launcher):
+    sweep = tmp_path / "sweep"
+    cmd = [
+        str(BIN / "fishrl-train"),
+        "-m",
+        "experiment=debug",
+        "seed=0,1",
+        f"hydra/launcher={launcher}",
+        f"hydra.sweep.dir={sweep}",
+        "collector.total_frames=32",
+    ]
+    if launcher == "joblib":
+        cmd.append("hydra.launcher.n_jobs=2")
+    result = _run(cmd, tmp_path)
+    assert result.returncode == 0, result.stderr[-3000:]
+    jobs, summary = report(sweep)
+    assert len(jobs) == 2 and (jobs.status == "complete").all()
+    assert sorted(jobs.seed.tolist()) == ["0", "1"]
+    assert int(summary["frames:count"].iloc[0]) == 2 and summary["frames:mean"].iloc[0] == 32
+    assert (sweep / "report.csv").exists() and (sweep / "report.png").exists()
+
+
+def test_a_failing_job_does_not_stop_the_sweep_and_reruns_skip_finished_jobs(tmp_path):
+    sweep = tmp_path / "sweep"
+    cmd = [
+        str(BIN / "fishrl-train"),
+        "-m",
+        "experiment=debug",
+        "collector.total_frames=32",
+        "fish.J_z=0.0035,-1.0",
+        f"hydra.sweep.dir={sweep}",
+    ]
+    first = _run(cmd, tmp_path)
+    assert first.returncode == 0, first.stderr[-3000:]
+    jobs, _ = report(sweep)
+    status = dict(zip(jobs["fish.J_z"], jobs.status))
+    assert status == {"0.0035": "complete", "-1.0": "failed"}
+    failed_dir = sweep / jobs.loc[jobs.status == "failed", "job"].iloc[0]
+    assert "fish.J_z = -1.0 must be > 0" in (failed_dir / "error.txt").read_text()
+    done_dir = sweep / jobs.loc[jobs.status == "complete", "job"].iloc[0]
+    stamp = (done_dir / "final_metrics.json").stat().st_mtime
+    second = _run(cmd, tmp_path)
+    assert second.returncode == 0
+    assert (done_dir / "final_metrics.json").stat().st_mtime == stamp  # skipped, not rerun
+    assert "skipping" in second.stderr + second.stdout
+
+
+def test_report_cli(tmp_path):
+    (tmp_path / "job0" / ".hydra").mkdir(parents=True)
+    (tmp_path / "job0" / ".hydra" / "overrides.yaml").write_text("- seed=0\n")
+    (tmp_path / "job0" / "status.json").write_text('{"status": "complete"}')
+    (tmp_path / "job0" / "final_metrics.json").write_text('{"frames": 10, "train/episode_reward": -1.5}')
+    out = _run([str(BIN / "fishrl-report"), str(tmp_path)], tmp_path)
+    assert out.returncode == 0, out.stderr
+    assert "1 jobs: 1 complete, 0 failed" in out.stdout
+    summary = pd.read_csv(tmp_path / "report.csv")
+    assert math.isclose(summary["train/episode_reward:mean"].iloc[0], -1.5)
