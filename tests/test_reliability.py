@@ -1,0 +1,246 @@
+"""Reliability: bad inputs fail early and clearly, faults are contained, killed runs lose nothing."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import torch
+from hydra import compose, initialize_config_dir
+from hydra.core.global_hydra import GlobalHydra
+
+from fishrl.agents import CheckpointError, load_policy
+from fishrl.agents.ddpg import AgentConfig, make_ddpg_agent
+from fishrl.config import build
+from fishrl.errors import ConfigError
+from fishrl.eval_cli import run_eval
+from fishrl.train import make_train_env, make_update, train, update
+
+ROOT = Path(__file__).resolve().parents[1]
+CONF = ROOT / "conf"
+BIN = Path(sys.executable).parent
+
+
+def compose_cfg(name: str, *overrides: str):
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        return compose(name, overrides=list(overrides))
+
+
+BAD_TRAIN = [
+    ("+fish.Mf=1", ["unknown key 'fish.Mf'", "Did you mean 'M_f'"]),
+    ("fish.M_f=-1", ["fish.M_f = -1.0", "must be > 0"]),
+    ("fish.J_z=0", ["fish.J_z = 0.0", "must be > 0"]),
+    ("fish.K_D=big", ["fish.K_D = 'big'", "must be a number"]),
+    ("sim.t_s=-0.01", ["sim.t_s = -0.01", "positive"]),
+    ("sim.t_s=0.03", ["sim.t_s = 0.03 does not divide sim.t_a = 0.5"]),
+    ("sim.integrator=rk45", ["sim.integrator = 'rk45'", "'rk4', 'euler'"]),
+    ("task.name=swim", ["task.name = 'swim'", "waypoints"]),
+    ("+task.treshold_deg=5", ["unknown key 'task.treshold_deg'", "threshold_deg"]),
+    ("task.threshold_deg=ten", ["task.threshold_deg = 'ten'", "must be a number"]),
+    ("reward.Q=[1.0,2.0]", ["reward.Q has 2 entries", "needs 4"]),
+    ("reward.R=[0.1,0.1,0.1]", ["reward.R has 3 entries", "needs 4"]),
+    ("reward.effort_on=power", ["reward.effort_on = 'power'", "voltages"]),
+    ("obs.mode=rgb", ["obs.mode = 'rgb'", "pixels", "state"]),
+    ("env.num_envs=0", ["env.num_envs = 0", ">= 1"]),
+    ("+agent.lr=0.1", ["unknown key 'agent.lr'", "lr_actor"]),
+    ("agent.batch_size=abc", ["agent.batch_size = 'abc'", "must be an integer"]),
+    ("agent.gamma=1.5", ["agent.gamma = 1.5", "(0, 1]"]),
+    ("agent.actor.hidden=[300,abc]", ["agent.actor.hidden", "a list of an integer"]),
+    ("agent.critic.input=pixels", ["agent.critic.input = 'pixels'", "state"]),
+    ("collector.frames_per_batch=7", ["collector.frames_per_batch = 7 is not a multiple of env.num_envs = 2"]),
+    ("buffer.storage=disk", ["buffer.storage = 'disk'", "memmap"]),
+    ("logger.backend=neptune", ["logger.backend = 'neptune'", "tensorboard"]),
+    ("torch_threads=0", ["torch_threads = 0", ">= 1"]),
+    ("+lr=0.1", ["unknown key 'train.lr'"]),
+]
+
+BAD_EVAL = [
+    ("eval.duration_s=-5", ["eval.duration_s = -5", "> 0"]),
+    ("+eval.speed=3", ["unknown key 'eval.speed'"]),
+    ("eval.step_deg=ten", ["eval.step_deg = 'ten'", "number"]),
+    ("eval.suite=spin", ["eval.suite = 'spin'", "yaw_grid"]),
+    ("controller.kp=abc", ["controller.kp = 'abc'", "must be a number"]),
+    ("+controller.ki=1.0", ["unknown key 'controller.ki'"]),
+    ("obs=rgb", ["obs = 'rgb'", "pixels or state"]),
+    ("+fish.Jz=1", ["unknown key 'fish.Jz'", "J_z"]),
+]
+
+
+@pytest.mark.parametrize(("override", "words"), BAD_TRAIN, ids=[o for o, _ in BAD_TRAIN])
+def test_bad_train_inputs_fail_before_any_work(tmp_path, override, words):
+    cfg = compose_cfg("train", "experiment=debug", override)
+    with pytest.raises(ConfigError) as info:
+        train(cfg, tmp_path)
+    for w in words:
+        assert w in str(info.value), str(info.value)
+    assert not (tmp_path / "config.yaml").exists() and not (tmp_path / "metrics.csv").exists()
+
+
+@pytest.mark.parametrize(("override", "words"), BAD_EVAL, ids=[o for o, _ in BAD_EVAL])
+def test_bad_eval_inputs_fail_before_any_work(tmp_path, override, words):
+    cfg = compose_cfg("evaluate", "policy=baseline", override)
+    with pytest.raises(ConfigError) as info:
+        run_eval(cfg, tmp_path)
+    for w in words:
+        assert w in str(info.value), str(info.value)
+    assert not list(tmp_path.glob("*.csv"))
+
+
+def test_the_learner_refuses_nan_losses_and_says_where_from():
+    cfg = compose_cfg("train", "experiment=debug", "obs=state")
+    env = make_train_env(cfg)
+    agent = make_ddpg_agent(env, build(AgentConfig, cfg.agent, "agent"))
+    td = env.rollout(4, break_when_any_done=False).reshape(-1)
+    good = td.select(
+        "observation",
+        "state",
+        "action",
+        ("next", "observation"),
+        ("next", "state"),
+        ("next", "reward"),
+        ("next", "done"),
+        ("next", "terminated"),
+    )
+    step = make_update(agent, 1.0)
+    update(agent, step, good.clone())  # a healthy batch passes
+    bad = good.clone()
+    bad["next", "reward"][0] = float("nan")
+    with pytest.raises(FloatingPointError, match=r"loss/critic is nan.*all finite: False"):
+        update(agent, step, bad)
+
+
+def _debug_cmd(run_dir: Path, *extra: str) -> list[str]:
+    return [
+        str(BIN / "fishrl-train"),
+        "experiment=debug",
+        "collector.total_frames=480",
+        "checkpoint.interval_frames=64",
+        "logger.interval_frames=16",
+        f"hydra.run.dir={run_dir}",
+        *extra,
+    ]
+
+
+def _frames_in_checkpoint(run_dir: Path) -> int:
+    path = run_dir / "checkpoints" / "training_state.pt"
+    try:
+        return int(torch.load(path, weights_only=True)["counters"]["frames"])
+    except Exception:  # noqa: BLE001 - mid-write or absent
+        return 0
+
+
+def test_sigkill_mid_run_then_resume_auto_loses_and_repeats_nothing(tmp_path):
+    run_dir = tmp_path / "run"
+    proc = subprocess.Popen(_debug_cmd(run_dir), cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 300
+    while _frames_in_checkpoint(run_dir) < 128 and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.2)
+    assert proc.poll() is None, "the run finished before it could be killed; make it longer"
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    killed_at = _frames_in_checkpoint(run_dir)
+    assert 128 <= killed_at < 480
+    result = subprocess.run(
+        _debug_cmd(run_dir, "resume=auto"), cwd=tmp_path, capture_output=True, text=True, timeout=600
+    )
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert f"resumed from {run_dir / 'checkpoints' / 'training_state.pt'} at {killed_at} frames" in result.stderr
+    metrics = pd.read_csv(run_dir / "metrics.csv")
+    assert metrics.frames.tolist() == list(range(16, 481, 16))  # every interval exactly once
+    assert _frames_in_checkpoint(run_dir) == 480
+
+
+def test_sigterm_checkpoints_and_exits_cleanly(tmp_path):
+    run_dir = tmp_path / "run"
+    proc = subprocess.Popen(
+        _debug_cmd(run_dir, "collector.total_frames=100000", "checkpoint.interval_frames=100000"),
+        cwd=tmp_path,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.time() + 300
+    while not (run_dir / "metrics.csv").exists() and time.time() < deadline:
+        time.sleep(0.2)
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 0, err[-2000:]
+    frames = _frames_in_checkpoint(run_dir)
+    assert frames > 0 and pd.read_csv(run_dir / "metrics.csv").frames.iloc[-1] == frames
+
+
+def test_corrupt_checkpoints_are_reported_and_skipped(tmp_path):
+    cfg = compose_cfg("train", "experiment=debug", "collector.total_frames=64", "checkpoint.interval_frames=32")
+    train(cfg, tmp_path)
+    ckpt = tmp_path / "checkpoints"
+    assert (ckpt / "training_state.prev.pt").exists()
+    (ckpt / "training_state.pt").write_bytes(b"\x80\x04partial")  # a torn write
+    resumed = train(compose_cfg("train", "experiment=debug", "collector.total_frames=96", "resume=auto"), tmp_path)
+    assert resumed["frames"] == 96  # went on from the previous good state (32 frames)
+    for name in ("training_state.pt", "training_state.prev.pt"):
+        (ckpt / name).write_bytes(b"garbage")
+    with pytest.raises(CheckpointError, match="corrupt or partial"):
+        train(compose_cfg("train", "experiment=debug", f"resume={tmp_path}"), tmp_path / "other")
+
+
+def test_checkpoints_cannot_execute_code(tmp_path):
+    marker = tmp_path / "pwned"
+
+    class Evil:
+        def __reduce__(self):
+            return (os.system, (f"touch {marker}",))
+
+    path = tmp_path / "policy.pt"
+    torch.save({"format": "fishrl-policy-v1", "spec": Evil()}, path)
+    with pytest.raises(CheckpointError, match="corrupt or partial"):
+        load_policy(path)
+    assert not marker.exists()
+
+
+def test_a_policy_for_another_observation_is_refused(tmp_path):
+    train(compose_cfg("train", "experiment=debug", "collector.total_frames=32"), tmp_path)
+    policy = tmp_path / "checkpoints" / "policy.pt"
+    with pytest.raises(ConfigError, match="trained with obs=pixels"):
+        run_eval(compose_cfg("evaluate", f"policy={policy}", "obs=state"), tmp_path / "eval")
+
+
+def test_same_seed_gives_identical_eval_tables_and_training_metrics(tmp_path):
+    a = train(compose_cfg("train", "experiment=debug", "collector.total_frames=48"), tmp_path / "a")
+    b = train(compose_cfg("train", "experiment=debug", "collector.total_frames=48"), tmp_path / "b")
+    ma, mb = (pd.read_csv(tmp_path / d / "metrics.csv") for d in ("a", "b"))
+    keep = [c for c in ma.columns if not c.startswith("time/")]
+    pd.testing.assert_frame_equal(ma[keep], mb[keep])
+    assert a["frames"] == b["frames"]
+    policy = tmp_path / "a" / "checkpoints" / "policy.pt"
+    for suite in ("yaw_grid", "yaw_manoeuvre"):
+        ea = run_eval(
+            compose_cfg("evaluate", f"policy={policy}", f"eval={suite}", "eval.duration_s=10"), tmp_path / "e1"
+        )
+        eb = run_eval(
+            compose_cfg("evaluate", f"policy={policy}", f"eval={suite}", "eval.duration_s=10"), tmp_path / "e2"
+        )
+        pd.testing.assert_frame_equal(ea, eb)
+        assert (tmp_path / "e1" / f"{suite}_trajectories.csv").read_bytes() == (
+            tmp_path / "e2" / f"{suite}_trajectories.csv"
+        ).read_bytes()
+
+
+def test_physics_fault_in_training_is_contained(tmp_path):
+    final = train(
+        compose_cfg(
+            "train", "experiment=debug", "obs=state", "fish.J_z=1e-30", "fish.K_M=0.0", "collector.total_frames=48"
+        ),
+        tmp_path,
+    )
+    metrics = pd.read_csv(tmp_path / "metrics.csv")
+    assert metrics["train/physics_faults"].sum() > 0
+    assert torch.isfinite(torch.tensor(metrics["loss/critic"].dropna().to_numpy())).all()
+    assert final["frames"] == 48
