@@ -17,6 +17,7 @@ from pathlib import Path
 
 import pandas as pd
 from hydra import compose, initialize_config_dir
+from omegaconf import open_dict
 
 from fishrl.train import train
 
@@ -38,20 +39,8 @@ def measure(experiment: str, frames: int, overrides: list[str]) -> dict:
             ],
         )
     warm = int(cfg.collector.init_random_frames)
-    interval = max(int(cfg.collector.frames_per_batch), (frames - warm) // 8)
-    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        cfg = compose(
-            "train",
-            overrides=[
-                f"experiment={experiment}",
-                f"collector.total_frames={frames}",
-                "progress_bar=false",
-                "logger=none",
-                "checkpoint.interval_frames=10000000",
-                f"logger.interval_frames={interval}",
-                *overrides,
-            ],
-        )
+    with open_dict(cfg):  # about 8 rows of metrics after the warm-up
+        cfg.logger.interval_frames = max(int(cfg.collector.frames_per_batch), (frames - warm) // 8)
     with tempfile.TemporaryDirectory() as tmp:
         train(cfg, Path(tmp))
         m = pd.read_csv(Path(tmp) / "metrics.csv")

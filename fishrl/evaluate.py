@@ -107,6 +107,22 @@ def grid_targets_deg(step: float = 10.0) -> np.ndarray:
     return np.arange(-180.0 + step, 180.0 + 1e-9, step)
 
 
+def _suite_rollout(policy: Policy, obs_mode: str, fish, sim, task: dict, n: int, duration_s: float, set_targets=None):
+    """Build an `n`-fish core for `task` and roll `policy` for `duration_s`: (rollout, core)."""
+    core = make_core(fish=fish, sim=sim, obs={"mode": obs_mode}, task=task, env={"num_envs": n, "t_total": duration_s})
+    return run_policy(core, policy, int(round(duration_s / core.sim.sim.t_a)), set_targets), core
+
+
+def _yaw_task(threshold_deg: float, **extra) -> dict:
+    return {
+        "name": "yaw",
+        "terminate_on_target": False,
+        "terminate_on_speed": False,
+        "threshold_deg": threshold_deg,
+        **extra,
+    }
+
+
 def yaw_grid(
     policy: Policy,
     obs_mode: str = "state",
@@ -118,31 +134,26 @@ def yaw_grid(
 ) -> tuple[pd.DataFrame, Rollout]:
     """Figs 8-9: one row per target (target_deg, settled, settling_time_s, sse_*)."""
     targets = grid_targets_deg(step_deg)
-    n = len(targets)
-    core = make_core(
-        fish=fish,
-        sim=sim,
-        obs={"mode": obs_mode},
-        task={
-            "name": "yaw",
-            "init_theta_deg": [0.0],
-            "terminate_on_target": False,
-            "terminate_on_speed": False,
-            "threshold_deg": threshold_deg,
-        },
-        env={"num_envs": n, "t_total": duration_s},
-    )
 
     def set_targets(c):
         c.task.set_targets(torch.deg2rad(torch.tensor(targets, dtype=torch.float64)))
         c.theta_star = c.task.theta_star.clone()
 
-    steps = int(round(duration_s / core.sim.sim.t_a))
-    roll = run_policy(core, policy, steps, set_targets)
-    rows = []
+    roll, _ = _suite_rollout(
+        policy,
+        obs_mode,
+        fish,
+        sim,
+        _yaw_task(threshold_deg, init_theta_deg=[0.0]),
+        len(targets),
+        duration_s,
+        set_targets,
+    )
     err = np.degrees(roll.frames["theta_error"])
-    for b, target in enumerate(targets):
-        rows.append({"target_deg": float(target), **settling_metrics(roll.t, err[:, b], threshold_deg)})
+    rows = [
+        {"target_deg": float(target), **settling_metrics(roll.t, err[:, b], threshold_deg)}
+        for b, target in enumerate(targets)
+    ]
     return pd.DataFrame(rows), roll
 
 
@@ -157,21 +168,8 @@ def yaw_manoeuvre(
     threshold_deg: float = 10.0,
 ) -> tuple[pd.DataFrame, Rollout]:
     """Fig 7: one fish from (0, 0, start_deg) to target_deg."""
-    core = make_core(
-        fish=fish,
-        sim=sim,
-        obs={"mode": obs_mode},
-        task={
-            "name": "yaw",
-            "init_theta_deg": [start_deg],
-            "target_deg": target_deg,
-            "terminate_on_target": False,
-            "terminate_on_speed": False,
-            "threshold_deg": threshold_deg,
-        },
-        env={"num_envs": 1, "t_total": duration_s},
-    )
-    roll = run_policy(core, policy, int(round(duration_s / core.sim.sim.t_a)))
+    task = _yaw_task(threshold_deg, init_theta_deg=[start_deg], target_deg=target_deg)
+    roll, _ = _suite_rollout(policy, obs_mode, fish, sim, task, 1, duration_s)
     err = np.degrees(roll.frames["theta_error"][:, 0])
     row = {"start_deg": start_deg, "target_deg": target_deg, **settling_metrics(roll.t, err, threshold_deg)}
     return pd.DataFrame([row]), roll
@@ -181,22 +179,22 @@ def waypoints(
     policy: Policy, obs_mode: str = "state", fish=None, sim=None, duration_s: float = 600.0, task: dict | None = None
 ) -> tuple[pd.DataFrame, Rollout]:
     """Fig 10A: time to each waypoint (visited cyclically) from the origin."""
-    task_cfg = {"name": "waypoints", **(task or {})}
-    core = make_core(
-        fish=fish, sim=sim, obs={"mode": obs_mode}, task=task_cfg, env={"num_envs": 1, "t_total": duration_s}
-    )
-    roll = run_policy(core, policy, int(round(duration_s / core.sim.sim.t_a)))
+    roll, core = _suite_rollout(policy, obs_mode, fish, sim, {"name": "waypoints", **(task or {})}, 1, duration_s)
     reached = roll.frames["waypoints_reached"][:, 0]
     points = core.task.points.numpy()
     rows = []
     for k in range(int(reached.max())):
-        i = int(np.argmax(reached >= k + 1))
         w = k % len(points)
         rows.append(
-            {"visit": k + 1, "waypoint": w + 1, "x_w": points[w, 0], "y_w": points[w, 1], "time_s": float(roll.t[i])}
+            {
+                "visit": k + 1,
+                "waypoint": w + 1,
+                "x_w": points[w, 0],
+                "y_w": points[w, 1],
+                "time_s": float(roll.t[int(np.argmax(reached >= k + 1))]),
+            }
         )
-    table = pd.DataFrame(rows, columns=["visit", "waypoint", "x_w", "y_w", "time_s"])
-    return table, roll
+    return pd.DataFrame(rows, columns=["visit", "waypoint", "x_w", "y_w", "time_s"]), roll
 
 
 def line(
@@ -207,10 +205,7 @@ def line(
 
     task_cfg = {"name": "line", **(task or {})}
     poses = task_cfg.get("init_poses", LineConfig().init_poses)
-    core = make_core(
-        fish=fish, sim=sim, obs={"mode": obs_mode}, task=task_cfg, env={"num_envs": len(poses), "t_total": duration_s}
-    )
-    roll = run_policy(core, policy, int(round(duration_s / core.sim.sim.t_a)))
+    roll, _ = _suite_rollout(policy, obs_mode, fish, sim, task_cfg, len(poses), duration_s)
     cte = roll.frames["cte"]
     half = len(roll.t) // 2
     rows = [
