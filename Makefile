@@ -4,7 +4,7 @@ VENV    ?= .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
-.PHONY: help venv demo test lint format bench clean
+.PHONY: help venv demo test lint format bench figures clean
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-8s %s\n", $$1, $$2}'
@@ -38,6 +38,9 @@ bench: $(STAMP)  ## throughput tables (docs/performance.md)
 	$(BIN)/python benchmarks/physics.py
 	$(BIN)/python benchmarks/env.py
 	$(BIN)/python benchmarks/train.py
+
+figures: $(STAMP)  ## Figs 7-10 + paper_comparison.md from POLICY=<run dir> beside the baseline
+	. $(BIN)/activate && bash sweeps/paper_figures.sh $(POLICY) docs/figures
 
 clean:  ## remove the venv and outputs
 	rm -rf $(VENV) outputs multirun

@@ -11,7 +11,7 @@ defaults:
 
 policy: baseline          # 'baseline' or a policy.pt / training run directory
 label: null               # name in tables and figures (default: 'baseline' or the run's name)
-obs: null                 # obs mode for the baseline (default: state); a checkpoint brings its own
+obs_mode: null            # pixels | state for the baseline (default: state); a checkpoint brings its own
 out_dir: ${hydra:runtime.output_dir}
 torch_threads: 1
 skip_completed: true   # a multirun job whose status.json says complete is not run again

@@ -35,7 +35,7 @@ def run_eval(cfg: DictConfig, out_dir: str | Path | None = None) -> pd.DataFrame
     suite = suite_cfg.pop("suite")
     if cfg.policy == "baseline":
         policy = baseline_policy(**to_plain(cfg.controller))
-        obs_mode = cfg.obs or "state"
+        obs_mode = cfg.obs_mode or "state"
         label = cfg.label or "baseline"
     else:
         path = Path(str(cfg.policy))
@@ -45,8 +45,8 @@ def run_eval(cfg: DictConfig, out_dir: str | Path | None = None) -> pd.DataFrame
                 "policy=baseline."
             )
         policy, obs_mode = policy_from_checkpoint(path)
-        if cfg.obs and cfg.obs != obs_mode:
-            raise ConfigError(f"obs = {cfg.obs!r} but the policy at {path} was trained with obs={obs_mode}.")
+        if cfg.obs_mode and cfg.obs_mode != obs_mode:
+            raise ConfigError(f"obs_mode = {cfg.obs_mode!r} but the policy at {path} was trained with obs={obs_mode}.")
         label = cfg.label or (path.parent.parent.name if path.is_file() else path.name)
         from fishrl.agents.checkpoint import load_policy
         from fishrl.envs.factory import make_core

@@ -53,6 +53,7 @@ def load_results(dirs: list[str | Path]) -> dict[str, dict[str, dict]]:
 
 def _save(fig, out: Path, name: str, formats=("png", "pdf")) -> list[Path]:
     paths = []
+    fig.tight_layout()
     for fmt in formats:
         p = out / f"{name}.{fmt}"
         fig.savefig(p, dpi=130, bbox_inches="tight")

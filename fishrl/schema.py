@@ -41,7 +41,7 @@ EVAL_KEYS = {
     "controller",
     "policy",
     "label",
-    "obs",
+    "obs_mode",
     "out_dir",
     "torch_threads",
     "skip_completed",
@@ -122,5 +122,5 @@ def validate_eval(cfg: DictConfig) -> None:
             raise ConfigError(f"eval.duration_s = {value} must be > 0 seconds.")
     if cfg.policy == "baseline":
         build(StrokeHeadingController, cfg.controller, "controller")
-    if cfg.obs is not None and cfg.obs not in ("pixels", "state"):
-        raise ConfigError(f"obs = {cfg.obs!r} is unknown; choose pixels or state.")
+    if cfg.obs_mode is not None and cfg.obs_mode not in ("pixels", "state"):
+        raise ConfigError(f"obs_mode = {cfg.obs_mode!r} is unknown; choose pixels or state.")

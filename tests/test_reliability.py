@@ -68,7 +68,7 @@ BAD_EVAL = [
     ("eval.suite=spin", ["eval.suite = 'spin'", "yaw_grid"]),
     ("controller.kp=abc", ["controller.kp = 'abc'", "must be a number"]),
     ("+controller.ki=1.0", ["unknown key 'controller.ki'"]),
-    ("obs=rgb", ["obs = 'rgb'", "pixels or state"]),
+    ("obs_mode=rgb", ["obs_mode = 'rgb'", "pixels or state"]),
     ("+fish.Jz=1", ["unknown key 'fish.Jz'", "J_z"]),
 ]
 
@@ -151,7 +151,10 @@ def test_sigkill_mid_run_then_resume_auto_loses_and_repeats_nothing(tmp_path):
         _debug_cmd(run_dir, "resume=auto"), cwd=tmp_path, capture_output=True, text=True, timeout=600
     )
     assert result.returncode == 0, result.stderr[-2000:]
-    assert f"resumed from {run_dir / 'checkpoints' / 'training_state.pt'} at {killed_at} frames" in result.stderr
+    assert (
+        f"resumed from {run_dir / 'checkpoints' / 'training_state.pt'} at {killed_at} frames"
+        in result.stdout + result.stderr
+    )
     metrics = pd.read_csv(run_dir / "metrics.csv")
     assert metrics.frames.tolist() == list(range(16, 481, 16))  # every interval exactly once
     assert _frames_in_checkpoint(run_dir) == 480
@@ -209,7 +212,7 @@ def test_a_policy_for_another_observation_is_refused(tmp_path):
     train(compose_cfg("train", "experiment=debug", "collector.total_frames=32"), tmp_path)
     policy = tmp_path / "checkpoints" / "policy.pt"
     with pytest.raises(ConfigError, match="trained with obs=pixels"):
-        run_eval(compose_cfg("evaluate", f"policy={policy}", "obs=state"), tmp_path / "eval")
+        run_eval(compose_cfg("evaluate", f"policy={policy}", "obs_mode=state"), tmp_path / "eval")
 
 
 def test_same_seed_gives_identical_eval_tables_and_training_metrics(tmp_path):

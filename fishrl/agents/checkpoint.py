@@ -31,6 +31,9 @@ def atomic_save(obj: Any, path: str | Path) -> Path:
     os.close(fd)
     try:
         torch.save(obj, tmp)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600 files; checkpoints are shared
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
