@@ -120,7 +120,7 @@ def test_resume_refuses_another_model_config(tmp_path):
     train(train_cfg("experiment=debug", "collector.total_frames=32"), tmp_path)
     with pytest.raises(CheckpointError, match="another model/obs config"):
         train(train_cfg("experiment=debug", "obs=state", f"resume={tmp_path}"), tmp_path / "other")
-    with pytest.raises(CheckpointError, match="does not exist"):
+    with pytest.raises(CheckpointError, match="cannot resume from .*no training_state.pt at"):
         train(train_cfg("experiment=debug", f"resume={tmp_path / 'nowhere'}"), tmp_path / "x")
 
 
