@@ -55,6 +55,8 @@ class CollectorConfig:
     total_frames: int = 100_000
     init_random_frames: int = 1_000
     """Uniformly random actions before learning starts (and no updates until then)."""
+    total_episodes: int | None = None
+    """Also stop once this many episodes have ended (the paper: 5000); None: frames only."""
 
     def __post_init__(self) -> None:
         if self.frames_per_batch < 1 or self.total_frames < 1:
@@ -393,7 +395,8 @@ def train(cfg: DictConfig, run_dir: str | Path | None = None) -> dict[str, Any]:
                 ep_reward=f"{latest_reward:.3g}",
                 updates=counters["updates"],
             )
-            finished = counters["frames"] >= total or stop.requested
+            enough = collector_cfg.total_episodes is not None and counters["episodes"] >= collector_cfg.total_episodes
+            finished = counters["frames"] >= total or enough or stop.requested
             if counters["frames"] - last_log >= logger_cfg.interval_frames or finished:
                 row = {k: float(np.mean(v)) for k, v in pending.items() if k != "train/episodes"}
                 row.update(

@@ -12,8 +12,10 @@ env:
   t_total: 300.0
 collector:
   frames_per_batch: 1
-  total_frames: 3000000
+  total_frames: 3000000       # a cap: 5000 episodes of at most 600 steps
+  total_episodes: 5000
   init_random_frames: 128
+torch_threads: 2              # one process: both cores speed up the 8x8 convolution
 logger:
   interval_frames: 2000
 checkpoint:

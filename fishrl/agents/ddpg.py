@@ -106,6 +106,8 @@ class ActorNet(nn.Module):
                 nn.MaxPool2d(cfg.pool),
                 nn.Flatten(),
             )
+            # channels_last: oneDNN's backward for a 1-channel 8x8 convolution is ~5x faster in it
+            self.cnn.to(memory_format=torch.channels_last)
             with torch.no_grad():
                 features = self.cnn(torch.zeros(1, 1, image_size, image_size)).shape[-1]
         self.mlp = MLP(
@@ -116,7 +118,7 @@ class ActorNet(nn.Module):
         if self.cnn is not None:
             pixels, vector = inputs
             batch = pixels.shape[:-3]
-            img = pixels.reshape(-1, *pixels.shape[-3:]).float() / 255.0
+            img = (pixels.reshape(-1, *pixels.shape[-3:]).float() / 255.0).contiguous(memory_format=torch.channels_last)
             feats = self.cnn(img).reshape(*batch, -1)
             x = torch.cat([feats, vector], -1)
         else:
