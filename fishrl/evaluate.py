@@ -43,11 +43,12 @@ class Rollout:
 
 
 def run_policy(core, policy: Policy, n_steps: int, set_targets=None) -> Rollout:
-    """Roll `policy` for `n_steps` action steps on `core` (no auto-reset: episodes run to the end)."""
+    """Roll `policy` for `n_steps` action steps on `core` (no auto-reset: episodes run to the end).
+
+    `set_targets(core) -> observation` may retarget the fish after the reset."""
     out = core.reset()
     if set_targets is not None:
-        set_targets(core)
-        out = {**core.observe(), "info": core._task_info()}
+        out = set_targets(core)
     if hasattr(policy, "reset"):
         policy.reset()
     keys = ["x", "y", "theta", "theta_error", "theta_target"]
@@ -136,8 +137,7 @@ def yaw_grid(
     targets = grid_targets_deg(step_deg)
 
     def set_targets(c):
-        c.task.set_targets(torch.deg2rad(torch.tensor(targets, dtype=torch.float64)))
-        c.theta_star = c.task.theta_star.clone()
+        return c.set_heading_targets(torch.deg2rad(torch.tensor(targets, dtype=torch.float64)))
 
     roll, _ = _suite_rollout(
         policy,

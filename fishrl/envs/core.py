@@ -173,6 +173,14 @@ class FishCore:
         info.update(self._task_info(), physics_fault=bad)
         return {**self.observe(), "reward": reward.float(), "info": info}
 
+    def set_heading_targets(self, theta_star: torch.Tensor) -> dict[str, torch.Tensor]:
+        """Per-fish yaw targets (rad) from now on (evaluation grids); returns the new observation."""
+        if not hasattr(self.task, "set_targets"):
+            raise ConfigError(f"task {self.task.name!r} computes its own targets; per-fish targets need task=yaw.")
+        self.task.set_targets(theta_star)
+        self.theta_star = self.task.theta_star.clone()
+        return {**self.observe(), "info": self._task_info()}
+
     def observe(self) -> dict[str, torch.Tensor]:
         s = self.state
         targets = self.task.targets
