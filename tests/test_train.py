@@ -141,3 +141,25 @@ def test_tracking_backends(tmp_path, backend, package, monkeypatch):
     written = {p.name for p in tmp_path.rglob("*")}
     expected = {"tensorboard": "tensorboard", "mlflow": "mlflow.db", "wandb": "wandb"}[backend]
     assert any(expected in name for name in written), sorted(written)[:20]
+
+
+def test_compiled_target_update_matches_softupdate():
+    """fast_yaw compiles SoftUpdate.step; it must move the targets exactly as the eager one does."""
+    cfg = train_cfg("experiment=fast_yaw", "env.num_envs=2")
+    agent = make_ddpg_agent(make_train_env(cfg), build(AgentConfig, cfg.agent, "agent"))
+    with torch.no_grad():
+        for p in agent.loss.actor_network_params.values(True, True):
+            p.add_(1.0)
+    snapshot = {k: v.clone() for k, v in agent.loss.state_dict().items()}
+    before = agent.loss.target_actor_network_params.clone()
+    agent.target_updater.step()
+    eager = agent.loss.target_actor_network_params.clone()
+    agent.loss.load_state_dict(snapshot)
+    torch.compile(agent.target_updater.step)()
+    compiled = agent.loss.target_actor_network_params
+
+    def largest(td):
+        return max(v.abs().max().item() for v in td.values(True, True))
+
+    assert largest(eager - before) == pytest.approx(cfg.agent.tau, rel=1e-3)  # tau x the +1 step
+    assert largest(eager - compiled) < 1e-6
