@@ -72,7 +72,7 @@ def validate_env_groups(cfg: DictConfig) -> None:
         build(TASKS[name][1], task, "task")
     if "reward" in cfg:
         build(RewardConfig, cfg.reward, "reward", ignore=("name",))
-    if "obs" in cfg and cfg.obs is not None and not isinstance(cfg.obs, str):
+    if "obs" in cfg:  # train's obs group (fishrl-eval's checkpoint brings its own)
         build(ObsConfig, cfg.obs, "obs", ignore=("name",))
     if "env" in cfg:
         build(EnvConfig, cfg.env, "env")
