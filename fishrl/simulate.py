@@ -21,7 +21,7 @@ from omegaconf import DictConfig, OmegaConf
 from fishrl.errors import ConfigError, PhysicsError
 from fishrl.physics import FishParams, FishSimulator, SimConfig
 from fishrl.physics.dynamics import outputs
-from fishrl.physics.muscle import muscle_voltages
+from fishrl.physics.muscle import inputs_from_voltages, muscle_voltages
 from fishrl.physics.params import ParamView
 from fishrl.physics.state import STATE_FIELDS, rest_state
 
@@ -42,13 +42,13 @@ def trajectory_table(sim: FishSimulator, traj: torch.Tensor, actions: torch.Tens
     out = outputs(states, p)
     step = torch.arange(n)
     k = torch.clamp(step // sim.sim.steps_per_action, max=actions.shape[0] - 1)
-    u = muscle_voltages(actions[k, 0].to(sim.dtype), p.V_max)
+    volts = muscle_voltages(actions[k, 0].to(sim.dtype), p.V_max)
     data = {"t": (step.double() * sim.sim.t_s).numpy().round(12)}
     data.update({name: states[:, i].double().numpy() for i, name in enumerate(STATE_FIELDS)})
     for name in ("psi1", "psi2", "psi1_dot", "psi2_dot"):
         data[name] = getattr(out, name).double().numpy()
-    data["u1"] = (u[:, 1] - u[:, 0]).double().numpy()
-    data["u2"] = (u[:, 3] - u[:, 2]).double().numpy()
+    u = inputs_from_voltages(volts).double()
+    data["u1"], data["u2"] = u[:, 0].numpy(), u[:, 1].numpy()
     return pd.DataFrame(data, columns=list(CSV_COLUMNS))
 
 

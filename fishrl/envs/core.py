@@ -14,7 +14,7 @@ import torch
 
 from fishrl.errors import ConfigError
 from fishrl.physics import FishParams, FishSimulator, SimConfig, rest_state
-from fishrl.physics.muscle import muscle_voltages
+from fishrl.physics.muscle import inputs_from_voltages, muscle_voltages
 from fishrl.physics.params import PARAM_INDEX
 from fishrl.physics.simulator import nonfinite_fish
 from fishrl.physics.state import BODY_VELOCITY, IDX
@@ -153,7 +153,7 @@ class FishCore:
         heading_error = wrap_angle(self.theta_star - self.state[:, IDX["theta"]].double())
         targets = self.task.targets
         volts = muscle_voltages(action.double(), self.sim.p.V_max.double())
-        clipped = torch.stack([volts[:, 1] - volts[:, 0], volts[:, 3] - volts[:, 2]], -1)
+        clipped = inputs_from_voltages(volts)
         reward, terms = self.reward(
             heading_error,
             targets.omega - self.state[:, IDX["omega"]].double(),

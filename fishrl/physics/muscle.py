@@ -23,6 +23,11 @@ def muscle_voltages(u: torch.Tensor, v_max: torch.Tensor) -> torch.Tensor:
     return torch.stack([neg[:, 0], pos[:, 0], neg[:, 1], pos[:, 1]], dim=-1)
 
 
+def inputs_from_voltages(volts: torch.Tensor) -> torch.Tensor:
+    """`(B, 4)` muscle voltages -> `(B, 2)` inputs [u1, u2] = [-V1 + V2, -V3 + V4] (the clipped action)."""
+    return torch.stack([volts[:, 1] - volts[:, 0], volts[:, 3] - volts[:, 2]], -1)
+
+
 def heating_voltages(volts: torch.Tensor, reading: str = "per_muscle") -> torch.Tensor:
     """Voltages that heat each muscle: its own (SPEC) or, read literally, |u_pair| for both."""
     if reading == "per_muscle":
