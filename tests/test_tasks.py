@@ -138,3 +138,16 @@ def test_reward_terms_and_eq_22():
 def test_bad_reward_config(kwargs, message):
     with pytest.raises(ConfigError, match=message):
         RewardConfig(**kwargs)
+
+
+def test_partial_reset_does_not_advance_the_other_fishs_waypoints():
+    core = make_core(
+        task={"name": "waypoints", "waypoints": [[0.0, 0.5], [5.0, 5.0], [9.0, 9.0]]},
+        obs={"mode": "state"},
+        env={"num_envs": 2},
+    )
+    core.reset()
+    assert core.task.current.tolist() == [1, 1]
+    core.state[1, :2] = torch.tensor([5.0, 5.2], dtype=core.state.dtype)  # fish 1 sits on waypoint 2
+    core.reset(torch.tensor([True, False]))
+    assert core.task.current.tolist() == [1, 1] and core.task.reached.tolist() == [1, 1]

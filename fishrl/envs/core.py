@@ -123,7 +123,7 @@ class FishCore:
             self.truncated[mask] = False
             self.last_action[mask] = 0.0
             self.out = self.sim.outputs(self.state)
-            self.theta_star = torch.where(mask, self.task.target_heading(self._pose()), self.theta_star)
+            self.theta_star = torch.where(mask, self.task.target_heading(self._pose(), mask), self.theta_star)
             if self.renderer is not None:
                 idx = mask.nonzero().flatten().numpy()
                 body = self._masks(idx)

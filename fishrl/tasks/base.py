@@ -51,8 +51,8 @@ class Task:
         """Reset the task state of the fish in `mask` and return their `(n, 3)` initial poses."""
         raise NotImplementedError
 
-    def target_heading(self, pose: torch.Tensor) -> torch.Tensor:
-        """theta* `(B,)` for the `(B, 3)` poses [x, y, theta]."""
+    def target_heading(self, pose: torch.Tensor, mask: torch.Tensor | None = None) -> torch.Tensor:
+        """theta* `(B,)` for the `(B, 3)` poses [x, y, theta]; task state advances only for `mask`."""
         raise NotImplementedError
 
     def terminated(self, heading_error: torch.Tensor, speed: torch.Tensor) -> torch.Tensor:

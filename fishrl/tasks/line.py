@@ -59,7 +59,7 @@ class LineTask(Task):
         self.last_cte[mask] = self.cross_track_error(pose)
         return pose
 
-    def target_heading(self, pose: torch.Tensor) -> torch.Tensor:
+    def target_heading(self, pose: torch.Tensor, mask: torch.Tensor | None = None) -> torch.Tensor:
         g1, g2, _ = self.g
         cte = self.cross_track_error(pose)
         self.last_cte = cte

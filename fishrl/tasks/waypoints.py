@@ -53,11 +53,13 @@ class WaypointsTask(Task):
         pose = torch.tensor([x, y, torch.pi * theta_deg / 180.0], dtype=torch.float64)
         return pose.expand(int(mask.sum()), 3).clone()
 
-    def target_heading(self, pose: torch.Tensor) -> torch.Tensor:
-        """Switch every fish within `radius` of its waypoint to the next one, then aim at it."""
+    def target_heading(self, pose: torch.Tensor, mask: torch.Tensor | None = None) -> torch.Tensor:
+        """Switch every fish (in `mask`) within `radius` of its waypoint to the next one, then aim at it."""
         pose = pose.double()
         n = len(self.points)
         close = (self.points[self.current] - pose[:, :2]).norm(dim=-1) < self.cfg.radius
+        if mask is not None:
+            close &= mask
         self.reached += close.long()
         nxt = self.current + close.long()
         self.current = torch.remainder(nxt, n) if self.cfg.cyclic else torch.clamp(nxt, max=n - 1)

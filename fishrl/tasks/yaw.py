@@ -53,5 +53,5 @@ class YawTask(Task):
             theta = lo + (hi - lo) * torch.rand(n, generator=generator, dtype=torch.float64)
         return torch.stack([torch.zeros(n, dtype=torch.float64), torch.zeros(n, dtype=torch.float64), theta], -1)
 
-    def target_heading(self, pose: torch.Tensor) -> torch.Tensor:
+    def target_heading(self, pose: torch.Tensor, mask: torch.Tensor | None = None) -> torch.Tensor:
         return self.theta_star
