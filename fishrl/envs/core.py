@@ -16,7 +16,6 @@ from fishrl.errors import ConfigError
 from fishrl.physics import FishParams, FishSimulator, SimConfig, rest_state
 from fishrl.physics.muscle import inputs_from_voltages, muscle_voltages
 from fishrl.physics.params import PARAM_INDEX
-from fishrl.physics.simulator import nonfinite_fish
 from fishrl.physics.state import BODY_VELOCITY, IDX
 from fishrl.render import BodyRenderer, BodyShape, RenderConfig, overlay
 from fishrl.reward import TERMS, LQRReward
@@ -100,8 +99,9 @@ class FishCore:
         self.pixels = np.zeros((b, size, size), dtype=np.uint8)
         self.terminated = torch.zeros(b, dtype=torch.bool)
         self.truncated = torch.zeros(b, dtype=torch.bool)
-        self.last_action = torch.zeros(b, 2, dtype=torch.float64)
         self.faults = 0
+        lengths = self.sim.table.double().numpy()
+        self._link_lengths = [lengths[:, PARAM_INDEX[k]] for k in ("l1", "l2", "l3")]  # cm, per fish
 
     # ------------------------------------------------------------------ API
     @property
@@ -121,7 +121,6 @@ class FishCore:
             self.steps[mask] = 0
             self.terminated[mask] = False
             self.truncated[mask] = False
-            self.last_action[mask] = 0.0
             self.out = self.sim.outputs(self.state)
             self.theta_star = torch.where(mask, self.task.target_heading(self._pose(), mask), self.theta_star)
             if self.renderer is not None:
@@ -138,19 +137,15 @@ class FishCore:
         """Advance every fish by one action step (t_a) under `action` `(B, 2)` in V."""
         action = torch.as_tensor(action).reshape(self.batch_size, 2)
         new_state, _ = self.sim.advance(self.state, action)
-        fault = nonfinite_fish(new_state)
-        bad = torch.zeros(self.batch_size, dtype=torch.bool)
-        bad[fault] = True
-        bad |= new_state[:, IDX["omega"]].abs() > MAX_YAW_RATE
+        bad = ~torch.isfinite(new_state).all(dim=-1) | (new_state[:, IDX["omega"]].abs() > MAX_YAW_RATE)
         if bad.any():  # fail those episodes instead of feeding NaN to the learner
             self.faults += int(bad.sum())
             new_state[bad] = rest_state(int(bad.sum()), self.sim.dtype)
         self.state = new_state
         self.steps += 1
-        self.last_action = action.double()
         self.theta_star = self.task.target_heading(self._pose())
         self.out = out = self.sim.outputs(self.state)
-        heading_error = wrap_angle(self.theta_star - self.state[:, IDX["theta"]].double())
+        heading_error = self.heading_error()
         targets = self.task.targets
         volts = muscle_voltages(action.double(), self.sim.p.V_max.double())
         clipped = inputs_from_voltages(volts)
@@ -185,8 +180,7 @@ class FishCore:
         s = self.state
         targets = self.task.targets
         b = self.batch_size
-        heading_error = wrap_angle(self.theta_star - s[:, IDX["theta"]].double())
-        cols = [heading_error.float(), *s[:, BODY_VELOCITY].float().unbind(-1)]
+        cols = [self.heading_error().float(), *s[:, BODY_VELOCITY].float().unbind(-1)]
         cols += [torch.full((b,), v, dtype=torch.float32) for v in (targets.omega, targets.speed, targets.alpha)]
         o = self.out
         joints = [o.psi1.float(), o.psi1_dot.float(), o.psi2.float(), o.psi2_dot.float()]
@@ -197,6 +191,10 @@ class FishCore:
             obs["pixels"] = torch.from_numpy(self.pixels.copy()).unsqueeze(1)
         return obs
 
+    def heading_error(self) -> torch.Tensor:
+        """theta_e = wrap(theta* - theta) of every fish, in (-pi, pi] (rad)."""
+        return wrap_angle(self.theta_star - self.state[:, IDX["theta"]].double())
+
     # ------------------------------------------------------------------ helpers
     def _pose(self) -> torch.Tensor:
         return self.state[:, : IDX["theta"] + 1].double()
@@ -204,9 +202,7 @@ class FishCore:
     def _masks(self, idx: np.ndarray | None) -> np.ndarray:
         """Body masks of all fish, or of the fish at `idx`."""
         out = self.out
-        table = self.sim.table.double().numpy()
-        args = [out.psi1.double().numpy(), out.psi2.double().numpy()]
-        args += [table[:, PARAM_INDEX[k]] for k in ("l1", "l2", "l3")]
+        args = [out.psi1.double().numpy(), out.psi2.double().numpy(), *self._link_lengths]
         if idx is not None:
             args = [a[idx] for a in args]
         return self.renderer.masks(*args)
@@ -214,7 +210,7 @@ class FishCore:
     def _task_info(self) -> dict[str, torch.Tensor]:
         theta = self.state[:, IDX["theta"]].double()
         info = {
-            "theta_error": wrap_angle(self.theta_star - theta).float(),
+            "theta_error": self.heading_error().float(),
             "theta_target": self.theta_star.float(),
             "x": self.state[:, IDX["x"]].float(),
             "y": self.state[:, IDX["y"]].float(),
