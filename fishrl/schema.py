@@ -58,18 +58,12 @@ def validate_env_groups(cfg: DictConfig) -> None:
     from fishrl.envs.core import EnvConfig, ObsConfig
     from fishrl.physics import FishParams, SimConfig
     from fishrl.reward import RewardConfig
-    from fishrl.tasks import TASKS
+    from fishrl.tasks import task_config
 
     FishParams.from_config(to_plain(cfg.fish))
     SimConfig.from_config(to_plain(cfg.sim))
     if "task" in cfg:
-        task = dict(to_plain(cfg.task))
-        name = task.pop("name", "yaw")
-        if name not in TASKS:
-            raise ConfigError(
-                f"task.name = {name!r} is unknown; choose one of {sorted(TASKS)} (task=yaw|waypoints|line)."
-            )
-        build(TASKS[name][1], task, "task")
+        task_config(cfg.task)
     if "reward" in cfg:
         build(RewardConfig, cfg.reward, "reward", ignore=("name",))
     if "obs" in cfg:  # train's obs group (fishrl-eval's checkpoint brings its own)
@@ -93,11 +87,7 @@ def validate_train(cfg: DictConfig) -> None:
     for key in ("seed", "torch_threads"):
         if not isinstance(cfg[key], int) or isinstance(cfg[key], bool) or (key == "torch_threads" and cfg[key] < 1):
             raise ConfigError(f"{key} = {cfg[key]!r} must be an integer{' >= 1' if key == 'torch_threads' else ''}.")
-    n = int(cfg.env.num_envs)
-    if collector.frames_per_batch % n:
-        raise ConfigError(
-            f"collector.frames_per_batch = {collector.frames_per_batch} is not a multiple of env.num_envs = {n}."
-        )
+    collector.check_fits(int(cfg.env.num_envs))
 
 
 def validate_eval(cfg: DictConfig) -> None:

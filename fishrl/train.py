@@ -62,6 +62,13 @@ class CollectorConfig:
         if self.frames_per_batch < 1 or self.total_frames < 1:
             raise ConfigError("collector.frames_per_batch and collector.total_frames must be >= 1.")
 
+    def check_fits(self, num_envs: int) -> None:
+        """A batch must hold whole steps of the batched env."""
+        if self.frames_per_batch % num_envs:
+            raise ConfigError(
+                f"collector.frames_per_batch = {self.frames_per_batch} is not a multiple of env.num_envs = {num_envs}."
+            )
+
 
 @dataclass
 class BufferConfig:
@@ -103,11 +110,7 @@ def make_replay_buffer(cfg: BufferConfig, batch_size: int, run_dir: Path) -> Ten
 
 
 def make_collector(cfg: CollectorConfig, env, policy, frames_done: int) -> Collector:
-    n = env.batch_size.numel()
-    if cfg.frames_per_batch % n:
-        raise ConfigError(
-            f"collector.frames_per_batch = {cfg.frames_per_batch} is not a multiple of env.num_envs = {n}."
-        )
+    cfg.check_fits(env.batch_size.numel())
     return Collector(
         env,
         policy,

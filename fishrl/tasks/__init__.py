@@ -22,13 +22,19 @@ TASKS: dict[str, tuple[type[Task], type]] = {
 }
 
 
-def make_task(cfg: Mapping[str, Any] | None, batch_size: int) -> Task:
+def task_config(cfg: Mapping[str, Any] | None) -> tuple[type[Task], Any]:
+    """The task class its `name` picks and its typed config (unknown names and keys refused)."""
     data = dict(to_plain(cfg) or {"name": "yaw"})
     name = data.pop("name", "yaw")
     if name not in TASKS:
         raise ConfigError(f"task.name = {name!r} is unknown; choose one of {sorted(TASKS)} (task=yaw|waypoints|line).")
     task_cls, cfg_cls = TASKS[name]
-    return task_cls(batch_size, build(cfg_cls, data, "task"))
+    return task_cls, build(cfg_cls, data, "task")
+
+
+def make_task(cfg: Mapping[str, Any] | None, batch_size: int) -> Task:
+    task_cls, task_cfg = task_config(cfg)
+    return task_cls(batch_size, task_cfg)
 
 
 __all__ = [
@@ -39,5 +45,6 @@ __all__ = [
     "WaypointsTask",
     "YawTask",
     "make_task",
+    "task_config",
     "wrap_angle",
 ]
