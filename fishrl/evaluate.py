@@ -45,38 +45,39 @@ class Rollout:
 def run_policy(core, policy: Policy, n_steps: int, set_targets=None) -> Rollout:
     """Roll `policy` for `n_steps` action steps on `core` (no auto-reset: episodes run to the end).
 
-    `set_targets(core) -> observation` may retarget the fish after the reset."""
+    `set_targets(core) -> observation` may retarget the fish after the reset. Row k holds the state
+    at t_k, the input applied from t_k on (as in `fishrl-simulate`'s CSV; the last row repeats the
+    last input) and the reward received on arriving at t_k.
+    """
     out = core.reset()
     if set_targets is not None:
         out = set_targets(core)
     if hasattr(policy, "reset"):
         policy.reset()
     keys = ["x", "y", "theta", "theta_error", "theta_target"]
-    frames: dict[str, list] = {k: [out["info"][k].double().numpy()] for k in keys}
-    extra = [k for k in ("cte", "waypoint", "waypoints_reached") if k in out["info"]]
-    for k in extra:
-        frames[k] = [out["info"][k].double().numpy()]
-    frames.update(
-        u1=[np.zeros(core.batch_size)],
-        u2=[np.zeros(core.batch_size)],
-        psi1=[core.out.psi1.double().numpy()],
-        psi2=[core.out.psi2.double().numpy()],
-        reward=[np.zeros(core.batch_size)],
-    )
+    keys += [k for k in ("cte", "waypoint", "waypoints_reached") if k in out["info"]]
+    frames: dict[str, list] = {k: [] for k in [*keys, "psi1", "psi2", "reward"]}
+    actions = []
+
+    def record(out: dict, reward: np.ndarray) -> None:
+        for k in keys:
+            frames[k].append(out["info"][k].double().numpy())
+        frames["psi1"].append(core.out.psi1.double().numpy())
+        frames["psi2"].append(core.out.psi2.double().numpy())
+        frames["reward"].append(reward)
+
+    record(out, np.zeros(core.batch_size))
     for _ in range(n_steps):
         obs = TensorDict({k: v for k, v in out.items() if k != "info"}, batch_size=[core.batch_size])
         with torch.no_grad():
             action = policy(obs)
+        actions.append(action.double().numpy())
         out = core.step(action)
-        for k in keys + extra:
-            frames[k].append(out["info"][k].double().numpy())
-        frames["u1"].append(action[:, 0].double().numpy())
-        frames["u2"].append(action[:, 1].double().numpy())
-        frames["psi1"].append(core.out.psi1.double().numpy())
-        frames["psi2"].append(core.out.psi2.double().numpy())
-        frames["reward"].append(out["reward"].double().numpy())
-    t = np.arange(n_steps + 1) * core.sim.sim.t_a
-    return Rollout(t, {k: np.stack(v) for k, v in frames.items()})
+        record(out, out["reward"].double().numpy())
+    u = np.stack(actions + actions[-1:]) if actions else np.zeros((1, core.batch_size, 2))
+    frames = {k: np.stack(v) for k, v in frames.items()}
+    frames.update(u1=u[..., 0], u2=u[..., 1])
+    return Rollout(np.arange(n_steps + 1) * core.sim.sim.t_a, frames)
 
 
 def settling_metrics(t: np.ndarray, err_deg: np.ndarray, threshold_deg: float = 10.0) -> dict:
