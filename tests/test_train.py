@@ -16,7 +16,7 @@ from fishrl.agents import CheckpointError, load_policy
 from fishrl.agents.ddpg import AgentConfig, make_ddpg_agent
 from fishrl.config import build
 from fishrl.tracking import LoggerConfig
-from fishrl.train import BufferConfig, CollectorConfig, make_train_env, train
+from fishrl.train import BufferConfig, CollectorConfig, make_train_env, make_update, train, transition_keys
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 GROUPS = ["fish", "sim", "task", "reward", "obs", "env", "agent", "collector", "buffer", "logger"]
@@ -143,23 +143,58 @@ def test_tracking_backends(tmp_path, backend, package, monkeypatch):
     assert any(expected in name for name in written), sorted(written)[:20]
 
 
-def test_compiled_target_update_matches_softupdate():
-    """fast_yaw compiles SoftUpdate.step; it must move the targets exactly as the eager one does."""
+def test_update_moves_everything_as_the_textbook_step_eager_and_compiled():
+    """make_update (Adam on autograd.grad, SoftUpdate inside, optionally one compiled graph with
+    tensor-only guards) must move networks, targets and Adam state as DDPGLoss -> backward ->
+    Adam.step -> SoftUpdate.step does; a second compiled agent in the same process (another reward
+    scale) must get its own graph, not the first one's constants."""
     cfg = train_cfg("experiment=fast_yaw", "env.num_envs=2")
-    agent = make_ddpg_agent(make_train_env(cfg), build(AgentConfig, cfg.agent, "agent"))
-    with torch.no_grad():
-        for p in agent.loss.actor_network_params.values(True, True):
-            p.add_(1.0)
-    snapshot = {k: v.clone() for k, v in agent.loss.state_dict().items()}
-    before = agent.loss.target_actor_network_params.clone()
-    agent.target_updater.step()
-    eager = agent.loss.target_actor_network_params.clone()
-    agent.loss.load_state_dict(snapshot)
-    torch.compile(agent.target_updater.step)()
-    compiled = agent.loss.target_actor_network_params
+    env = make_train_env(cfg)
+    agent_cfg = build(AgentConfig, cfg.agent, "agent")
 
-    def largest(td):
-        return max(v.abs().max().item() for v in td.values(True, True))
+    def fresh_agent():
+        torch.manual_seed(0)
+        return make_ddpg_agent(env, agent_cfg)
 
-    assert largest(eager - before) == pytest.approx(cfg.agent.tau, rel=1e-3)  # tau x the +1 step
-    assert largest(eager - compiled) < 1e-6
+    batch = env.rollout(32, break_when_any_done=False).reshape(-1).select(*transition_keys(fresh_agent()))
+
+    def textbook(scale):
+        agent = fresh_agent()
+        losses = []
+        for _ in range(3):
+            b = batch.clone()
+            b["next", "reward"] = b["next", "reward"] * scale
+            td = agent.loss(b)
+            agent.optim_actor.zero_grad()
+            agent.optim_critic.zero_grad()
+            (td["loss_actor"] + td["loss_value"]).backward()
+            agent.optim_critic.step()
+            agent.optim_actor.step()
+            agent.target_updater.step()
+            losses.append(torch.stack([td["loss_actor"], td["loss_value"]]).detach())
+        return torch.stack(losses), agent
+
+    def ours(scale, compile):
+        agent = fresh_agent()
+        step = make_update(agent, scale, compile)
+        return torch.stack([step(batch).clone() for _ in range(3)]), agent
+
+    def moved_alike(a, b) -> float:
+        """Largest difference, relative to the size of the value (Adam's second moment is ~1e8 here)."""
+
+        def rel(x, y):
+            return ((x - y).abs().max() / (1 + y.abs().max())).item()
+
+        diffs = [rel(x, y) for x, y in zip(a.loss.state_dict().values(), b.loss.state_dict().values())]
+        for oa, ob in ((a.optim_critic, b.optim_critic), (a.optim_actor, b.optim_actor)):
+            for sa, sb in zip(oa.state.values(), ob.state.values()):
+                diffs += [rel(sa[k], sb[k]) for k in ("step", "exp_avg", "exp_avg_sq")]
+        return max(diffs)
+
+    for scale in (1e5, 1.0):
+        ref_losses, ref = textbook(scale)
+        for compile in (False, True):
+            losses, agent = ours(scale, compile)
+            torch.testing.assert_close(losses, ref_losses, rtol=1e-4, atol=1e-6)
+            assert moved_alike(agent, ref) < 1e-5, (scale, compile)
+        assert moved_alike(agent, fresh_agent()) > 1e-4  # it did move
