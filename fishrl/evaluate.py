@@ -104,9 +104,10 @@ def settling_metrics(t: np.ndarray, err_deg: np.ndarray, threshold_deg: float = 
     }
 
 
-def grid_targets_deg(step: float = 10.0) -> np.ndarray:
-    """Targets in (-180, 180] at `step` deg: -170, ..., 180."""
-    return np.arange(-180.0 + step, 180.0 + 1e-9, step)
+def grid_targets_deg(step: float = 10.0, offset: float = 0.0) -> np.ndarray:
+    """Targets in (-180, 180] at `step` deg: -170, ..., 180; shifted by `offset` (5: -175, ..., 175)."""
+    grid = np.arange(-180.0 + step, 180.0 + 1e-9, step) + offset
+    return np.sort(180.0 - np.mod(180.0 - grid, 360.0))
 
 
 def _suite_rollout(policy: Policy, obs_mode: str, fish, sim, task: dict, n: int, duration_s: float, set_targets=None):
@@ -133,9 +134,14 @@ def yaw_grid(
     duration_s: float = 60.0,
     step_deg: float = 10.0,
     threshold_deg: float = 10.0,
+    offset_deg: float = 0.0,
 ) -> tuple[pd.DataFrame, Rollout]:
-    """Figs 8-9: one row per target (target_deg, settled, settling_time_s, sse_*)."""
-    targets = grid_targets_deg(step_deg)
+    """Figs 8-9: one row per target (target_deg, settled, settling_time_s, sse_*, and
+    mean_abs_error_deg: abs(theta_e) averaged over the whole run, reaching and holding in one number).
+
+    `offset_deg` shifts the grid (training's validation uses 5 deg, between the test targets).
+    """
+    targets = grid_targets_deg(step_deg, offset_deg)
 
     def set_targets(c):
         return c.set_heading_targets(torch.deg2rad(torch.tensor(targets, dtype=torch.float64)))
@@ -152,7 +158,11 @@ def yaw_grid(
     )
     err = np.degrees(roll.frames["theta_error"])
     rows = [
-        {"target_deg": float(target), **settling_metrics(roll.t, err[:, b], threshold_deg)}
+        {
+            "target_deg": float(target),
+            **settling_metrics(roll.t, err[:, b], threshold_deg),
+            "mean_abs_error_deg": float(np.abs(err[:, b]).mean()),
+        }
         for b, target in enumerate(targets)
     ]
     return pd.DataFrame(rows), roll
@@ -224,6 +234,20 @@ def line(
 
 
 SUITES = {"yaw_grid": yaw_grid, "yaw_manoeuvre": yaw_manoeuvre, "waypoints": waypoints, "line": line}
+
+
+def yaw_grid_summary(table: pd.DataFrame) -> dict[str, float]:
+    """A yaw_grid table in five numbers: abs(theta_e) averaged over all targets and the whole run,
+    targets settled, median settling time, median swing after settling (max abs(theta_e)) and
+    targets whose mean steady-state error is within 5 deg."""
+    settled = table[table.settled.astype(bool)]
+    return {
+        "mean_abs_error_deg": float(table.mean_abs_error_deg.mean()),
+        "settled": float(len(settled)),
+        "median_settling_s": float(settled.settling_time_s.median()) if len(settled) else math.nan,
+        "median_swing_deg": float(settled.sse_abs_max_deg.median()) if len(settled) else math.nan,
+        "sse_within_5deg": float((settled.sse_mean_deg.abs() <= 5.0).sum()),
+    }
 
 
 def baseline_policy(**kwargs) -> Policy:

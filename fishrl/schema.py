@@ -26,6 +26,7 @@ TRAIN_KEYS = {
     "buffer",
     "logger",
     "checkpoint",
+    "validation",
     "name",
     "seed",
     "torch_threads",
@@ -75,7 +76,7 @@ def validate_env_groups(cfg: DictConfig) -> None:
 def validate_train(cfg: DictConfig) -> None:
     from fishrl.agents.ddpg import AgentConfig
     from fishrl.tracking import LoggerConfig
-    from fishrl.train import BufferConfig, CheckpointConfig, CollectorConfig
+    from fishrl.train import BufferConfig, CheckpointConfig, CollectorConfig, ValidationConfig
 
     _top_level(cfg, TRAIN_KEYS, "train")
     validate_env_groups(cfg)
@@ -84,6 +85,7 @@ def validate_train(cfg: DictConfig) -> None:
     build(BufferConfig, cfg.buffer, "buffer")
     build(LoggerConfig, cfg.logger, "logger")
     build(CheckpointConfig, cfg.checkpoint, "checkpoint")
+    build(ValidationConfig, cfg.get("validation"), "validation")
     for key in ("seed", "torch_threads"):
         if not isinstance(cfg[key], int) or isinstance(cfg[key], bool) or (key == "torch_threads" and cfg[key] < 1):
             raise ConfigError(f"{key} = {cfg[key]!r} must be an integer{' >= 1' if key == 'torch_threads' else ''}.")

@@ -97,6 +97,58 @@ class CheckpointConfig:
     """Write policy.pt and training_state.pt every this many env frames (and at the end)."""
 
 
+@dataclass
+class ValidationConfig:
+    """A deterministic yaw grid with the current actor during training: eval/* metrics, and the
+    best policy so far (lowest average abs(theta_e), `validation_score`) kept as
+    checkpoints/policy_best.pt (DDPG's policy can get worse late in a run; policy.pt stays the
+    last one)."""
+
+    interval_frames: int = 0
+    """Every this many env frames once updates have begun; 0: never."""
+    step_deg: float = 10.0
+    offset_deg: float = 5.0
+    """Shift of the grid. 5 puts its targets (-175, ..., 175) between the test grid's (-170, ...,
+    180; fishrl-eval eval=yaw_grid), so choosing the best policy never looks at the test targets."""
+    duration_s: float = 60.0
+
+    def __post_init__(self) -> None:
+        if self.interval_frames < 0 or not self.step_deg > 0 or not self.duration_s > 0:
+            raise ConfigError(
+                "validation.interval_frames must be >= 0 (0: off), validation.step_deg and validation.duration_s > 0."
+            )
+
+
+def validate_policy(agent: DDPGAgent, cfg: DictConfig, val: ValidationConfig) -> dict[str, float]:
+    """Run the validation grid with the actor (no exploration noise) -> `yaw_grid_summary`."""
+    from fishrl.evaluate import yaw_grid, yaw_grid_summary
+
+    def policy(td: TensorDict) -> torch.Tensor:
+        return agent.actor(td.clone(False))["action"]
+
+    table, _ = yaw_grid(
+        policy,
+        obs_mode=agent.spec.obs_mode,
+        fish=to_plain(cfg.fish),
+        sim=to_plain(cfg.sim),
+        duration_s=val.duration_s,
+        step_deg=val.step_deg,
+        threshold_deg=float(cfg.task.get("threshold_deg", 10.0)),
+        offset_deg=val.offset_deg,
+    )
+    return yaw_grid_summary(table)
+
+
+def validation_score(summary: dict[str, float]) -> float:
+    """Higher is better: minus abs(theta_e) averaged over the grid's targets and time.
+
+    One number for reaching and holding. Counting targets settled would not do: a fish that just
+    keeps turning crosses every target's band within 60 s, and its mean steady-state error
+    averages out near 0; its average abs(theta_e) (~90 deg) gives it away.
+    """
+    return -summary["mean_abs_error_deg"]
+
+
 # ---------------------------------------------------------------------------- factories
 def make_train_env(cfg: DictConfig) -> TransformedEnv:
     env = make_env(cfg.fish, cfg.sim, cfg.task, cfg.reward, cfg.obs, cfg.env)
@@ -354,6 +406,7 @@ def train(cfg: DictConfig, run_dir: str | Path | None = None) -> dict[str, Any]:
     buffer_cfg = build(BufferConfig, cfg.buffer, "buffer")
     logger_cfg = build(LoggerConfig, cfg.logger, "logger")
     ckpt_cfg = build(CheckpointConfig, cfg.checkpoint, "checkpoint")
+    val_cfg = build(ValidationConfig, cfg.get("validation"), "validation")
     (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
     (run_dir / "command.txt").write_text(" ".join(sys.argv) + "\n")
 
@@ -363,6 +416,7 @@ def train(cfg: DictConfig, run_dir: str | Path | None = None) -> dict[str, Any]:
     agent = make_ddpg_agent(env, agent_cfg)
     buffer = make_replay_buffer(buffer_cfg, agent_cfg.batch_size, run_dir)
     counters = {"frames": 0, "updates": 0, "episodes": 0, "iteration": 0}
+    best: dict[str, float] = {}  # the validation summary of policy_best.pt, and its frames
 
     metrics_log = MetricsLog(run_dir, None)
     loaded = load_resume_state(str(cfg.resume), run_dir) if cfg.get("resume") else None
@@ -380,6 +434,7 @@ def train(cfg: DictConfig, run_dir: str | Path | None = None) -> dict[str, Any]:
         agent.optim_critic.load_state_dict(state["optim_critic"])
         agent.ou.load_state_dict(state["ou"])
         counters.update(state["counters"])
+        best.update(state.get("validation_best", {}))
         _set_rng_state(state["rng"])
         env.base_env.core.generator.set_state(state["env_rng"])
         buffer_dir = path.parent / "buffer"
@@ -396,13 +451,15 @@ def train(cfg: DictConfig, run_dir: str | Path | None = None) -> dict[str, Any]:
         except Exception:  # noqa: BLE001 - hparams are a convenience
             pass
 
+    def meta() -> dict:
+        return {"frames": counters["frames"], "task": to_plain(cfg.task), "run_dir": str(run_dir)}
+
     def save_checkpoint() -> None:
         """Atomic writes; the previous training state is kept as a fallback for resume=auto."""
-        meta = {"frames": counters["frames"], "task": to_plain(cfg.task), "run_dir": str(run_dir)}
         latest = ckpt_dir / STATE_FILE
         if latest.exists():
             latest.replace(ckpt_dir / PREVIOUS_FILE)
-        save_policy(ckpt_dir / "policy.pt", agent.actor, agent.spec, meta)
+        save_policy(ckpt_dir / "policy.pt", agent.actor, agent.spec, meta())
         if buffer_cfg.checkpoint and buffer_cfg.storage == "memory" and len(buffer):
             buffer.dumps(ckpt_dir / "buffer")
         atomic_save(
@@ -414,6 +471,7 @@ def train(cfg: DictConfig, run_dir: str | Path | None = None) -> dict[str, Any]:
                 "optim_critic": agent.optim_critic.state_dict(),
                 "ou": agent.ou.state_dict(),
                 "counters": dict(counters),
+                "validation_best": dict(best),
                 "rng": _rng_state(),
                 "env_rng": env.base_env.core.generator.get_state(),
             },
@@ -430,7 +488,8 @@ def train(cfg: DictConfig, run_dir: str | Path | None = None) -> dict[str, Any]:
     last_ckpt = counters["frames"]
     update_debt = 0.0
     t_start = time.perf_counter()
-    t_collect = t_update = 0.0
+    t_collect = t_update = t_eval = 0.0
+    last_val = counters["frames"]
     latest_reward = float("nan")
     bar = tqdm(
         total=total,
@@ -468,6 +527,20 @@ def train(cfg: DictConfig, run_dir: str | Path | None = None) -> dict[str, Any]:
                 agent.ou.step(frames)
             collector.update_policy_weights_()
             t_update += time.perf_counter() - t1
+            if (
+                val_cfg.interval_frames
+                and counters["updates"]
+                and counters["frames"] - last_val >= val_cfg.interval_frames
+            ):
+                t2 = time.perf_counter()
+                summary = validate_policy(agent, cfg, val_cfg)
+                t_eval += time.perf_counter() - t2
+                for k, v in summary.items():
+                    pending.setdefault(f"eval/{k}", []).append(v)
+                if not best or validation_score(summary) > validation_score(best):
+                    best = {**summary, "frames": float(counters["frames"])}
+                    save_policy(ckpt_dir / "policy_best.pt", agent.actor, agent.spec, {**meta(), "validation": best})
+                last_val = counters["frames"]
             if "train/episode_reward" in stats:
                 latest_reward = stats["train/episode_reward"]
             bar.update(frames)
@@ -487,6 +560,7 @@ def train(cfg: DictConfig, run_dir: str | Path | None = None) -> dict[str, Any]:
                         "train/updates": counters["updates"],
                         "time/collect": t_collect,
                         "time/update": t_update,
+                        "time/eval": t_eval,
                         "time/fps": (counters["frames"] - start_frames) / max(elapsed, 1e-9),
                         "time/updates_per_s": counters["updates"] / max(t_update, 1e-9) if t_update else 0.0,
                     }
@@ -512,6 +586,8 @@ def train(cfg: DictConfig, run_dir: str | Path | None = None) -> dict[str, Any]:
     }
     if metrics_log.rows:
         final.update({k: v for k, v in metrics_log.rows[-1].items() if isinstance(v, float)})
+    if best:
+        final["validation_best"] = best
     (run_dir / "final_metrics.json").write_text(json.dumps(final, indent=2, default=float))
     if logger is not None and hasattr(logger, "experiment") and logger_cfg.backend == "wandb":
         logger.experiment.finish()

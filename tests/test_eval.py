@@ -34,6 +34,9 @@ def eval_cfg(*overrides: str):
 def test_grid_targets():
     t = grid_targets_deg()
     assert len(t) == 36 and t[0] == -170 and t[-1] == 180
+    shifted = grid_targets_deg(offset=5.0)  # training's validation grid: between the test targets
+    assert len(shifted) == 36 and shifted[0] == -175 and shifted[-1] == 175
+    assert not set(shifted) & set(t) and np.all(np.diff(shifted) == 10)
 
 
 def test_settling_metrics():

@@ -58,6 +58,8 @@ BAD_TRAIN = [
     ("buffer.storage=disk", ["buffer.storage = 'disk'", "memmap"]),
     ("logger.backend=neptune", ["logger.backend = 'neptune'", "tensorboard"]),
     ("torch_threads=0", ["torch_threads = 0", ">= 1"]),
+    ("validation.interval_frames=-5", ["validation.interval_frames must be >= 0"]),
+    ("+validation.every=5", ["unknown key 'validation.every'", "interval_frames"]),
     ("+lr=0.1", ["unknown key 'train.lr'"]),
 ]
 

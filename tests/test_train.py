@@ -15,8 +15,17 @@ from omegaconf import open_dict
 from fishrl.agents import CheckpointError, load_policy
 from fishrl.agents.ddpg import AgentConfig, make_ddpg_agent
 from fishrl.config import build
+from fishrl.evaluate import yaw_grid, yaw_grid_summary
 from fishrl.tracking import LoggerConfig
-from fishrl.train import BufferConfig, CollectorConfig, make_train_env, make_update, train, transition_keys
+from fishrl.train import (
+    BufferConfig,
+    CollectorConfig,
+    make_train_env,
+    make_update,
+    train,
+    transition_keys,
+    validation_score,
+)
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 GROUPS = ["fish", "sim", "task", "reward", "obs", "env", "agent", "collector", "buffer", "logger"]
@@ -90,6 +99,25 @@ def test_debug_run_writes_its_artefacts(tmp_path):
     env = make_train_env(train_cfg("experiment=debug"))
     action = actor(env.reset())["action"]
     assert action.shape == (2, 2) and action.abs().max() <= 25.0
+
+
+def test_validation_logs_eval_metrics_and_keeps_the_best_policy(tmp_path):
+    """validation.interval_frames: eval/* metrics, policy_best.pt = the best-scoring validation
+    (re-validating the saved weights gives the same numbers), remembered across a resume."""
+    over = ("experiment=debug", "obs=state", "validation.interval_frames=16", "validation.duration_s=10")
+    first = train(train_cfg(*over, "collector.total_frames=48"), tmp_path)
+    final = train(train_cfg(*over, f"resume={tmp_path}"), tmp_path)
+    evals = pd.read_csv(tmp_path / "metrics.csv").dropna(subset=["eval/settled"])
+    assert len(evals) >= 4 and {"eval/mean_abs_error_deg", "eval/median_swing_deg", "time/eval"} <= set(evals.columns)
+    rows = [{k.removeprefix("eval/"): v for k, v in r.items()} for r in evals.to_dict("records")]
+    best = final["validation_best"]
+    assert validation_score(best) == max(validation_score(r) for r in rows)
+    assert validation_score(best) >= validation_score(first["validation_best"])
+    actor, _, meta = load_policy(tmp_path / "checkpoints" / "policy_best.pt")
+    assert meta["validation"] == best and meta["frames"] == best["frames"]
+    table, _ = yaw_grid(lambda td: actor(td.clone(False))["action"], duration_s=10.0, offset_deg=5.0)
+    again = yaw_grid_summary(table)
+    assert again == pytest.approx({k: v for k, v in best.items() if k != "frames"}, nan_ok=True)
 
 
 def test_killed_and_resumed_run_ends_like_a_straight_one(tmp_path):

@@ -35,3 +35,5 @@ logger:
   interval_frames: 5000
 checkpoint:
   interval_frames: 20000
+validation:
+  interval_frames: 10000   # ~0.5 s each; the best policy so far -> checkpoints/policy_best.pt
