@@ -197,6 +197,11 @@ def comparison_table(res: dict[str, dict[str, dict]]) -> str:
         "error bars a few deg",
         lambda lb: _fmt(grid(lb).sse_abs_max_deg.median()),
     )
+    row(
+        "Figs 8-9: abs(theta_e) averaged over targets and 60 s (deg)",
+        "—",
+        lambda lb: _fmt(grid(lb).mean_abs_error_deg.mean()) if "mean_abs_error_deg" in grid(lb) else "—",
+    )
     row("Fig 10A: waypoints reached", "all four, cyclically", lambda lb: str(len(res["waypoints"][lb]["table"])))
     row(
         "Fig 10B: final abs(CTE), worst start (cm)",

@@ -95,6 +95,7 @@ def plot_learning_curve(metrics_csv: Path, out_png: Path) -> Path | None:
             "train/success",
             "loss/critic",
             "loss/actor",
+            "eval/mean_abs_error_deg",
             "eval/settled",
         )
         if k in df

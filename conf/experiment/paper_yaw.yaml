@@ -16,6 +16,8 @@ collector:
   total_episodes: 5000
   init_random_frames: 128
 torch_threads: 2              # one process: both cores speed up the 8x8 convolution
+agent:
+  compile: true               # the update as one compiled graph: ~20 % more updates/s here (~1 min to compile)
 logger:
   interval_frames: 2000
 checkpoint:

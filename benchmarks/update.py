@@ -1,0 +1,119 @@
+"""One DDPG update in isolation: ms per update for the ways of running it (fast_yaw's agent).
+
+    python benchmarks/update.py                      # fast_yaw: 64 x 64 networks, batch 128
+    python benchmarks/update.py agent.actor.hidden=[300,400] agent.critic.hidden=[300,400]
+    python benchmarks/update.py --experiment paper_yaw --threads 2 --eager-only --n 20
+
+- textbook: `DDPGLoss` -> `.backward()` -> two `Adam.step()` -> `SoftUpdate.step()`, eager;
+- textbook, compiled: the same with loss + backward + Adam in `torch.compile` and the SoftUpdate
+  compiled on its own (fishrl before the one-graph update: several graphs, default guards);
+- make_update, eager / compiled: `fishrl.train.make_update` (one graph, tensor-only guards);
+- the replay draw: `buffer.sample()` per update vs one draw of 32 x 128 split into 32 batches.
+
+Ends with `variant=<name> ms_per_update=<x>` lines. One torch thread unless `--threads`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import torch
+from hydra import compose, initialize_config_dir
+
+from fishrl.agents.ddpg import AgentConfig, make_ddpg_agent
+from fishrl.config import build
+from fishrl.train import BufferConfig, make_replay_buffer, make_train_env, make_update, transition_keys
+
+CONF = Path(__file__).resolve().parents[1] / "conf"
+
+
+def ms_per_call(fn, n: int, warm: int = 5) -> float:
+    for _ in range(warm):
+        fn()
+    t = time.perf_counter()
+    for _ in range(n):
+        fn()
+    return (time.perf_counter() - t) / n * 1e3
+
+
+def textbook_step(agent, reward_scale: float):
+    def step(batch):
+        batch = batch.clone(False)
+        batch.set(("next", "reward"), batch.get(("next", "reward")) * reward_scale)
+        td = agent.loss(batch)
+        agent.optim_critic.zero_grad(set_to_none=True)
+        agent.optim_actor.zero_grad(set_to_none=True)
+        (td["loss_actor"] + td["loss_value"]).backward()
+        agent.optim_critic.step()
+        agent.optim_actor.step()
+        return torch.stack([td["loss_actor"].detach(), td["loss_value"].detach()])
+
+    return step
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--experiment", default="fast_yaw")
+    parser.add_argument("--n", type=int, default=300, help="timed updates per variant")
+    parser.add_argument("--threads", type=int, default=1)
+    parser.add_argument("--eager-only", action="store_true", help="skip the two compiled variants")
+    parser.add_argument("overrides", nargs="*")
+    args = parser.parse_args()
+    torch.set_num_threads(args.threads)
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        over = [f"experiment={args.experiment}", "logger=none", "buffer=memory", "buffer.size=5000", *args.overrides]
+        cfg = compose("train", overrides=over)
+    env = make_train_env(cfg)
+    agent_cfg = build(AgentConfig, cfg.agent, "agent")
+    batch_size = agent_cfg.batch_size
+
+    def fresh():
+        torch.manual_seed(0)
+        return make_ddpg_agent(env, agent_cfg)
+
+    buffer = make_replay_buffer(build(BufferConfig, cfg.buffer, "buffer"), batch_size, Path("."))
+    rollout = env.rollout(max(1, 1024 // env.batch_size.numel()), break_when_any_done=False)
+    buffer.extend(rollout.reshape(-1).select(*transition_keys(fresh())))
+    batch = buffer.sample()
+    scale = agent_cfg.reward_scale
+    rows = {}
+
+    agent = fresh()
+    step = textbook_step(agent, scale)
+    rows["textbook"] = ms_per_call(lambda: (step(batch), agent.target_updater.step()), args.n)
+
+    if not args.eager_only:
+        agent = fresh()
+        step, soft = torch.compile(textbook_step(agent, scale)), torch.compile(agent.target_updater.step)
+        rows["textbook, compiled"] = ms_per_call(lambda: (step(batch), soft()), args.n)
+
+    agent = fresh()
+    step = make_update(agent, scale, compile=False)
+    rows["make_update, eager"] = ms_per_call(lambda: step(batch), args.n)
+
+    compile_s = float("nan")
+    if not args.eager_only:
+        agent = fresh()
+        step = make_update(agent, scale, compile=True)
+        t = time.perf_counter()
+        step(batch)
+        compile_s = time.perf_counter() - t
+        rows["make_update, compiled"] = ms_per_call(lambda: step(batch), args.n)
+
+    rows["sample, per update"] = ms_per_call(lambda: buffer.sample(), args.n)
+    rows["sample, one 32 x 128 draw per 32 updates"] = (
+        ms_per_call(lambda: buffer.sample(32 * batch_size).reshape(32, batch_size).unbind(0), max(1, args.n // 32)) / 32
+    )
+
+    width = max(map(len, rows))
+    print(f"{args.experiment}: batch {batch_size}, threads {args.threads}, compile of make_update {compile_s:.0f} s")
+    for name, ms in rows.items():
+        print(f"{name:<{width}}  {ms:7.3f} ms")
+    for name, ms in rows.items():
+        print(f"variant={name.replace(' ', '_').replace(',', '')} ms_per_update={ms:.3f}")
+
+
+if __name__ == "__main__":
+    main()
