@@ -1,6 +1,8 @@
 """`fishrl-eval`: a learned policy or the classical baseline on an evaluation suite.
 
-fishrl-eval policy=outputs/train/<run>/checkpoints/policy.pt eval=yaw_grid
+fishrl-eval policy=outputs/train/<run>/checkpoints/policy.pt eval=yaw_grid       # the last policy
+fishrl-eval policy=outputs/train/<run>/checkpoints/policy_best.pt eval=yaw_grid  # the best validated one
+fishrl-eval policy=outputs/train/<run> eval=yaw_grid                              # = .../policy.pt
 fishrl-eval policy=baseline eval=yaw_manoeuvre
 """
 

@@ -1,6 +1,6 @@
 # @package _global_
 # The paper's yaw task and reward, chosen to learn on a 2-core CPU within 30 minutes.
-#   fishrl-train experiment=fast_yaw            (then: fishrl-eval policy=<run>/checkpoints/policy.pt eval=yaw_grid)
+#   fishrl-train experiment=fast_yaw            (~11 min; then: fishrl-eval policy=<run>/checkpoints/policy_best.pt eval=yaw_grid)
 # Feeds Figs 8-9 (and Fig 7, 10 through fishrl-eval). What differs from paper_yaw and why:
 #   obs=state         the image replaced by the joint angles and rates it encodes (no CNN)
 #   16 batched fish   more episodes (and start headings) per wall second
@@ -8,6 +8,7 @@
 #   64x64 networks    updates are the bottleneck on this CPU (300x400: ~60 updates/s)
 #   reward_scale 1e5  rewards of ~1e-6 per step scaled inside the loss only; the optimum is unchanged
 #   OU variance 16    sigma = 4 V (Table 1: 0.8, i.e. 0.9 V, is ~2 % of the +-25 V range)
+#   validation        every 10k frames on targets between the test grid's; the best -> policy_best.pt
 defaults:
   - override /obs: state
 name: fast_yaw
