@@ -271,8 +271,8 @@ def _adam_state(optim: torch.optim.Adam) -> None:
 def _adam_apply(optim: torch.optim.Adam, grads: list[torch.Tensor]) -> None:
     """`Adam.step()` with the gradients passed in rather than read from `.grad`.
 
-    The same update (`torch.optim.adam.adam`, here `adam_update`, on the optimizer's own state and group settings);
-    assigning `.grad` inside a compiled graph would break it in two.
+    The same update (`torch.optim.adam.adam`, imported as `adam_update`, on the optimizer's own
+    state and group settings); assigning `.grad` inside a compiled graph would break it in two.
     """
     i = 0
     for group in optim.param_groups:
@@ -308,7 +308,8 @@ def make_update(agent: DDPGAgent, reward_scale: float, compile: bool = False):
     TorchRL's `DDPGLoss`, one gradient of (actor loss + critic loss) (the actor loss reads the
     critic through detached parameters, so one gradient serves both), the two Adam steps and the
     `SoftUpdate` of the targets. With `compile`, all of it is one `torch.compile`d graph
-    (`fullgraph=True`; ~3x the updates/s of eager on CPU, ~30 s to compile; docs/performance.md):
+    (`fullgraph=True`; ~5x the updates/s of eager for 64 x 64 nets on CPU, ~30 s to compile;
+    benchmarks/update.py, docs/performance.md):
     - the gradient is `torch.autograd.grad`, traced into the graph (`trace_autograd_ops`), where a
       `.backward()` would break it, and Adam takes it as an argument (`_adam_apply`);
     - each call checks tensor guards only (`keep_tensor_guards_unsafe`): with 64 x 64 networks the

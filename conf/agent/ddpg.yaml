@@ -24,4 +24,4 @@ utd_ratio: 1.0           # gradient updates per env step (one per action step)
 loss_function: l2
 reward_scale: 1.0        # multiplies rewards inside the loss only
 weight_decay: 0.0
-compile: false           # torch.compile the whole update as one graph (~3x updates/s for 64x64 nets; ~30 s to compile)
+compile: false           # torch.compile the whole update as one graph (~5x updates/s for 64x64 nets; ~30 s to compile)

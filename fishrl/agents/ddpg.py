@@ -77,7 +77,7 @@ class AgentConfig:
     """Multiplies rewards inside the loss only (the logged reward is Eq 22 as is)."""
     weight_decay: float = 0.0
     compile: bool = False
-    """torch.compile the whole update into one graph (~3x updates/s for small nets, ~30 s to compile)."""
+    """torch.compile the whole update into one graph (~5x updates/s for 64 x 64 nets, ~30 s to compile)."""
 
     def __post_init__(self) -> None:
         if self.critic.input not in CRITIC_INPUTS:
