@@ -5,7 +5,7 @@ defaults:
   - fish: paper          # model parameters (Table 1 as printed)          -> fishrl/physics/params.py
   - sim: default         # time step, integrator, precision, backend     -> fishrl/physics/params.py
   - task: yaw            # yaw | waypoints | line                          -> fishrl/tasks/
-  - reward: paper        # Eq 22 weights: paper | paper_inputs             -> fishrl/reward.py
+  - reward: paper        # Eq 22 weights: paper | paper_inputs | no_alpha  -> fishrl/reward.py
   - obs: pixels          # pixels (image + vector) | state                 -> fishrl/envs/core.py
   - env: default         # fish per batched env, episode length            -> fishrl/envs/core.py
   - agent: ddpg          # networks and Table 1 hyper-parameters           -> fishrl/agents/ddpg.py

@@ -71,7 +71,11 @@ def collect(sweep_dir: str | Path) -> pd.DataFrame:
         }
         final = job / "final_metrics.json"
         if final.exists():
-            row.update({k: v for k, v in json.loads(final.read_text()).items() if isinstance(v, (int, float))})
+            for k, v in json.loads(final.read_text()).items():
+                if isinstance(v, dict):  # validation_best -> validation_best/mean_abs_error_deg, ...
+                    row.update({f"{k}/{kk}": vv for kk, vv in v.items() if isinstance(vv, (int, float))})
+                elif isinstance(v, (int, float)):
+                    row[k] = v
         row.update(_eval_summary(job))
         rows.append(row)
     if not rows:

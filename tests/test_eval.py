@@ -176,9 +176,12 @@ def test_report_cli(tmp_path):
     (tmp_path / "job0" / ".hydra").mkdir(parents=True)
     (tmp_path / "job0" / ".hydra" / "overrides.yaml").write_text("- seed=0\n")
     (tmp_path / "job0" / "status.json").write_text('{"status": "complete"}')
-    (tmp_path / "job0" / "final_metrics.json").write_text('{"frames": 10, "train/episode_reward": -1.5}')
+    (tmp_path / "job0" / "final_metrics.json").write_text(
+        '{"frames": 10, "train/episode_reward": -1.5, "validation_best": {"mean_abs_error_deg": 9.5, "frames": 8}}'
+    )
     out = _run([str(BIN / "fishrl-report"), str(tmp_path)], tmp_path)
     assert out.returncode == 0, out.stderr
     assert "1 jobs: 1 complete, 0 failed" in out.stdout
     summary = pd.read_csv(tmp_path / "report.csv")
     assert math.isclose(summary["train/episode_reward:mean"].iloc[0], -1.5)
+    assert math.isclose(summary["validation_best/mean_abs_error_deg:mean"].iloc[0], 9.5)  # nested dicts flattened
