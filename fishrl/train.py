@@ -355,7 +355,7 @@ def make_update(agent: DDPGAgent, reward_scale: float, compile: bool = False):
     return compiled_step
 
 
-def update(agent: DDPGAgent, step_fn, batch: TensorDict) -> tuple[float, float]:
+def update(step_fn, batch: TensorDict) -> tuple[float, float]:
     """One update (`make_update`), refusing non-finite losses -> (loss_actor, loss_critic)."""
     loss_actor, loss_critic = step_fn(batch).tolist()
     for name, value in (("critic", loss_critic), ("actor", loss_actor)):
@@ -521,7 +521,7 @@ def train(cfg: DictConfig, run_dir: str | Path | None = None) -> dict[str, Any]:
                     # and the sampler draws with replacement, so it is n independent batches, cheaper
                     batches = buffer.sample(n * agent_cfg.batch_size).reshape(n, agent_cfg.batch_size)
                     for i in range(n):
-                        la, lc = update(agent, step_fn, batches[i])
+                        la, lc = update(step_fn, batches[i])
                         pending.setdefault("loss/actor", []).append(la)
                         pending.setdefault("loss/critic", []).append(lc)
                         counters["updates"] += 1

@@ -111,11 +111,11 @@ def test_the_learner_refuses_nan_losses_and_says_where_from():
         ("next", "terminated"),
     )
     step = make_update(agent, 1.0)
-    update(agent, step, good.clone())  # a healthy batch passes
+    update(step, good.clone())  # a healthy batch passes
     bad = good.clone()
     bad["next", "reward"][0] = float("nan")
     with pytest.raises(FloatingPointError, match=r"loss/critic is nan.*all finite: False"):
-        update(agent, step, bad)
+        update(step, bad)
 
 
 def _debug_cmd(run_dir: Path, *extra: str) -> list[str]:
