@@ -262,6 +262,15 @@ def baseline_policy(**kwargs) -> Policy:
     return policy
 
 
+def actor_policy(actor) -> Policy:
+    """The actor module (TorchRL TensorDictModule) as a `Policy`, without writing into the caller's TensorDict."""
+
+    def policy(td: TensorDict) -> torch.Tensor:
+        return actor(td.clone(False))["action"]
+
+    return policy
+
+
 def policy_from_checkpoint(path) -> tuple[Policy, str]:
     """A deterministic policy from `policy.pt` (or a run directory), and the obs mode it needs."""
     from pathlib import Path
@@ -272,11 +281,7 @@ def policy_from_checkpoint(path) -> tuple[Policy, str]:
     if path.is_dir():
         path = path / "checkpoints" / "policy.pt"
     actor, spec, _ = load_policy(path)
-
-    def policy(td: TensorDict) -> torch.Tensor:
-        return actor(td.clone(False))["action"]
-
-    return policy, spec.obs_mode
+    return actor_policy(actor), spec.obs_mode
 
 
 def evaluate(

@@ -121,13 +121,10 @@ class ValidationConfig:
 
 def validate_policy(agent: DDPGAgent, cfg: DictConfig, val: ValidationConfig) -> dict[str, float]:
     """Run the validation grid with the actor (no exploration noise) -> `yaw_grid_summary`."""
-    from fishrl.evaluate import yaw_grid, yaw_grid_summary
-
-    def policy(td: TensorDict) -> torch.Tensor:
-        return agent.actor(td.clone(False))["action"]
+    from fishrl.evaluate import actor_policy, yaw_grid, yaw_grid_summary
 
     table, _ = yaw_grid(
-        policy,
+        actor_policy(agent.actor),
         obs_mode=agent.spec.obs_mode,
         fish=to_plain(cfg.fish),
         sim=to_plain(cfg.sim),

@@ -15,7 +15,7 @@ from omegaconf import open_dict
 from fishrl.agents import CheckpointError, load_policy
 from fishrl.agents.ddpg import AgentConfig, make_ddpg_agent
 from fishrl.config import build
-from fishrl.evaluate import yaw_grid, yaw_grid_summary
+from fishrl.evaluate import actor_policy, yaw_grid, yaw_grid_summary
 from fishrl.tracking import LoggerConfig
 from fishrl.train import (
     BufferConfig,
@@ -115,7 +115,7 @@ def test_validation_logs_eval_metrics_and_keeps_the_best_policy(tmp_path):
     assert validation_score(best) >= validation_score(first["validation_best"])
     actor, _, meta = load_policy(tmp_path / "checkpoints" / "policy_best.pt")
     assert meta["validation"] == best and meta["frames"] == best["frames"]
-    table, _ = yaw_grid(lambda td: actor(td.clone(False))["action"], duration_s=10.0, offset_deg=5.0)
+    table, _ = yaw_grid(actor_policy(actor), duration_s=10.0, offset_deg=5.0)
     again = yaw_grid_summary(table)
     assert again == pytest.approx({k: v for k, v in best.items() if k != "frames"}, nan_ok=True)
 
