@@ -75,3 +75,63 @@ def hydra_job(fn: Callable[[DictConfig, Path], Any]) -> Callable[[DictConfig], A
         return result
 
     return wrapper
+
+
+CARD = "card.json"
+
+
+def git_commit(path: Path | None = None) -> str | None:
+    """The commit of the code that ran (suffixed '+dirty' when the tree had changes); None outside git."""
+    import subprocess
+
+    where = str(path or Path(__file__).resolve().parent)
+    try:
+        head = subprocess.run(
+            ["git", "-C", where, "rev-parse", "HEAD"], capture_output=True, text=True, timeout=10, check=True
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "-C", where, "status", "--porcelain", "--untracked-files=no", "--", ":(top)fishrl", ":(top)conf"],
+            capture_output=True,
+            text=True,
+            timeout=10,
+        ).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return head + ("+dirty" if dirty else "")
+
+
+def hydra_choices() -> tuple[dict, list[str]]:
+    """(group -> chosen option, the command-line overrides) of the running Hydra job; empty outside one."""
+    try:
+        from hydra.core.hydra_config import HydraConfig
+
+        hc = HydraConfig.get()
+    except (ImportError, ValueError):
+        return {}, []
+    return dict(hc.runtime.choices), list(hc.overrides.task)
+
+
+def write_card(run_dir: Path, cfg: DictConfig, final: dict) -> dict:
+    """`card.json`: what a shipped run is (experiment, obs, reward, seed, frames, wall_s, commit,
+    overrides), so a figure drawn from it names where it came from."""
+    choices, overrides = hydra_choices()
+    card = {
+        "experiment": choices.get("experiment") or cfg.get("name"),
+        "name": cfg.get("name"),
+        "obs": cfg.obs.mode,
+        "reward": choices.get("reward"),
+        "reward_Q": list(cfg.reward.Q),
+        "terminate_on_target": bool(cfg.task.get("terminate_on_target", True)),
+        "seed": int(cfg.seed),
+        "frames": int(final.get("frames", 0)),
+        "updates": int(final.get("updates", 0)),
+        "episodes": int(final.get("episodes", 0)),
+        "wall_s": round(float(final.get("wall_s", 0.0)), 1),
+        "torch_threads": int(cfg.torch_threads),
+        "commit": git_commit(),
+        "overrides": overrides,
+        "validation_best": final.get("validation_best"),
+        "finished": time.strftime("%Y-%m-%d %H:%M:%S"),
+    }
+    (run_dir / CARD).write_text(json.dumps(card, indent=2, default=float) + "\n")
+    return card

@@ -41,7 +41,7 @@ from fishrl.config import build, to_plain
 from fishrl.envs.factory import make_env
 from fishrl.errors import ConfigError
 from fishrl.reward import TERMS
-from fishrl.runs import hydra_job
+from fishrl.runs import hydra_job, write_card
 from fishrl.schema import validate_train
 from fishrl.tracking import LoggerConfig, MetricsLog, make_torchrl_logger, plot_learning_curve
 
@@ -587,6 +587,7 @@ def train(cfg: DictConfig, run_dir: str | Path | None = None) -> dict[str, Any]:
     if best:
         final["validation_best"] = best
     (run_dir / "final_metrics.json").write_text(json.dumps(final, indent=2, default=float))
+    write_card(run_dir, cfg, final)
     if logger is not None and hasattr(logger, "experiment") and logger_cfg.backend == "wandb":
         logger.experiment.finish()
     return final
