@@ -7,7 +7,7 @@
 - textbook: `DDPGLoss` -> `.backward()` -> two `Adam.step()` -> `SoftUpdate.step()`, eager;
 - textbook, compiled: the same with loss + backward + Adam in `torch.compile` and the SoftUpdate
   compiled on its own (fishrl before the one-graph update: several graphs, default guards);
-- make_update, eager / compiled: `fishrl.train.make_update` (one graph, tensor-only guards);
+- make_update, eager / compiled: `fishrl.update.make_update` (one graph, tensor-only guards);
 - the replay draw: `buffer.sample()` per update vs one draw of 32 x 128 split into 32 batches.
 
 Ends with `variant=<name> ms_per_update=<x>` lines. One torch thread unless `--threads`.
@@ -22,9 +22,10 @@ from pathlib import Path
 import torch
 from hydra import compose, initialize_config_dir
 
-from fishrl.agents.ddpg import AgentConfig, make_ddpg_agent
-from fishrl.config import build
-from fishrl.train import BufferConfig, make_replay_buffer, make_train_env, make_update, transition_keys
+from fishrl.agents.ddpg import make_ddpg_agent
+from fishrl.collect import make_replay_buffer, make_train_env, transition_keys
+from fishrl.configs import typed
+from fishrl.update import make_update
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 
@@ -64,16 +65,16 @@ def main() -> None:
     torch.set_num_threads(args.threads)
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
         over = [f"experiment={args.experiment}", "logger=none", "buffer=memory", "buffer.size=5000", *args.overrides]
-        cfg = compose("train", overrides=over)
+        cfg = typed(compose("train", overrides=over), "train")
     env = make_train_env(cfg)
-    agent_cfg = build(AgentConfig, cfg.agent, "agent")
+    agent_cfg = cfg.agent
     batch_size = agent_cfg.batch_size
 
     def fresh():
         torch.manual_seed(0)
         return make_ddpg_agent(env, agent_cfg)
 
-    buffer = make_replay_buffer(build(BufferConfig, cfg.buffer, "buffer"), batch_size, Path("."))
+    buffer = make_replay_buffer(cfg.buffer, batch_size, Path("."))
     rollout = env.rollout(max(1, 1024 // env.batch_size.numel()), break_when_any_done=False)
     buffer.extend(rollout.reshape(-1).select(*transition_keys(fresh())))
     batch = buffer.sample()

@@ -3,6 +3,7 @@
 #   fishrl-eval policy=baseline eval=yaw_grid
 #   fishrl-eval -m policy=baseline eval=yaw_grid,yaw_manoeuvre,waypoints,line
 defaults:
+  - evaluate_schema   # the typed tree (fishrl/configs.py: EvalConfig)
   - _self_
   - eval: yaw_grid        # yaw_grid | yaw_manoeuvre | waypoints | line
   - fish: paper
@@ -12,7 +13,6 @@ defaults:
 policy: baseline          # 'baseline' or a policy.pt / training run directory
 label: null               # name in tables and figures (default: 'baseline' or the run's name)
 obs_mode: null            # pixels | state for the baseline (default: state); a checkpoint brings its own
-out_dir: ${hydra:runtime.output_dir}
 torch_threads: 1
 skip_completed: true   # a multirun job whose status.json says complete is not run again
 

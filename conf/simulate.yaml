@@ -1,6 +1,7 @@
 # fishrl-simulate: the fish model open loop.
 #   fishrl-simulate input=file input.path=U.csv duration=20 precision=float64 out=T.csv
 defaults:
+  - simulate_schema   # the typed tree (fishrl/configs.py: SimulateConfig)
   - fish: paper        # model parameters (Table 1 as printed)
   - sim: default       # time step, integrator, backend
   - input: step        # open-loop input: step | square | sine | file
@@ -9,7 +10,7 @@ defaults:
 duration: 20.0         # simulated time (s)
 precision: float32     # float32 | float64
 pose: [0.0, 0.0, 0.0]  # initial x (cm), y (cm), theta (rad); the fish starts at rest
-out: ${hydra:runtime.output_dir}/trajectory.csv  # CSV path; its PNG is written beside it
+out: null             # CSV path (null: <run folder>/trajectory.csv); its PNG is written beside it
 plot: true
 render: false          # true: also an animation (GIF) of path | observation and a contact sheet
 torch_threads: 1

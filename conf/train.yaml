@@ -1,6 +1,7 @@
 # fishrl-train: DDPG on the batched fish env. The defaults list is the table of contents.
 #   fishrl-train experiment=debug | fast_yaw | fast_yaw_hold | paper_yaw
 defaults:
+  - train_schema   # the typed tree (fishrl/configs.py: TrainConfig): wrong keys and types stop here
   - _self_
   - fish: paper          # model parameters (Table 1 as printed)          -> fishrl/physics/params.py
   - sim: default         # time step, integrator, precision, backend     -> fishrl/physics/params.py
@@ -21,7 +22,6 @@ torch_threads: 1       # on 2-core machines one thread per process is often seve
 skip_completed: true   # a multirun job whose status.json says complete is not run again
 progress_bar: true
 resume: null           # auto (latest good checkpoint in run_dir) | a run directory | a training_state.pt
-run_dir: ${hydra:runtime.output_dir}
 checkpoint:
   interval_frames: 10000   # policy.pt + training_state.pt every this many env frames (and at the end)
 validation:               # a deterministic yaw grid with the current actor -> eval/* metrics + policy_best.pt

@@ -18,9 +18,12 @@ import numpy as np
 import pandas as pd
 import torch
 from tensordict import TensorDict
+from torchrl.envs.utils import step_mdp
 
-from fishrl.envs.factory import make_core
+from fishrl.agents.checkpoint import check_policy_fits
+from fishrl.configs import STATE_EXTRA_FIELDS, VECTOR_FIELDS, StrokeControllerConfig, TrainConfig
 from fishrl.errors import ConfigError
+from fishrl.tasks import task_config
 
 Policy = Callable[[TensorDict], torch.Tensor]
 
@@ -42,42 +45,41 @@ class Rollout:
         return pd.concat(parts, ignore_index=True)
 
 
-def run_policy(core, policy: Policy, n_steps: int, set_targets=None) -> Rollout:
-    """Roll `policy` for `n_steps` action steps on `core` (no auto-reset: episodes run to the end).
+def run_policy(env, policy: Policy, n_steps: int) -> Rollout:
+    """Roll `policy` for `n_steps` action steps on `env`, the TorchRL env training collects from
+    (without its training transforms; no auto-reset: episodes run to their end).
 
-    `set_targets(core) -> observation` may retarget the fish after the reset. Row k holds the state
-    at t_k, the input applied from t_k on (as in `fishrl-simulate`'s CSV; the last row repeats the
-    last input) and the reward received on arriving at t_k.
+    Row k holds the state at t_k, the input applied from t_k on (as in `fishrl-simulate`'s CSV; the
+    last row repeats the last input) and the reward received on arriving at t_k.
     """
-    out = core.reset()
-    if set_targets is not None:
-        out = set_targets(core)
+    td = env.reset()
     if hasattr(policy, "reset"):
         policy.reset()
     keys = ["x", "y", "theta", "theta_error", "theta_target"]
-    keys += [k for k in ("cte", "waypoint", "waypoints_reached") if k in out["info"]]
+    keys += [k for k in ("cte", "waypoint", "waypoints_reached") if ("info", k) in td.keys(True)]
     frames: dict[str, list] = {k: [] for k in [*keys, "psi1", "psi2", "reward"]}
     actions = []
+    psi1, psi2 = ((VECTOR_FIELDS + STATE_EXTRA_FIELDS).index(k) for k in ("psi1", "psi2"))  # in `state`
 
-    def record(out: dict, reward: np.ndarray) -> None:
+    def record(td: TensorDict, reward: np.ndarray) -> None:
         for k in keys:
-            frames[k].append(out["info"][k].double().numpy())
-        frames["psi1"].append(core.out.psi1.double().numpy())
-        frames["psi2"].append(core.out.psi2.double().numpy())
+            frames[k].append(td["info", k].double().numpy())
+        frames["psi1"].append(td["state"][:, psi1].double().numpy())
+        frames["psi2"].append(td["state"][:, psi2].double().numpy())
         frames["reward"].append(reward)
 
-    record(out, np.zeros(core.batch_size))
+    record(td, np.zeros(env.batch_size.numel()))
     for _ in range(n_steps):
-        obs = TensorDict({k: v for k, v in out.items() if k != "info"}, batch_size=[core.batch_size])
         with torch.no_grad():
-            action = policy(obs)
+            action = policy(td)
         actions.append(action.double().numpy())
-        out = core.step(action)
-        record(out, out["reward"].double().numpy())
-    u = np.stack(actions + actions[-1:]) if actions else np.zeros((1, core.batch_size, 2))
+        td = env.step(td.set("action", action))
+        record(td["next"], td["next", "reward"].squeeze(-1).double().numpy())
+        td = step_mdp(td)
+    u = np.stack(actions + actions[-1:]) if actions else np.zeros((1, env.batch_size.numel(), 2))
     frames = {k: np.stack(v) for k, v in frames.items()}
     frames.update(u1=u[..., 0], u2=u[..., 1])
-    return Rollout(np.arange(n_steps + 1) * core.sim.sim.t_a, frames)
+    return Rollout(np.arange(n_steps + 1) * env.t_a, frames)
 
 
 def settling_metrics(t: np.ndarray, err_deg: np.ndarray, threshold_deg: float = 10.0) -> dict:
@@ -110,10 +112,14 @@ def grid_targets_deg(step: float = 10.0, offset: float = 0.0) -> np.ndarray:
     return np.sort(180.0 - np.mod(180.0 - grid, 360.0))
 
 
-def _suite_rollout(policy: Policy, obs_mode: str, fish, sim, task: dict, n: int, duration_s: float, set_targets=None):
-    """Build an `n`-fish core for `task` and roll `policy` for `duration_s`: (rollout, core)."""
-    core = make_core(fish=fish, sim=sim, obs={"mode": obs_mode}, task=task, env={"num_envs": n, "t_total": duration_s})
-    return run_policy(core, policy, int(round(duration_s / core.sim.sim.t_a)), set_targets), core
+def _suite_rollout(policy: Policy, obs_mode: str, fish, sim, task: dict, n: int, duration_s: float) -> Rollout:
+    """An `n`-fish env for `task`, the policy checked against its specs, rolled for `duration_s`."""
+    from fishrl.envs.factory import make_env
+
+    env = make_env(fish=fish, sim=sim, obs={"mode": obs_mode}, task=task, env={"num_envs": n, "t_total": duration_s})
+    if getattr(policy, "spec", None) is not None:
+        check_policy_fits(policy.spec, env, getattr(policy, "path", ""))
+    return run_policy(env, policy, int(round(duration_s / env.t_a)))
 
 
 def _yaw_task(threshold_deg: float, **extra) -> dict:
@@ -142,20 +148,8 @@ def yaw_grid(
     `offset_deg` shifts the grid (training's validation uses 5 deg, between the test targets).
     """
     targets = grid_targets_deg(step_deg, offset_deg)
-
-    def set_targets(c):
-        return c.set_heading_targets(torch.deg2rad(torch.tensor(targets, dtype=torch.float64)))
-
-    roll, _ = _suite_rollout(
-        policy,
-        obs_mode,
-        fish,
-        sim,
-        _yaw_task(threshold_deg, init_theta_deg=[0.0]),
-        len(targets),
-        duration_s,
-        set_targets,
-    )
+    task = _yaw_task(threshold_deg, init_theta_deg=[0.0], targets_deg=[float(t) for t in targets])
+    roll = _suite_rollout(policy, obs_mode, fish, sim, task, len(targets), duration_s)
     err = np.degrees(roll.frames["theta_error"])
     rows = [
         {
@@ -180,7 +174,7 @@ def yaw_manoeuvre(
 ) -> tuple[pd.DataFrame, Rollout]:
     """Fig 7: one fish from (0, 0, start_deg) to target_deg."""
     task = _yaw_task(threshold_deg, init_theta_deg=[start_deg], target_deg=target_deg)
-    roll, _ = _suite_rollout(policy, obs_mode, fish, sim, task, 1, duration_s)
+    roll = _suite_rollout(policy, obs_mode, fish, sim, task, 1, duration_s)
     err = np.degrees(roll.frames["theta_error"][:, 0])
     row = {"start_deg": start_deg, "target_deg": target_deg, **settling_metrics(roll.t, err, threshold_deg)}
     return pd.DataFrame([row]), roll
@@ -190,9 +184,10 @@ def waypoints(
     policy: Policy, obs_mode: str = "state", fish=None, sim=None, duration_s: float = 600.0, task: dict | None = None
 ) -> tuple[pd.DataFrame, Rollout]:
     """Fig 10A: time to each waypoint (visited cyclically) from the origin."""
-    roll, core = _suite_rollout(policy, obs_mode, fish, sim, {"name": "waypoints", **(task or {})}, 1, duration_s)
+    task_cfg = task_config({"name": "waypoints", **(task or {})})
+    roll = _suite_rollout(policy, obs_mode, fish, sim, task_cfg, 1, duration_s)
     reached = roll.frames["waypoints_reached"][:, 0]
-    points = core.task.points.numpy()
+    points = np.asarray(task_cfg.waypoints, dtype=float)
     rows = []
     for k in range(int(reached.max())):
         w = k % len(points)
@@ -212,11 +207,9 @@ def line(
     policy: Policy, obs_mode: str = "state", fish=None, sim=None, duration_s: float = 300.0, task: dict | None = None
 ) -> tuple[pd.DataFrame, Rollout]:
     """Fig 10B: several initial poses; final and mean |CTE| (the mean over the second half)."""
-    from fishrl.tasks.line import LineConfig
-
-    task_cfg = {"name": "line", **(task or {})}
-    poses = task_cfg.get("init_poses", LineConfig().init_poses)
-    roll, _ = _suite_rollout(policy, obs_mode, fish, sim, task_cfg, len(poses), duration_s)
+    task_cfg = task_config({"name": "line", **(task or {})})
+    poses = task_cfg.init_poses
+    roll = _suite_rollout(policy, obs_mode, fish, sim, task_cfg, len(poses), duration_s)
     cte = roll.frames["cte"]
     half = len(roll.t) // 2
     rows = [
@@ -250,10 +243,39 @@ def yaw_grid_summary(table: pd.DataFrame) -> dict[str, float]:
     }
 
 
-def baseline_policy(**kwargs) -> Policy:
+def validate_policy(actor, obs_mode: str, cfg: TrainConfig) -> dict[str, float]:
+    """Training's validation: the yaw grid with the actor (no exploration noise) -> `yaw_grid_summary`."""
+    val = cfg.validation
+    table, _ = yaw_grid(
+        actor_policy(actor),
+        obs_mode=obs_mode,
+        fish=cfg.fish,
+        sim=cfg.sim,
+        duration_s=val.duration_s,
+        step_deg=val.step_deg,
+        threshold_deg=cfg.task.threshold_deg,
+        offset_deg=val.offset_deg,
+    )
+    return yaw_grid_summary(table)
+
+
+def validation_score(summary: dict[str, float]) -> float:
+    """Higher is better: minus abs(theta_e) averaged over the grid's targets and time.
+
+    One number for reaching and holding. Counting targets settled would not do: a fish that just
+    keeps turning crosses every target's band within 60 s, and its mean steady-state error
+    averages out near 0; its average abs(theta_e) (~90 deg) gives it away.
+    """
+    return -summary["mean_abs_error_deg"]
+
+
+def baseline_policy(cfg: StrokeControllerConfig | None = None, **kwargs) -> Policy:
+    """The classical heading controller as a `Policy` (gains from `cfg`, or keyword arguments)."""
+    import dataclasses
+
     from fishrl.controllers import StrokeHeadingController
 
-    controller = StrokeHeadingController(**kwargs)
+    controller = StrokeHeadingController(**{**(dataclasses.asdict(cfg) if cfg else {}), **kwargs})
 
     def policy(td: TensorDict) -> torch.Tensor:
         return controller(td["observation"])
@@ -265,14 +287,17 @@ def baseline_policy(**kwargs) -> Policy:
 def actor_policy(actor) -> Policy:
     """The actor module (TorchRL TensorDictModule) as a `Policy`, without writing into the caller's TensorDict."""
 
+    device = next(actor.parameters()).device  # the env's tensors are on the CPU
+
     def policy(td: TensorDict) -> torch.Tensor:
-        return actor(td.clone(False))["action"]
+        return actor(td.clone(False).to(device))["action"].cpu()
 
     return policy
 
 
 def policy_from_checkpoint(path) -> tuple[Policy, str]:
-    """A deterministic policy from `policy.pt` (or a run directory), and the obs mode it needs."""
+    """A deterministic policy from `policy.pt` (or a run directory), loaded once, and the obs mode it
+    needs; the policy carries its `spec`, which every suite checks against its env's specs."""
     from pathlib import Path
 
     from fishrl.agents.checkpoint import load_policy
@@ -281,7 +306,9 @@ def policy_from_checkpoint(path) -> tuple[Policy, str]:
     if path.is_dir():
         path = path / "checkpoints" / "policy.pt"
     actor, spec, _ = load_policy(path)
-    return actor_policy(actor), spec.obs_mode
+    policy = actor_policy(actor)
+    policy.spec, policy.path = spec, path
+    return policy, spec.obs_mode
 
 
 def evaluate(

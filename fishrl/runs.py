@@ -11,6 +11,7 @@ from __future__ import annotations
 import functools
 import json
 import logging
+import signal
 import time
 import traceback
 from collections.abc import Callable
@@ -77,6 +78,30 @@ def hydra_job(fn: Callable[[DictConfig, Path], Any]) -> Callable[[DictConfig], A
     return wrapper
 
 
+class StopOnSignal:
+    """SIGTERM/SIGINT: finish the current iteration, checkpoint, and exit cleanly."""
+
+    def __init__(self) -> None:
+        self.requested = False
+        self._old = {}
+
+    def __enter__(self):
+        for sig in (signal.SIGTERM, signal.SIGINT):
+            try:
+                self._old[sig] = signal.signal(sig, self._handler)
+            except ValueError:  # not the main thread
+                pass
+        return self
+
+    def _handler(self, signum, frame):
+        self.requested = True
+        log.warning("received signal %s: checkpointing and stopping after this iteration", signum)
+
+    def __exit__(self, *exc):
+        for sig, old in self._old.items():
+            signal.signal(sig, old)
+
+
 CARD = "card.json"
 
 
@@ -111,17 +136,17 @@ def hydra_choices() -> tuple[dict, list[str]]:
     return dict(hc.runtime.choices), list(hc.overrides.task)
 
 
-def write_card(run_dir: Path, cfg: DictConfig, final: dict) -> dict:
+def write_card(run_dir: Path, cfg, final: dict) -> dict:
     """`card.json`: what a shipped run is (experiment, obs, reward, seed, frames, wall_s, commit,
-    overrides), so a figure drawn from it names where it came from."""
+    overrides), so a figure drawn from it names where it came from. `cfg` is a `TrainConfig`."""
     choices, overrides = hydra_choices()
     card = {
-        "experiment": choices.get("experiment") or cfg.get("name"),
-        "name": cfg.get("name"),
+        "experiment": choices.get("experiment") or cfg.name,
+        "name": cfg.name,
         "obs": cfg.obs.mode,
         "reward": choices.get("reward"),
         "reward_Q": list(cfg.reward.Q),
-        "terminate_on_target": bool(cfg.task.get("terminate_on_target", True)),
+        "terminate_on_target": bool(cfg.task.terminate_on_target),
         "seed": int(cfg.seed),
         "frames": int(final.get("frames", 0)),
         "updates": int(final.get("updates", 0)),

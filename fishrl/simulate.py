@@ -12,14 +12,14 @@ import math
 from pathlib import Path
 from typing import Any
 
-import hydra
 import pandas as pd
 import torch
 from hydra.utils import instantiate
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 
+from fishrl.configs import FishParams, SimConfig, SimulateConfig, typed
 from fishrl.errors import ConfigError, PhysicsError
-from fishrl.physics import FishParams, FishSimulator, SimConfig
+from fishrl.physics import FishSimulator
 from fishrl.physics.dynamics import outputs
 from fishrl.physics.muscle import inputs_from_voltages, muscle_voltages
 from fishrl.physics.params import ParamView
@@ -103,21 +103,20 @@ def simulate(
     return table
 
 
-def run(cfg: DictConfig) -> pd.DataFrame:
+def run(cfg: SimulateConfig | DictConfig, run_dir: str | Path | None = None) -> pd.DataFrame:
     """Build the parts from a composed config and simulate (the CLI body, importable)."""
-    fish = FishParams.from_config(OmegaConf.to_container(cfg.fish, resolve=True))
-    sim = SimConfig.from_config(OmegaConf.to_container(cfg.sim, resolve=True), precision=cfg.precision)
+    cfg = cfg if isinstance(cfg, SimulateConfig) else typed(cfg, "simulate")
+    sim = cfg.sim.replace(precision=cfg.precision)
     signal = instantiate(cfg.input)
-    pose = tuple(float(v) for v in cfg.pose)
-    if len(pose) != 3:
-        raise ConfigError(f"pose = {list(pose)} must be [x (cm), y (cm), theta (rad)].")
-    torch.set_num_threads(int(cfg.torch_threads))
-    return simulate(fish, sim, signal, float(cfg.duration), pose, cfg.out, bool(cfg.plot), bool(cfg.render))
+    out = cfg.out or str(Path(run_dir or ".") / "trajectory.csv")
+    torch.set_num_threads(cfg.torch_threads)
+    return simulate(cfg.fish, sim, signal, cfg.duration, tuple(cfg.pose), out, cfg.plot, cfg.render)
 
 
-@hydra.main(version_base="1.3", config_path="conf", config_name="simulate")
-def main(cfg: DictConfig) -> None:
-    table = run(cfg)
+def simulate_job(cfg: DictConfig) -> None:
+    from hydra.core.hydra_config import HydraConfig
+
+    table = run(cfg, HydraConfig.get().runtime.output_dir)
     last = table.iloc[-1]
     log.info(
         "t = %.2f s: x = %.3f cm, y = %.3f cm, theta = %.2f deg, psi2 = %.2f deg",
@@ -127,7 +126,3 @@ def main(cfg: DictConfig) -> None:
         math.degrees(last.theta),
         math.degrees(last.psi2),
     )
-
-
-if __name__ == "__main__":
-    main()

@@ -4,29 +4,11 @@ pandas `metrics.csv` in every run directory (the learning curve and the resume c
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
 
-from fishrl.errors import ConfigError
-
-BACKENDS = ("csv", "tensorboard", "mlflow", "wandb", "none")
-
-
-@dataclass
-class LoggerConfig:
-    backend: str = "csv"
-    project: str = "fishrl"
-    interval_frames: int = 1000
-    """Log (and draw the learning curve) every this many env frames."""
-    mlflow_uri: str | None = None
-    """MLflow tracking URI; default: a SQLite store in the run directory."""
-    wandb_mode: str = "offline"
-
-    def __post_init__(self) -> None:
-        if self.backend not in BACKENDS:
-            raise ConfigError(f"logger.backend = {self.backend!r} is unknown; choose one of {BACKENDS}.")
+from fishrl.configs import LoggerConfig
 
 
 def make_torchrl_logger(cfg: LoggerConfig, run_dir: Path, exp_name: str):
@@ -53,6 +35,17 @@ def make_torchrl_logger(cfg: LoggerConfig, run_dir: Path, exp_name: str):
         experiment_name=exp_name,
         wandb_kwargs={"project": cfg.project, "mode": cfg.wandb_mode},
     )
+
+
+def make_tracker(cfg: LoggerConfig, run_dir: Path, exp_name: str, hparams: dict):
+    """The TorchRL logger of `cfg` with the run's config recorded as its hyper-parameters."""
+    logger = make_torchrl_logger(cfg, run_dir, exp_name)
+    if logger is not None and hasattr(logger, "log_hparams"):
+        try:
+            logger.log_hparams(hparams)
+        except Exception:  # noqa: BLE001 - hparams are a convenience
+            pass
+    return logger
 
 
 class MetricsLog:

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import torch
 
+from fishrl.configs import from_mapping
 from fishrl.errors import ConfigError, PhysicsError
 from fishrl.inputs import SquareInput, StepInput
 from fishrl.physics import FishParams, FishSimulator, SimConfig, rest_state, stack_params
@@ -230,15 +231,15 @@ def test_no_nan_over_a_300s_episode_of_random_actions():
 @pytest.mark.parametrize(
     ("build", "words"),
     [
-        (lambda: FishParams.from_config({"M_f": 0}), ["fish.M_f", "must be > 0"]),
-        (lambda: FishParams.from_config({"J_z": -1.0}), ["fish.J_z", "must be > 0"]),
-        (lambda: FishParams.from_config({"Mf": 10.0}), ["unknown key 'fish.Mf'", "Did you mean 'M_f'"]),
-        (lambda: FishParams.from_config({"K_D": "big"}), ["fish.K_D", "must be a number"]),
-        (lambda: FishParams.from_config({"psi_dot_eps": 0.0}), ["fish.psi_dot_eps", "must be > 0"]),
+        (lambda: from_mapping(FishParams, {"M_f": 0}, "fish"), ["fish.M_f", "must be > 0"]),
+        (lambda: from_mapping(FishParams, {"J_z": -1.0}, "fish"), ["fish.J_z", "must be > 0"]),
+        (lambda: from_mapping(FishParams, {"Mf": 10.0}, "fish"), ["unknown key 'fish.Mf'", "Did you mean 'M_f'"]),
+        (lambda: from_mapping(FishParams, {"K_D": "big"}, "fish"), ["fish.K_D", "must be a number"]),
+        (lambda: from_mapping(FishParams, {"psi_dot_eps": 0.0}, "fish"), ["fish.psi_dot_eps", "must be > 0"]),
         (lambda: SimConfig(t_s=0.0), ["sim.t_s", "positive"]),
         (lambda: SimConfig(t_s=-0.01), ["sim.t_s", "positive"]),
         (lambda: SimConfig(t_s=0.03), ["does not divide", "sim.t_a = 0.5"]),
-        (lambda: SimConfig.from_config({"dt": 0.01}), ["unknown key 'sim.dt'"]),
+        (lambda: from_mapping(SimConfig, {"dt": 0.01}, "sim"), ["unknown key 'sim.dt'"]),
         (lambda: SimConfig(integrator="rk45"), ["sim.integrator", "rk4", "euler"]),
         (lambda: SimConfig(precision="float16"), ["precision", "float32"]),
     ],

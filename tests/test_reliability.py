@@ -16,11 +16,14 @@ from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
 
 from fishrl.agents import CheckpointError, load_policy
-from fishrl.agents.ddpg import AgentConfig, make_ddpg_agent
-from fishrl.config import build
+from fishrl.agents.ddpg import make_ddpg_agent
+from fishrl.cli import check_before_run, load_config
+from fishrl.collect import make_train_env
+from fishrl.configs import typed
 from fishrl.errors import ConfigError
 from fishrl.eval_cli import run_eval
-from fishrl.train import make_train_env, make_update, train, update
+from fishrl.train import train
+from fishrl.update import make_update, update
 
 ROOT = Path(__file__).resolve().parents[1]
 CONF = ROOT / "conf"
@@ -52,7 +55,7 @@ BAD_TRAIN = [
     ("+agent.lr=0.1", ["unknown key 'agent.lr'", "lr_actor"]),
     ("agent.batch_size=abc", ["agent.batch_size = 'abc'", "must be an integer"]),
     ("agent.gamma=1.5", ["agent.gamma = 1.5", "(0, 1]"]),
-    ("agent.actor.hidden=[300,abc]", ["agent.actor.hidden", "a list of an integer"]),
+    ("agent.actor.hidden=[300,abc]", ["agent.actor.hidden[1] = 'abc'", "must be an integer"]),
     ("agent.critic.input=pixels", ["agent.critic.input = 'pixels'", "state"]),
     ("collector.frames_per_batch=7", ["collector.frames_per_batch = 7 is not a multiple of env.num_envs = 2"]),
     ("buffer.storage=disk", ["buffer.storage = 'disk'", "memmap"]),
@@ -75,30 +78,53 @@ BAD_EVAL = [
 ]
 
 
+def _refused_before_the_run_folder(capsys, app: str, args: list[str], run_dir: Path, words: list[str]) -> None:
+    """The command line is refused with exit code 2 and one message naming the key, and Hydra
+    never gets to make the run folder."""
+    with pytest.raises(SystemExit) as info:
+        check_before_run(app, [*args, f"hydra.run.dir={run_dir}"])
+    message = capsys.readouterr().err
+    assert info.value.code == 2, message
+    for w in words:
+        assert w in message, message
+    assert not run_dir.exists()
+
+
 @pytest.mark.parametrize(("override", "words"), BAD_TRAIN, ids=[o for o, _ in BAD_TRAIN])
-def test_bad_train_inputs_fail_before_any_work(tmp_path, override, words):
-    cfg = compose_cfg("train", "experiment=debug", override)
+def test_bad_train_inputs_fail_before_any_work(tmp_path, capsys, override, words):
     with pytest.raises(ConfigError) as info:
-        train(cfg, tmp_path)
+        load_config("train", ["experiment=debug", override])
     for w in words:
         assert w in str(info.value), str(info.value)
-    assert not (tmp_path / "config.yaml").exists() and not (tmp_path / "metrics.csv").exists()
+    _refused_before_the_run_folder(capsys, "train", ["experiment=debug", override], tmp_path / "run", words)
 
 
 @pytest.mark.parametrize(("override", "words"), BAD_EVAL, ids=[o for o, _ in BAD_EVAL])
-def test_bad_eval_inputs_fail_before_any_work(tmp_path, override, words):
-    cfg = compose_cfg("evaluate", "policy=baseline", override)
+def test_bad_eval_inputs_fail_before_any_work(tmp_path, capsys, override, words):
     with pytest.raises(ConfigError) as info:
-        run_eval(cfg, tmp_path)
+        load_config("evaluate", ["policy=baseline", override])
     for w in words:
         assert w in str(info.value), str(info.value)
-    assert not list(tmp_path.glob("*.csv"))
+    _refused_before_the_run_folder(capsys, "evaluate", ["policy=baseline", override], tmp_path / "run", words)
+
+
+def test_the_real_command_exits_2_on_bad_input_and_makes_no_folder(tmp_path):
+    run_dir = tmp_path / "run"
+    result = subprocess.run(
+        [str(BIN / "fishrl-train"), "experiment=debug", "agent.lr_actr=0.1", f"hydra.run.dir={run_dir}"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert result.returncode == 2, result.stderr
+    assert "unknown key 'agent.lr_actr'. Did you mean 'lr_actor'?" in result.stderr
+    assert not run_dir.exists()
 
 
 def test_the_learner_refuses_nan_losses_and_says_where_from():
-    cfg = compose_cfg("train", "experiment=debug", "obs=state")
+    cfg = typed(compose_cfg("train", "experiment=debug", "obs=state"), "train")
     env = make_train_env(cfg)
-    agent = make_ddpg_agent(env, build(AgentConfig, cfg.agent, "agent"))
+    agent = make_ddpg_agent(env, cfg.agent)
     td = env.rollout(4, break_when_any_done=False).reshape(-1)
     good = td.select(
         "observation",

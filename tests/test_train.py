@@ -13,33 +13,23 @@ from hydra.core.global_hydra import GlobalHydra
 from omegaconf import open_dict
 
 from fishrl.agents import CheckpointError, load_policy
-from fishrl.agents.ddpg import AgentConfig, make_ddpg_agent
-from fishrl.config import build
-from fishrl.evaluate import actor_policy, yaw_grid, yaw_grid_summary
-from fishrl.tracking import LoggerConfig
-from fishrl.train import (
-    BufferConfig,
-    CollectorConfig,
-    make_train_env,
-    make_update,
-    train,
-    transition_keys,
-    validation_score,
-)
+from fishrl.agents.ddpg import make_ddpg_agent
+from fishrl.collect import make_train_env, transition_keys
+from fishrl.configs import TrainConfig, typed
+from fishrl.evaluate import actor_policy, validation_score, yaw_grid, yaw_grid_summary
+from fishrl.train import train
+from fishrl.update import make_update
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 GROUPS = ["fish", "sim", "task", "reward", "obs", "env", "agent", "collector", "buffer", "logger"]
 EXPERIMENTS = sorted(p.stem for p in (CONF / "experiment").glob("*.yaml"))
 
 
-def train_cfg(*overrides: str, run_dir: Path | None = None):
+def train_cfg(*overrides: str):
+    """conf/train.yaml composed with `overrides` (a DictConfig, as Hydra hands it to the job)."""
     GlobalHydra.instance().clear()
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        cfg = compose("train", overrides=list(overrides))
-    if run_dir is not None:
-        with open_dict(cfg):
-            cfg.run_dir = str(run_dir)
-    return cfg
+        return compose("train", overrides=list(overrides))
 
 
 def options(group: str) -> list[str]:
@@ -47,11 +37,10 @@ def options(group: str) -> list[str]:
 
 
 def instantiate_parts(cfg) -> None:
+    cfg = typed(cfg, "train")
+    assert isinstance(cfg, TrainConfig)
     env = make_train_env(cfg)
-    agent = make_ddpg_agent(env, build(AgentConfig, cfg.agent, "agent"))
-    build(CollectorConfig, cfg.collector, "collector")
-    build(BufferConfig, cfg.buffer, "buffer")
-    build(LoggerConfig, cfg.logger, "logger")
+    agent = make_ddpg_agent(env, cfg.agent)
     td = env.reset()
     assert agent.actor(td)["action"].shape == (env.batch_size[0], 2)
 
@@ -96,7 +85,7 @@ def test_debug_run_writes_its_artefacts(tmp_path):
     # the policy loads without Hydra and acts within the bounds
     actor, spec, meta = load_policy(tmp_path / "checkpoints" / "policy.pt")
     assert spec.obs_mode == "pixels" and meta["frames"] == 96
-    env = make_train_env(train_cfg("experiment=debug"))
+    env = make_train_env(typed(train_cfg("experiment=debug"), "train"))
     action = actor(env.reset())["action"]
     assert action.shape == (2, 2) and action.abs().max() <= 25.0
 
@@ -176,9 +165,9 @@ def test_update_moves_everything_as_the_textbook_step_eager_and_compiled():
     tensor-only guards) must move networks, targets and Adam state as DDPGLoss -> backward ->
     Adam.step -> SoftUpdate.step does; a second compiled agent in the same process (another reward
     scale) must get its own graph, not the first one's constants."""
-    cfg = train_cfg("experiment=fast_yaw", "env.num_envs=2")
+    cfg = typed(train_cfg("experiment=fast_yaw", "env.num_envs=2"), "train")
     env = make_train_env(cfg)
-    agent_cfg = build(AgentConfig, cfg.agent, "agent")
+    agent_cfg = cfg.agent
 
     def fresh_agent():
         torch.manual_seed(0)
@@ -226,3 +215,21 @@ def test_update_moves_everything_as_the_textbook_step_eager_and_compiled():
             torch.testing.assert_close(losses, ref_losses, rtol=1e-4, atol=1e-6)
             assert moved_alike(agent, ref) < 1e-5, (scale, compile)
         assert moved_alike(agent, fresh_agent()) > 1e-4  # it did move
+
+
+@pytest.mark.parametrize("device", ["cpu", "auto"])
+def test_device_cpu_and_auto_train_a_debug_run(tmp_path, device):
+    final = train(train_cfg("experiment=debug", "collector.total_frames=32", f"device={device}"), tmp_path)
+    assert final["frames"] == 32 and final["updates"] > 0
+    actor, _, _ = load_policy(tmp_path / "checkpoints" / "policy.pt")  # loads on the CPU wherever it trained
+    assert next(actor.parameters()).device.type == "cpu"
+
+
+def test_device_cuda_without_a_gpu_and_unknown_devices_are_refused(tmp_path):
+    from fishrl.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="device = 'tpu' is unknown"):
+        train(train_cfg("experiment=debug", "device=tpu"), tmp_path)
+    if not torch.cuda.is_available():
+        with pytest.raises(ConfigError, match="torch sees no CUDA GPU here; use device=cpu or device=auto"):
+            train(train_cfg("experiment=debug", "device=cuda"), tmp_path / "cuda")

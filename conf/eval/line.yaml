@@ -1,4 +1,7 @@
 # Fig 10B: the yaw policy following the line g1 x + g2 y + g3 = 0 from several initial poses.
+defaults:
+  - /schema/eval@_here_: line   # fishrl/configs.py
+  - _self_
 suite: line
 duration_s: 300.0
 task:

@@ -1,4 +1,7 @@
 # Figs 8-9: from theta = 0 to every target in (-180, 180] deg at 10 deg steps, 60 s each, one batch.
+defaults:
+  - /schema/eval@_here_: yaw_grid   # fishrl/configs.py
+  - _self_
 suite: yaw_grid
 duration_s: 60.0
 step_deg: 10.0

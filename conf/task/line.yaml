@@ -1,4 +1,7 @@
 # Line following (Section 6.2, Fig 10B, Eq 23): theta* = atan2(-g1, g2) - 2 deg * clip(CTE, -10, 10).
+defaults:
+  - /schema/task@_here_: line   # fishrl/configs.py
+  - _self_
 name: line
 g: [0.0, 1.0, 0.0]            # g1 x + g2 y + g3 = 0 (the x axis)
 gain_deg_per_cm: 2.0

@@ -1,4 +1,7 @@
 # Waypoint following (Section 6.2, Fig 10A): a square about the origin, 32 cm sides (> 2 BL).
+defaults:
+  - /schema/task@_here_: waypoints   # fishrl/configs.py
+  - _self_
 name: waypoints
 waypoints: [[16.0, 16.0], [-16.0, 16.0], [-16.0, -16.0], [16.0, -16.0]]   # cm, in order
 radius: 1.0                   # reached within 1 cm

@@ -1,5 +1,8 @@
 # Yaw control (Section 6.1). Training: theta* = 0 from theta(0) ~ U[-180, 180] deg; the episode
 # ends when |theta_e| <= 10 deg or v_total >= v* (the paper's terminalCondition).
+defaults:
+  - /schema/task@_here_: yaw   # fishrl/configs.py
+  - _self_
 name: yaw
 target_deg: 0.0
 init_theta_deg: null          # list of start headings (deg) cycled over the batch; null: uniform

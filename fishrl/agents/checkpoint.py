@@ -75,8 +75,12 @@ def load_policy(path: str | Path) -> tuple[TensorDictModule, PolicySpec, dict]:
     return actor, spec, data.get("meta", {})
 
 
-def check_policy_fits(spec: PolicySpec, vector_dim: int, image_size: int | None, path: str | Path = "") -> None:
-    """Refuse a policy trained for another observation (obs mode, image size, vector length)."""
+def check_policy_fits(spec: PolicySpec, env, path: str | Path = "") -> None:
+    """Refuse a policy trained for another observation than `env` gives (obs mode, image size,
+    vector length), read from the env's observation spec."""
+    obs = env.observation_spec
+    vector_dim = obs["observation"].shape[-1]
+    image_size = obs["pixels"].shape[-1] if "pixels" in obs.keys() else None
     if spec.vector_dim != vector_dim or spec.image_size != image_size:
         raise CheckpointError(
             f"policy {path} was trained with obs={spec.obs_mode} (vector {spec.vector_dim}, image "

@@ -10,7 +10,7 @@ the image encodes (Eqs 19-21), and skipping a second CNN halves the cost of each
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import torch
 from tensordict.nn import TensorDictModule, TensorDictSequential
@@ -18,77 +18,7 @@ from torch import nn
 from torchrl.modules import MLP, OrnsteinUhlenbeckProcessModule, ValueOperator
 from torchrl.objectives import DDPGLoss, SoftUpdate, ValueEstimators
 
-from fishrl.errors import ConfigError
-
-CRITIC_INPUTS = ("state", "observation")
-
-
-@dataclass
-class ActorConfig:
-    conv_channels: int = 8
-    """Filters of the 8x8 convolution."""
-    kernel: int = 8
-    stride: int = 2
-    pool: int = 4
-    """Max-pooling window after the convolution."""
-    hidden: list[int] = field(default_factory=lambda: [300, 400])
-
-
-@dataclass
-class CriticConfig:
-    hidden: list[int] = field(default_factory=lambda: [300, 400])
-    input: str = "state"
-    """'state' (privileged physical state, default) or 'observation' (the actor's vector)."""
-
-
-@dataclass
-class ExplorationConfig:
-    """Ornstein-Uhlenbeck noise on the action, in volts (TorchRL's OrnsteinUhlenbeckProcessModule)."""
-
-    variance: float = 0.8
-    """sigma^2 of the OU process (Table 1's 'actor noise variance', V^2): sigma = sqrt(variance)."""
-    theta: float = 0.15
-    """Mean attraction per unit time."""
-    dt: float = 1.0
-    """OU time step per action step (1: sigma is the per-step standard deviation)."""
-    eps_init: float = 1.0
-    eps_end: float = 1.0
-    """Noise scale annealed linearly from eps_init to eps_end over annealing_frames (1.0: none)."""
-    annealing_frames: int = 1
-
-
-@dataclass
-class AgentConfig:
-    """Hyper-parameters (Table 1) and networks (config group `agent`)."""
-
-    actor: ActorConfig = field(default_factory=ActorConfig)
-    critic: CriticConfig = field(default_factory=CriticConfig)
-    exploration: ExplorationConfig = field(default_factory=ExplorationConfig)
-    gamma: float = 0.99
-    tau: float = 0.001
-    """Target smoothing factor zeta (SoftUpdate tau)."""
-    lr_actor: float = 1.0e-4
-    lr_critic: float = 1.0e-3
-    batch_size: int = 128
-    utd_ratio: float = 1.0
-    """Gradient updates per collected env step (the paper: one per action step)."""
-    loss_function: str = "l2"
-    reward_scale: float = 1.0
-    """Multiplies rewards inside the loss only (the logged reward is Eq 22 as is)."""
-    weight_decay: float = 0.0
-    compile: bool = False
-    """torch.compile the whole update into one graph (~5x updates/s for 64 x 64 nets, ~30 s to compile)."""
-
-    def __post_init__(self) -> None:
-        if self.critic.input not in CRITIC_INPUTS:
-            raise ConfigError(f"agent.critic.input = {self.critic.input!r} is unknown; choose one of {CRITIC_INPUTS}.")
-        for key in ("lr_actor", "lr_critic", "tau", "batch_size", "reward_scale"):
-            if not getattr(self, key) > 0:
-                raise ConfigError(f"agent.{key} = {getattr(self, key)!r} must be > 0.")
-        if not 0 < self.gamma <= 1:
-            raise ConfigError(f"agent.gamma = {self.gamma} must be in (0, 1].")
-        if self.exploration.variance < 0:
-            raise ConfigError(f"agent.exploration.variance = {self.exploration.variance} must be >= 0 (V^2).")
+from fishrl.configs import ActorConfig, AgentConfig, CriticConfig
 
 
 class ActorNet(nn.Module):
@@ -169,9 +99,11 @@ def make_actor(spec: PolicySpec) -> TensorDictModule:
 
 
 def policy_spec_for(env, cfg: AgentConfig) -> PolicySpec:
-    core = env.core if hasattr(env, "core") else env.base_env.core
-    image = core.obs_cfg.size if core.renderer is not None else None
-    return PolicySpec(core.vector_dim, image, float(core.sim.p.V_max.min()), core.obs_cfg.mode, cfg.actor)
+    """The actor's shape from the env's specs: the vector, the image (when there is one), the bounds."""
+    obs = env.observation_spec
+    image = obs["pixels"].shape[-1] if "pixels" in obs.keys() else None
+    v_max = float(env.action_spec.space.high.min())
+    return PolicySpec(obs["observation"].shape[-1], image, v_max, "pixels" if image else "state", cfg.actor)
 
 
 @dataclass
@@ -187,20 +119,21 @@ class DDPGAgent:
     spec: PolicySpec
 
 
-def make_ddpg_agent(env, cfg: AgentConfig) -> DDPGAgent:
-    """Actor, critic, OU exploration, DDPGLoss with a TD(0) estimator at gamma, SoftUpdate, Adam."""
+def make_ddpg_agent(env, cfg: AgentConfig, device: str = "cpu") -> DDPGAgent:
+    """Actor, critic, OU exploration, DDPGLoss with a TD(0) estimator at gamma, SoftUpdate, Adam,
+    all on `device` (the env may stay on the CPU: the collector moves its outputs)."""
     spec = policy_spec_for(env, cfg)
-    actor = make_actor(spec)
+    actor = make_actor(spec).to(device)
     critic_key = cfg.critic.input
     critic_dim = env.observation_spec[critic_key].shape[-1]
-    critic = ValueOperator(CriticNet(critic_dim, cfg.critic), in_keys=[critic_key, "action"])
+    critic = ValueOperator(CriticNet(critic_dim, cfg.critic), in_keys=[critic_key, "action"]).to(device)
     # initialise lazy shapes with a fake batch
-    td = env.fake_tensordict()
+    td = env.fake_tensordict().to(device)
     actor(td)
     critic(td)
     ex = cfg.exploration
     ou = OrnsteinUhlenbeckProcessModule(
-        spec=env.action_spec.clone(),
+        spec=env.action_spec.clone().to(device),
         sigma=float(ex.variance) ** 0.5,
         theta=ex.theta,
         dt=ex.dt,
@@ -209,6 +142,7 @@ def make_ddpg_agent(env, cfg: AgentConfig) -> DDPGAgent:
         annealing_num_steps=max(1, ex.annealing_frames),
         safe=True,  # keep noisy actions inside +-V_max
     )
+    ou = ou.to(device)
     exploration_policy = TensorDictSequential(actor, ou)
     loss = DDPGLoss(actor, critic, loss_function=cfg.loss_function, delay_actor=True, delay_value=True)
     loss.make_value_estimator(ValueEstimators.TD0, gamma=cfg.gamma)

@@ -14,20 +14,12 @@ from dataclasses import dataclass
 
 import torch
 
+from fishrl.configs import StrokeControllerConfig
+
 
 @dataclass
-class StrokeHeadingController:
-    amplitude: float = 5.0
-    """Square-wave amplitude on u2 (V)."""
-    kp: float = 8.0
-    """V per rad of heading error."""
-    kd: float = 40.0
-    """V per rad/s of yaw rate."""
-    period_steps: int = 4
-    """Stroke period in action steps (4 x 0.5 s = 2 s)."""
-    v_max: float = 25.0
-    theta_error_index: int = 0
-    omega_index: int = 3
+class StrokeHeadingController(StrokeControllerConfig):
+    """The controller: its gains (`StrokeControllerConfig`) and the stroke phase."""
 
     def __post_init__(self) -> None:
         self.t = 0

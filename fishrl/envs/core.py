@@ -7,65 +7,20 @@ flags. It is plain tensors in and out (no TorchRL or gymnasium types), so both w
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import numpy as np
 import torch
 
+from fishrl.configs import EnvConfig, FishParams, ObsConfig, SimConfig
 from fishrl.errors import ConfigError
-from fishrl.physics import FishParams, FishSimulator, SimConfig, rest_state
+from fishrl.physics import FishSimulator, rest_state
 from fishrl.physics.muscle import inputs_from_voltages, muscle_voltages
 from fishrl.physics.params import PARAM_INDEX
 from fishrl.physics.state import BODY_VELOCITY, IDX
-from fishrl.render import BodyRenderer, BodyShape, RenderConfig, overlay
+from fishrl.render import BodyRenderer, overlay
 from fishrl.reward import TERMS, LQRReward
 from fishrl.tasks import Task, wrap_angle
 
-OBS_MODES = ("pixels", "state")
-VECTOR_FIELDS = ("theta_error", "vx", "vy", "omega", "omega_target", "speed_target", "alpha_target")
-STATE_EXTRA_FIELDS = ("psi1", "psi1_dot", "psi2", "psi2_dot")
 MAX_YAW_RATE = 1.0e3  # rad/s: far beyond anything the model reaches (|omega| < 50); a blow-up
-
-
-@dataclass
-class ObsConfig:
-    """What the agent sees (config group `obs`)."""
-
-    mode: str = "pixels"
-    """'pixels' (image + vector, the paper) or 'state' (the image replaced by psi1, psi1_dot,
-    psi2, psi2_dot: ablations and fast training)."""
-    size: int = 128
-    rho: float = 5.0
-    filler: str = "numba"
-    shape: BodyShape = field(default_factory=BodyShape)
-
-    def __post_init__(self) -> None:
-        if self.mode not in OBS_MODES:
-            raise ConfigError(f"obs.mode = {self.mode!r} is unknown; choose one of {OBS_MODES} (obs=pixels|state).")
-
-    @property
-    def render(self) -> RenderConfig:
-        return RenderConfig(size=self.size, rho=self.rho, filler=self.filler, shape=self.shape)
-
-    @property
-    def vector_fields(self) -> tuple[str, ...]:
-        return VECTOR_FIELDS + (STATE_EXTRA_FIELDS if self.mode == "state" else ())
-
-
-@dataclass
-class EnvConfig:
-    """Batching and episode length (config group `env`)."""
-
-    num_envs: int = 1
-    t_total: float = 300.0
-    """Episode length (s); truncation after t_total / t_a action steps."""
-    seed: int = 0
-
-    def __post_init__(self) -> None:
-        if not isinstance(self.num_envs, int) or self.num_envs < 1:
-            raise ConfigError(f"env.num_envs = {self.num_envs!r} must be an integer >= 1.")
-        if not self.t_total > 0:
-            raise ConfigError(f"env.t_total = {self.t_total!r} must be > 0 seconds.")
 
 
 class FishCore:
@@ -167,14 +122,6 @@ class FishCore:
         info = {f"reward_{t}": torch.where(bad, 0.0, v).float() for t, v in terms.items()}
         info.update(self._task_info(), physics_fault=bad)
         return {**self.observe(), "reward": reward.float(), "info": info}
-
-    def set_heading_targets(self, theta_star: torch.Tensor) -> dict[str, torch.Tensor]:
-        """Per-fish yaw targets (rad) from now on (evaluation grids); returns the new observation."""
-        if not hasattr(self.task, "set_targets"):
-            raise ConfigError(f"task {self.task.name!r} computes its own targets; per-fish targets need task=yaw.")
-        self.task.set_targets(theta_star)
-        self.theta_star = self.task.theta_star.clone()
-        return {**self.observe(), "info": self._task_info()}
 
     def observe(self) -> dict[str, torch.Tensor]:
         s = self.state

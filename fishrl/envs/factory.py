@@ -1,46 +1,43 @@
-"""Build envs from config groups; each factory takes only its own group."""
+"""Build envs from typed configs (`fishrl.configs`); a plain mapping is accepted for each group
+(gymnasium kwargs, notebooks) and checked as a composed config is."""
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 from typing import Any
 
-from fishrl.config import build, to_plain
-from fishrl.envs.core import EnvConfig, FishCore, ObsConfig
-from fishrl.physics import FishParams, SimConfig
-from fishrl.reward import LQRReward, RewardConfig
+import torch
+
+from fishrl.configs import EnvConfig, FishParams, ObsConfig, RewardConfig, SimConfig, TaskConfig, from_mapping
+from fishrl.envs.core import FishCore
+from fishrl.reward import LQRReward
 from fishrl.tasks import make_task
 
-
-def make_fish(cfg: Mapping[str, Any] | None) -> FishParams:
-    return FishParams.from_config(to_plain(cfg))
+Group = Mapping[str, Any] | None
 
 
-def make_sim(cfg: Mapping[str, Any] | None) -> SimConfig:
-    return SimConfig.from_config(to_plain(cfg))
+def as_config(cls: type, value: Any, group: str) -> Any:
+    """`value` if it already is a `cls`, else a `cls` built from the mapping (None: defaults)."""
+    return value if isinstance(value, cls) else from_mapping(cls, value, group)
 
 
-def make_reward(cfg: Mapping[str, Any] | None) -> LQRReward:
-    return LQRReward(build(RewardConfig, cfg, "reward", ignore=("name",)))
-
-
-def make_obs(cfg: Mapping[str, Any] | None) -> ObsConfig:
-    return build(ObsConfig, cfg, "obs", ignore=("name",))
-
-
-def make_env_config(cfg: Mapping[str, Any] | None) -> EnvConfig:
-    return build(EnvConfig, cfg, "env")
-
-
-def make_core(fish=None, sim=None, task=None, reward=None, obs=None, env=None) -> FishCore:
-    env_cfg = make_env_config(env)
+def make_core(
+    fish: FishParams | torch.Tensor | Group = None,
+    sim: SimConfig | Group = None,
+    task: TaskConfig | Group = None,
+    reward: RewardConfig | Group = None,
+    obs: ObsConfig | Group = None,
+    env: EnvConfig | Group = None,
+) -> FishCore:
+    """The batched env logic; `fish` may also be a `(B, P)` per-fish parameter table."""
+    env = as_config(EnvConfig, env, "env")
     return FishCore(
-        task=make_task(task, env_cfg.num_envs),
-        reward=make_reward(reward),
-        fish=make_fish(fish),
-        sim=make_sim(sim),
-        obs=make_obs(obs),
-        env=env_cfg,
+        task=make_task(task, env.num_envs),
+        reward=LQRReward(as_config(RewardConfig, reward, "reward")),
+        fish=fish if isinstance(fish, torch.Tensor) else as_config(FishParams, fish, "fish"),
+        sim=as_config(SimConfig, sim, "sim"),
+        obs=as_config(ObsConfig, obs, "obs"),
+        env=env,
     )
 
 

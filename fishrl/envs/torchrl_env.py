@@ -14,7 +14,8 @@ from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
-from fishrl.envs.core import STATE_EXTRA_FIELDS, VECTOR_FIELDS, FishCore, info_keys
+from fishrl.configs import STATE_EXTRA_FIELDS, VECTOR_FIELDS
+from fishrl.envs.core import FishCore, info_keys
 
 
 class FishEnv(EnvBase):
@@ -25,6 +26,7 @@ class FishEnv(EnvBase):
     def __init__(self, core: FishCore) -> None:
         super().__init__(device="cpu", batch_size=torch.Size([core.batch_size]))
         self.core = core
+        self.t_a = core.sim.sim.t_a  # seconds per step
         b = core.batch_size
         obs = {
             "observation": Unbounded(shape=(b, core.vector_dim), dtype=torch.float32),
@@ -64,6 +66,13 @@ class FishEnv(EnvBase):
         out = self.core.step(tensordict.get("action"))
         out["reward"] = out["reward"].unsqueeze(-1)
         return TensorDict({**out, **self._flags()}, batch_size=self.batch_size)
+
+    def get_rng_state(self) -> torch.Tensor:
+        """The env's own generator (start headings), saved with the training state."""
+        return self.core.generator.get_state()
+
+    def set_rng_state(self, state: torch.Tensor) -> None:
+        self.core.generator.set_state(state)
 
     def _set_seed(self, seed: int | None) -> None:
         if seed is not None:

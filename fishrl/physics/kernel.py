@@ -35,21 +35,6 @@ def _sign(v):
 
 
 @numba.njit(cache=True, inline="always", fastmath=_FAST)
-def _joint(d, d_dot, l_a, l_b, eps):
-    """(cos psi, sin|psi|, d|psi|/dt) of one joint, as `geometry._joint` but without inverse trig.
-
-    The derivative only needs cos and sin of psi, which the law of cosines gives directly:
-    cos|psi| = c and sin|psi| = sqrt(1 - c^2).
-    """
-    mag = abs(d)
-    rest = l_a + l_b
-    one_minus_c = min(max(mag * (2.0 * rest - mag) / (2.0 * l_a * l_b), 0.0), 2.0)
-    sin_sq = one_minus_c * (2.0 - one_minus_c)
-    abs_rate = (rest - mag) * _sign(d) * d_dot / (l_a * l_b * math.sqrt(sin_sq + eps * eps))
-    return 1.0 - one_minus_c, math.sqrt(sin_sq), abs_rate
-
-
-@numba.njit(cache=True, inline="always", fastmath=_FAST)
 def _constants(p):
     """Per-fish constants of the derivative, with divisions hoisted out of the time loop."""
     l1, l2, l3 = p[_L1], p[_L2], p[_L3]

@@ -14,41 +14,10 @@ for the canonical sign (psi2 >= 0, or psi1 >= 0 when psi2 = 0) and reflected bac
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass
 
 import numpy as np
 
-
-@dataclass(frozen=True)
-class BodyShape:
-    """Half-widths (cm) at the centreline stations from tail tip to head tip, and the caps."""
-
-    tail_tip: float = 0.15
-    tail_mid: float = 0.45
-    tail_joint: float = 1.2
-    body_mid: float = 1.9
-    head_joint: float = 2.1
-    head_mid: float = 1.8
-    head_tip: float = 1.1
-    nose: float = 0.9
-    """How far the nose extends past the head tip (cm)."""
-    tail_fin: float = 0.6
-    """How far the tail fin extends past the tail tip (cm)."""
-    points: int = 96
-    """Outline points sampled from the spline (polygon vertices)."""
-
-    @property
-    def widths(self) -> tuple[float, ...]:
-        return (
-            self.tail_tip,
-            self.tail_mid,
-            self.tail_joint,
-            self.body_mid,
-            self.head_joint,
-            self.head_mid,
-            self.head_tip,
-        )
-
+from fishrl.configs import BodyShape
 
 N_STATIONS = 7
 N_CONTROL = 2 * N_STATIONS + 2  # tail fin, upper stations, nose, lower stations

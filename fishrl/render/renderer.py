@@ -6,39 +6,14 @@ previous body was, 0 elsewhere. Stored as uint8 levels 255 / 128 / 0 (z = pixels
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import numpy as np
 import torch
 
-from fishrl.errors import ConfigError
-from fishrl.render.outline import BodyShape, body_outline
+from fishrl.configs import RenderConfig
+from fishrl.render.outline import body_outline
 from fishrl.render.raster import FILLERS
 
 LEVEL_BODY, LEVEL_PREVIOUS, LEVEL_BACKGROUND = 255, 128, 0
-
-
-@dataclass(frozen=True)
-class RenderConfig:
-    """Image parameters (Table 1) and the outline (config group `obs`, key `render`)."""
-
-    size: int = 128
-    """p = q, image side (pixels)."""
-    rho: float = 5.0
-    """Pixels per cm."""
-    filler: str = "numba"
-    """Polygon filler: 'numba' (scanline, exact mirror symmetry) or 'opencv' (cv2.fillPoly)."""
-    parallel_min_batch: int = 256
-    """Fill images on all numba threads from this batch size on."""
-    shape: BodyShape = field(default_factory=BodyShape)
-
-    def __post_init__(self) -> None:
-        if not isinstance(self.size, int) or self.size < 16:
-            raise ConfigError(f"render.size = {self.size!r} must be an integer >= 16 pixels.")
-        if not self.rho > 0:
-            raise ConfigError(f"render.rho = {self.rho!r} must be > 0 pixels per cm.")
-        if self.filler not in FILLERS:
-            raise ConfigError(f"render.filler = {self.filler!r} is unknown; choose one of {tuple(FILLERS)}.")
 
 
 class BodyRenderer:

@@ -8,33 +8,32 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from fishrl.config import build, to_plain
+from fishrl.configs import TASK_NAMES, TASK_SCHEMAS, TargetOutputs, TaskConfig, from_mapping
 from fishrl.errors import ConfigError
-from fishrl.tasks.base import TargetOutputs, Task, wrap_angle
-from fishrl.tasks.line import LineConfig, LineTask
-from fishrl.tasks.waypoints import WaypointsConfig, WaypointsTask
-from fishrl.tasks.yaw import YawConfig, YawTask
+from fishrl.tasks.base import Task, wrap_angle
+from fishrl.tasks.line import LineTask
+from fishrl.tasks.waypoints import WaypointsTask
+from fishrl.tasks.yaw import YawTask
 
-TASKS: dict[str, tuple[type[Task], type]] = {
-    "yaw": (YawTask, YawConfig),
-    "waypoints": (WaypointsTask, WaypointsConfig),
-    "line": (LineTask, LineConfig),
-}
+TASKS: dict[str, type[Task]] = {"yaw": YawTask, "waypoints": WaypointsTask, "line": LineTask}
 
 
-def task_config(cfg: Mapping[str, Any] | None) -> tuple[type[Task], Any]:
-    """The task class its `name` picks and its typed config (unknown names and keys refused)."""
-    data = dict(to_plain(cfg) or {"name": "yaw"})
-    name = data.pop("name", "yaw")
-    if name not in TASKS:
-        raise ConfigError(f"task.name = {name!r} is unknown; choose one of {sorted(TASKS)} (task=yaw|waypoints|line).")
-    task_cls, cfg_cls = TASKS[name]
-    return task_cls, build(cfg_cls, data, "task")
+def task_config(cfg: TaskConfig | Mapping[str, Any] | None) -> TaskConfig:
+    """A typed task config; a mapping (gymnasium kwargs, suites) picks its schema by `name`."""
+    if isinstance(cfg, TaskConfig):
+        return cfg
+    data = dict(cfg or {})
+    name = data.get("name", "yaw")
+    if name not in TASK_SCHEMAS:
+        raise ConfigError(
+            f"task.name = {name!r} is unknown; choose one of {sorted(TASK_NAMES)} (task=yaw|waypoints|line)."
+        )
+    return from_mapping(TASK_SCHEMAS[name], data, "task")
 
 
-def make_task(cfg: Mapping[str, Any] | None, batch_size: int) -> Task:
-    task_cls, task_cfg = task_config(cfg)
-    return task_cls(batch_size, task_cfg)
+def make_task(cfg: TaskConfig | Mapping[str, Any] | None, batch_size: int) -> Task:
+    cfg = task_config(cfg)
+    return TASKS[cfg.name](batch_size, cfg)
 
 
 __all__ = [

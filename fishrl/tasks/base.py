@@ -8,24 +8,16 @@ step (it may advance internal state, e.g. switch waypoints), `terminated(...)` a
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import torch
+
+from fishrl.configs import TargetOutputs
 
 
 def wrap_angle(angle: torch.Tensor) -> torch.Tensor:
     """Wrap to (-pi, pi]."""
     wrapped = torch.remainder(angle + math.pi, 2 * math.pi) - math.pi
     return torch.where(wrapped == -math.pi, torch.full_like(wrapped, math.pi), wrapped)
-
-
-@dataclass
-class TargetOutputs:
-    """y* = [theta*, omega*, alpha*, v*] (rad, rad/s, rad, cm/s); the SPEC's yaw targets."""
-
-    omega: float = 0.0
-    alpha: float = 0.0
-    speed: float = 2.0
 
 
 class Task:

@@ -9,30 +9,11 @@ sign converges: a fish on the positive side (CTE > 0) turns towards -n, back to 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
 import torch
 
-from fishrl.errors import ConfigError
-from fishrl.tasks.base import TargetOutputs, Task
-
-
-@dataclass
-class LineConfig:
-    g: list[float] = field(default_factory=lambda: [0.0, 1.0, 0.0])
-    """[g1, g2, g3]: the line g1 x + g2 y + g3 = 0 (default: the x axis, followed towards +x)."""
-    gain_deg_per_cm: float = 2.0
-    cte_clip: float = 10.0
-    """|CTE| saturation (cm)."""
-    correction_sign: float = -1.0
-    init_poses: list[list[float]] = field(
-        default_factory=lambda: [[0.0, 10.0, 0.0], [0.0, -10.0, 0.0], [0.0, 5.0, -90.0], [0.0, -5.0, 135.0]]
-    )
-    """[x (cm), y (cm), theta (deg)] cycled over the batch."""
-    threshold_deg: float = 10.0
-    terminate_on_target: bool = False
-    terminate_on_speed: bool = False
-    targets: TargetOutputs = field(default_factory=TargetOutputs)
+from fishrl.configs import LineConfig
+from fishrl.tasks.base import Task
 
 
 class LineTask(Task):
@@ -41,8 +22,6 @@ class LineTask(Task):
     def __init__(self, batch_size: int, cfg: LineConfig | None = None) -> None:
         cfg = cfg or LineConfig()
         super().__init__(batch_size, cfg.targets, cfg.threshold_deg, cfg.terminate_on_target, cfg.terminate_on_speed)
-        if len(cfg.g) != 3 or math.hypot(cfg.g[0], cfg.g[1]) == 0:
-            raise ConfigError(f"task.g = {cfg.g} must be [g1, g2, g3] with (g1, g2) != (0, 0).")
         self.cfg = cfg
         self.g = torch.tensor(cfg.g, dtype=torch.float64)
         self.last_cte = torch.zeros(batch_size, dtype=torch.float64)

@@ -6,29 +6,10 @@ about the origin with 32 cm sides (a little over 2 body lengths, BL = 15 cm), vi
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import torch
 
-from fishrl.errors import ConfigError
-from fishrl.tasks.base import TargetOutputs, Task
-
-
-@dataclass
-class WaypointsConfig:
-    waypoints: list[list[float]] = field(
-        default_factory=lambda: [[16.0, 16.0], [-16.0, 16.0], [-16.0, -16.0], [16.0, -16.0]]
-    )
-    """(x, y) in cm, visited in order."""
-    radius: float = 1.0
-    """A waypoint counts as reached within this distance (cm)."""
-    cyclic: bool = True
-    init_pose: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
-    """x (cm), y (cm), theta (deg)."""
-    threshold_deg: float = 10.0
-    terminate_on_target: bool = False
-    terminate_on_speed: bool = False
-    targets: TargetOutputs = field(default_factory=TargetOutputs)
+from fishrl.configs import WaypointsConfig
+from fishrl.tasks.base import Task
 
 
 class WaypointsTask(Task):
@@ -37,10 +18,6 @@ class WaypointsTask(Task):
     def __init__(self, batch_size: int, cfg: WaypointsConfig | None = None) -> None:
         cfg = cfg or WaypointsConfig()
         super().__init__(batch_size, cfg.targets, cfg.threshold_deg, cfg.terminate_on_target, cfg.terminate_on_speed)
-        if not cfg.waypoints or any(len(w) != 2 for w in cfg.waypoints):
-            raise ConfigError(f"task.waypoints = {cfg.waypoints} must be a non-empty list of [x, y] in cm.")
-        if not cfg.radius > 0:
-            raise ConfigError(f"task.radius = {cfg.radius} must be > 0 cm.")
         self.cfg = cfg
         self.points = torch.tensor(cfg.waypoints, dtype=torch.float64)
         self.current = torch.zeros(batch_size, dtype=torch.long)

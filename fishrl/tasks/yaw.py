@@ -7,26 +7,11 @@ soon as |theta_e| <= 10 deg or v_total >= v*. Evaluation sets per-fish targets a
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
 import torch
 
-from fishrl.tasks.base import TargetOutputs, Task
-
-
-@dataclass
-class YawConfig:
-    target_deg: float = 0.0
-    """theta* (deg), the same for every fish unless `set_targets` overrides it."""
-    init_theta_deg: list[float] | None = None
-    """Start headings (deg), cycled over the batch; None samples U[init_range_deg]."""
-    init_range_deg: list[float] = field(default_factory=lambda: [-180.0, 180.0])
-    threshold_deg: float = 10.0
-    """Termination band |theta_e| <= threshold (deg)."""
-    terminate_on_target: bool = True
-    """The paper's rule; false makes the reward do the holding (experiment fast_yaw_hold)."""
-    terminate_on_speed: bool = True
-    targets: TargetOutputs = field(default_factory=TargetOutputs)
+from fishrl.configs import YawConfig
+from fishrl.tasks.base import Task
 
 
 class YawTask(Task):
@@ -36,11 +21,11 @@ class YawTask(Task):
         cfg = cfg or YawConfig()
         super().__init__(batch_size, cfg.targets, cfg.threshold_deg, cfg.terminate_on_target, cfg.terminate_on_speed)
         self.cfg = cfg
-        self.theta_star = torch.full((batch_size,), math.radians(cfg.target_deg), dtype=torch.float64)
-
-    def set_targets(self, theta_star_rad: torch.Tensor) -> None:
-        """Per-fish targets (evaluation grids)."""
-        self.theta_star = torch.as_tensor(theta_star_rad, dtype=torch.float64).expand(self.batch_size).clone()
+        if cfg.targets_deg:  # per fish, cycled over the batch (evaluation grids)
+            table = torch.deg2rad(torch.tensor(cfg.targets_deg, dtype=torch.float64))
+            self.theta_star = table[torch.arange(batch_size) % len(table)]
+        else:
+            self.theta_star = torch.full((batch_size,), math.radians(cfg.target_deg), dtype=torch.float64)
 
     def reset(self, mask: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
         idx = mask.nonzero().flatten()

@@ -1,0 +1,93 @@
+"""The `fishrl-*` commands: compose and check the config before any work, then run.
+
+Each command composes its config, turns Hydra's and OmegaConf's errors into one message that names
+the key and the fix (with a did-you-mean, which Hydra's own messages lack), builds the typed tree
+(`OmegaConf.to_object` runs every `__post_init__` check), and only then hands over to
+`@hydra.main`, which makes the run folder and runs the job. This module imports no torch, so
+`--help` and a bad value answer in a fraction of the time a training run takes to start.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Sequence
+from typing import Any
+
+import hydra
+from omegaconf import DictConfig
+
+from fishrl.configs import explain, typed
+from fishrl.errors import ConfigError
+
+APPS = {"train": "train", "evaluate": "evaluate", "simulate": "simulate"}
+
+
+def load_config(name: str, overrides: Sequence[str] = ()) -> tuple[DictConfig, Any]:
+    """Compose conf/<name>.yaml with `overrides` and check it: (DictConfig, typed objects)."""
+    from hydra import compose, initialize_config_module
+    from hydra.core.global_hydra import GlobalHydra
+
+    GlobalHydra.instance().clear()
+    with initialize_config_module("fishrl.conf", version_base="1.3"):
+        try:
+            cfg = compose(name, overrides=list(overrides))
+        except Exception as err:  # noqa: BLE001 - composition errors, said in our words
+            raise explain(err, APPS[name]) from err
+    GlobalHydra.instance().clear()
+    return cfg, typed(cfg, APPS[name])
+
+
+def check_before_run(name: str, argv: Sequence[str] | None = None) -> None:
+    """Refuse a bad command line before Hydra makes a run folder (exit code 2, one message).
+
+    Left to Hydra: flags (`--help`, `-m`, `--cfg`, ...), whose sweeps each job checks itself.
+    """
+    args = list(sys.argv[1:] if argv is None else argv)
+    if any(a.startswith("-") for a in args):
+        return
+    try:
+        load_config(name, args)
+    except ConfigError as err:
+        print(f"Error: {err}", file=sys.stderr)
+        raise SystemExit(2) from None
+    except Exception:  # noqa: BLE001 - anything else: Hydra reports it as it always has
+        return
+
+
+@hydra.main(version_base="1.3", config_path="conf", config_name="train")
+def _train(cfg: DictConfig) -> float | None:
+    from fishrl.train import train_job
+
+    return train_job(cfg)
+
+
+@hydra.main(version_base="1.3", config_path="conf", config_name="evaluate")
+def _evaluate(cfg: DictConfig) -> None:
+    from fishrl.eval_cli import eval_job
+
+    eval_job(cfg)
+
+
+@hydra.main(version_base="1.3", config_path="conf", config_name="simulate")
+def _simulate(cfg: DictConfig) -> None:
+    from fishrl.simulate import simulate_job
+
+    simulate_job(cfg)
+
+
+def train() -> None:
+    """`fishrl-train`: DDPG on the batched fish env (fishrl/train.py)."""
+    check_before_run("train")
+    _train()
+
+
+def evaluate() -> None:
+    """`fishrl-eval`: a policy or the baseline on an evaluation suite (fishrl/eval_cli.py)."""
+    check_before_run("evaluate")
+    _evaluate()
+
+
+def simulate() -> None:
+    """`fishrl-simulate`: the fish model open loop (fishrl/simulate.py)."""
+    check_before_run("simulate")
+    _simulate()

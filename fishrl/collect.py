@@ -1,0 +1,73 @@
+"""Collection for training: the transformed env, TorchRL's collector, the replay buffer, what a
+transition keeps, and the statistics of a collected batch."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from tensordict import TensorDict
+from torchrl.collectors import Collector
+from torchrl.data import LazyMemmapStorage, LazyTensorStorage, TensorDictReplayBuffer
+from torchrl.data.replay_buffers.samplers import RandomSampler
+from torchrl.envs import Compose, InitTracker, RewardSum, StepCounter, TransformedEnv
+
+from fishrl.agents.ddpg import DDPGAgent
+from fishrl.configs import BufferConfig, CollectorConfig, TrainConfig
+from fishrl.envs.factory import make_env
+from fishrl.reward import TERMS
+
+
+def make_train_env(cfg: TrainConfig) -> TransformedEnv:
+    env = make_env(cfg.fish, cfg.sim, cfg.task, cfg.reward, cfg.obs, cfg.env)
+    return TransformedEnv(env, Compose(InitTracker(), StepCounter(), RewardSum()))
+
+
+def make_replay_buffer(
+    cfg: BufferConfig, batch_size: int, run_dir: Path, device: str = "cpu"
+) -> TensorDictReplayBuffer:
+    """Replay in RAM (on `device`) or on disk (memmap; batches are moved to `device` when drawn)."""
+    if cfg.storage == "memmap":
+        storage = LazyMemmapStorage(cfg.size, scratch_dir=cfg.scratch_dir or str(run_dir / "buffer"), existsok=True)
+        transform = None if device == "cpu" else (lambda td: td.to(device))
+        return TensorDictReplayBuffer(
+            storage=storage, sampler=RandomSampler(), batch_size=batch_size, transform=transform
+        )
+    storage = LazyTensorStorage(cfg.size, device=device)
+    return TensorDictReplayBuffer(storage=storage, sampler=RandomSampler(), batch_size=batch_size)
+
+
+def make_collector(cfg: CollectorConfig, env, policy, frames_done: int, device: str = "cpu") -> Collector:
+    """TorchRL's collector: the env on the CPU, the policy (and the batches it stores) on `device`."""
+    cfg.check_fits(env.batch_size.numel())
+    return Collector(
+        env,
+        policy,
+        env_device="cpu",
+        policy_device=device,
+        storing_device=device,
+        frames_per_batch=cfg.frames_per_batch,
+        total_frames=max(cfg.frames_per_batch, cfg.total_frames - frames_done),
+        init_random_frames=max(0, cfg.init_random_frames - frames_done),
+    )
+
+
+def transition_keys(agent: DDPGAgent) -> list:
+    """What the loss reads from a transition; the rest (info, counters) stays out of the buffer."""
+    obs = set(agent.actor.in_keys) | set(k for k in agent.critic.in_keys if k != "action")
+    keys = list(obs) + ["action"]
+    keys += [("next", k) for k in obs] + [("next", k) for k in ("reward", "done", "terminated")]
+    return keys
+
+
+def batch_stats(data: TensorDict) -> dict[str, float]:
+    nxt = data.get("next")
+    done = nxt.get("done").squeeze(-1)
+    stats = {f"reward/{t}": nxt.get(("info", f"reward_{t}")).mean().item() for t in TERMS}
+    stats["train/step_reward"] = nxt.get("reward").mean().item()
+    stats["train/physics_faults"] = nxt.get(("info", "physics_fault")).float().sum().item()
+    if done.any():
+        stats["train/episode_reward"] = nxt.get("episode_reward")[done].mean().item()
+        stats["train/episode_length"] = nxt.get("step_count")[done].float().mean().item()
+        stats["train/success"] = nxt.get("terminated").squeeze(-1)[done].float().mean().item()
+        stats["train/episodes"] = float(done.sum().item())
+    return stats

@@ -1,0 +1,125 @@
+"""Training state: what a checkpoint holds beyond the policy (networks, targets, optimizers, OU
+noise, counters, RNGs, the replay buffer), how it is written, and how `resume=` finds and checks it.
+
+Everything is written atomically and read with `torch.load(weights_only=True)`; the previous state
+is kept as `training_state.prev.pt`, the fallback when the latest is corrupt.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import logging
+import random
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from fishrl.agents.checkpoint import STATE_FORMAT, CheckpointError, atomic_save, safe_load
+from fishrl.agents.ddpg import DDPGAgent
+from fishrl.configs import BufferConfig, TrainConfig
+
+log = logging.getLogger(__name__)
+
+STATE_FILE, PREVIOUS_FILE = "training_state.pt", "training_state.prev.pt"
+
+
+def seed_everything(seed: int) -> None:
+    random.seed(seed)
+    np.random.seed(seed % 2**32)
+    torch.manual_seed(seed)
+
+
+def rng_state() -> dict:
+    np_state = np.random.get_state()
+    return {
+        "torch": torch.get_rng_state(),
+        "numpy_keys": torch.from_numpy(np_state[1].astype(np.int64)),
+        "numpy_pos": int(np_state[2]),
+        "python": json.dumps(random.getstate()[1]),
+    }
+
+
+def set_rng_state(state: dict) -> None:
+    torch.set_rng_state(state["torch"])
+    np.random.set_state(("MT19937", state["numpy_keys"].numpy().astype(np.uint32), state["numpy_pos"], 0, 0.0))
+    random.setstate((3, tuple(json.loads(state["python"])), None))
+
+
+def model_signature(cfg: TrainConfig) -> dict:
+    """What a checkpoint must match to be resumed or evaluated: the networks and what they see."""
+    sig = {k: dataclasses.asdict(getattr(c, k)) for c, k in ((cfg, "obs"), (cfg.agent, "actor"), (cfg.agent, "critic"))}
+    return json.loads(json.dumps(sig))
+
+
+def load_resume_state(resume: str, run_dir: Path) -> tuple[dict, Path] | None:
+    """The training state to resume from: `resume=auto` takes the latest good checkpoint in this run
+    directory (none: a fresh start); a path (run directory or file) must hold a good one. Corrupt
+    or partial files are reported and skipped, never loaded."""
+    auto = str(resume) == "auto"
+    base = run_dir if auto else Path(resume)
+    if base.is_dir():
+        candidates = [base / "checkpoints" / STATE_FILE, base / "checkpoints" / PREVIOUS_FILE]
+    else:
+        candidates = [base]
+    errors = []
+    for path in candidates:
+        if not path.exists():
+            continue
+        try:
+            return safe_load(path, STATE_FORMAT), path
+        except CheckpointError as err:
+            log.warning("skipping checkpoint: %s", err)
+            errors.append(str(err))
+    if auto:
+        if errors:
+            log.warning("resume=auto: no good checkpoint in %s; starting afresh", run_dir)
+        return None
+    detail = "; ".join(errors) if errors else f"no {STATE_FILE} at {base}"
+    raise CheckpointError(f"cannot resume from {resume!r}: {detail}. Give a run directory or a {STATE_FILE}.")
+
+
+def save_training_state(path: Path, agent: DDPGAgent, env, counters: dict, best: dict, signature: dict) -> None:
+    """Atomically write the training state; the one it replaces becomes `training_state.prev.pt`."""
+    if path.exists():
+        path.replace(path.with_name(PREVIOUS_FILE))
+    atomic_save(
+        {
+            "format": STATE_FORMAT,
+            "signature": signature,
+            "loss": agent.loss.state_dict(),
+            "optim_actor": agent.optim_actor.state_dict(),
+            "optim_critic": agent.optim_critic.state_dict(),
+            "ou": agent.ou.state_dict(),
+            "counters": dict(counters),
+            "validation_best": dict(best),
+            "rng": rng_state(),
+            "env_rng": env.get_rng_state(),
+        },
+        path,
+    )
+
+
+def restore_training_state(
+    loaded: tuple[dict, Path], agent: DDPGAgent, env, buffer, buffer_cfg: BufferConfig, signature: dict
+) -> tuple[dict, dict]:
+    """Put a loaded training state back into the agent, RNGs, env and buffer -> (counters, best)."""
+    state, path = loaded
+    if state["signature"] != signature:
+        raise CheckpointError(
+            f"{path} was trained with another model/obs config:\n  saved: {state['signature']}\n"
+            f"  now:   {signature}\nResume with the same obs and agent settings."
+        )
+    agent.loss.load_state_dict(state["loss"])
+    agent.optim_actor.load_state_dict(state["optim_actor"])
+    agent.optim_critic.load_state_dict(state["optim_critic"])
+    agent.ou.load_state_dict(state["ou"])
+    set_rng_state(state["rng"])
+    env.set_rng_state(state["env_rng"])
+    buffer_dir = path.parent / "buffer"
+    if buffer_cfg.storage == "memory" and buffer_dir.exists():
+        buffer.loads(buffer_dir)
+    counters = dict(state["counters"])
+    log.info("resumed from %s at %d frames (%d updates)", path, counters["frames"], counters["updates"])
+    return counters, dict(state.get("validation_best", {}))
