@@ -703,7 +703,17 @@ class YawGridSuite(SuiteConfig):
     suite: str = "yaw_grid"
     step_deg: float = 10.0
     threshold_deg: float = 10.0
+    hold_window_s: float = 30.0
+    """`last_abs_max_deg` is the largest abs(theta_e) in the run's last this many seconds."""
     kind = "yaw_grid"
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if not self.step_deg > 0 or not self.threshold_deg >= 0 or not self.hold_window_s > 0:
+            raise ConfigError(
+                f"eval.step_deg = {self.step_deg} must be > 0, eval.threshold_deg = {self.threshold_deg} >= 0 and "
+                f"eval.hold_window_s = {self.hold_window_s} > 0 (a window longer than the run is the whole run)."
+            )
 
 
 @dataclass

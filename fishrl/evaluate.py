@@ -141,9 +141,12 @@ def yaw_grid(
     step_deg: float = 10.0,
     threshold_deg: float = 10.0,
     offset_deg: float = 0.0,
+    hold_window_s: float = 30.0,
 ) -> tuple[pd.DataFrame, Rollout]:
-    """Figs 8-9: one row per target (target_deg, settled, settling_time_s, sse_*, and
-    mean_abs_error_deg: abs(theta_e) averaged over the whole run, reaching and holding in one number).
+    """Figs 8-9: one row per target (target_deg, settled, settling_time_s, sse_*,
+    mean_abs_error_deg: abs(theta_e) averaged over the whole run, reaching and holding in one number,
+    and last_abs_max_deg: the largest abs(theta_e) in the last `hold_window_s` seconds, the paper's
+    "within +-5 deg" when it is <= 5).
 
     `offset_deg` shifts the grid (training's validation uses 5 deg, between the test targets).
     """
@@ -151,11 +154,13 @@ def yaw_grid(
     task = _yaw_task(threshold_deg, init_theta_deg=[0.0], targets_deg=[float(t) for t in targets])
     roll = _suite_rollout(policy, obs_mode, fish, sim, task, len(targets), duration_s)
     err = np.degrees(roll.frames["theta_error"])
+    last = roll.t >= roll.t[-1] - hold_window_s - 1e-9
     rows = [
         {
             "target_deg": float(target),
             **settling_metrics(roll.t, err[:, b], threshold_deg),
             "mean_abs_error_deg": float(np.abs(err[:, b]).mean()),
+            "last_abs_max_deg": float(np.abs(err[last, b]).max()),
         }
         for b, target in enumerate(targets)
     ]
@@ -230,16 +235,22 @@ SUITES = {"yaw_grid": yaw_grid, "yaw_manoeuvre": yaw_manoeuvre, "waypoints": way
 
 
 def yaw_grid_summary(table: pd.DataFrame) -> dict[str, float]:
-    """A yaw_grid table in five numbers: abs(theta_e) averaged over all targets and the whole run,
-    targets settled, median settling time, median swing after settling (max abs(theta_e)) and
-    targets whose mean steady-state error is within 5 deg."""
+    """A yaw_grid table in a few numbers: abs(theta_e) averaged over all targets and the whole run,
+    targets settled, median settling time, median swing after settling (max abs(theta_e)),
+    targets whose mean steady-state error is within 5 deg, and targets held within 5 deg over
+    the last window (`last_abs_max_deg`; tables from before it existed have no such column)."""
     settled = table[table.settled.astype(bool)]
+    extra = {}
+    if "last_abs_max_deg" in table:
+        extra["held_5deg_last"] = float((table.last_abs_max_deg <= 5.0).sum())
+        extra["median_last_abs_max_deg"] = float(table.last_abs_max_deg.median())
     return {
         "mean_abs_error_deg": float(table.mean_abs_error_deg.mean()),
         "settled": float(len(settled)),
         "median_settling_s": float(settled.settling_time_s.median()) if len(settled) else math.nan,
         "median_swing_deg": float(settled.sse_abs_max_deg.median()) if len(settled) else math.nan,
         "sse_within_5deg": float((settled.sse_mean_deg.abs() <= 5.0).sum()),
+        **extra,
     }
 
 

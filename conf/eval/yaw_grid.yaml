@@ -6,3 +6,4 @@ suite: yaw_grid
 duration_s: 60.0
 step_deg: 10.0
 threshold_deg: 10.0
+hold_window_s: 30.0   # last_abs_max_deg: the largest abs(theta_e) in the last 30 s (the paper's "within +-5 deg")
