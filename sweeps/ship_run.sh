@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Copy what a figure or a doc cites from a training run into docs/runs/<name>/ (policies, metrics,
+# learning curve, card.json, config): a fresh clone then evaluates and redraws without training.
+#   bash sweeps/ship_run.sh outputs/train/fast_yaw_pixels/<run> fast_yaw_pixels
+set -euo pipefail
+run="${1:?usage: ship_run.sh RUN_DIR NAME}"; name="${2:?usage: ship_run.sh RUN_DIR NAME}"
+[ -f "$run/card.json" ] || { echo "error: $run has no card.json (not a finished fishrl-train run)" >&2; exit 2; }
+dest="docs/runs/$name"
+mkdir -p "$dest/checkpoints"
+for f in card.json config.yaml command.txt final_metrics.json metrics.csv learning_curve.png; do
+  [ -f "$run/$f" ] && cp "$run/$f" "$dest/"
+done
+for f in policy.pt policy_best.pt; do
+  [ -f "$run/checkpoints/$f" ] && cp "$run/checkpoints/$f" "$dest/checkpoints/"
+done
+echo "shipped $run -> $dest"
