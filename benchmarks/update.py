@@ -8,7 +8,7 @@
 - textbook, compiled: the same with loss + backward + Adam in `torch.compile` and the SoftUpdate
   compiled on its own (fishrl before the one-graph update: several graphs, default guards);
 - make_update, eager / compiled: `fishrl.update.make_update` (one graph, tensor-only guards);
-- the replay draw: `buffer.sample()` per update vs one draw of 32 x 128 split into 32 batches.
+- the replay draw: `buffer.sample(128)` per update vs one draw of 32 x 128 split into 32 batches.
 
 Ends with `variant=<name> ms_per_update=<x>` lines. One torch thread unless `--threads`.
 """
@@ -74,10 +74,10 @@ def main() -> None:
         torch.manual_seed(0)
         return make_ddpg_agent(env, agent_cfg)
 
-    buffer = make_replay_buffer(cfg.buffer, batch_size, Path("."))
+    buffer = make_replay_buffer(cfg.buffer, Path("."))
     rollout = env.rollout(max(1, 1024 // env.batch_size.numel()), break_when_any_done=False)
     buffer.extend(rollout.reshape(-1).select(*transition_keys(fresh())))
-    batch = buffer.sample()
+    batch = buffer.sample(batch_size)
     scale = agent_cfg.reward_scale
     rows = {}
 
@@ -103,7 +103,7 @@ def main() -> None:
         compile_s = time.perf_counter() - t
         rows["make_update, compiled"] = ms_per_call(lambda: step(batch), args.n)
 
-    rows["sample, per update"] = ms_per_call(lambda: buffer.sample(), args.n)
+    rows["sample, per update"] = ms_per_call(lambda: buffer.sample(batch_size), args.n)
     rows["sample, one 32 x 128 draw per 32 updates"] = (
         ms_per_call(lambda: buffer.sample(32 * batch_size).reshape(32, batch_size).unbind(0), max(1, args.n // 32)) / 32
     )

@@ -17,6 +17,24 @@ torch_threads: 1
 skip_completed: true   # a multirun job whose status.json says complete is not run again
 
 hydra:
+  help:
+    app_name: fishrl-eval
+    template: |-
+      fishrl-eval: a trained policy or the classical baseline on an evaluation suite (Figs 7-10).
+
+      policy=baseline | <training run dir> | <policy.pt or policy_best.pt>
+
+      Suites, eval=...
+        yaw_grid        Figs 8-9: from theta = 0 to every target in (-180, 180] deg, 60 s, one batch
+        yaw_manoeuvre   Fig 7: from -178 deg to 0 deg
+        waypoints       Fig 10A: four waypoints on a square, visited cyclically, 600 s
+        line            Fig 10B: the x axis from five start poses, 300 s
+
+      Groups, group=option
+        fish: paper | twitchy_damped   sim: default   controller: stroke | stroke_fast (the baseline)
+
+      Any key: key=value (--cfg job prints them all). All suites at once:
+      fishrl-eval -m policy=baseline eval=yaw_grid,yaw_manoeuvre,waypoints,line
   run:
     dir: outputs/eval/${eval.suite}/${now:%Y-%m-%d_%H-%M-%S}
   sweep:

@@ -16,6 +16,22 @@ render: false          # true: also an animation (GIF) of path | observation and
 torch_threads: 1
 
 hydra:
+  help:
+    app_name: fishrl-simulate
+    template: |-
+      fishrl-simulate: the fish model (Eqs 1-18) open loop; writes a CSV row per physics step and a PNG.
+
+      Inputs, input=...
+        step     a voltage step from rest (default: 25 V on u2)
+        square   a square wave (one_sided=true: strokes that turn the fish)
+        sine     a sine on u1, u2 or both
+        file     a CSV with columns t,u1,u2 (input.path=U.csv)
+
+      Groups, group=option
+        fish: paper | twitchy_damped   sim: default
+
+      Keys: duration=20 precision=float32|float64 pose=[x,y,theta] out=T.csv render=true (GIF)
+      Any key: key=value (--cfg job prints them all).
   run:
     dir: outputs/simulate/${now:%Y-%m-%d_%H-%M-%S}
   sweep:

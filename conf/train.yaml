@@ -31,6 +31,27 @@ validation:               # a deterministic yaw grid with the current actor -> e
   duration_s: 60.0
 
 hydra:
+  help:
+    app_name: fishrl-train
+    template: |-
+      fishrl-train: DDPG (TorchRL) steering the soft SCP fish of Rajendran & Zhang (2022).
+
+      Presets, experiment=...
+        debug             seconds: the pixel pipeline end to end on tiny settings (CI)
+        fast_yaw          ~11 min here: the yaw task from the joint angles (obs=state), 16 fish
+        fast_yaw_hold     fast_yaw without the paper's early termination
+        fast_yaw_pixels   ~25 min here: the paper's observation (image + vector) and CNN actor
+        paper_yaw         Table 1 as printed (pixels, 300 s episodes, 5000 episodes; days on a CPU)
+
+      Groups, group=option
+        fish: paper | twitchy_damped     sim: default          task: yaw | waypoints | line
+        reward: paper | paper_text | paper_inputs | no_alpha    obs: pixels | state
+        env: default   agent: ddpg   collector: default   buffer: memory | memmap
+        logger: csv | tensorboard | mlflow | wandb | none    debug: default (tiny settings)
+
+      Any key: key=value (fishrl-train experiment=fast_yaw --cfg job prints them all).
+      device=cpu|cuda|auto, seed=N, resume=auto|<run dir>. Sweeps: fishrl-train -m seed=0,1,2
+      hydra/launcher=joblib|submitit_local|submitit_slurm. Docs: README.md, docs/reproduction.md.
   run:
     dir: outputs/train/${name}/${now:%Y-%m-%d_%H-%M-%S}
   sweep:

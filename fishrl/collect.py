@@ -22,18 +22,15 @@ def make_train_env(cfg: TrainConfig) -> TransformedEnv:
     return TransformedEnv(env, Compose(InitTracker(), StepCounter(), RewardSum()))
 
 
-def make_replay_buffer(
-    cfg: BufferConfig, batch_size: int, run_dir: Path, device: str = "cpu"
-) -> TensorDictReplayBuffer:
-    """Replay in RAM (on `device`) or on disk (memmap; batches are moved to `device` when drawn)."""
+def make_replay_buffer(cfg: BufferConfig, run_dir: Path, device: str = "cpu") -> TensorDictReplayBuffer:
+    """Replay in RAM (on `device`) or on disk (memmap; batches are moved to `device` when drawn).
+    No batch size of its own: every draw says how many transitions it takes."""
     if cfg.storage == "memmap":
         storage = LazyMemmapStorage(cfg.size, scratch_dir=cfg.scratch_dir or str(run_dir / "buffer"), existsok=True)
         transform = None if device == "cpu" else (lambda td: td.to(device))
-        return TensorDictReplayBuffer(
-            storage=storage, sampler=RandomSampler(), batch_size=batch_size, transform=transform
-        )
+        return TensorDictReplayBuffer(storage=storage, sampler=RandomSampler(), transform=transform)
     storage = LazyTensorStorage(cfg.size, device=device)
-    return TensorDictReplayBuffer(storage=storage, sampler=RandomSampler(), batch_size=batch_size)
+    return TensorDictReplayBuffer(storage=storage, sampler=RandomSampler())
 
 
 def make_collector(cfg: CollectorConfig, env, policy, frames_done: int, device: str = "cpu") -> Collector:

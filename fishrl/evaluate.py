@@ -338,13 +338,8 @@ def evaluate(
     names = case_names(suite, table, roll)
     traj = roll.table(names)
     traj.to_csv(out_dir / f"{suite}_trajectories.csv", index=False)
-    try:
-        import pyarrow  # noqa: F401
-
-        table.to_parquet(out_dir / f"{suite}.parquet")
-        traj.to_parquet(out_dir / f"{suite}_trajectories.parquet")
-    except ImportError:
-        pass
+    table.to_parquet(out_dir / f"{suite}.parquet", engine="pyarrow")
+    traj.to_parquet(out_dir / f"{suite}_trajectories.parquet", engine="pyarrow")
     meta = {"suite": suite, "policy": label, "obs_mode": obs_mode, "kwargs": kwargs}
     (out_dir / "eval_meta.json").write_text(json.dumps(meta, indent=2, default=str))
     return table

@@ -60,7 +60,7 @@ def train(cfg: TrainConfig | DictConfig, run_dir: str | Path) -> dict[str, Any]:
     env.set_seed(cfg.seed)
     device = resolve_device(cfg.device)
     agent = make_ddpg_agent(env, cfg.agent, device)
-    buffer = make_replay_buffer(cfg.buffer, cfg.agent.batch_size, run_dir, device)
+    buffer = make_replay_buffer(cfg.buffer, run_dir, device)
     signature = model_signature(cfg)
     counters = {"frames": 0, "updates": 0, "episodes": 0, "iteration": 0}
     best: dict[str, float] = {}  # the validation summary of policy_best.pt, and its frames

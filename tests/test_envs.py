@@ -30,9 +30,91 @@ def test_check_env_specs(task, obs):
 @pytest.mark.parametrize("obs", OBS)
 @pytest.mark.parametrize("env_id", sorted(fishrl.envs.ENV_IDS))
 def test_gymnasium_check_env(env_id, obs):
-    env = gym.make(env_id, obs=obs)
-    check_env(env.unwrapped, skip_render_check=True)
-    assert env.spec.max_episode_steps == 600
+    env = gym.make(env_id, obs=obs, render_mode="rgb_array")
+    check_env(env.unwrapped)
+    assert env.spec.max_episode_steps is None  # the env truncates at its own t_total
+
+
+@pytest.mark.parametrize("t_total", [20.0, 400.0])
+def test_gymnasium_episode_length_follows_t_total(t_total):
+    env = gym.make("fishrl/FishYaw-v0", obs="state", t_total=t_total, task={"terminate_on_target": False})
+    env.reset(seed=0)
+    steps, truncated = 0, False
+    while not truncated:
+        _, _, terminated, truncated, _ = env.step(np.zeros(2, dtype=np.float32))
+        assert not terminated
+        steps += 1
+    assert steps == int(t_total / 0.5)
+
+
+def test_gymnasium_task_kwarg_overrides_the_task_group():
+    """The documented call: `task={...}` holds conf/task/<task>.yaml's keys; a bad one is named."""
+    env = gym.make("fishrl/FishWaypoints-v0", obs="state", task={"radius": 2.5, "init_pose": [3.0, 4.0, 90.0]})
+    _, info = env.reset(seed=0)
+    assert env.unwrapped.core.task.cfg.radius == 2.5
+    assert (info["x"], info["y"], info["theta"]) == pytest.approx((3.0, 4.0, np.pi / 2), abs=1e-6)
+    from fishrl.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="unknown key 'task.radus'. Did you mean 'radius'"):
+        gym.make("fishrl/FishWaypoints-v0", task={"radus": 2.5})
+
+
+def test_gymnasium_reset_options_are_honoured_and_unknown_ones_refused():
+    yaw = gym.make("fishrl/FishYaw-v0", obs="state")
+    _, info = yaw.reset(seed=0, options={"theta": 1.0, "theta_star": -0.5})
+    assert info["theta"] == pytest.approx(1.0, abs=1e-6) and info["theta_target"] == pytest.approx(-0.5, abs=1e-6)
+    assert info["theta_error"] == pytest.approx(-1.5, abs=1e-6)
+    _, again = yaw.reset(seed=0)  # options hold for that reset only
+    assert again["theta_target"] == 0.0 and again["theta"] != pytest.approx(1.0, abs=1e-6)
+    line = gym.make("fishrl/FishLine-v0", obs="state")
+    _, info = line.reset(options={"pose": [2.0, -7.0, 0.25]})
+    assert (info["x"], info["y"], info["theta"], info["cte"]) == pytest.approx((2.0, -7.0, 0.25, -7.0), abs=1e-6)
+    with pytest.raises(ValueError, match=r"reset options \['speed'\] are unknown for task 'yaw'; known: \['theta'"):
+        yaw.reset(options={"speed": 1.0})
+
+
+@pytest.mark.parametrize("obs", OBS)
+def test_gymnasium_render_is_a_colour_world_view_beside_the_observation(obs):
+    env = gym.make("fishrl/FishWaypoints-v0", obs=obs, render_mode="rgb_array")
+    env.reset(seed=0, options={"pose": [4.0, 2.0, 0.5]})
+    for k in range(6):
+        env.step(np.array([0.0, 20.0 if k % 2 else -20.0], dtype=np.float32))
+    frame = env.render()
+    assert frame.shape == (256, 512, 3) and frame.dtype == np.uint8
+    world, image = frame[:, :256], frame[:, 256:]
+    assert (world[..., 1].astype(int) - world[..., 0]).max() > 100  # green: waypoints and the target arrow
+    assert (world[..., 0].astype(int) - world[..., 2]).max() > 100  # red: the head
+    assert (image[..., 0] == image[..., 1]).all() and (image > 200).any()  # the grey observation, with a body
+    plain = gym.make("fishrl/FishYaw-v0", obs=obs)
+    plain.reset(seed=0)
+    assert plain.render() is None  # no render_mode, no frame
+
+
+def test_gymnasium_vector_env_matches_gymnasiums_sync_vector_env_step_for_step():
+    """make_vec(..., "vector_entry_point") serves N fish from one batched core, with the same
+    observations, rewards, flags and next-step autoresets as gymnasium's SyncVectorEnv of N single envs."""
+    kwargs = {"obs": "state", "t_total": 6.0, "task": {"init_theta_deg": [30.0], "threshold_deg": 25.0}}
+    ours = gym.make_vec("fishrl/FishYaw-v0", num_envs=3, vectorization_mode="vector_entry_point", **kwargs)
+    theirs = gym.make_vec("fishrl/FishYaw-v0", num_envs=3, vectorization_mode="sync", **kwargs)
+    assert type(ours).__name__ == "FishVectorEnv" and ours.metadata["autoreset_mode"].name == "NEXT_STEP"
+    assert ours.single_observation_space == theirs.single_observation_space
+    a, _ = ours.reset(seed=0)
+    b, _ = theirs.reset(seed=0)
+    np.testing.assert_array_equal(a, b)
+    rng = np.random.default_rng(0)
+    ended = 0
+    for _ in range(30):
+        act = rng.uniform(-25, 25, size=(3, 2)).astype(np.float32)
+        oa, ra, ta, tra, ia = ours.step(act)
+        ob, rb, tb, trb, ib = theirs.step(act)
+        np.testing.assert_allclose(oa, ob, rtol=1e-6, atol=1e-6)
+        np.testing.assert_allclose(ra, rb, rtol=1e-6, atol=1e-12)
+        np.testing.assert_array_equal(ta, tb)
+        np.testing.assert_array_equal(tra, trb)
+        np.testing.assert_allclose(ia["theta_error"], ib["theta_error"], atol=1e-6)
+        assert ours.observation_space.contains(oa)
+        ended += int((ta | tra).sum())
+    assert ended >= 3  # episodes ended (by target and by time) and were autoreset on the way
 
 
 def test_reward_terms_sum_to_the_reward():

@@ -2,15 +2,22 @@
 
 from __future__ import annotations
 
+import dataclasses
+import functools
+import math
+from collections.abc import Mapping
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 import torch
 from gymnasium import spaces
+from gymnasium.vector import AutoresetMode
+from gymnasium.vector.utils import batch_space
 
 from fishrl.envs.core import FishCore
 from fishrl.envs.factory import make_core
+from fishrl.tasks import make_task, task_config
 
 
 class FishGymEnv(gym.Env):
@@ -62,33 +69,50 @@ class FishGymEnv(gym.Env):
 
     ## Arguments
     `gym.make("fishrl/FishYaw-v0", obs="pixels"|"state", fish={...}, sim={...}, task={...},
-    reward={...}, t_total=300.0)`: each mapping overrides that config group (see conf/).
+    reward={...}, t_total=300.0)`: each mapping overrides that config group's keys (conf/fish/,
+    conf/task/<task>.yaml, ...), checked as the command line is; the episode is truncated after
+    `t_total` seconds (`t_total / 0.5` steps).
+
+    ## Reset options
+    `reset(options={"theta": rad, "theta_star": rad})` (yaw) starts the fish at heading `theta`
+    with target `theta_star`; `options={"pose": [x_cm, y_cm, theta_rad]}` (waypoints, line) sets
+    the start pose. Unknown options are refused with the list of known ones.
+
+    ## Rendering
+    `render_mode="rgb_array"`: a colour frame, the world view (path so far, body, heading and target
+    arrows, waypoints or line) beside the observation image, so a `RecordVideo` explains itself.
 
     ## Version history
     v0: first release.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 2}
+    task_name = "yaw"  # the registered id's task; `task={...}` overrides its keys
 
     def __init__(
         self,
-        task: str = "yaw",
+        task: str | Mapping[str, Any] | None = None,
         obs: str = "pixels",
-        fish: dict | None = None,
-        sim: dict | None = None,
-        task_cfg: dict | None = None,
-        reward: dict | None = None,
+        fish: Mapping[str, Any] | None = None,
+        sim: Mapping[str, Any] | None = None,
+        reward: Mapping[str, Any] | None = None,
         t_total: float = 300.0,
         render_mode: str | None = None,
+        num_envs: int = 1,
     ) -> None:
+        if isinstance(task, str):
+            task = {"name": task}
+        self.task_cfg = task_config({"name": self.task_name, **dict(task or {})})
         self.core: FishCore = make_core(
             fish=fish,
             sim=sim,
-            task={"name": task, **(task_cfg or {})},
+            task=self.task_cfg,
             reward=reward,
             obs={"mode": obs},
-            env={"num_envs": 1, "t_total": t_total},
+            env={"num_envs": num_envs, "t_total": t_total},
         )
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode = {render_mode!r}; choose one of {self.metadata['render_modes']} or None.")
         self.render_mode = render_mode
         v_max = float(self.core.sim.p.V_max[0])
         self.action_space = spaces.Box(-v_max, v_max, shape=(2,), dtype=np.float32)
@@ -99,27 +123,54 @@ class FishGymEnv(gym.Env):
             self.observation_space = spaces.Dict({"image": image, "vector": vector})
         else:
             self.observation_space = vector
+        self._path: list[list[tuple[float, float]]] = [[] for _ in range(num_envs)]
 
-    def _obs(self, out: dict[str, Any]):
-        vector = out["observation"][0].numpy().astype(np.float32)
+    def _obs(self, out: dict[str, Any], i: int = 0):
+        vector = out["observation"][i].numpy().astype(np.float32)
         if "pixels" in out:
-            return {"image": out["pixels"][0].numpy(), "vector": vector}
+            return {"image": out["pixels"][i].numpy(), "vector": vector}
         return vector
 
     @staticmethod
-    def _info(out: dict[str, Any]) -> dict[str, Any]:
-        return {k: v[0].item() for k, v in out["info"].items()}
+    def _info(out: dict[str, Any], i: int = 0) -> dict[str, Any]:
+        return {k: v[i].item() for k, v in out["info"].items()}
+
+    def _task_with(self, options: Mapping[str, Any] | None):
+        """The task config with the reset options applied (start pose, target) -> a task object."""
+        options = dict(options or {})
+        known = RESET_OPTIONS[self.task_cfg.name]
+        unknown = sorted(set(options) - set(known))
+        if unknown:
+            raise ValueError(
+                f"reset options {unknown} are unknown for task {self.task_cfg.name!r}; known: {list(known)}."
+            )
+        changes: dict[str, Any] = {}
+        if "theta" in options:
+            changes["init_theta_deg"] = [math.degrees(float(options["theta"]))]
+        if "theta_star" in options:
+            changes["target_deg"], changes["targets_deg"] = math.degrees(float(options["theta_star"])), None
+        if "pose" in options:
+            x, y, theta = (float(v) for v in options["pose"])
+            pose = [x, y, math.degrees(theta)]
+            changes["init_pose" if self.task_cfg.name == "waypoints" else "init_poses"] = (
+                pose if self.task_cfg.name == "waypoints" else [pose]
+            )
+        cfg = dataclasses.replace(self.task_cfg, **changes) if changes else self.task_cfg
+        return make_task(cfg, self.core.batch_size)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         if seed is not None:
             self.core.seed(seed)
+        self.core.task = self._task_with(options)
         out = self.core.reset()
+        self._path[0] = [self._xy(out, 0)]
         return self._obs(out), self._info(out)
 
     def step(self, action):
         action = torch.as_tensor(np.asarray(action, dtype=np.float64)).reshape(1, 2)
         out = self.core.step(action)
+        self._path[0].append(self._xy(out, 0))
         return (
             self._obs(out),
             float(out["reward"][0]),
@@ -128,28 +179,153 @@ class FishGymEnv(gym.Env):
             self._info(out),
         )
 
+    @staticmethod
+    def _xy(out: dict[str, Any], i: int) -> tuple[float, float]:
+        return float(out["info"]["x"][i]), float(out["info"]["y"][i])
+
     def render(self):
         if self.render_mode != "rgb_array":
             return None
-        frame = self.core.pixels[0] if self.core.renderer is not None else None
-        if frame is None:
-            from fishrl.render import BodyRenderer
-
-            o = self.core.sim.outputs(self.core.state)
-            frame = BodyRenderer().masks(o.psi1.numpy(), o.psi2.numpy())[0] * 255
-        return np.repeat(frame[:, :, None], 3, axis=2)
+        return world_frame(self.core, 0, np.asarray(self._path[0]))
 
 
-ENV_IDS = {"fishrl/FishYaw-v0": "yaw", "fishrl/FishWaypoints-v0": "waypoints", "fishrl/FishLine-v0": "line"}
+RESET_OPTIONS = {"yaw": ("theta", "theta_star"), "waypoints": ("pose",), "line": ("pose",)}
+VIEW_HALF_WIDTH_CM = 20.0
+
+
+def world_frame(core: FishCore, i: int, path: np.ndarray) -> np.ndarray:
+    """Fish `i` of `core` as an RGB frame: the world view (`render.animation.world_panel`, centred
+    on the fish) beside its observation image (for obs=state, the body image it would see)."""
+    import cv2
+
+    from fishrl.render.animation import PANEL, world_panel
+
+    renderer = core.renderer or _state_renderer()
+    o = core.out
+    psi1, psi2 = float(o.psi1[i]), float(o.psi2[i])
+    x, y, theta = (float(v) for v in core.state[i, :3])
+    task = core.task
+    waypoints = task.points.numpy() if hasattr(task, "points") else None
+    current = int(task.current[i]) if hasattr(task, "current") else None
+    line = tuple(float(v) for v in task.g) if hasattr(task, "g") else None
+    h = VIEW_HALF_WIDTH_CM
+    bounds = ((x - h, x + h), (y - h, y + h))
+    t = float(core.steps[i]) * core.sim.sim.t_a
+    label = f"t {t:5.1f} s  theta_e {math.degrees(float(core.heading_error()[i])):6.1f} deg"
+    left = world_panel(
+        path, (x, y, theta), (psi1, psi2), renderer, bounds, label, float(core.theta_star[i]), waypoints, current, line
+    )
+    if core.renderer is not None:
+        image = core.pixels[i]
+    else:
+        image = (renderer.masks(np.array([psi1]), np.array([psi2]))[0] * 255).astype(np.uint8)
+    right = cv2.cvtColor(cv2.resize(image, (PANEL, PANEL), interpolation=cv2.INTER_NEAREST), cv2.COLOR_GRAY2RGB)
+    return np.concatenate([left, right], 1)
+
+
+@functools.cache
+def _state_renderer():
+    from fishrl.render import BodyRenderer
+
+    return BodyRenderer()
+
+
+class FishYawEnv(FishGymEnv):
+    task_name = "yaw"
+
+
+class FishWaypointsEnv(FishGymEnv):
+    task_name = "waypoints"
+
+
+class FishLineEnv(FishGymEnv):
+    task_name = "line"
+
+
+ENV_IDS = {
+    "fishrl/FishYaw-v0": FishYawEnv,
+    "fishrl/FishWaypoints-v0": FishWaypointsEnv,
+    "fishrl/FishLine-v0": FishLineEnv,
+}
 
 
 def register_envs() -> None:
-    """Register the three envs with gymnasium (idempotent)."""
-    for env_id, task in ENV_IDS.items():
+    """Register the three envs with gymnasium (idempotent). No TimeLimit wrapper: the env truncates
+    at its own `t_total`. `gym.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point")`
+    gives `FishVectorEnv`, N fish in one batched simulation."""
+    for env_id, cls in ENV_IDS.items():
         if env_id not in gym.registry:
             gym.register(
                 id=env_id,
-                entry_point="fishrl.envs.gym_env:FishGymEnv",
-                kwargs={"task": task},
-                max_episode_steps=600,
+                entry_point=f"fishrl.envs.gym_env:{cls.__name__}",
+                vector_entry_point=functools.partial(FishVectorEnv, task_name=cls.task_name),
             )
+
+
+class FishVectorEnv(gym.vector.VectorEnv):
+    """`num_envs` fish in one batched simulation behind gymnasium's vector API, with its next-step
+    autoreset: the step after an episode ends resets that fish (its action is ignored) and returns
+    its first observation with reward 0 and both flags false. Same keyword arguments as the single
+    env; fish i of the batch is the single env started the same way."""
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 2, "autoreset_mode": AutoresetMode.NEXT_STEP}
+
+    def __init__(
+        self, num_envs: int = 1, task: str | Mapping[str, Any] | None = None, task_name: str = "yaw", **kwargs: Any
+    ) -> None:
+        task = {"name": task} if isinstance(task, str) else {"name": task_name, **dict(task or {})}
+        self._env = FishGymEnv(task=task, num_envs=num_envs, **kwargs)
+        self.num_envs = num_envs
+        self.render_mode = self._env.render_mode
+        self.single_observation_space = self._env.observation_space
+        self.single_action_space = self._env.action_space
+        self.observation_space = batch_space(self.single_observation_space, num_envs)
+        self.action_space = batch_space(self.single_action_space, num_envs)
+        self._autoreset = np.zeros(num_envs, dtype=bool)
+
+    @property
+    def core(self) -> FishCore:
+        return self._env.core
+
+    def _obs(self, out: dict[str, Any]):
+        vector = out["observation"].numpy().astype(np.float32)
+        if "pixels" in out:
+            return {"image": out["pixels"].numpy(), "vector": vector}
+        return vector
+
+    def _info(self, out: dict[str, Any]) -> dict[str, Any]:
+        info = {k: v.numpy().copy() for k, v in out["info"].items()}
+        info.update({f"_{k}": np.ones(self.num_envs, dtype=bool) for k in out["info"]})
+        return info
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        if seed is not None:
+            self.core.seed(seed)
+        self.core.task = self._env._task_with(options)
+        out = self.core.reset()
+        self._autoreset[:] = False
+        self._env._path = [[self._env._xy(out, i)] for i in range(self.num_envs)]
+        return self._obs(out), self._info(out)
+
+    def step(self, actions):
+        actions = torch.as_tensor(np.asarray(actions, dtype=np.float64)).reshape(self.num_envs, 2)
+        out = self.core.step(actions)
+        rewards = out["reward"].double().numpy().copy()
+        terminated, truncated = self.core.terminated.numpy().copy(), self.core.truncated.numpy().copy()
+        done = self._autoreset.copy()
+        if done.any():  # next-step autoreset: these fish start over instead of stepping
+            started = self.core.reset(torch.from_numpy(done))
+            for key, value in started["info"].items():
+                out["info"][key] = torch.where(torch.from_numpy(done), value, out["info"][key])
+            out.update({k: v for k, v in started.items() if k != "info"})
+            rewards[done], terminated[done], truncated[done] = 0.0, False, False
+        for i in range(self.num_envs):
+            xy = self._env._xy(out, i)
+            self._env._path[i] = [xy] if done[i] else [*self._env._path[i], xy]
+        self._autoreset = terminated | truncated
+        return self._obs(out), rewards, terminated, truncated, self._info(out)
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        return tuple(world_frame(self.core, i, np.asarray(self._env._path[i])) for i in range(self.num_envs))

@@ -29,29 +29,68 @@ def _label(img: np.ndarray, text: str, org=(6, 18), scale=0.45) -> None:
     cv2.putText(img, text, org, cv2.FONT_HERSHEY_SIMPLEX, scale, (255, 255, 255), 1, cv2.LINE_AA)
 
 
-def _path_panel(table: pd.DataFrame, upto: int, renderer: BodyRenderer, bounds) -> np.ndarray:
-    """World view: the path so far and the fish outline at row `upto` (head red)."""
+def world_panel(
+    path_xy: np.ndarray,
+    pose: tuple[float, float, float],
+    psi: tuple[float, float],
+    renderer: BodyRenderer,
+    bounds,
+    label: str = "",
+    theta_star: float | None = None,
+    waypoints: np.ndarray | None = None,
+    current_waypoint: int | None = None,
+    line: tuple[float, float, float] | None = None,
+) -> np.ndarray:
+    """World view (RGB): the path so far, the body outline (head red), the heading (white) and the
+    target heading (green) arrows, and the task's waypoints (current one filled) or line."""
     (x0, x1), (y0, y1) = bounds
     scale = (PANEL - 20) / max(x1 - x0, y1 - y0)
     cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
 
     def to_px(x, y):
-        return np.stack([PANEL / 2 + (x - cx) * scale, PANEL / 2 - (y - cy) * scale], -1)
+        return np.stack([PANEL / 2 + (np.asarray(x) - cx) * scale, PANEL / 2 - (np.asarray(y) - cy) * scale], -1)
+
+    def pt(x, y):
+        return tuple(int(round(v)) for v in to_px(x, y))
 
     img = np.full((PANEL, PANEL, 3), 30, np.uint8)
-    path = to_px(table.x.to_numpy()[: upto + 1], table.y.to_numpy()[: upto + 1])
-    cv2.polylines(img, [np.round(path * 16).astype(np.int32)], False, (120, 200, 255), 1, cv2.LINE_AA, shift=4)
-    row = table.iloc[upto]
-    body = renderer.polygons([row.psi1], [row.psi2])[0]
-    c, s = np.cos(row.theta), np.sin(row.theta)
-    wx = row.x + c * body[:, 0] - s * body[:, 1]
-    wy = row.y + s * body[:, 0] + c * body[:, 1]
-    poly = np.round(to_px(wx, wy) * 16).astype(np.int32)
-    cv2.fillPoly(img, [poly], (230, 230, 230), cv2.LINE_AA, shift=4)
-    nose = to_px(np.array([row.x + c * body[:, 0].max()]), np.array([row.y + s * body[:, 0].max()]))[0]
-    cv2.circle(img, tuple(int(v) for v in nose), 3, (60, 60, 255), -1)
-    _label(img, f"t = {row.t:6.1f} s  theta = {np.degrees(row.theta):7.1f} deg")
+    if line is not None:  # g1 x + g2 y + g3 = 0 across the view
+        g1, g2, g3 = line
+        d = np.array([g2, -g1]) / np.hypot(g1, g2)
+        foot = -g3 * np.array([g1, g2]) / (g1 * g1 + g2 * g2)
+        centre = foot + d * np.dot(np.array([cx, cy]) - foot, d)
+        span = 2 * max(x1 - x0, y1 - y0)
+        a, b = centre - span * d, centre + span * d
+        cv2.line(img, pt(*a), pt(*b), (90, 160, 90), 1, cv2.LINE_AA)
+    for k, (wx_, wy_) in enumerate(np.asarray(waypoints) if waypoints is not None else []):
+        cv2.circle(img, pt(wx_, wy_), 5, (90, 200, 90), -1 if k == current_waypoint else 1, cv2.LINE_AA)
+    if len(path_xy) > 1:
+        poly = np.round(to_px(path_xy[:, 0], path_xy[:, 1]) * 16).astype(np.int32)
+        cv2.polylines(img, [poly], False, (255, 200, 120), 1, cv2.LINE_AA, shift=4)
+    x, y, theta = pose
+    body = renderer.polygons([psi[0]], [psi[1]])[0]
+    c, s = np.cos(theta), np.sin(theta)
+    wx = x + c * body[:, 0] - s * body[:, 1]
+    wy = y + s * body[:, 0] + c * body[:, 1]
+    cv2.fillPoly(img, [np.round(to_px(wx, wy) * 16).astype(np.int32)], (230, 230, 230), cv2.LINE_AA, shift=4)
+    head = body[:, 0].max()
+    cv2.circle(img, pt(x + c * head, y + s * head), 3, (255, 60, 60), -1)
+    reach = 0.3 * max(x1 - x0, y1 - y0)
+    cv2.arrowedLine(img, pt(x, y), pt(x + reach * c, y + reach * s), (255, 255, 255), 1, cv2.LINE_AA, tipLength=0.15)
+    if theta_star is not None:
+        tip = (x + reach * np.cos(theta_star), y + reach * np.sin(theta_star))
+        cv2.arrowedLine(img, pt(x, y), pt(*tip), (80, 220, 80), 1, cv2.LINE_AA, tipLength=0.15)
+    if label:
+        _label(img, label)
     return img
+
+
+def _path_panel(table: pd.DataFrame, upto: int, renderer: BodyRenderer, bounds) -> np.ndarray:
+    """World view (RGB) of a `fishrl-simulate` table at row `upto`."""
+    row = table.iloc[upto]
+    path = np.stack([table.x.to_numpy()[: upto + 1], table.y.to_numpy()[: upto + 1]], -1)
+    label = f"t = {row.t:6.1f} s  theta = {np.degrees(row.theta):7.1f} deg"
+    return world_panel(path, (row.x, row.y, row.theta), (row.psi1, row.psi2), renderer, bounds, label)
 
 
 def _bounds(table: pd.DataFrame, margin: float = 10.0):
@@ -78,7 +117,7 @@ def write_animation(
     for k, r in enumerate(rows):
         right = cv2.cvtColor(cv2.resize(obs[k], (PANEL, PANEL), interpolation=cv2.INTER_NEAREST), cv2.COLOR_GRAY2RGB)
         _label(right, "observation z(t)")
-        frames.append(np.concatenate([_path_panel(table, int(r), renderer, bounds)[..., ::-1], right], 1))
+        frames.append(np.concatenate([_path_panel(table, int(r), renderer, bounds), right], 1))
     if path.suffix.lower() == ".gif":
         iio.imwrite(path, np.stack(frames), duration=1000.0 / fps, loop=0)
     else:
