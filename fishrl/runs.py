@@ -125,6 +125,18 @@ def git_commit(path: Path | None = None) -> str | None:
     return head + ("+dirty" if dirty else "")
 
 
+def sweep_dir() -> Path | None:
+    """The multirun's sweep folder when this job is part of one (shared stores live there)."""
+    try:
+        from hydra.core.hydra_config import HydraConfig
+        from hydra.types import RunMode
+
+        hc = HydraConfig.get()
+    except (ImportError, ValueError):
+        return None
+    return Path(hc.sweep.dir) if hc.mode == RunMode.MULTIRUN else None
+
+
 def hydra_choices() -> tuple[dict, list[str]]:
     """(group -> chosen option, the command-line overrides) of the running Hydra job; empty outside one."""
     try:

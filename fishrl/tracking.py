@@ -3,6 +3,7 @@ pandas `metrics.csv` in every run directory (the learning curve and the resume c
 
 from __future__ import annotations
 
+import logging
 import math
 from pathlib import Path
 
@@ -10,9 +11,12 @@ import pandas as pd
 
 from fishrl.configs import LoggerConfig
 
+log = logging.getLogger(__name__)
 
-def make_torchrl_logger(cfg: LoggerConfig, run_dir: Path, exp_name: str):
-    """A TorchRL logger writing under `run_dir` (None for backend 'none')."""
+
+def make_torchrl_logger(cfg: LoggerConfig, run_dir: Path, exp_name: str, store_dir: Path | None = None):
+    """A TorchRL logger writing under `run_dir` (None for backend 'none'); MLflow's default store
+    is a SQLite file in `store_dir` (a multirun's sweep folder: one store, the sweep side by side)."""
     from torchrl.record.loggers import get_logger
 
     if cfg.backend == "none":
@@ -24,7 +28,7 @@ def make_torchrl_logger(cfg: LoggerConfig, run_dir: Path, exp_name: str):
     if cfg.backend == "mlflow":  # get_logger would give a file store, which MLflow now refuses
         from torchrl.record.loggers.mlflow import MLFlowLogger
 
-        uri = cfg.mlflow_uri or f"sqlite:///{(run_dir / 'mlflow.db').resolve()}"
+        uri = cfg.mlflow_uri or f"sqlite:///{(Path(store_dir or run_dir) / 'mlflow.db').resolve()}"
         return MLFlowLogger(exp_name=exp_name, tracking_uri=uri, artifact_location=str(run_dir / "mlflow_artifacts"))
     import os
 
@@ -37,15 +41,40 @@ def make_torchrl_logger(cfg: LoggerConfig, run_dir: Path, exp_name: str):
     )
 
 
-def make_tracker(cfg: LoggerConfig, run_dir: Path, exp_name: str, hparams: dict):
-    """The TorchRL logger of `cfg` with the run's config recorded as its hyper-parameters."""
-    logger = make_torchrl_logger(cfg, run_dir, exp_name)
+def flatten(config: dict, prefix: str = "") -> dict[str, float | int | str | bool]:
+    """`{"agent": {"lr_actor": 1e-4}}` -> `{"agent.lr_actor": 1e-4}`: one filterable entry per key
+    (lists and None become strings, which every tracker accepts)."""
+    flat: dict[str, float | int | str | bool] = {}
+    for key, value in config.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            flat.update(flatten(value, f"{name}."))
+        else:
+            flat[name] = value if isinstance(value, (int, float, str, bool)) else str(value)
+    return flat
+
+
+def make_tracker(cfg: LoggerConfig, run_dir: Path, exp_name: str, hparams: dict, store_dir: Path | None = None):
+    """The TorchRL logger of `cfg` with the run's config recorded, flattened, as its hyper-parameters."""
+    logger = make_torchrl_logger(cfg, run_dir, exp_name, store_dir)
     if logger is not None and hasattr(logger, "log_hparams"):
         try:
-            logger.log_hparams(hparams)
-        except Exception:  # noqa: BLE001 - hparams are a convenience
-            pass
+            logger.log_hparams(flatten(hparams))
+        except Exception as err:  # noqa: BLE001 - hparams are a convenience; the run goes on
+            log.warning("the tracker refused the hyper-parameters: %s", err)
     return logger
+
+
+def close_tracker(logger, cfg: LoggerConfig) -> None:
+    """End the tracker's run, so the next job of a multirun in this process starts its own."""
+    if logger is None:
+        return
+    if cfg.backend == "wandb":
+        logger.experiment.finish()
+    elif cfg.backend == "mlflow":
+        import mlflow
+
+        mlflow.end_run()
 
 
 class MetricsLog:

@@ -39,8 +39,8 @@ from fishrl.resume import (
     save_training_state,
     seed_everything,
 )
-from fishrl.runs import StopOnSignal, hydra_job, write_card
-from fishrl.tracking import MetricsLog, make_tracker, plot_learning_curve
+from fishrl.runs import StopOnSignal, hydra_job, sweep_dir, write_card
+from fishrl.tracking import MetricsLog, close_tracker, make_tracker, plot_learning_curve
 from fishrl.update import make_update, update
 
 log = logging.getLogger(__name__)
@@ -70,7 +70,7 @@ def train(cfg: TrainConfig | DictConfig, run_dir: str | Path) -> dict[str, Any]:
         counters, best = restore_training_state(loaded, agent, env, buffer, cfg.buffer, signature)
     if loaded is not None or metrics_log.path.exists():
         metrics_log.truncate(counters["frames"])  # a resumed run repeats nothing; a fresh one mixes no runs
-    metrics_log.logger = make_tracker(cfg.logger, run_dir, cfg.name, dataclasses.asdict(cfg))
+    metrics_log.logger = make_tracker(cfg.logger, run_dir, cfg.name, dataclasses.asdict(cfg), sweep_dir())
 
     def meta() -> dict:
         return {"frames": counters["frames"], "task": dataclasses.asdict(cfg.task), "run_dir": str(run_dir)}
@@ -150,8 +150,7 @@ def train(cfg: TrainConfig | DictConfig, run_dir: str | Path) -> dict[str, Any]:
         final["validation_best"] = best
     (run_dir / "final_metrics.json").write_text(json.dumps(final, indent=2, default=float))
     write_card(run_dir, cfg, final)
-    if metrics_log.logger is not None and cfg.logger.backend == "wandb":
-        metrics_log.logger.experiment.finish()
+    close_tracker(metrics_log.logger, cfg.logger)
     return final
 
 

@@ -233,3 +233,32 @@ def test_device_cuda_without_a_gpu_and_unknown_devices_are_refused(tmp_path):
     if not torch.cuda.is_available():
         with pytest.raises(ConfigError, match="torch sees no CUDA GPU here; use device=cpu or device=auto"):
             train(train_cfg("experiment=debug", "device=cuda"), tmp_path / "cuda")
+
+
+def test_an_mlflow_sweep_lands_in_one_store_with_flat_params_and_the_logged_scalars(tmp_path):
+    """Two seeds of a multirun share the sweep's SQLite store; each run's params are one per config
+    key (agent.lr_actor, ...), and its last logged loss/critic is the one in its metrics.csv."""
+    mlflow = pytest.importorskip("mlflow")
+    import subprocess
+    import sys
+
+    sweep = tmp_path / "sweep"
+    cmd = [
+        str(Path(sys.executable).parent / "fishrl-train"),
+        "-m",
+        "experiment=debug",
+        "seed=0,1",
+        "logger=mlflow",
+        "collector.total_frames=32",
+        f"hydra.sweep.dir={sweep}",
+    ]
+    result = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert (sweep / "mlflow.db").exists() and not list(sweep.glob("*/mlflow.db"))
+    mlflow.set_tracking_uri(f"sqlite:///{sweep / 'mlflow.db'}")
+    runs = mlflow.search_runs(experiment_names=["yaw_pixels"])
+    assert len(runs) == 2
+    assert sorted(runs["params.seed"]) == ["0", "1"] and set(runs["params.agent.lr_actor"]) == {"0.0001"}
+    assert "params.agent" not in runs  # no stringified groups
+    last = sorted(pd.read_csv(d / "metrics.csv")["loss/critic"].dropna().iloc[-1] for d in sweep.glob("[0-9]*"))
+    assert sorted(runs["metrics.loss/critic"]) == pytest.approx(last)
