@@ -39,8 +39,8 @@ bench: $(STAMP)  ## throughput tables (docs/performance.md)
 	$(BIN)/python benchmarks/env.py
 	$(BIN)/python benchmarks/train.py
 
-figures: $(STAMP)  ## Figs 7-10 + paper_comparison.md from POLICY=<run dir> beside the baseline
-	. $(BIN)/activate && bash sweeps/paper_figures.sh $(POLICY) docs/figures
+figures: $(STAMP)  ## Figs 7-10, paper_comparison.md and tables/ from the runs in docs/runs beside the baseline
+	. $(BIN)/activate && bash sweeps/figures.sh docs/figures
 
 clean:  ## remove the venv and outputs
 	rm -rf $(VENV) outputs multirun

@@ -14,9 +14,12 @@ policy: baseline          # 'baseline' or a policy.pt / training run directory
 label: null               # name in tables and figures (default: 'baseline' or the run's name)
 obs_mode: null            # pixels | state for the baseline (default: state); a checkpoint brings its own
 torch_threads: 1
+render: false            # true: also <suite>.gif and <suite>.mp4, world views of the first four cases
 skip_completed: true   # a multirun job whose status.json says complete is not run again
 
 hydra:
+  job:
+    name: eval_cli          # the log file's name (<name>.log)
   help:
     app_name: fishrl-eval
     template: |-

@@ -16,6 +16,8 @@ render: false          # true: also an animation (GIF) of path | observation and
 torch_threads: 1
 
 hydra:
+  job:
+    name: simulate          # the log file's name (<name>.log)
   help:
     app_name: fishrl-simulate
     template: |-

@@ -58,6 +58,7 @@ hydra:
     dir: multirun/train/${now:%Y-%m-%d_%H-%M-%S}
     subdir: ${hydra.job.num}_${hydra.job.override_dirname}
   job:
+    name: train          # the log file's name (<name>.log)
     config:
       override_dirname:
         exclude_keys: [experiment, resume, seed]

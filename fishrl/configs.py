@@ -790,6 +790,8 @@ class EvalConfig:
     """pixels | state for the baseline (default: state); a checkpoint brings its own."""
     torch_threads: int = 1
     skip_completed: bool = True
+    render: bool = False
+    """Also write <suite>.gif and <suite>.mp4: world views of the suite's first four cases."""
 
     def __post_init__(self) -> None:
         if not isinstance(self.eval, SuiteConfig):

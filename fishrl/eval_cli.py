@@ -44,7 +44,9 @@ def run_eval(cfg: EvalConfig | DictConfig, out_dir: str | Path) -> pd.DataFrame:
             raise ConfigError(f"obs_mode = {cfg.obs_mode!r} but the policy at {path} was trained with obs={obs_mode}.")
         label = cfg.label or (path.parent.parent.name if path.is_file() else path.name)
     suite = cfg.eval.suite
-    table = evaluate(suite, policy, obs_mode, out_dir, label, fish=cfg.fish, sim=cfg.sim, **cfg.eval.kwargs())
+    table = evaluate(
+        suite, policy, obs_mode, out_dir, label, fish=cfg.fish, sim=cfg.sim, render=cfg.render, **cfg.eval.kwargs()
+    )
     log.info("%s on %s:\n%s", label, suite, table.to_string(max_rows=40))
     return table
 

@@ -323,9 +323,10 @@ def policy_from_checkpoint(path) -> tuple[Policy, str]:
 
 
 def evaluate(
-    suite: str, policy: Policy, obs_mode: str, out_dir, label: str, fish=None, sim=None, **kwargs
+    suite: str, policy: Policy, obs_mode: str, out_dir, label: str, fish=None, sim=None, render: bool = False, **kwargs
 ) -> pd.DataFrame:
-    """Run one suite and write `<suite>.csv`, its trajectories and `eval_meta.json` into `out_dir`."""
+    """Run one suite and write `<suite>.csv`, its trajectories and `eval_meta.json` into `out_dir`;
+    with `render`, also `<suite>.gif` and `<suite>.mp4`: world views of its first four cases."""
     import json
     from pathlib import Path
 
@@ -340,9 +341,25 @@ def evaluate(
     traj.to_csv(out_dir / f"{suite}_trajectories.csv", index=False)
     table.to_parquet(out_dir / f"{suite}.parquet", engine="pyarrow")
     traj.to_parquet(out_dir / f"{suite}_trajectories.parquet", engine="pyarrow")
+    if render:
+        write_world_videos(suite, roll, names, out_dir / suite, kwargs.get("task"))
     meta = {"suite": suite, "policy": label, "obs_mode": obs_mode, "kwargs": kwargs}
     (out_dir / "eval_meta.json").write_text(json.dumps(meta, indent=2, default=str))
     return table
+
+
+def write_world_videos(suite: str, roll: Rollout, names: list[str], stem, task: dict | None = None) -> list:
+    """`<stem>.gif` and `<stem>.mp4` of the suite's first cases (world view: path, body, heading,
+    target, waypoints or line)."""
+    from fishrl.render.animation import rollout_frames, write_video
+
+    waypoints = line = None
+    if suite == "waypoints":
+        waypoints = np.asarray(task_config({"name": "waypoints", **(task or {})}).waypoints, dtype=float)
+    if suite == "line":
+        line = tuple(task_config({"name": "line", **(task or {})}).g)
+    frames = rollout_frames(roll.frames, roll.t, names, waypoints=waypoints, line=line)
+    return [write_video(frames, f"{stem}{ext}") for ext in (".gif", ".mp4")]
 
 
 def case_names(suite: str, table: pd.DataFrame, roll: Rollout) -> list[str]:

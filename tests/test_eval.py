@@ -118,6 +118,35 @@ def test_figures_from_a_small_results_folder(tmp_path):
         assert (tmp_path / "figs" / f"{stem}.png").stat().st_size > 10_000
     md = (tmp_path / "figs" / "paper_comparison.md").read_text()
     assert "| Fig 7: time to target from -178 deg (s) | ~13 |" in md and "baseline" in md
+    # the numbers are the inputs' numbers: recomputed here from the result folders
+    grid = pd.read_csv(tmp_path / "res" / "yaw_grid" / "yaw_grid.csv")
+    man = pd.read_csv(tmp_path / "res" / "yaw_manoeuvre" / "yaw_manoeuvre.csv")
+    line = pd.read_csv(tmp_path / "res" / "line" / "line.csv")
+    rows = {
+        r.split(" | ")[0].lstrip("| "): r.split(" | ")[2].rstrip(" |") for r in md.splitlines() if r.startswith("| Fig")
+    }
+    assert rows["Fig 7: time to target from -178 deg (s)"] == f"{man.settling_time_s.iloc[0]:.1f}"
+    assert rows["Fig 8: targets settled within 60 s"] == f"{int(grid.settled.sum())} / {len(grid)}"
+    assert rows["Fig 9: max abs(mean SSE) over targets (deg)"] == f"{grid.sse_mean_deg.abs().max():.1f}"
+    held = int((grid.last_abs_max_deg <= 5).sum())
+    assert rows["Fig 9: targets within 5 deg throughout the last 30 s"] == f"{held} / {len(grid)}"
+    assert rows["Fig 10B: final abs(CTE), worst start (cm)"] == f"{line.final_abs_cte_cm.max():.1f}"
+    pd.testing.assert_frame_equal(pd.read_csv(tmp_path / "figs" / "tables" / "baseline_yaw_grid.csv"), grid)
+
+
+def test_eval_render_writes_a_world_view_gif_and_mp4(tmp_path):
+    import cv2
+    import imageio.v3 as iio
+
+    run_eval(eval_cfg("policy=baseline", "eval=yaw_manoeuvre", "eval.duration_s=5", "render=true"), tmp_path)
+    gif = iio.imread(tmp_path / "yaw_manoeuvre.gif")
+    assert gif.shape[0] == 11 and gif.shape[1:3] == (256, 256)  # t = 0, 0.5, ..., 5 s; one case
+    assert (gif[..., 1].astype(int) - gif[..., 0]).max() > 100  # the green target arrow
+    video = cv2.VideoCapture(str(tmp_path / "yaw_manoeuvre.mp4"))
+    frames = 0
+    while video.read()[0]:
+        frames += 1
+    assert frames == 11
 
 
 def _run(cmd: list[str], cwd: Path, timeout: int = 600) -> subprocess.CompletedProcess:

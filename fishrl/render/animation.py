@@ -172,3 +172,66 @@ def curvature_gallery(path: str | Path) -> Path:
 
 if __name__ == "__main__":
     print(curvature_gallery(sys.argv[1] if len(sys.argv) > 1 else "observations.png"))
+
+
+def write_video(frames: np.ndarray, path: str | Path, fps: float = 8.0) -> Path:
+    """RGB frames `(T, H, W, 3)` as a GIF (imageio) or an MP4 (OpenCV's writer; both declared
+    dependencies, no system ffmpeg needed), by the suffix of `path`."""
+    path = Path(path)
+    if path.suffix.lower() == ".gif":
+        import imageio.v3 as iio
+
+        iio.imwrite(path, frames, duration=1000.0 / fps, loop=0)
+        return path
+    h, w = frames.shape[1:3]
+    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps, (w, h))
+    if not writer.isOpened():
+        raise OSError(f"OpenCV cannot write {path}; use a .gif path.")
+    for frame in frames:
+        writer.write(np.ascontiguousarray(frame[..., ::-1]))
+    writer.release()
+    return path
+
+
+def rollout_frames(
+    frames: dict[str, np.ndarray],
+    t: np.ndarray,
+    names: list[str],
+    cases: int = 4,
+    waypoints: np.ndarray | None = None,
+    line: tuple[float, float, float] | None = None,
+    max_frames: int = 240,
+) -> np.ndarray:
+    """World views of an evaluation rollout (`evaluate.Rollout.frames`, arrays `(T + 1, B)`), its
+    first `cases` fish side by side: `(T', 256, 256 * cases, 3)` RGB."""
+    renderer = BodyRenderer()
+    n = min(cases, len(names))
+    rows = np.arange(len(t))[:: max(1, int(np.ceil(len(t) / max_frames)))]
+    out = []
+    for k in rows:
+        panels = []
+        for b in range(n):
+            x, y = frames["x"][:, b], frames["y"][:, b]
+            half = max(12.0, 0.5 * max(np.ptp(x), np.ptp(y)) + 6.0)
+            bounds = (
+                (0.5 * (x.min() + x.max()) - half, 0.5 * (x.min() + x.max()) + half),
+                (0.5 * (y.min() + y.max()) - half, 0.5 * (y.min() + y.max()) + half),
+            )
+            current = int(frames["waypoint"][k, b]) if "waypoint" in frames else None
+            label = f"{names[b]}  t {t[k]:5.1f} s  e {np.degrees(frames['theta_error'][k, b]):6.1f} deg"
+            panels.append(
+                world_panel(
+                    np.stack([x[: k + 1], y[: k + 1]], -1),
+                    (x[k], y[k], frames["theta"][k, b]),
+                    (frames["psi1"][k, b], frames["psi2"][k, b]),
+                    renderer,
+                    bounds,
+                    label,
+                    frames["theta_target"][k, b],
+                    waypoints,
+                    current,
+                    line,
+                )
+            )
+        out.append(np.concatenate(panels, 1))
+    return np.stack(out)
