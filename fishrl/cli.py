@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 import hydra
@@ -43,6 +44,9 @@ def check_before_run(name: str, argv: Sequence[str] | None = None) -> None:
     Left to Hydra: flags (`--help`, `-m`, `--cfg`, ...), whose sweeps each job checks itself.
     """
     args = list(sys.argv[1:] if argv is None else argv)
+    if args in (["--help"], ["-h"]):
+        print_help(name)
+        raise SystemExit(0)
     if any(a.startswith("-") for a in args):
         return
     try:
@@ -52,6 +56,16 @@ def check_before_run(name: str, argv: Sequence[str] | None = None) -> None:
         raise SystemExit(2) from None
     except Exception:  # noqa: BLE001 - anything else: Hydra reports it as it always has
         return
+
+
+def print_help(name: str) -> None:
+    """The command's own help (`hydra.help.template` in conf/<name>.yaml), printed directly: Hydra's
+    `--help` lists every group of the shared conf/ folder first, deep-copying the ConfigStore some
+    140 times (~1.5 s of CPU) for options this template does not show. `--hydra-help` is Hydra's."""
+    import yaml
+
+    conf = yaml.safe_load((Path(__file__).parent / "conf" / f"{name}.yaml").read_text())
+    print(conf["hydra"]["help"]["template"])
 
 
 @hydra.main(version_base="1.3", config_path="conf", config_name="train")

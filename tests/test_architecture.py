@@ -68,3 +68,24 @@ def test_config_tree_and_command_front_import_no_torch():
     code = f"import sys, fishrl.configs, fishrl.cli; print(sorted(m for m in {heavy} if m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]", out
+
+
+def test_each_command_help_names_its_own_presets_and_groups():
+    """`--help` is the command's own page: every preset with its purpose, its groups' options as
+    conf/ holds them (a new experiment, reward or suite must be added to the page), exit code 0."""
+    conf = ROOT.parent / "conf"
+    bin_dir = Path(sys.executable).parent
+    pages = {
+        "fishrl-train": ("experiment", "reward", "task", "obs", "logger", "buffer", "fish"),
+        "fishrl-eval": ("eval", "controller", "fish"),
+        "fishrl-simulate": ("input", "fish"),
+    }
+    for command, groups in pages.items():
+        result = subprocess.run([str(bin_dir / command), "--help"], capture_output=True, text=True, timeout=60)
+        assert result.returncode == 0, result.stderr
+        assert "powered by Hydra" not in result.stdout
+        for group in groups:
+            for option in sorted(p.stem for p in (conf / group).glob("*.yaml")):
+                assert option in result.stdout, (command, group, option)
+    train_page = subprocess.run([str(bin_dir / "fishrl-train"), "--help"], capture_output=True, text=True).stdout
+    assert "controller:" not in train_page and "input:" not in train_page  # other commands' groups stay out
