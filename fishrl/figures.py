@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import json
 import logging
+import math
+import re
 from pathlib import Path
 
 import hydra
@@ -86,14 +88,29 @@ def fig7(results: dict[str, dict], out: Path) -> list[Path]:
     return _save(fig, out, "fig7_yaw_manoeuvre")
 
 
-def fig8(results: dict[str, dict], out: Path) -> list[Path]:
-    fig, ax = plt.subplots(figsize=(9, 4.5))
+def _by_configuration(results: dict[str, dict]) -> dict[str, list[pd.DataFrame]]:
+    """{configuration: [each seed's yaw_grid table]} in the order the labels came."""
+    groups: dict[str, list[pd.DataFrame]] = {}
     for label, r in results.items():
-        t = r["table"]
-        ax.plot(t.target_deg, t.settling_time_s, "o-", ms=4, label=label)
-        unsettled = t[~t.settled.astype(bool)]
-        if len(unsettled):
-            ax.plot(unsettled.target_deg, np.full(len(unsettled), 62.0), "x", color="r", label=f"{label}: not settled")
+        groups.setdefault(configuration(label), []).append(r["table"].set_index("target_deg"))
+    return groups
+
+
+def fig8(results: dict[str, dict], out: Path) -> list[Path]:
+    """Settling time against target; a configuration with seeds: their mean and min-max band."""
+    fig, ax = plt.subplots(figsize=(9, 4.5))
+    for name, tables in _by_configuration(results).items():
+        times = pd.concat([t.settling_time_s for t in tables], axis=1)
+        targets = times.index.to_numpy()
+        label = name if len(tables) == 1 else f"{name} (mean, band: min-max over {len(tables)} seeds)"
+        (line,) = ax.plot(targets, times.mean(axis=1), "o-", ms=4, label=label)
+        if len(tables) > 1:
+            ax.fill_between(targets, times.min(axis=1), times.max(axis=1), color=line.get_color(), alpha=0.2)
+        unsettled = times.isna().any(axis=1)
+        if unsettled.any():
+            ax.plot(
+                targets[unsettled], np.full(int(unsettled.sum()), 62.0), "x", color="r", label=f"{name}: not settled"
+            )
     ax.plot([-180, 180], [PAPER["fig8_settling_180_s"]] * 2, "k:", label="paper: ~20 s at +-180 deg")
     ax.set(xlabel="target angle (deg)", ylabel="settling time (s)", title="Fig 8: settling time (|theta_e| <= 10 deg)")
     ax.grid(alpha=0.3)
@@ -102,23 +119,32 @@ def fig8(results: dict[str, dict], out: Path) -> list[Path]:
 
 
 def fig9(results: dict[str, dict], out: Path) -> list[Path]:
+    """Mean steady-state error per target. One policy: bars min/max of its error after settling;
+    seeds: their mean, bars min-max of the seeds' means. Shaded: max abs error in the last 30 s."""
+    groups = _by_configuration(results)
     fig, ax = plt.subplots(figsize=(9, 4.5))
-    width = 10.0 / (len(results) + 1)
-    for i, (label, r) in enumerate(results.items()):
-        t = r["table"]
-        x = t.target_deg + (i - (len(results) - 1) / 2) * width
-        lower = t.sse_mean_deg - t.sse_min_deg
-        upper = t.sse_max_deg - t.sse_mean_deg
-        bars = ax.errorbar(x, t.sse_mean_deg, yerr=[lower, upper], fmt="s", ms=4, capsize=2, label=label)
-        if "last_abs_max_deg" in t:  # the band the heading stayed in over the last 30 s
-            colour = bars[0].get_color()
-            ax.vlines(x, -t.last_abs_max_deg, t.last_abs_max_deg, colors=colour, lw=4, alpha=0.25)
+    width = 10.0 / (len(groups) + 1)
+    for i, (name, tables) in enumerate(groups.items()):
+        means = pd.concat([t.sse_mean_deg for t in tables], axis=1)
+        targets = means.index.to_numpy()
+        x = targets + (i - (len(groups) - 1) / 2) * width
+        centre = means.mean(axis=1)
+        if len(tables) == 1:
+            t = tables[0]
+            lower, upper, label = centre - t.sse_min_deg, t.sse_max_deg - centre, name
+        else:
+            lower, upper = centre - means.min(axis=1), means.max(axis=1) - centre
+            label = f"{name} (mean of {len(tables)} seeds, bars: min-max over seeds)"
+        bars = ax.errorbar(x, centre, yerr=[lower, upper], fmt="s", ms=4, capsize=2, label=label)
+        if all("last_abs_max_deg" in t for t in tables):  # the band the heading stayed in over the last 30 s
+            last = pd.concat([t.last_abs_max_deg for t in tables], axis=1).mean(axis=1)
+            ax.vlines(x, -last, last, colors=bars[0].get_color(), lw=4, alpha=0.25)
     bound = PAPER["fig9_sse_bound_deg"]
     ax.axhspan(-bound, bound, color="g", alpha=0.12, label="paper: |SSE| <= 5 deg")
     ax.set(
         xlabel="target angle (deg)",
         ylabel="steady-state error (deg)",
-        title="Fig 9: error after settling (mean, bars: min/max; shaded: max abs error in the last 30 s)",
+        title="Fig 9: error after settling (shaded: max abs error in the last 30 s)",
     )
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
@@ -153,76 +179,120 @@ def fig10(results: dict[str, dict], out: Path, suite: str) -> list[Path]:
     return _save(fig, out, name)
 
 
+# Student's t quantiles t(0.975, n - 1) for n = 2..10 (scipy is not a runtime dependency)
+T975 = {2: 12.706, 3: 4.303, 4: 3.182, 5: 2.776, 6: 2.571, 7: 2.447, 8: 2.365, 9: 2.306, 10: 2.262}
+
+
+def configuration(label: str) -> str:
+    """The configuration a policy label belongs to: `yaw_hold_seed3` -> `yaw_hold` (seeds pooled)."""
+    return re.sub(r"_seed\d+$", "", label)
+
+
+def mean_ci(values: list[float]) -> tuple[float, float, int]:
+    """Mean, half-width of its 95 % confidence interval (Student's t), and n, NaNs dropped."""
+    v = np.asarray([x for x in values if x is not None and np.isfinite(x)], dtype=float)
+    if len(v) == 0:
+        return math.nan, math.nan, 0
+    if len(v) == 1:
+        return float(v[0]), math.nan, 1
+    return float(v.mean()), T975.get(len(v), 1.96) * float(v.std(ddof=1)) / math.sqrt(len(v)), len(v)
+
+
 def comparison_table(res: dict[str, dict[str, dict]]) -> str:
+    """One column per configuration: a single policy's numbers, or mean +- 95 % CI over its seeds."""
+    groups: dict[str, list[str]] = {}
+    for label in _labels(res):
+        groups.setdefault(configuration(label), []).append(label)
     lines = [
         "# Ours vs the paper",
         "",
-        "| quantity | paper | " + " | ".join(_labels(res)) + " |",
-        "|---|---|" + "---|" * len(_labels(res)),
+        "| quantity | paper | " + " | ".join(groups) + " |",
+        "|---|---|" + "---|" * len(groups),
     ]
 
-    def row(name, paper, fn):
-        vals = []
-        for label in _labels(res):
-            try:
-                vals.append(fn(label))
-            except (AttributeError, KeyError, IndexError, ValueError):
-                vals.append("—")
-        lines.append(f"| {name} | {paper} | " + " | ".join(vals) + " |")
+    def row(name, paper, value, fmt=lambda v: f"{v:.1f}"):
+        cells = []
+        for members in groups.values():
+            vals = []
+            for label in members:
+                try:
+                    vals.append(value(label))
+                except (AttributeError, KeyError, IndexError, ValueError):
+                    pass
+            if not vals:
+                cells.append("—")
+            elif len(members) == 1:
+                cells.append(_fmt_or(vals[0], fmt))
+            else:
+                m, ci, n = mean_ci(vals)
+                cells.append(f"{m:.1f} ± {ci:.1f} (n = {n})" if n > 1 else _fmt_or(m, fmt))
+        lines.append(f"| {name} | {paper} | " + " | ".join(cells) + " |")
 
     def grid(label):
         return res["yaw_grid"][label]["table"]
 
+    def manoeuvre(label):
+        return res["yaw_manoeuvre"][label]["table"]
+
+    def line(label):
+        return res["line"][label]["table"]
+
+    count = {"fmt": lambda v: f"{int(v)}"}
     row(
         "Fig 7: time to target from -178 deg (s)",
         "~13",
-        lambda lb: _fmt(res["yaw_manoeuvre"][lb]["table"].settling_time_s.iloc[0]),
+        lambda lb: res["yaw_manoeuvre"][lb]["table"].settling_time_s.iloc[0],
     )
-    row(
-        "Fig 8: targets settled within 60 s",
-        "36 / 36 (all plotted)",
-        lambda lb: f"{int(grid(lb).settled.sum())} / {len(grid(lb))}",
-    )
+    row("Fig 8: targets settled within 60 s", "36 / 36 (all plotted)", lambda lb: grid(lb).settled.sum(), **count)
     row(
         "Fig 8: settling time at 180 deg (s)",
         "~20",
-        lambda lb: _fmt(grid(lb).set_index("target_deg").settling_time_s.loc[180.0]),
+        lambda lb: grid(lb).set_index("target_deg").settling_time_s.loc[180.0],
     )
-    row("Fig 8: median settling time (s)", "grows with abs(target)", lambda lb: _fmt(grid(lb).settling_time_s.median()))
-    row("Fig 9: max abs(mean SSE) over targets (deg)", "<= 5", lambda lb: _fmt(grid(lb).sse_mean_deg.abs().max()))
+    row("Fig 8: median settling time (s)", "grows with abs(target)", lambda lb: grid(lb).settling_time_s.median())
+    row("Fig 9: max abs(mean SSE) over targets (deg)", "<= 5", lambda lb: grid(lb).sse_mean_deg.abs().max())
     row(
         "Fig 9: targets with abs(mean SSE) <= 5 deg",
         "all",
-        lambda lb: f"{int((grid(lb).sse_mean_deg.abs() <= 5).sum())} / {len(grid(lb))}",
+        lambda lb: (grid(lb).sse_mean_deg.abs() <= 5).sum(),
+        **count,
     )
     row(
         "Fig 9: median swing after settling, max abs(error) (deg)",
         "error bars a few deg",
-        lambda lb: _fmt(grid(lb).sse_abs_max_deg.median()),
+        lambda lb: grid(lb).sse_abs_max_deg.median(),
+    )
+    row(
+        "Fig 9: targets within 5 deg throughout the last 30 s",
+        'all ("within +-5 deg")',
+        lambda lb: (grid(lb).last_abs_max_deg <= 5).sum(),
+        **count,
     )
     row(
         "Figs 8-9: abs(theta_e) averaged over targets and 60 s (deg)",
         "—",
-        lambda lb: _fmt(grid(lb).mean_abs_error_deg.mean()) if "mean_abs_error_deg" in grid(lb) else "—",
+        lambda lb: grid(lb).mean_abs_error_deg.mean(),
     )
-    row(
-        "Fig 9: targets within 5 deg throughout the last 30 s",
-        "all (\"within +-5 deg\")",
-        lambda lb: f"{int((grid(lb).last_abs_max_deg <= 5).sum())} / {len(grid(lb))}",
-    )
-    row("Fig 10A: waypoints reached", "all four, cyclically", lambda lb: str(len(res["waypoints"][lb]["table"])))
+    row("Fig 10A: waypoints reached", "all four, cyclically", lambda lb: len(res["waypoints"][lb]["table"]), **count)
     row(
         "Fig 10B: final abs(CTE), worst start (cm)",
         "converges",
-        lambda lb: _fmt(res["line"][lb]["table"].final_abs_cte_cm.max()),
+        lambda lb: res["line"][lb]["table"].final_abs_cte_cm.max(),
     )
+    n_grid = {len(grid(lb)) for lb in res.get("yaw_grid", {})}
     lines += [
         "",
+        f"Counts are out of {', '.join(str(n) for n in sorted(n_grid)) or '—'} grid targets. A configuration with "
+        "several seeds shows mean ± 95 % CI over its seeds (Student's t) and n.",
         "Generated by `fishrl-figures` (`make figures`) from the fishrl-eval results of: "
         + ", ".join(_labels(res))
         + "; the tables behind each number are in `tables/<policy>_<suite>.csv`.",
     ]
     return "\n".join(lines) + "\n"
+
+
+def _fmt_or(v, fmt) -> str:
+    return "not settled" if v is None or (isinstance(v, float) and np.isnan(v)) else fmt(v)
 
 
 def _labels(res) -> list[str]:

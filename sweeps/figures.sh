@@ -8,6 +8,7 @@ out=${1:-docs/figures}
 root=outputs/figures_eval
 rm -rf "$root"
 for run in docs/runs/*/; do
+  [ -f "$run/card.json" ] || continue   # docs/runs/ablations/ holds runs cited by docs, not drawn
   name=$(basename "$run")
   policy="$run/checkpoints/policy_best.pt"; [ -f "$policy" ] || policy="$run/checkpoints/policy.pt"
   fishrl-eval -m policy="$policy" label="$name" eval=yaw_grid,yaw_manoeuvre,waypoints,line \

@@ -126,10 +126,11 @@ def test_figures_from_a_small_results_folder(tmp_path):
         r.split(" | ")[0].lstrip("| "): r.split(" | ")[2].rstrip(" |") for r in md.splitlines() if r.startswith("| Fig")
     }
     assert rows["Fig 7: time to target from -178 deg (s)"] == f"{man.settling_time_s.iloc[0]:.1f}"
-    assert rows["Fig 8: targets settled within 60 s"] == f"{int(grid.settled.sum())} / {len(grid)}"
+    assert rows["Fig 8: targets settled within 60 s"] == f"{int(grid.settled.sum())}"
     assert rows["Fig 9: max abs(mean SSE) over targets (deg)"] == f"{grid.sse_mean_deg.abs().max():.1f}"
     held = int((grid.last_abs_max_deg <= 5).sum())
-    assert rows["Fig 9: targets within 5 deg throughout the last 30 s"] == f"{held} / {len(grid)}"
+    assert rows["Fig 9: targets within 5 deg throughout the last 30 s"] == f"{held}"
+    assert f"Counts are out of {len(grid)} grid targets" in md
     assert rows["Fig 10B: final abs(CTE), worst start (cm)"] == f"{line.final_abs_cte_cm.max():.1f}"
     pd.testing.assert_frame_equal(pd.read_csv(tmp_path / "figs" / "tables" / "baseline_yaw_grid.csv"), grid)
 
@@ -214,3 +215,34 @@ def test_report_cli(tmp_path):
     summary = pd.read_csv(tmp_path / "report.csv")
     assert math.isclose(summary["train/episode_reward:mean"].iloc[0], -1.5)
     assert math.isclose(summary["validation_best/mean_abs_error_deg:mean"].iloc[0], 9.5)  # nested dicts flattened
+
+
+def test_seeds_of_one_configuration_are_pooled_with_a_confidence_interval(tmp_path):
+    """Labels <config>_seed<k> become one column: mean +- 95 % CI (Student's t) over the seeds."""
+    from fishrl.figures import comparison_table, configuration, mean_ci
+
+    assert configuration("yaw_hold_seed3") == "yaw_hold" and configuration("fast_yaw") == "fast_yaw"
+    m, ci, n = mean_ci([1.0, 2.0, 3.0])
+    assert (m, n) == (2.0, 3) and ci == pytest.approx(4.303 * 1.0 / math.sqrt(3))
+    base = pd.DataFrame(
+        {
+            "target_deg": [0.0, 180.0],
+            "settled": [True, True],
+            "settling_time_s": [1.0, 3.0],
+            "sse_mean_deg": [0.5, -1.0],
+            "sse_min_deg": [-1.0, -2.0],
+            "sse_max_deg": [1.0, 0.0],
+            "sse_abs_max_deg": [1.0, 2.0],
+            "mean_abs_error_deg": [2.0, 4.0],
+            "last_abs_max_deg": [1.0, 6.0],
+        }
+    )
+    res = {"yaw_grid": {}}
+    for k, shift in enumerate((0.0, 2.0)):
+        t = base.copy()
+        t["settling_time_s"] += shift
+        res["yaw_grid"][f"hold_seed{k}"] = {"table": t, "dir": tmp_path}
+    md = comparison_table(res)
+    assert "| quantity | paper | hold |" in md
+    at_180 = next(r for r in md.splitlines() if r.startswith("| Fig 8: settling time at 180 deg"))
+    assert f"4.0 ± {12.706 * math.sqrt(2.0) / math.sqrt(2):.1f} (n = 2)" in at_180
