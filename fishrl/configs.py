@@ -337,6 +337,10 @@ class RewardConfig:
                 f"reward.R has {len(self.R)} entries {list(self.R)} but reward.effort_on = {self.effort_on!r} "
                 f"needs {want} ([V1, V2, V3, V4] or [u1, u2]); e.g. reward=paper_inputs."
             )
+        if not all(_finite(v) for v in [self.eta, *self.Q, *self.R]):
+            raise ConfigError(
+                f"reward: eta = {self.eta}, Q = {list(self.Q)} and R = {list(self.R)} must be finite numbers."
+            )
         if any(q < 0 for q in [*self.Q, *self.R]) or not self.eta > 0:
             raise ConfigError(f"reward: eta = {self.eta} must be > 0 and Q = {list(self.Q)}, R = {list(self.R)} >= 0.")
 
@@ -444,12 +448,13 @@ class EnvConfig:
     def __post_init__(self) -> None:
         if not isinstance(self.num_envs, int) or self.num_envs < 1:
             raise ConfigError(f"env.num_envs = {self.num_envs!r} must be an integer >= 1.")
-        if not self.t_total > 0:
-            raise ConfigError(f"env.t_total = {self.t_total!r} must be > 0 seconds.")
+        if not (_finite(self.t_total) and self.t_total > 0):
+            raise ConfigError(f"env.t_total = {self.t_total!r} must be a finite number of seconds > 0.")
 
 
 # ============================================================================ agent
 CRITIC_INPUTS = ("state", "observation")
+LOSS_FUNCTIONS = ("l1", "l2", "smooth_l1")  # TorchRL's distance_loss
 
 
 @dataclass
@@ -511,13 +516,27 @@ class AgentConfig:
     def __post_init__(self) -> None:
         if self.critic.input not in CRITIC_INPUTS:
             raise ConfigError(f"agent.critic.input = {self.critic.input!r} is unknown; choose one of {CRITIC_INPUTS}.")
-        for key in ("lr_actor", "lr_critic", "tau", "batch_size", "reward_scale"):
-            if not getattr(self, key) > 0:
-                raise ConfigError(f"agent.{key} = {getattr(self, key)!r} must be > 0.")
+        for key in ("lr_actor", "lr_critic", "tau", "batch_size", "reward_scale", "utd_ratio"):
+            value = getattr(self, key)
+            if not (_finite(value) and value > 0):
+                raise ConfigError(f"agent.{key} = {value!r} must be a finite number > 0.")
+        if not self.tau <= 1:
+            raise ConfigError(f"agent.tau = {self.tau} must be in (0, 1] (the share of the online network per update).")
         if not 0 < self.gamma <= 1:
             raise ConfigError(f"agent.gamma = {self.gamma} must be in (0, 1].")
-        if self.exploration.variance < 0:
-            raise ConfigError(f"agent.exploration.variance = {self.exploration.variance} must be >= 0 (V^2).")
+        if not (_finite(self.weight_decay) and self.weight_decay >= 0):
+            raise ConfigError(f"agent.weight_decay = {self.weight_decay!r} must be a finite number >= 0.")
+        if self.loss_function not in LOSS_FUNCTIONS:
+            raise ConfigError(
+                f"agent.loss_function = {self.loss_function!r} is unknown; choose one of {LOSS_FUNCTIONS}."
+            )
+        ex = self.exploration
+        for key in ("variance", "theta", "dt", "eps_init", "eps_end"):
+            value = getattr(ex, key)
+            if not (_finite(value) and value >= 0):
+                raise ConfigError(f"agent.exploration.{key} = {value!r} must be a finite number >= 0.")
+        if ex.annealing_frames < 1:
+            raise ConfigError(f"agent.exploration.annealing_frames = {ex.annealing_frames} must be >= 1.")
 
 
 # ============================================================================ training loop
@@ -538,6 +557,11 @@ class CollectorConfig:
     def __post_init__(self) -> None:
         if self.frames_per_batch < 1 or self.total_frames < 1:
             raise ConfigError("collector.frames_per_batch and collector.total_frames must be >= 1.")
+        if self.init_random_frames < 0 or (self.total_episodes is not None and self.total_episodes < 1):
+            raise ConfigError(
+                f"collector.init_random_frames = {self.init_random_frames} must be >= 0 and collector.total_episodes = "
+                f"{self.total_episodes} >= 1 (or null)."
+            )
 
     def check_fits(self, num_envs: int) -> None:
         """A batch must hold whole steps of the batched env."""
@@ -577,6 +601,8 @@ class LoggerConfig:
     wandb_mode: str = "offline"
 
     def __post_init__(self) -> None:
+        if self.interval_frames < 1:
+            raise ConfigError(f"logger.interval_frames = {self.interval_frames} must be >= 1 env frames.")
         if self.backend not in LOGGER_BACKENDS:
             raise ConfigError(f"logger.backend = {self.backend!r} is unknown; choose one of {LOGGER_BACKENDS}.")
 
@@ -585,6 +611,10 @@ class LoggerConfig:
 class CheckpointConfig:
     interval_frames: int = 10_000
     """Write policy.pt and training_state.pt every this many env frames (and at the end)."""
+
+    def __post_init__(self) -> None:
+        if self.interval_frames < 1:
+            raise ConfigError(f"checkpoint.interval_frames = {self.interval_frames} must be >= 1 env frames.")
 
 
 @dataclass
@@ -663,6 +693,13 @@ class TrainConfig:
             raise ConfigError(f"task = {self.task!r} must be a task config; choose task=yaw|waypoints|line.")
         if self.torch_threads < 1:
             raise ConfigError(f"torch_threads = {self.torch_threads!r} must be an integer >= 1.")
+        if self.seed < 0:
+            raise ConfigError(f"seed = {self.seed} must be >= 0 (torch and numpy seeds are unsigned).")
+        if self.buffer.size < self.agent.batch_size:
+            raise ConfigError(
+                f"buffer.size = {self.buffer.size} is smaller than agent.batch_size = {self.agent.batch_size}: "
+                "no update could ever run. Make the buffer larger."
+            )
         self.collector.check_fits(self.env.num_envs)
 
 

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import torch
+from tensordict import TensorDict
 
 from fishrl.agents.checkpoint import STATE_FORMAT, CheckpointError, atomic_save, safe_load
 from fishrl.agents.ddpg import DDPGAgent
@@ -23,6 +24,7 @@ from fishrl.configs import BufferConfig, TrainConfig
 log = logging.getLogger(__name__)
 
 STATE_FILE, PREVIOUS_FILE = "training_state.pt", "training_state.prev.pt"
+BUFFER_FILE, BUFFER_FORMAT = "buffer.pt", "fishrl-replay-buffer-v1"
 
 
 def seed_everything(seed: int) -> None:
@@ -101,6 +103,51 @@ def save_training_state(path: Path, agent: DDPGAgent, env, counters: dict, best:
     )
 
 
+def save_buffer(ckpt_dir: Path, buffer, frames: int) -> Path:
+    """The replay buffer's transitions (storage order), its writer's cursor and the frame count it
+    belongs to, as tensors in one atomically written file: nothing in it can run code on load
+    (TorchRL's own `dumps` pickles part of its state)."""
+    data = buffer.storage[: len(buffer)]
+    return atomic_save(
+        {"format": BUFFER_FORMAT, "frames": int(frames), "data": data.to_dict(), "writer": buffer.writer.state_dict()},
+        ckpt_dir / BUFFER_FILE,
+    )
+
+
+def load_buffer(ckpt_dir: Path, buffer, frames: int) -> bool:
+    """Refill the buffer from `buffer.pt` if it belongs to the training state being resumed (same
+    frame count); otherwise say why and start with an empty buffer. True when it was loaded."""
+    path = ckpt_dir / BUFFER_FILE
+    if (ckpt_dir / "buffer").is_dir() and not path.exists():
+        log.warning("%s holds a buffer in TorchRL's pickled format, which is not loaded (it could run code)", ckpt_dir)
+        return False
+    if not path.exists():
+        return False
+    try:
+        saved = safe_load(path, BUFFER_FORMAT)
+    except CheckpointError as err:
+        log.warning("replay buffer not restored: %s; it refills from the environment", err)
+        return False
+    if saved["frames"] != frames:
+        log.warning(
+            "replay buffer not restored: %s belongs to frame %d, the training state to frame %d (another "
+            "timeline); it refills from the environment",
+            path,
+            saved["frames"],
+            frames,
+        )
+        return False
+    n = len(next(iter(_leaves(saved["data"]))))
+    buffer.extend(TensorDict(saved["data"], batch_size=[n]))
+    buffer.writer.load_state_dict(saved["writer"])
+    return True
+
+
+def _leaves(tree: dict):
+    for value in tree.values():
+        yield from _leaves(value) if isinstance(value, dict) else (value,)
+
+
 def restore_training_state(
     loaded: tuple[dict, Path], agent: DDPGAgent, env, buffer, buffer_cfg: BufferConfig, signature: dict
 ) -> tuple[dict, dict]:
@@ -117,9 +164,8 @@ def restore_training_state(
     agent.ou.load_state_dict(state["ou"])
     set_rng_state(state["rng"])
     env.set_rng_state(state["env_rng"])
-    buffer_dir = path.parent / "buffer"
-    if buffer_cfg.storage == "memory" and buffer_dir.exists():
-        buffer.loads(buffer_dir)
     counters = dict(state["counters"])
+    if buffer_cfg.storage == "memory":
+        load_buffer(path.parent, buffer, counters["frames"])
     log.info("resumed from %s at %d frames (%d updates)", path, counters["frames"], counters["updates"])
     return counters, dict(state.get("validation_best", {}))

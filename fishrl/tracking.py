@@ -120,8 +120,10 @@ def plot_learning_curve(metrics_csv: Path, out_png: Path) -> Path | None:
             "eval/mean_abs_error_deg",
             "eval/settled",
         )
-        if k in df
+        if k in df and df[k].notna().any()
     ]
+    if not keys:  # nothing to draw yet (e.g. only random warm-up rows so far)
+        return None
     fig, axes = plt.subplots(len(keys), 1, figsize=(8, 2.2 * len(keys)), sharex=True, squeeze=False)
     for ax, key in zip(axes[:, 0], keys):
         d = df[["frames", key]].dropna()

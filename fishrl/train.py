@@ -36,6 +36,7 @@ from fishrl.resume import (
     load_resume_state,
     model_signature,
     restore_training_state,
+    save_buffer,
     save_training_state,
     seed_everything,
 )
@@ -78,7 +79,7 @@ def train(cfg: TrainConfig | DictConfig, run_dir: str | Path) -> dict[str, Any]:
     def checkpoint() -> None:
         save_policy(ckpt_dir / "policy.pt", agent.actor, agent.spec, meta())
         if cfg.buffer.checkpoint and cfg.buffer.storage == "memory" and len(buffer):
-            buffer.dumps(ckpt_dir / "buffer")
+            save_buffer(ckpt_dir, buffer, counters["frames"])
         save_training_state(ckpt_dir / STATE_FILE, agent, env, counters, best, signature)
 
     collector = make_collector(cfg.collector, env, agent.exploration_policy, counters["frames"], device)

@@ -64,6 +64,21 @@ BAD_TRAIN = [
     ("validation.interval_frames=-5", ["validation.interval_frames must be >= 0"]),
     ("+validation.every=5", ["unknown key 'validation.every'", "interval_frames"]),
     ("+lr=0.1", ["unknown key 'train.lr'"]),
+    # right type, out of range (issue 15 item 10): refused before any work, not later
+    ("reward.eta=inf", ["reward: eta = inf", "finite"]),
+    ("reward.Q=[nan,0.05,0.0,0.01]", ["Q = [nan, 0.05, 0.0, 0.01]", "finite"]),
+    ("agent.exploration.variance=nan", ["agent.exploration.variance = nan", "finite"]),
+    ("agent.lr_actor=inf", ["agent.lr_actor = inf", "finite number > 0"]),
+    ("agent.tau=5", ["agent.tau = 5.0 must be in (0, 1]"]),
+    ("agent.utd_ratio=0", ["agent.utd_ratio = 0.0", "> 0"]),
+    ("agent.utd_ratio=nan", ["agent.utd_ratio = nan", "> 0"]),
+    ("agent.loss_function=l3", ["agent.loss_function = 'l3' is unknown", "smooth_l1"]),
+    ("seed=-1", ["seed = -1 must be >= 0"]),
+    ("env.t_total=inf", ["env.t_total = inf", "finite"]),
+    ("buffer.size=8", ["buffer.size = 8 is smaller than agent.batch_size = 16"]),
+    ("checkpoint.interval_frames=-1", ["checkpoint.interval_frames = -1 must be >= 1"]),
+    ("logger.interval_frames=0", ["logger.interval_frames = 0 must be >= 1"]),
+    ("device=tpu", ["device = 'tpu' is unknown"]),
 ]
 
 BAD_EVAL = [
@@ -75,6 +90,8 @@ BAD_EVAL = [
     ("+controller.ki=1.0", ["unknown key 'controller.ki'"]),
     ("obs_mode=rgb", ["obs_mode = 'rgb'", "pixels or state"]),
     ("+fish.Jz=1", ["unknown key 'fish.Jz'", "J_z"]),
+    ("eval.step_deg=0", ["eval.step_deg = 0.0 must be > 0"]),
+    ("eval.threshold_deg=-1", ["eval.threshold_deg = -1.0 >= 0"]),
 ]
 
 
@@ -275,3 +292,55 @@ def test_physics_fault_in_training_is_contained(tmp_path):
     assert metrics["train/physics_faults"].sum() > 0
     assert torch.isfinite(torch.tensor(metrics["loss/critic"].dropna().to_numpy())).all()
     assert final["frames"] == 48
+
+
+def test_resume_reads_tensors_only_and_a_buffer_only_from_its_own_timeline(tmp_path):
+    """Everything resume reads is loaded without unpickling code (a crafted pickle in any of them
+    runs nothing), and the replay buffer comes back exactly, but only with the training state it
+    was saved with."""
+    from fishrl.collect import make_replay_buffer
+    from fishrl.resume import load_buffer
+
+    run = tmp_path / "run"
+    over = ("experiment=debug", "obs=state", "collector.total_frames=48", "checkpoint.interval_frames=16")
+    train(compose_cfg("train", *over), run)
+    ckpt = run / "checkpoints"
+    saved = torch.load(ckpt / "buffer.pt", weights_only=True)
+    assert saved["frames"] == 48 and saved["data"]["action"].shape == (48, 2)
+    cfg = typed(compose_cfg("train", *over), "train")
+    buffer = make_replay_buffer(cfg.buffer, tmp_path)
+    assert load_buffer(ckpt, buffer, frames=48)
+    torch.testing.assert_close(buffer.storage[:48]["action"], saved["data"]["action"])
+    assert buffer.writer.state_dict() == saved["writer"]
+    assert not load_buffer(ckpt, make_replay_buffer(cfg.buffer, tmp_path), frames=32)  # another timeline
+
+    marker = tmp_path / "pwned"
+
+    class Evil:
+        def __reduce__(self):
+            return (os.system, (f"touch {marker}",))
+
+    (ckpt / "buffer").mkdir()
+    for name in ("buffer.pt", "buffer/prefetch.pkl", "training_state.prev.pt", "training_state.pt"):
+        torch.save({"format": "fishrl-training-state-v1", "payload": Evil()}, ckpt / name)
+    with pytest.raises(CheckpointError, match="no good checkpoint|corrupt or partial"):
+        train(compose_cfg("train", *over, f"resume={run}"), tmp_path / "other")
+    final = train(compose_cfg("train", *over, "resume=auto"), run)  # nothing good: a fresh start
+    assert final["frames"] == 48 and not marker.exists()
+
+
+def test_logging_more_often_than_learning_starts_does_not_crash_the_learning_curve(tmp_path):
+    """logger.interval_frames=8 with 32 random warm-up frames: the first rows have no losses yet."""
+    final = train(
+        compose_cfg("train", "experiment=debug", "logger.interval_frames=8", "collector.init_random_frames=32"),
+        tmp_path,
+    )
+    assert final["frames"] == 96 and (tmp_path / "learning_curve.png").exists()
+
+
+def test_a_random_bytes_checkpoint_is_refused_without_torchs_unsafe_advice(tmp_path):
+    path = tmp_path / "policy.pt"
+    path.write_bytes(os.urandom(256))
+    with pytest.raises(CheckpointError) as info:
+        load_policy(path)
+    assert "corrupt or partial" in str(info.value) and "weights_only=False" not in str(info.value)

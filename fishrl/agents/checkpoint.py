@@ -48,7 +48,14 @@ def safe_load(path: str | Path, expected_format: str) -> dict:
     try:
         data = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as err:  # noqa: BLE001 - any unpickling failure means a bad file
-        raise CheckpointError(f"checkpoint {path} is corrupt or partial ({type(err).__name__}: {err}).") from err
+        # torch's message ends in advice to retry with weights_only=False, i.e. to run the file's code
+        reason = next((line for line in str(err).splitlines() if line.strip()), type(err).__name__)
+        if "weights_only" in reason:
+            reason = "not a torch file of tensors and plain data; anything else is never unpickled"
+        raise CheckpointError(
+            f"checkpoint {path} is corrupt or partial ({type(err).__name__}: {reason}). Delete it; resume=auto "
+            "falls back to the previous training state."
+        ) from err
     if not isinstance(data, dict) or data.get("format") != expected_format:
         found = data.get("format") if isinstance(data, dict) else type(data).__name__
         raise CheckpointError(f"{path} is not a {expected_format} checkpoint (found {found!r}).")
