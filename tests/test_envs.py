@@ -204,7 +204,14 @@ def test_physics_fault_fails_the_episode_not_the_learner():
         td["action"] = torch.tensor([[0.0, 25.0], [0.0, -25.0]])
         nxt = env.step(td)["next"]
         assert torch.isfinite(nxt["observation"]).all() and torch.isfinite(nxt["reward"]).all()
-        faults.append(nxt["info", "physics_fault"])
+        fault = nxt["info", "physics_fault"]
+        faults.append(fault)
+        if fault.any():  # a faulted fish: terminated, reward 0 (every term), reset to rest
+            assert nxt["terminated"][fault].all() and (nxt["reward"][fault] == 0).all()
+            for t in TERMS:
+                assert (nxt["info", f"reward_{t}"][fault] == 0).all()
+            assert torch.isfinite(env.core.state[fault]).all()
+            assert (nxt["observation"][fault][:, 1:4] == 0).all()  # vx, vy, omega of the reset fish
         td = nxt.clone()
         if nxt["done"].any():
             td["_reset"] = nxt["done"].clone()

@@ -225,14 +225,23 @@ def test_sigterm_checkpoints_and_exits_cleanly(tmp_path):
     assert frames > 0 and pd.read_csv(run_dir / "metrics.csv").frames.iloc[-1] == frames
 
 
-def test_corrupt_checkpoints_are_reported_and_skipped(tmp_path):
+def test_corrupt_checkpoints_are_reported_and_skipped(tmp_path, caplog):
     cfg = compose_cfg("train", "experiment=debug", "collector.total_frames=64", "checkpoint.interval_frames=32")
     train(cfg, tmp_path)
     ckpt = tmp_path / "checkpoints"
     assert (ckpt / "training_state.prev.pt").exists()
+    first = pd.read_csv(tmp_path / "metrics.csv")
     (ckpt / "training_state.pt").write_bytes(b"\x80\x04partial")  # a torn write
-    resumed = train(compose_cfg("train", "experiment=debug", "collector.total_frames=96", "resume=auto"), tmp_path)
-    assert resumed["frames"] == 96  # went on from the previous good state (32 frames)
+    with caplog.at_level("INFO"):
+        resumed = train(compose_cfg("train", "experiment=debug", "collector.total_frames=96", "resume=auto"), tmp_path)
+    assert resumed["frames"] == 96
+    # it went on from the previous good state (32 frames), not from scratch: the first run's rows up
+    # to 32 frames are kept as they were, the later ones were written again
+    assert f"resumed from {ckpt / 'training_state.prev.pt'} at 32 frames" in caplog.text
+    again = pd.read_csv(tmp_path / "metrics.csv")
+    keep = [c for c in first.columns if not c.startswith("time/")]
+    pd.testing.assert_frame_equal(again[again.frames <= 32][keep], first[first.frames <= 32][keep])
+    assert again.frames.tolist() == sorted(set(again.frames)) and again.frames.iloc[-1] == 96
     for name in ("training_state.pt", "training_state.prev.pt"):
         (ckpt / name).write_bytes(b"garbage")
     with pytest.raises(CheckpointError, match="corrupt or partial"):
