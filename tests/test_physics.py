@@ -182,6 +182,20 @@ def test_fused_kernel_agrees_with_eager_reference(readings):
         assert fused[:, :, IDX["dL1"]].abs().max() == 0 and fused[:, :, IDX["x"]].abs().max() == 0
 
 
+def test_fused_kernel_agrees_with_eager_in_float32_on_its_parallel_path():
+    """float32, 300 fish (the kernel's parallel path from 256 on, 2 threads), 20 s of random inputs:
+    the heading agrees with the eager reference within 0.01 deg (0.003 deg measured), every state
+    within 1e-3 relative; the serial and the parallel kernel give the same numbers."""
+    actions = random_actions(40, batch_size=300, seed=9)
+    eager = run(make("eager", "float32", batch_size=300), actions)
+    parallel = run(make("numba", "float32", batch_size=300, num_threads=2), actions)
+    serial = run(make("numba", "float32", batch_size=300, num_threads=1), actions)
+    torch.testing.assert_close(parallel, serial, rtol=0, atol=0)
+    heading = (parallel[..., IDX["theta"]].double() - eager[..., IDX["theta"]].double()).abs().max()
+    assert deg(heading) < 0.01, deg(heading)
+    torch.testing.assert_close(parallel, eager, rtol=1e-3, atol=1e-4)
+
+
 def test_fused_kernel_agrees_with_eager_euler():
     actions = random_actions(2, batch_size=3, seed=6)
     euler_e = run(make("eager", batch_size=3, integrator="euler"), actions)
