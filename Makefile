@@ -3,6 +3,7 @@ PY      ?= python3.11
 VENV    ?= .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
+DEMO_POLICY ?= docs/runs/yaw_hold_seed0/checkpoints/policy_best.pt
 
 .PHONY: help venv demo test lint format bench figures clean
 
@@ -19,9 +20,14 @@ $(STAMP): pyproject.toml
 
 venv: $(STAMP)  ## build the virtual environment (.venv)
 
-demo: $(STAMP)  ## the main job on small defaults: simulate a 25 V step, then train the debug experiment
+demo: $(STAMP)  ## the main job on small defaults: simulate, train (debug), Figs 7-9 of a shipped policy vs the baseline
 	$(BIN)/fishrl-simulate out=outputs/demo/trajectory.csv
 	$(BIN)/fishrl-train experiment=debug hydra.run.dir=outputs/train/debug
+	rm -rf outputs/demo/eval
+	$(BIN)/fishrl-eval -m policy=$(DEMO_POLICY),baseline eval=yaw_grid,yaw_manoeuvre hydra.sweep.dir=outputs/demo/eval
+	$(BIN)/fishrl-figures "results=[$$(find outputs/demo/eval -name eval_meta.json -exec dirname {} \; | sort | paste -sd, -)]" \
+	  out=outputs/demo/figures
+	@echo "Figs 7-9 and paper_comparison.md of $(DEMO_POLICY) beside the baseline: outputs/demo/figures/"
 
 test: $(STAMP)  ## lint and run the whole test suite
 	$(BIN)/ruff check fishrl tests benchmarks
