@@ -2,8 +2,9 @@
 
 In a Hydra multirun one failing job must not stop (or corrupt) the rest of the sweep: the wrapper
 writes the traceback to `<job>/error.txt` and `status.json` = failed, and lets the launcher go on.
-A single run still exits non-zero. A job whose `status.json` says complete is skipped when the
-sweep is run again (`skip_completed=true`, the default).
+A single run still exits non-zero. A job whose `status.json` says complete, with the same
+overrides, is skipped when the sweep is run again (`skip_completed=true`, the default); a folder
+that held another job (a rerun with other values in the same sweep folder) is run afresh.
 """
 
 from __future__ import annotations
@@ -52,9 +53,18 @@ def hydra_job(fn: Callable[[DictConfig, Path], Any]) -> Callable[[DictConfig], A
         hc = HydraConfig.get()
         job_dir = Path(hc.runtime.output_dir)
         multirun = hc.mode == RunMode.MULTIRUN
-        if multirun and cfg.get("skip_completed", True) and read_status(job_dir).get("status") == "complete":
-            log.info("skipping %s: already complete", job_dir)
-            return read_status(job_dir).get("result")
+        overrides = list(hc.overrides.task)
+        done = read_status(job_dir)
+        if multirun and cfg.get("skip_completed", True) and done.get("status") == "complete":
+            if done.get("overrides") == overrides:
+                log.info("skipping %s: already complete with the same overrides", job_dir)
+                return done.get("result")
+            log.warning(
+                "%s was complete with other overrides %s; running %s in it afresh",
+                job_dir,
+                done.get("overrides"),
+                overrides,
+            )
         write_status(job_dir, "running", overrides=list(hc.overrides.task))
         try:
             result = fn(cfg, job_dir)
