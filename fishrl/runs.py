@@ -53,39 +53,43 @@ def hydra_job(fn: Callable[[DictConfig, Path], Any]) -> Callable[[DictConfig], A
         hc = HydraConfig.get()
         job_dir = Path(hc.runtime.output_dir)
         multirun = hc.mode == RunMode.MULTIRUN
-        overrides = list(hc.overrides.task)
-        done = read_status(job_dir)
-        if multirun and cfg.get("skip_completed", True) and done.get("status") == "complete":
-            if done.get("overrides") == overrides:
-                log.info("skipping %s: already complete with the same overrides", job_dir)
-                return done.get("result")
-            log.warning(
-                "%s was complete with other overrides %s; running %s in it afresh",
-                job_dir,
-                done.get("overrides"),
-                overrides,
-            )
-        write_status(job_dir, "running", overrides=list(hc.overrides.task))
-        try:
-            result = fn(cfg, job_dir)
-        except BaseException as err:  # noqa: BLE001 - recorded, then re-raised or contained
-            (job_dir / "error.txt").write_text(traceback.format_exc())
-            write_status(job_dir, "failed", error=f"{type(err).__name__}: {err}", overrides=list(hc.overrides.task))
-            log.error(
-                "job %s failed: %s: %s (traceback in %s)", job_dir, type(err).__name__, err, job_dir / "error.txt"
-            )
-            if not multirun or isinstance(err, KeyboardInterrupt):
-                raise
-            return None
-        write_status(
-            job_dir,
-            "complete",
-            overrides=list(hc.overrides.task),
-            result=result if isinstance(result, (int, float, str, dict)) else None,
-        )
-        return result
+        with RunLock(job_dir):
+            return _run_job(fn, cfg, job_dir, hc, multirun)
 
     return wrapper
+
+
+def _run_job(fn, cfg: DictConfig, job_dir: Path, hc, multirun: bool) -> Any:
+    """The job, with its status and crash capture (the wrapper holds the folder's lock)."""
+    overrides = list(hc.overrides.task)
+    done = read_status(job_dir)
+    if multirun and cfg.get("skip_completed", True) and done.get("status") == "complete":
+        if done.get("overrides") == overrides:
+            log.info("skipping %s: already complete with the same overrides", job_dir)
+            return done.get("result")
+        log.warning(
+            "%s was complete with other overrides %s; running %s in it afresh",
+            job_dir,
+            done.get("overrides"),
+            overrides,
+        )
+    write_status(job_dir, "running", overrides=list(hc.overrides.task))
+    try:
+        result = fn(cfg, job_dir)
+    except BaseException as err:  # noqa: BLE001 - recorded, then re-raised or contained
+        (job_dir / "error.txt").write_text(traceback.format_exc())
+        write_status(job_dir, "failed", error=f"{type(err).__name__}: {err}", overrides=list(hc.overrides.task))
+        log.error("job %s failed: %s: %s (traceback in %s)", job_dir, type(err).__name__, err, job_dir / "error.txt")
+        if not multirun or isinstance(err, KeyboardInterrupt):
+            raise
+        return None
+    write_status(
+        job_dir,
+        "complete",
+        overrides=list(hc.overrides.task),
+        result=result if isinstance(result, (int, float, str, dict)) else None,
+    )
+    return result
 
 
 class StopOnSignal:
@@ -110,6 +114,53 @@ class StopOnSignal:
     def __exit__(self, *exc):
         for sig, old in self._old.items():
             signal.signal(sig, old)
+
+
+class RunLocked(RuntimeError):
+    """Another process is training into this run folder."""
+
+
+class RunLock:
+    """An advisory lock on a run folder (`<run>/.lock`, `fcntl.flock`): a second training process on
+    the same folder is refused instead of mixing its checkpoints and metrics with the first one's.
+    The operating system drops the lock when its process dies, so a killed run never blocks a resume."""
+
+    _held: set[Path] = set()  # folders this process holds already: the job wrapper, then train()
+
+    def __init__(self, run_dir: Path) -> None:
+        self.path = (Path(run_dir) / ".lock").resolve()
+        self._fd: int | None = None
+
+    def __enter__(self) -> RunLock:
+        import fcntl
+        import os
+
+        if self.path in RunLock._held:
+            return self
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.read(fd, 64).decode(errors="replace").strip() or "?"
+            os.close(fd)
+            raise RunLocked(
+                f"{self.path.parent} is in use by another training process (pid {holder}); wait for it, stop it, "
+                "or train into another folder (hydra.run.dir=...)."
+            ) from None
+        os.ftruncate(fd, 0)
+        os.write(fd, str(os.getpid()).encode())
+        self._fd = fd
+        RunLock._held.add(self.path)
+        return self
+
+    def __exit__(self, *exc) -> None:
+        import os
+
+        if self._fd is not None:
+            RunLock._held.discard(self.path)
+            os.close(self._fd)  # closing releases the lock
+            self._fd = None
 
 
 CARD = "card.json"

@@ -40,7 +40,7 @@ from fishrl.resume import (
     save_training_state,
     seed_everything,
 )
-from fishrl.runs import StopOnSignal, hydra_job, sweep_dir, write_card
+from fishrl.runs import RunLock, StopOnSignal, hydra_job, sweep_dir, write_card
 from fishrl.tracking import MetricsLog, close_tracker, make_tracker, plot_learning_curve
 from fishrl.update import make_update, update
 
@@ -48,10 +48,14 @@ log = logging.getLogger(__name__)
 
 
 def train(cfg: TrainConfig | DictConfig, run_dir: str | Path) -> dict[str, Any]:
-    """Train DDPG per `cfg` into `run_dir`; returns the final metrics (`final_metrics.json`)."""
+    """Train DDPG per `cfg` into `run_dir` (one process per folder); returns the final metrics."""
     cfg = cfg if isinstance(cfg, TrainConfig) else typed(cfg, "train")  # every check, before any work
-    run_dir, ckpt_dir = Path(run_dir), Path(run_dir) / "checkpoints"
-    run_dir.mkdir(parents=True, exist_ok=True)
+    with RunLock(Path(run_dir)):
+        return _train(cfg, Path(run_dir))
+
+
+def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
+    ckpt_dir = run_dir / "checkpoints"
     torch.set_num_threads(cfg.torch_threads)
     (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.structured(cfg)))
     (run_dir / "command.txt").write_text(" ".join(sys.argv) + "\n")

@@ -353,3 +353,27 @@ def test_a_random_bytes_checkpoint_is_refused_without_torchs_unsafe_advice(tmp_p
     with pytest.raises(CheckpointError) as info:
         load_policy(path)
     assert "corrupt or partial" in str(info.value) and "weights_only=False" not in str(info.value)
+
+
+def test_a_second_process_on_a_run_folder_is_refused_and_a_killed_ones_lock_dies_with_it(tmp_path):
+    from fishrl.runs import RunLocked
+
+    run_dir = tmp_path / "run"
+    proc = subprocess.Popen(
+        _debug_cmd(run_dir, "collector.total_frames=100000"),
+        cwd=tmp_path,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    deadline = time.time() + 300
+    while not (run_dir / "metrics.csv").exists() and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.2)
+    assert proc.poll() is None
+    status_before = (run_dir / "status.json").read_text()
+    with pytest.raises(RunLocked, match=rf"{run_dir} is in use by another training process \(pid {proc.pid}\)"):
+        train(compose_cfg("train", "experiment=debug", "resume=auto"), run_dir)
+    assert (run_dir / "status.json").read_text() == status_before  # the refused one touched nothing
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    final = train(compose_cfg("train", "experiment=debug", "collector.total_frames=480", "resume=auto"), run_dir)
+    assert final["frames"] >= 480  # the lock died with the killed process: the resume ran
