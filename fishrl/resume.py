@@ -82,8 +82,12 @@ def load_resume_state(resume: str, run_dir: Path) -> tuple[dict, Path] | None:
     raise CheckpointError(f"cannot resume from {resume!r}: {detail}. Give a run directory or a {STATE_FILE}.")
 
 
-def save_training_state(path: Path, agent: DDPGAgent, env, counters: dict, best: dict, signature: dict) -> None:
-    """Atomically write the training state; the one it replaces becomes `training_state.prev.pt`."""
+def save_training_state(
+    path: Path, agent: DDPGAgent, env, counters: dict, best: dict, signature: dict, loop: dict | None = None
+) -> None:
+    """Atomically write the training state; the one it replaces becomes `training_state.prev.pt`.
+    `loop`: the loop's own bookkeeping (statistics not yet logged, when it last logged and validated,
+    the fractional update debt), so a resumed run logs the same rows as a straight one."""
     if path.exists():
         path.replace(path.with_name(PREVIOUS_FILE))
     atomic_save(
@@ -98,6 +102,7 @@ def save_training_state(path: Path, agent: DDPGAgent, env, counters: dict, best:
             "validation_best": dict(best),
             "rng": rng_state(),
             "env_rng": env.get_rng_state(),
+            "loop": dict(loop or {}),
         },
         path,
     )
@@ -151,7 +156,8 @@ def _leaves(tree: dict):
 def restore_training_state(
     loaded: tuple[dict, Path], agent: DDPGAgent, env, buffer, buffer_cfg: BufferConfig, signature: dict
 ) -> tuple[dict, dict]:
-    """Put a loaded training state back into the agent, RNGs, env and buffer -> (counters, best)."""
+    """Put a loaded training state back into the agent, RNGs, env and buffer -> (counters, best,
+    the loop's bookkeeping)."""
     state, path = loaded
     if state["signature"] != signature:
         raise CheckpointError(
@@ -168,4 +174,4 @@ def restore_training_state(
     if buffer_cfg.storage == "memory":
         load_buffer(path.parent, buffer, counters["frames"])
     log.info("resumed from %s at %d frames (%d updates)", path, counters["frames"], counters["updates"])
-    return counters, dict(state.get("validation_best", {}))
+    return counters, dict(state.get("validation_best", {})), dict(state.get("loop", {}))

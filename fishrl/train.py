@@ -69,10 +69,12 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     signature = model_signature(cfg)
     counters = {"frames": 0, "updates": 0, "episodes": 0, "iteration": 0}
     best: dict[str, float] = {}  # the validation summary of policy_best.pt, and its frames
+    loop = {"pending": {}, "last": {}, "timers": {"collect": 0.0, "update": 0.0, "eval": 0.0}, "update_debt": 0.0}
     metrics_log = MetricsLog(run_dir, None)
     loaded = load_resume_state(cfg.resume, run_dir) if cfg.resume else None
     if loaded is not None:
-        counters, best = restore_training_state(loaded, agent, env, buffer, cfg.buffer, signature)
+        counters, best, saved_loop = restore_training_state(loaded, agent, env, buffer, cfg.buffer, signature)
+        loop.update(saved_loop)
     if loaded is not None or metrics_log.path.exists():
         metrics_log.truncate(counters["frames"])  # a resumed run repeats nothing; a fresh one mixes no runs
     metrics_log.logger = make_tracker(cfg.logger, run_dir, cfg.name, dataclasses.asdict(cfg), sweep_dir())
@@ -84,13 +86,15 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
         save_policy(ckpt_dir / "policy.pt", agent.actor, agent.spec, meta())
         if cfg.buffer.checkpoint and cfg.buffer.storage == "memory" and len(buffer):
             save_buffer(ckpt_dir, buffer, counters["frames"])
-        save_training_state(ckpt_dir / STATE_FILE, agent, env, counters, best, signature)
+        loop.update(pending=pending, last=last, timers=timers, update_debt=update_debt)
+        save_training_state(ckpt_dir / STATE_FILE, agent, env, counters, best, signature, loop)
 
     collector = make_collector(cfg.collector, env, agent.exploration_policy, counters["frames"], device)
     keys, step_fn = transition_keys(agent), make_update(agent, cfg.agent.reward_scale, cfg.agent.compile)
-    start_frames, last = counters["frames"], dict.fromkeys(("log", "ckpt", "val"), counters["frames"])
-    pending: dict[str, list[float]] = {}
-    timers, update_debt, latest_reward = {"collect": 0.0, "update": 0.0, "eval": 0.0}, 0.0, float("nan")
+    start_frames = counters["frames"]
+    last = {**dict.fromkeys(("log", "val"), start_frames), **loop["last"], "ckpt": start_frames}
+    pending: dict[str, list[float]] = {k: list(v) for k, v in loop["pending"].items()}
+    timers, update_debt, latest_reward = dict(loop["timers"]), float(loop["update_debt"]), float("nan")
     bar = tqdm(total=cfg.collector.total_frames, initial=start_frames, unit="frames", disable=not cfg.progress_bar)
     t_start = t0 = time.perf_counter()
     with StopOnSignal() as stop:

@@ -161,12 +161,12 @@ def test_the_learner_refuses_nan_losses_and_says_where_from():
         update(step, bad)
 
 
-def _debug_cmd(run_dir: Path, *extra: str) -> list[str]:
+def _debug_cmd(run_dir: Path, *extra: str, checkpoint_every: int = 64) -> list[str]:
     return [
         str(BIN / "fishrl-train"),
         "experiment=debug",
         "collector.total_frames=480",
-        "checkpoint.interval_frames=64",
+        f"checkpoint.interval_frames={checkpoint_every}",
         "logger.interval_frames=16",
         f"hydra.run.dir={run_dir}",
         *extra,
@@ -181,20 +181,25 @@ def _frames_in_checkpoint(run_dir: Path) -> int:
         return 0
 
 
-def test_sigkill_mid_run_then_resume_auto_loses_and_repeats_nothing(tmp_path):
+@pytest.mark.parametrize("checkpoint_every", [64, 40])  # 40: checkpoints between two logged rows
+def test_sigkill_mid_run_then_resume_auto_loses_and_repeats_nothing(tmp_path, checkpoint_every):
     run_dir = tmp_path / "run"
-    proc = subprocess.Popen(_debug_cmd(run_dir), cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    cmd = _debug_cmd(run_dir, checkpoint_every=checkpoint_every)
+    proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    unaligned = checkpoint_every % 16 != 0  # then kill after a checkpoint that falls between two rows
+
+    def ready(frames: int) -> bool:
+        return frames >= 128 and (not unaligned or frames % 16 != 0)
+
     deadline = time.time() + 300
-    while _frames_in_checkpoint(run_dir) < 128 and time.time() < deadline and proc.poll() is None:
-        time.sleep(0.2)
+    while not ready(_frames_in_checkpoint(run_dir)) and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.05)
     assert proc.poll() is None, "the run finished before it could be killed; make it longer"
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
     killed_at = _frames_in_checkpoint(run_dir)
-    assert 128 <= killed_at < 480
-    result = subprocess.run(
-        _debug_cmd(run_dir, "resume=auto"), cwd=tmp_path, capture_output=True, text=True, timeout=600
-    )
+    assert ready(killed_at) and killed_at < 480, killed_at
+    result = subprocess.run([*cmd, "resume=auto"], cwd=tmp_path, capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr[-2000:]
     assert (
         f"resumed from {run_dir / 'checkpoints' / 'training_state.pt'} at {killed_at} frames"
@@ -203,6 +208,7 @@ def test_sigkill_mid_run_then_resume_auto_loses_and_repeats_nothing(tmp_path):
     metrics = pd.read_csv(run_dir / "metrics.csv")
     assert metrics.frames.tolist() == list(range(16, 481, 16))  # every interval exactly once
     assert _frames_in_checkpoint(run_dir) == 480
+    assert metrics["train/updates"].iloc[-1] == 472  # as a straight run: one per frame after the first 8
 
 
 def test_sigterm_checkpoints_and_exits_cleanly(tmp_path):
