@@ -15,7 +15,8 @@ $(STAMP): pyproject.toml
 	$(BIN)/pip install -q --upgrade pip
 	# torch 2.13.0 is the CPU build on local disk; anything else downloads a multi-GB CUDA build.
 	$(BIN)/pip install -q torch==2.13.0
-	$(BIN)/pip install -q -e '.[dev,sweeps,tracking]'
+	# setuptools warns about every editable install (a note, not a fault of this project): silenced
+	PYTHONWARNINGS=ignore $(BIN)/pip install -q -e '.[dev,sweeps,tracking]'
 	touch $(STAMP)
 
 venv: $(STAMP)  ## build the virtual environment (.venv)

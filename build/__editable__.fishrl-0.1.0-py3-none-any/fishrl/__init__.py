@@ -1,0 +1,1 @@
+/work/main/fishrl/__init__.py

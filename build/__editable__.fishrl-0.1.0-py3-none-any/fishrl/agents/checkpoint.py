@@ -1,0 +1,1 @@
+/work/main/fishrl/agents/checkpoint.py

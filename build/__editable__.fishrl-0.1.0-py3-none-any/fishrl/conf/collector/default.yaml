@@ -1,0 +1,1 @@
+/work/main/conf/collector/default.yaml

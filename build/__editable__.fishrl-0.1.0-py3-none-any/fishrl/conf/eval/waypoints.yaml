@@ -1,0 +1,1 @@
+/work/main/conf/eval/waypoints.yaml

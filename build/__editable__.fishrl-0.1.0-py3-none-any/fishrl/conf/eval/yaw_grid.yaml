@@ -1,0 +1,1 @@
+/work/main/conf/eval/yaw_grid.yaml

@@ -1,0 +1,1 @@
+/work/main/conf/experiment/fast_yaw_pixels.yaml

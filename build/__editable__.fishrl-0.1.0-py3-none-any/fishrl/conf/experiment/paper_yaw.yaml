@@ -1,0 +1,1 @@
+/work/main/conf/experiment/paper_yaw.yaml

@@ -1,0 +1,1 @@
+/work/main/conf/experiment/yaw_hold.yaml

@@ -1,0 +1,1 @@
+/work/main/conf/fish/twitchy_damped.yaml

@@ -1,0 +1,1 @@
+/work/main/conf/reward/no_alpha.yaml

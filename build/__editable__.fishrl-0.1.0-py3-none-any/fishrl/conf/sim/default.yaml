@@ -1,0 +1,1 @@
+/work/main/conf/sim/default.yaml

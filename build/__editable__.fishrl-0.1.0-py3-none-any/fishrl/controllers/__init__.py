@@ -1,0 +1,1 @@
+/work/main/fishrl/controllers/__init__.py

@@ -1,0 +1,1 @@
+/work/main/fishrl/envs/gym_env.py

@@ -1,0 +1,1 @@
+/work/main/fishrl/eval_cli.py

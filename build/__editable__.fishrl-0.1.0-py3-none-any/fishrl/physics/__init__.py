@@ -1,0 +1,1 @@
+/work/main/fishrl/physics/__init__.py

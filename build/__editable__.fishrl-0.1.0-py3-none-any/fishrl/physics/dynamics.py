@@ -1,0 +1,1 @@
+/work/main/fishrl/physics/dynamics.py

@@ -1,0 +1,1 @@
+/work/main/fishrl/physics/rigid_body.py

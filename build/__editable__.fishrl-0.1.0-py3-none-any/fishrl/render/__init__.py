@@ -1,0 +1,1 @@
+/work/main/fishrl/render/__init__.py

@@ -1,0 +1,1 @@
+/work/main/fishrl/render/raster.py

@@ -1,0 +1,1 @@
+/work/main/fishrl/simulate.py
