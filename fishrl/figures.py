@@ -58,7 +58,9 @@ def _save(fig, out: Path, name: str, formats=("png", "pdf")) -> list[Path]:
     fig.tight_layout()
     for fmt in formats:
         p = out / f"{name}.{fmt}"
-        fig.savefig(p, dpi=130, bbox_inches="tight")
+        # no creation date in the PDF: the same inputs give the same bytes (make figures on a clone)
+        meta = {"CreationDate": None} if fmt == "pdf" else {}
+        fig.savefig(p, dpi=130, bbox_inches="tight", metadata=meta)
         paths.append(p)
     plt.close(fig)
     return paths
