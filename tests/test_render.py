@@ -134,3 +134,17 @@ def test_a_small_cnn_learns_the_joint_angles_from_frames(renderer):
     # a constant guess is far worse: the check is not vacuous
     baseline = torch.rad2deg((y[n_train:] - y[:n_train].mean(0)).abs().mean(0))
     assert (baseline > 15).all()
+
+
+def test_parallel_filler_matches_the_serial_one_pixel_for_pixel(renderer):
+    """From 256 images on the rasterizer runs on all numba threads: the same masks, bit for bit."""
+    from fishrl.render.raster import fill_numba
+
+    g = np.random.default_rng(3)
+    psi = g.uniform(-0.8, 0.8, size=(300, 2))
+    polys = renderer.polygons(psi[:, 0], psi[:, 1])
+    serial = fill_numba(polys, 128, 5.0, parallel=False)
+    parallel = fill_numba(polys, 128, 5.0, parallel=True)
+    assert serial.shape == (300, 128, 128) and serial.sum() > 0
+    np.testing.assert_array_equal(parallel, serial)
+    np.testing.assert_array_equal(renderer.masks(psi[:, 0], psi[:, 1]), serial)  # masks() takes that path

@@ -151,3 +151,23 @@ def test_partial_reset_does_not_advance_the_other_fishs_waypoints():
     core.state[1, :2] = torch.tensor([5.0, 5.2], dtype=core.state.dtype)  # fish 1 sits on waypoint 2
     core.reset(torch.tensor([True, False]))
     assert core.task.current.tolist() == [1, 1] and core.task.reached.tolist() == [1, 1]
+
+
+def test_line_following_converges_on_an_oblique_line_too():
+    """The line x - y + 4 = 0 (45 deg, off the origin) from both sides: the fish ends on it and
+    swims along it in the line's direction atan2(-g1, g2) = -135 deg."""
+    g = [1.0, -1.0, 4.0]
+    poses = [[0.0, -6.0, 0.0], [-6.0, 8.0, 90.0]]
+    core = make_core(
+        task={"name": "line", "g": g, "init_poses": poses}, obs={"mode": "state"}, env={"num_envs": 2, "t_total": 300}
+    )
+    out = core.reset()
+    start = out["info"]["cte"].abs().clone()
+    controller = StrokeHeadingController(amplitude=25.0)
+    x0, y0 = out["info"]["x"].clone(), out["info"]["y"].clone()
+    for _ in range(600):
+        out = core.step(controller(out["observation"]))
+    assert (start > 5).all() and (out["info"]["cte"].abs() < 2.0).all(), out["info"]["cte"]
+    travel = torch.atan2(out["info"]["y"] - y0, out["info"]["x"] - x0)
+    assert (torch.rad2deg(wrap_angle(travel.double() - math.atan2(-1.0, -1.0))).abs() < 10).all(), travel
+    assert ((out["info"]["x"] - x0) ** 2 + (out["info"]["y"] - y0) ** 2 > 50**2).all()  # it swam, not drifted
