@@ -939,6 +939,11 @@ def explain(err: BaseException, app: str, prefix: str = "") -> ConfigError:
     if "Missing mandatory value" in text:
         return ConfigError(f"{_full_key(text)} must be given (it has no default), e.g. {_full_key(text)}=<value>.")
     first = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
+    if type(err).__name__ == "OverrideParseException":
+        return ConfigError(
+            f"{app}: cannot parse the command line ({first}). A value with '=', ',', spaces or brackets must "
+            "be quoted for Hydra, e.g. 'policy=\"outputs/train/a=b/checkpoints/policy.pt\"'."
+        )
     return ConfigError(f"{app}: {first}")
 
 

@@ -91,6 +91,7 @@ BAD_EVAL = [
     ("obs_mode=rgb", ["obs_mode = 'rgb'", "pixels or state"]),
     ("+fish.Jz=1", ["unknown key 'fish.Jz'", "J_z"]),
     ("eval.step_deg=0", ["eval.step_deg = 0.0 must be > 0"]),
+    ("policy=runs/a=b/policy.pt", ["cannot parse the command line", "must be quoted for Hydra"]),
     ("eval.threshold_deg=-1", ["eval.threshold_deg = -1.0 >= 0"]),
 ]
 
