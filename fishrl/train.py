@@ -55,6 +55,7 @@ def train(cfg: TrainConfig | DictConfig, run_dir: str | Path) -> dict[str, Any]:
 
 
 def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
+    """The loop itself: build, restore, then collect -> extend -> update -> validate/log/checkpoint."""
     ckpt_dir = run_dir / "checkpoints"
     torch.set_num_threads(cfg.torch_threads)
     (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.structured(cfg)))
