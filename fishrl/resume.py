@@ -19,7 +19,7 @@ from tensordict import TensorDict
 
 from fishrl.agents.checkpoint import STATE_FORMAT, CheckpointError, atomic_save, safe_load
 from fishrl.agents.ddpg import DDPGAgent
-from fishrl.configs import BufferConfig, TrainConfig
+from fishrl.configs import AgentConfig, BufferConfig, TrainConfig
 
 log = logging.getLogger(__name__)
 
@@ -153,11 +153,42 @@ def _leaves(tree: dict):
         yield from _leaves(value) if isinstance(value, dict) else (value,)
 
 
+def apply_settings(agent: DDPGAgent, cfg: AgentConfig) -> list[str]:
+    """After a restore, the command line's optimizer and noise settings win over the checkpoint's
+    (learning rates, weight decay, the noise scale's start and end; the annealing progress stays):
+    each change is logged and returned. The networks and what they see must match (signature);
+    gamma, tau, batch size, sigma and the rest are rebuilt from the config anyway."""
+    changed = []
+    for name, optim, lr in (("actor", agent.optim_actor, cfg.lr_actor), ("critic", agent.optim_critic, cfg.lr_critic)):
+        for group in optim.param_groups:
+            for key, value in ((f"lr_{name}", lr), ("weight_decay", cfg.weight_decay)):
+                group_key = "lr" if key.startswith("lr") else key
+                if group[group_key] != value:
+                    changed.append(f"agent.{key} = {value} (the checkpoint had {group[group_key]})")
+                    group[group_key] = value
+    ou = agent.ou
+    for key in ("eps_init", "eps_end"):
+        value = getattr(cfg.exploration, key)
+        if abs(float(getattr(ou, key)) - value) > 1e-12:
+            changed.append(f"agent.exploration.{key} = {value} (the checkpoint had {float(getattr(ou, key)):g})")
+            getattr(ou, key).fill_(value)
+    for change in dict.fromkeys(changed):
+        log.warning("resume takes %s from the command line", change)
+    return list(dict.fromkeys(changed))
+
+
 def restore_training_state(
-    loaded: tuple[dict, Path], agent: DDPGAgent, env, buffer, buffer_cfg: BufferConfig, signature: dict
-) -> tuple[dict, dict]:
+    loaded: tuple[dict, Path],
+    agent: DDPGAgent,
+    env,
+    buffer,
+    buffer_cfg: BufferConfig,
+    signature: dict,
+    agent_cfg: AgentConfig | None = None,
+) -> tuple[dict, dict, dict]:
     """Put a loaded training state back into the agent, RNGs, env and buffer -> (counters, best,
-    the loop's bookkeeping)."""
+    the loop's bookkeeping); with `agent_cfg`, the command line's optimizer and noise settings are
+    applied on top (`apply_settings`)."""
     state, path = loaded
     if state["signature"] != signature:
         raise CheckpointError(
@@ -168,6 +199,8 @@ def restore_training_state(
     agent.optim_actor.load_state_dict(state["optim_actor"])
     agent.optim_critic.load_state_dict(state["optim_critic"])
     agent.ou.load_state_dict(state["ou"])
+    if agent_cfg is not None:
+        apply_settings(agent, agent_cfg)
     set_rng_state(state["rng"])
     env.set_rng_state(state["env_rng"])
     counters = dict(state["counters"])

@@ -74,7 +74,9 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     metrics_log = MetricsLog(run_dir, None)
     loaded = load_resume_state(cfg.resume, run_dir) if cfg.resume else None
     if loaded is not None:
-        counters, best, saved_loop = restore_training_state(loaded, agent, env, buffer, cfg.buffer, signature)
+        counters, best, saved_loop = restore_training_state(
+            loaded, agent, env, buffer, cfg.buffer, signature, cfg.agent
+        )
         loop.update(saved_loop)
     if loaded is not None or metrics_log.path.exists():
         metrics_log.truncate(counters["frames"])  # a resumed run repeats nothing; a fresh one mixes no runs

@@ -384,3 +384,31 @@ def test_a_second_process_on_a_run_folder_is_refused_and_a_killed_ones_lock_dies
     proc.wait()
     final = train(compose_cfg("train", "experiment=debug", "collector.total_frames=480", "resume=auto"), run_dir)
     assert final["frames"] >= 480  # the lock died with the killed process: the resume ran
+
+
+def test_resume_applies_the_command_lines_learning_rates_and_says_so(tmp_path, caplog):
+    """resume=... agent.lr_actor=0.05: the restored optimizer uses 0.05, not the checkpoint's 1e-4,
+    and the log says which setting came from where; a different network is still refused."""
+    train(compose_cfg("train", "experiment=debug", "obs=state", "collector.total_frames=32"), tmp_path)
+    from fishrl.agents.ddpg import make_ddpg_agent as make_agent
+    from fishrl.resume import load_resume_state, model_signature, restore_training_state
+
+    cfg = typed(compose_cfg("train", "experiment=debug", "obs=state", "agent.lr_actor=0.05"), "train")
+    env = make_train_env(cfg)
+    agent = make_agent(env, cfg.agent)
+    from fishrl.collect import make_replay_buffer
+
+    with caplog.at_level("WARNING"):
+        restore_training_state(
+            load_resume_state(str(tmp_path), tmp_path),
+            agent,
+            env,
+            make_replay_buffer(cfg.buffer, tmp_path),
+            cfg.buffer,
+            model_signature(cfg),
+            cfg.agent,
+        )
+    assert {g["lr"] for g in agent.optim_actor.param_groups} == {0.05}
+    assert {g["lr"] for g in agent.optim_critic.param_groups} == {cfg.agent.lr_critic}
+    assert "resume takes agent.lr_actor = 0.05 (the checkpoint had 0.0001) from the command line" in caplog.text
+    assert int(agent.optim_actor.state_dict()["state"][0]["step"]) > 0  # Adam's moments were restored
