@@ -52,6 +52,21 @@ def trajectory_table(sim: FishSimulator, traj: torch.Tensor, actions: torch.Tens
     return pd.DataFrame(data, columns=list(CSV_COLUMNS))
 
 
+def check_writable(out: Path) -> None:
+    """Refuse an output path whose folder does not exist and cannot be made, or cannot be written."""
+    import os
+
+    folder = out.parent
+    existing = next((p for p in (folder, *folder.parents) if p.exists()), None)
+    if existing is None or not existing.is_dir() or not os.access(existing, os.W_OK | os.X_OK):
+        raise ConfigError(
+            f"out = {str(out)!r}: cannot write there ({existing} is not a writable folder); choose a path in a "
+            "folder you can write, e.g. out=outputs/sim/trajectory.csv."
+        )
+    if out.is_dir():
+        raise ConfigError(f"out = {str(out)!r} is a folder; give a file name, e.g. out={out / 'trajectory.csv'}.")
+
+
 def simulate(
     fish: FishParams,
     sim: SimConfig,
@@ -73,6 +88,8 @@ def simulate(
     if abs(n_steps * sim.t_s - duration) > 1e-9 * max(1.0, duration):
         raise ConfigError(f"duration = {duration} s is not a multiple of sim.t_s = {sim.t_s} s.")
     n_actions = math.ceil(n_steps / sim.steps_per_action) + 1  # +1: the input shown at t = duration
+    if out is not None:
+        check_writable(Path(out))  # before the simulation, not after it
     actions = signal.actions(n_actions, sim.t_a)
     simulator = FishSimulator(fish, sim, batch_size=1)
     state = rest_state(1, simulator.dtype, *pose)

@@ -14,11 +14,21 @@ from fishrl.configs import LoggerConfig
 log = logging.getLogger(__name__)
 
 
+def safe_name(name: str) -> str:
+    """A tracker experiment name that cannot point outside the run folder (`name=../../X`,
+    `name=${oc.env:HOME}`): path separators and leading dots become underscores."""
+    import re
+
+    cleaned = re.sub(r"[^A-Za-z0-9_.+-]", "_", str(name)).lstrip(".")
+    return cleaned or "fishrl"
+
+
 def make_torchrl_logger(cfg: LoggerConfig, run_dir: Path, exp_name: str, store_dir: Path | None = None):
     """A TorchRL logger writing under `run_dir` (None for backend 'none'); MLflow's default store
     is a SQLite file in `store_dir` (a multirun's sweep folder: one store, the sweep side by side)."""
     from torchrl.record.loggers import get_logger
 
+    exp_name = safe_name(exp_name)
     if cfg.backend == "none":
         return None
     if cfg.backend == "csv":

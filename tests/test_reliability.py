@@ -412,3 +412,25 @@ def test_resume_applies_the_command_lines_learning_rates_and_says_so(tmp_path, c
     assert {g["lr"] for g in agent.optim_critic.param_groups} == {cfg.agent.lr_critic}
     assert "resume takes agent.lr_actor = 0.05 (the checkpoint had 0.0001) from the command line" in caplog.text
     assert int(agent.optim_actor.state_dict()["state"][0]["step"]) > 0  # Adam's moments were restored
+
+
+@pytest.mark.parametrize("name", ["../../escaped", "${oc.env:HOME}"])
+def test_tracker_names_cannot_write_outside_the_run_folder(tmp_path, name):
+    run = tmp_path / "a" / "b" / "run"
+    train(compose_cfg("train", "experiment=debug", "collector.total_frames=16", f"name={name}"), run)
+    written = {p.resolve() for p in tmp_path.rglob("*")}
+    assert written and all(str(p).startswith(str(run.resolve())) or p in run.resolve().parents for p in written)
+    logged = [p for p in (run / "torchrl").iterdir() if p.is_dir()]  # the tracker wrote here, nowhere else
+    assert len(logged) == 1 and (logged[0] / "scalars").is_dir() and "/" not in logged[0].name
+
+
+def test_simulate_refuses_an_unwritable_out_before_simulating(tmp_path):
+    from fishrl.simulate import run
+
+    blocker = tmp_path / "a_file"  # a file where a folder would have to be (root may write anywhere)
+    blocker.write_text("x")
+    cfg = compose_cfg("simulate", f"out={blocker / 'deeper' / 'x.csv'}", "duration=1000")
+    started = time.perf_counter()
+    with pytest.raises(ConfigError, match="cannot write there"):
+        run(cfg, tmp_path)
+    assert time.perf_counter() - started < 5  # refused before 1000 s of physics, not after
