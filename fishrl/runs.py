@@ -73,6 +73,12 @@ def _run_job(fn, cfg: DictConfig, job_dir: Path, hc, multirun: bool) -> Any:
             done.get("overrides"),
             overrides,
         )
+    same_job = not done or done.get("overrides") == overrides
+    if multirun and same_job and "resume" in cfg and cfg.resume is None:
+        from omegaconf import open_dict
+
+        with open_dict(cfg):  # a requeued or re-run job of a sweep goes on from its checkpoint
+            cfg.resume = "auto"
     write_status(job_dir, "running", overrides=list(hc.overrides.task))
     try:
         result = fn(cfg, job_dir)

@@ -253,3 +253,30 @@ def test_seeds_of_one_configuration_are_pooled_with_a_confidence_interval(tmp_pa
     assert "| quantity | paper | hold |" in md
     at_180 = next(r for r in md.splitlines() if r.startswith("| Fig 8: settling time at 180 deg"))
     assert f"4.0 ± {12.706 * math.sqrt(2.0) / math.sqrt(2):.1f} (n = 2)" in at_180
+
+
+def test_a_rerun_sweep_job_resumes_from_its_checkpoint_and_returns_the_sweep_objective(tmp_path):
+    """In a multirun resume=auto is the default: a job that did not complete (killed, requeued)
+    goes on from its checkpoint when the sweep runs again; status.json holds the objective the job
+    returned (the best validation's average abs(theta_e))."""
+    sweep = tmp_path / "sweep"
+    cmd = [
+        str(BIN / "fishrl-train"),
+        "-m",
+        "experiment=debug",
+        "obs=state",
+        "collector.total_frames=64",
+        "validation.interval_frames=32",
+        "validation.duration_s=10",
+        f"hydra.sweep.dir={sweep}",
+    ]
+    assert _run(cmd, tmp_path).returncode == 0
+    (job,) = [d for d in sweep.iterdir() if d.is_dir()]
+    status = json.loads((job / "status.json").read_text())
+    final = json.loads((job / "final_metrics.json").read_text())
+    assert status["result"] == pytest.approx(final["validation_best"]["mean_abs_error_deg"])
+    status["status"] = "running"  # as if it had been killed at its last checkpoint
+    (job / "status.json").write_text(json.dumps(status))
+    again = _run(cmd, tmp_path)
+    assert again.returncode == 0
+    assert "resumed from" in (job / "train.log").read_text()
