@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 DEMO_POLICY ?= docs/runs/yaw_hold_seed0/checkpoints/policy_best.pt
 
-.PHONY: help venv demo test lint format bench figures clean
+.PHONY: help venv demo test lint format bench figures reproduce reproduce-smoke clean
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-8s %s\n", $$1, $$2}'
@@ -48,6 +48,12 @@ bench: $(STAMP)  ## throughput tables (docs/performance.md)
 
 figures: $(STAMP)  ## Figs 7-10, paper_comparison.md and tables/ from the runs in docs/runs beside the baseline
 	. $(BIN)/activate && bash sweeps/figures.sh docs/figures
+
+reproduce: $(STAMP)  ## the readings x termination grid over 5 seeds, evaluated and drawn (~4 h here)
+	. $(BIN)/activate && bash sweeps/reproduce.sh full multirun/reproduce_full
+
+reproduce-smoke: $(STAMP)  ## the same pipeline on debug settings, 2 configurations x 2 seeds (~2 min)
+	. $(BIN)/activate && bash sweeps/reproduce.sh smoke multirun/reproduce_smoke
 
 clean:  ## remove the venv and outputs
 	rm -rf $(VENV) outputs multirun

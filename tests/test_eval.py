@@ -280,3 +280,26 @@ def test_a_rerun_sweep_job_resumes_from_its_checkpoint_and_returns_the_sweep_obj
     again = _run(cmd, tmp_path)
     assert again.returncode == 0
     assert "resumed from" in (job / "train.log").read_text()
+
+
+def test_reproduce_smoke_goes_from_training_to_figures_with_seeds_pooled(tmp_path):
+    """make reproduce-smoke's pipeline: 2 configurations x 2 seeds trained, every policy evaluated,
+    Figs 7-9 and paper_comparison.md with one column per configuration (n = 2) beside the baseline."""
+    import os
+
+    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}"}
+    result = subprocess.run(
+        ["bash", str(ROOT / "sweeps" / "reproduce.sh"), "smoke", str(tmp_path / "r")],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
+    assert result.returncode == 0, result.stderr[-3000:]
+    md = (tmp_path / "r" / "figures" / "paper_comparison.md").read_text()
+    assert "| quantity | paper | baseline | debug_hold_term | debug_paper_term |" in md
+    assert md.count("(n = 2)") >= 10  # two columns pooled over 2 seeds (rows with no settled case show none)
+    for stem in ("fig7_yaw_manoeuvre", "fig8_settling_time", "fig9_steady_state_error"):
+        assert (tmp_path / "r" / "figures" / f"{stem}.png").exists()
+    assert len(list((tmp_path / "r" / "figures" / "tables").glob("debug_*_seed*_yaw_grid.csv"))) == 4

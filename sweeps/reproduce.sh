@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# One command from training to figures: a multirun over configurations x seeds, the yaw grid and
+# the yaw manoeuvre of every policy (its validated policy_best.pt), then Figs 7-9 and
+# paper_comparison.md with the seeds of each configuration pooled (mean +- 95 % CI).
+#   bash sweeps/reproduce.sh smoke [DIR]   # 2 configurations x 2 seeds on debug settings (~2 min; CI)
+#   bash sweeps/reproduce.sh full  [DIR]   # reward=paper,paper_text,no_alpha,hold x early termination
+#                                          # on/off x 5 seeds: 40 jobs of ~12 min, ~4 h on 2 cores
+# Extra arguments after DIR go to fishrl-train, e.g. hydra/launcher=submitit_slurm on a cluster.
+set -euo pipefail
+mode=${1:-smoke}; root=${2:-multirun/reproduce_$mode}; shift $(( $# > 2 ? 2 : $# ))
+case "$mode" in
+  smoke) train=(experiment=debug obs=state collector.total_frames=64 validation.interval_frames=32
+                validation.duration_s=10 'reward=paper,hold' 'seed=0,1')
+         suite=(eval.duration_s=10) ;;
+  full)  train=('experiment=fast_yaw,fast_yaw_hold' 'reward=paper,paper_text,no_alpha,hold' 'seed=0,1,2,3,4')
+         suite=() ;;
+  *) echo "usage: reproduce.sh smoke|full [DIR] [fishrl-train overrides]" >&2; exit 2 ;;
+esac
+fishrl-train -m "${train[@]}" hydra/launcher=joblib hydra.launcher.n_jobs=2 progress_bar=false \
+  hydra.sweep.dir="$root/train" "$@"
+for job in "$root"/train/*/; do
+  [ -f "$job/card.json" ] || continue
+  label=$(python -c "import json, sys; c = json.load(open(sys.argv[1]))
+term = 'term' if c['terminate_on_target'] else 'hold'
+print(f\"{c['experiment']}_{c['reward']}_{term}_seed{c['seed']}\")" "$job/card.json")
+  policy="${job}checkpoints/policy_best.pt"; [ -f "$policy" ] || policy="${job}checkpoints/policy.pt"
+  fishrl-eval -m "policy=\"$policy\"" label="$label" eval=yaw_grid,yaw_manoeuvre "${suite[@]}" \
+    hydra.sweep.dir="$root/eval/$label" hydra/job_logging=disabled
+done
+fishrl-eval -m policy=baseline eval=yaw_grid,yaw_manoeuvre "${suite[@]}" hydra.sweep.dir="$root/eval/baseline" \
+  hydra/job_logging=disabled
+results=$(find "$root/eval" -name eval_meta.json -exec dirname {} \; | sort | python -c "import sys
+print(','.join(repr(line.strip()) for line in sys.stdin))")
+fishrl-figures "results=[$results]" out="$root/figures"
+echo "figures and paper_comparison.md: $root/figures"
