@@ -13,10 +13,10 @@ attainable rate) and the update's convolution work alone, and prints the ratios:
 from __future__ import annotations
 
 import argparse
-import time
 
 import torch
 from torch import nn
+from update import ms_per_call  # benchmarks/ is on sys.path when a script here runs
 
 
 def mlp_macs(sizes: list[int]) -> int:
@@ -44,13 +44,9 @@ def update_flops(batch: int, image: int = 128, kernel: int = 8, stride: int = 2,
     return {k: v * batch for k, v in parts.items()}
 
 
-def time_it(fn, n: int, warm: int = 3) -> float:
-    for _ in range(warm):
-        fn()
-    t = time.perf_counter()
-    for _ in range(n):
-        fn()
-    return (time.perf_counter() - t) / n
+def time_it(fn, n: int) -> float:
+    """Seconds per call (update.py's `ms_per_call`, warm-up included)."""
+    return ms_per_call(fn, n, warm=3) / 1e3
 
 
 def main() -> None:

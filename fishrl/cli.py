@@ -20,8 +20,6 @@ from omegaconf import DictConfig
 from fishrl.configs import explain, typed
 from fishrl.errors import ConfigError
 
-APPS = {"train": "train", "evaluate": "evaluate", "simulate": "simulate"}
-
 
 def load_config(name: str, overrides: Sequence[str] = ()) -> tuple[DictConfig, Any]:
     """Compose conf/<name>.yaml with `overrides` and check it: (DictConfig, typed objects)."""
@@ -33,9 +31,9 @@ def load_config(name: str, overrides: Sequence[str] = ()) -> tuple[DictConfig, A
         try:
             cfg = compose(name, overrides=list(overrides))
         except Exception as err:  # noqa: BLE001 - composition errors, said in our words
-            raise explain(err, APPS[name]) from err
+            raise explain(err, name) from err
     GlobalHydra.instance().clear()
-    return cfg, typed(cfg, APPS[name])
+    return cfg, typed(cfg, name)
 
 
 def check_before_run(name: str, argv: Sequence[str] | None = None) -> None:

@@ -79,12 +79,12 @@ def _run_job(fn, cfg: DictConfig, job_dir: Path, hc, multirun: bool) -> Any:
 
         with open_dict(cfg):  # a requeued or re-run job of a sweep goes on from its checkpoint
             cfg.resume = "auto"
-    write_status(job_dir, "running", overrides=list(hc.overrides.task))
+    write_status(job_dir, "running", overrides=overrides)
     try:
         result = fn(cfg, job_dir)
     except BaseException as err:  # noqa: BLE001 - recorded, then re-raised or contained
         (job_dir / "error.txt").write_text(traceback.format_exc())
-        write_status(job_dir, "failed", error=f"{type(err).__name__}: {err}", overrides=list(hc.overrides.task))
+        write_status(job_dir, "failed", error=f"{type(err).__name__}: {err}", overrides=overrides)
         log.error("job %s failed: %s: %s (traceback in %s)", job_dir, type(err).__name__, err, job_dir / "error.txt")
         if not multirun or isinstance(err, KeyboardInterrupt):
             raise
@@ -92,7 +92,7 @@ def _run_job(fn, cfg: DictConfig, job_dir: Path, hc, multirun: bool) -> Any:
     write_status(
         job_dir,
         "complete",
-        overrides=list(hc.overrides.task),
+        overrides=overrides,
         result=result if isinstance(result, (int, float, str, dict)) else None,
     )
     return result

@@ -123,6 +123,7 @@ class FishGymEnv(gym.Env):
             self.observation_space = spaces.Dict({"image": image, "vector": vector})
         else:
             self.observation_space = vector
+        self._default_task = self.core.task  # plain resets reuse it (reset() restarts its state)
         self._path: list[list[tuple[float, float]]] = [[] for _ in range(num_envs)]
 
     def _obs(self, out: dict[str, Any], i: int = 0):
@@ -137,7 +138,9 @@ class FishGymEnv(gym.Env):
 
     def _task_with(self, options: Mapping[str, Any] | None):
         """The task config with the reset options applied (start pose, target) -> a task object."""
-        options = dict(options or {})
+        if not options:
+            return self._default_task
+        options = dict(options)
         known = RESET_OPTIONS[self.task_cfg.name]
         unknown = sorted(set(options) - set(known))
         if unknown:
