@@ -3,6 +3,7 @@ transition keeps, and the statistics of a collected batch."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 from tensordict import TensorDict
@@ -46,6 +47,20 @@ def make_collector(cfg: CollectorConfig, env, policy, frames_done: int, device: 
         total_frames=max(cfg.frames_per_batch, cfg.total_frames - frames_done),
         init_random_frames=max(0, cfg.init_random_frames - frames_done),
     )
+
+
+def policy_weight_sync(collector: Collector, policy) -> Callable[[], None]:
+    """What to call after each update so the collector acts with the new weights.
+
+    `update_policy_weights_()` copies the policy's weights into the collector's copy (~1.4 ms per
+    call with the paper's CNN actor, once per frame in paper_yaw); when the collector acts with the
+    very tensors the optimizer updates (same device), that copy is onto itself and is skipped.
+    """
+    ours = [p.data_ptr() for p in policy.parameters()]
+    theirs = [p.data_ptr() for p in collector.policy.parameters()]
+    if ours == theirs:
+        return lambda: None
+    return lambda: collector.update_policy_weights_(TensorDict.from_module(policy))
 
 
 def transition_keys(agent: DDPGAgent) -> list:

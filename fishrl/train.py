@@ -28,7 +28,14 @@ from tqdm import tqdm
 
 from fishrl.agents.checkpoint import save_policy
 from fishrl.agents.ddpg import make_ddpg_agent
-from fishrl.collect import batch_stats, make_collector, make_replay_buffer, make_train_env, transition_keys
+from fishrl.collect import (
+    batch_stats,
+    make_collector,
+    make_replay_buffer,
+    make_train_env,
+    policy_weight_sync,
+    transition_keys,
+)
 from fishrl.configs import TrainConfig, resolve_device, typed
 from fishrl.evaluate import validate_policy, validation_score
 from fishrl.resume import (
@@ -93,6 +100,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
         save_training_state(ckpt_dir / STATE_FILE, agent, env, counters, best, signature, loop)
 
     collector = make_collector(cfg.collector, env, agent.exploration_policy, counters["frames"], device)
+    sync_weights = policy_weight_sync(collector, agent.exploration_policy)
     keys, step_fn = transition_keys(agent), make_update(agent, cfg.agent.reward_scale, cfg.agent.compile)
     start_frames = counters["frames"]
     last = {**dict.fromkeys(("log", "val"), start_frames), **loop["last"], "ckpt": start_frames}
@@ -122,7 +130,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                         pending.setdefault("loss/critic", []).append(lc)
                         counters["updates"] += 1
                 agent.ou.step(data.numel())
-            collector.update_policy_weights_()
+            sync_weights()
             timers["update"] += time.perf_counter() - t1
             interval = cfg.validation.interval_frames
             if interval and counters["updates"] and counters["frames"] - last["val"] >= interval:

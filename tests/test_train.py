@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import json
 from pathlib import Path
 
@@ -13,9 +14,9 @@ from hydra.core.global_hydra import GlobalHydra
 from omegaconf import open_dict
 
 from fishrl.agents import CheckpointError, load_policy
-from fishrl.agents.ddpg import make_ddpg_agent
-from fishrl.collect import make_train_env, transition_keys
-from fishrl.configs import TrainConfig, typed
+from fishrl.agents.ddpg import ActorNet, make_ddpg_agent
+from fishrl.collect import make_collector, make_train_env, policy_weight_sync, transition_keys
+from fishrl.configs import ActorConfig, TrainConfig, typed
 from fishrl.evaluate import actor_policy, validation_score, yaw_grid, yaw_grid_summary
 from fishrl.train import train
 from fishrl.update import make_update
@@ -160,12 +161,59 @@ def test_tracking_backends(tmp_path, backend, package, monkeypatch):
     assert any(expected in name for name in written), sorted(written)[:20]
 
 
-def test_update_moves_everything_as_the_textbook_step_eager_and_compiled():
+def _textbook_cnn(net, pixels):
+    """The actor's CNN as first written: nn.Conv2d -> nn.ReLU -> nn.MaxPool2d -> nn.Flatten on the
+    whole image (ActorNet.features crops, pools before the ReLU and has its own pooling backward)."""
+    return net.cnn((pixels.float() / 255.0).contiguous(memory_format=torch.channels_last))
+
+
+def test_actor_cnn_features_equal_the_textbook_cnn_values_and_gradients():
+    torch.manual_seed(0)
+    net = ActorNet(6, 128, ActorConfig(), 1.0)
+    env = make_train_env(typed(train_cfg("experiment=debug", "obs=pixels", "env.num_envs=8"), "train"))
+    rendered = env.rollout(4, break_when_any_done=False)["pixels"].reshape(-1, 1, 128, 128)  # flat: many ties
+    noise = torch.randint(0, 256, (8, 1, 128, 128), dtype=torch.uint8)
+    for pixels in (rendered, noise):
+        ref, ours = _textbook_cnn(net, pixels), net.features(pixels)
+        assert torch.equal(ref, ours)
+        g = torch.randn_like(ref)
+        for a, b in zip(
+            torch.autograd.grad(ref, list(net.cnn.parameters()), g),
+            torch.autograd.grad(ours, list(net.cnn.parameters()), g),
+        ):
+            torch.testing.assert_close(b, a, rtol=1e-5, atol=1e-6)
+
+
+def test_the_collector_acts_with_the_updated_weights_with_or_without_a_copy():
+    """The weight sync is skipped only when the collector holds the optimizer's own tensors."""
+    cfg = typed(train_cfg("experiment=debug", "env.num_envs=2"), "train")
+    env = make_train_env(cfg)
+    agent = make_ddpg_agent(env, cfg.agent)
+    td = env.reset()
+
+    def acts_alike(collector) -> bool:
+        return torch.equal(collector.policy(td.clone())["action"], agent.exploration_policy(td.clone())["action"])
+
+    shared = make_collector(cfg.collector, env, agent.exploration_policy, 0)
+    copied = make_collector(cfg.collector, env, copy.deepcopy(agent.exploration_policy), 0)  # as on another device
+    syncs = [policy_weight_sync(c, agent.exploration_policy) for c in (shared, copied)]
+    agent.ou.eps.fill_(0.0)  # compare the actor, not the noise
+    with torch.no_grad():
+        for p in agent.exploration_policy.parameters():
+            p.add_(0.1)
+    assert acts_alike(shared) and not acts_alike(copied)
+    for sync in syncs:
+        sync()
+    assert acts_alike(shared) and acts_alike(copied)
+
+
+@pytest.mark.parametrize("experiment", ["fast_yaw", "fast_yaw_pixels"])
+def test_update_moves_everything_as_the_textbook_step_eager_and_compiled(experiment, monkeypatch):
     """make_update (Adam on autograd.grad, SoftUpdate inside, optionally one compiled graph with
     tensor-only guards) must move networks, targets and Adam state as DDPGLoss -> backward ->
-    Adam.step -> SoftUpdate.step does; a second compiled agent in the same process (another reward
-    scale) must get its own graph, not the first one's constants."""
-    cfg = typed(train_cfg("experiment=fast_yaw", "env.num_envs=2"), "train")
+    Adam.step -> SoftUpdate.step does, for pixels with the textbook CNN; a second compiled agent in
+    the same process (another reward scale) must get its own graph, not the first one's constants."""
+    cfg = typed(train_cfg(f"experiment={experiment}", "env.num_envs=2"), "train")
     env = make_train_env(cfg)
     agent_cfg = cfg.agent
 
@@ -176,20 +224,23 @@ def test_update_moves_everything_as_the_textbook_step_eager_and_compiled():
     batch = env.rollout(32, break_when_any_done=False).reshape(-1).select(*transition_keys(fresh_agent()))
 
     def textbook(scale):
-        agent = fresh_agent()
-        losses = []
-        for _ in range(3):
-            b = batch.clone()
-            b["next", "reward"] = b["next", "reward"] * scale
-            td = agent.loss(b)
-            agent.optim_actor.zero_grad()
-            agent.optim_critic.zero_grad()
-            (td["loss_actor"] + td["loss_value"]).backward()
-            agent.optim_critic.step()
-            agent.optim_actor.step()
-            agent.target_updater.step()
-            losses.append(torch.stack([td["loss_actor"], td["loss_value"]]).detach())
+        with monkeypatch.context() as patch:
+            patch.setattr(ActorNet, "features", _textbook_cnn)
+            agent = fresh_agent()
+            losses = [textbook_step(agent, scale) for _ in range(3)]
         return torch.stack(losses), agent
+
+    def textbook_step(agent, scale):
+        b = batch.clone()
+        b["next", "reward"] = b["next", "reward"] * scale
+        td = agent.loss(b)
+        agent.optim_actor.zero_grad()
+        agent.optim_critic.zero_grad()
+        (td["loss_actor"] + td["loss_value"]).backward()
+        agent.optim_critic.step()
+        agent.optim_actor.step()
+        agent.target_updater.step()
+        return torch.stack([td["loss_actor"], td["loss_value"]]).detach()
 
     def ours(scale, compile):
         agent = fresh_agent()

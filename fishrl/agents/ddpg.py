@@ -15,14 +15,59 @@ from dataclasses import dataclass
 import torch
 from tensordict.nn import TensorDictModule, TensorDictSequential
 from torch import nn
+from torch.nn import functional as F
 from torchrl.modules import MLP, OrnsteinUhlenbeckProcessModule, ValueOperator
 from torchrl.objectives import DDPGLoss, SoftUpdate, ValueEstimators
 
 from fishrl.configs import ActorConfig, AgentConfig, CriticConfig
 
 
+class _MaxPool(torch.autograd.Function):
+    """`max_pool2d` (window = stride = k) whose backward is one elementwise select on its indices.
+
+    The same values and gradients as `nn.MaxPool2d(k)`; inside the compiled update inductor turns
+    max_pool2d's own backward into a scatter that took 7 of the 47 ms of a paper_yaw update, this
+    `where` takes ~3 (`benchmarks/update.py`, docs/performance.md).
+    """
+
+    @staticmethod
+    def forward(x: torch.Tensor, k: int) -> tuple[torch.Tensor, torch.Tensor]:
+        return F.max_pool2d_with_indices(x, k)
+
+    @staticmethod
+    def setup_context(ctx, inputs, output) -> None:
+        x, k = inputs
+        ctx.save_for_backward(output[1])
+        ctx.mark_non_differentiable(output[1])
+        ctx.k, ctx.hw = k, x.shape[-2:]
+
+    @staticmethod
+    def backward(ctx, grad: torch.Tensor, _: torch.Tensor) -> tuple[torch.Tensor, None]:
+        (idx,) = ctx.saved_tensors
+        k, (h, w) = ctx.k, ctx.hw
+        b, c, ho, wo = idx.shape
+
+        def up(t: torch.Tensor) -> torch.Tensor:  # each window's value over its k x k inputs
+            return t[:, :, :, None, :, None].expand(b, c, ho, k, wo, k).reshape(b, c, ho * k, wo * k)
+
+        where = torch.arange(ho * k, device=grad.device)[:, None] * w + torch.arange(wo * k, device=grad.device)
+        out = torch.where(up(idx) == where, up(grad), torch.zeros((), dtype=grad.dtype, device=grad.device))
+        return F.pad(out, (0, w - wo * k, 0, h - ho * k)), None
+
+
+def max_pool(x: torch.Tensor, k: int) -> torch.Tensor:
+    """`nn.MaxPool2d(k)(x)`, values and gradients alike, with the cheaper backward of `_MaxPool`."""
+    return _MaxPool.apply(x, k)[0]
+
+
 class ActorNet(nn.Module):
-    """pixels (B, 1, H, W) uint8 + vector (B, n) -> action (B, 2) in +-v_max."""
+    """pixels (B, 1, H, W) uint8 + vector (B, n) -> action (B, 2) in +-v_max.
+
+    The CNN is conv -> ReLU -> max-pool(k) -> flatten, computed as conv -> max-pool -> ReLU
+    (the same values and gradients: ReLU is monotone and zero-gradient where the window's max is
+    <= 0) on the image cropped to the rows and columns the pooling reads (max-pool drops a
+    remainder: 128 -> 61 conv outputs -> 60 pooled, so 126 input pixels).
+    """
 
     def __init__(self, vector_dim: int, image_size: int | None, cfg: ActorConfig, v_max: float) -> None:
         super().__init__()
@@ -38,18 +83,31 @@ class ActorNet(nn.Module):
             )
             # channels_last: oneDNN's backward for a 1-channel 8x8 convolution is ~5x faster in it
             self.cnn.to(memory_format=torch.channels_last)
-            with torch.no_grad():
-                features = self.cnn(torch.zeros(1, 1, image_size, image_size)).shape[-1]
+            self.pool = cfg.pool
+            pooled = ((image_size - cfg.kernel) // cfg.stride + 1) // cfg.pool
+            if pooled < 1:
+                raise ValueError(
+                    f"obs.size={image_size} is too small for the actor's kernel {cfg.kernel}, stride {cfg.stride} "
+                    f"and pool {cfg.pool}: raise obs.size or lower agent.actor.kernel/pool"
+                )
+            self.crop = (pooled * cfg.pool - 1) * cfg.stride + cfg.kernel
+            features = cfg.conv_channels * pooled * pooled
         self.mlp = MLP(
             in_features=features + vector_dim, out_features=2, num_cells=list(cfg.hidden), activation_class=nn.ReLU
         )
+
+    def features(self, pixels: torch.Tensor) -> torch.Tensor:
+        """uint8 images (N, 1, H, W) -> CNN features (N, F), what `self.cnn` computes."""
+        conv = self.cnn[0]
+        img = pixels[..., : self.crop, : self.crop].float() / 255.0
+        y = conv(img.contiguous(memory_format=torch.channels_last))
+        return torch.relu(max_pool(y, self.pool)).flatten(1)
 
     def forward(self, *inputs: torch.Tensor) -> torch.Tensor:
         if self.cnn is not None:
             pixels, vector = inputs
             batch = pixels.shape[:-3]
-            img = (pixels.reshape(-1, *pixels.shape[-3:]).float() / 255.0).contiguous(memory_format=torch.channels_last)
-            feats = self.cnn(img).reshape(*batch, -1)
+            feats = self.features(pixels.reshape(-1, *pixels.shape[-3:])).reshape(*batch, -1)
             x = torch.cat([feats, vector], -1)
         else:
             (x,) = inputs
