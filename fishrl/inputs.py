@@ -98,20 +98,47 @@ class FileInput:
     path: str = "???"
 
     def load(self) -> pd.DataFrame:
+        """The table as floats, refusing (with the file, row and column) whatever is not one."""
         path = Path(self.path)
         if self.path in ("???", "") or not path.is_file():
             raise ConfigError(
                 f"input.path = {self.path!r} is not a file; give a CSV with columns t,u1,u2, "
                 "e.g. input=file input.path=U.csv."
             )
-        table = pd.read_csv(path)
-        missing = {"t", "u1", "u2"} - set(table.columns)
+        with path.open("rb") as f:
+            head = f.read(8192)
+        if b"\0" in head:
+            raise ConfigError(f"{path} is a binary file, not a CSV; give a text file with the header t,u1,u2.")
+        try:
+            raw = pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
+        except pd.errors.EmptyDataError:
+            raise ConfigError(f"{path} is empty; it needs the header t,u1,u2 and one row per input change.") from None
+        except pd.errors.ParserError as err:
+            raise ConfigError(
+                f"{path} is not a well-formed CSV ({err}); every row needs the header's fields t,u1,u2."
+            ) from None
+        except UnicodeDecodeError:
+            raise ConfigError(f"{path} is not UTF-8 text; give a CSV with the header t,u1,u2.") from None
+        missing = {"t", "u1", "u2"} - set(raw.columns)
         if missing:
             raise ConfigError(
-                f"{path} lacks column(s) {sorted(missing)}; it has {list(table.columns)}. The header must be t,u1,u2."
+                f"{path} lacks column(s) {sorted(missing)}; it has {list(raw.columns)}. The header must be t,u1,u2."
             )
-        if table[["t", "u1", "u2"]].isna().any().any():
-            raise ConfigError(f"{path} has empty or non-numeric cells in t, u1 or u2.")
+        if raw.empty:
+            raise ConfigError(f"{path} has a header but no rows; add one row t,u1,u2 per input change.")
+        table = pd.DataFrame(index=raw.index)
+        for column in ("t", "u1", "u2"):
+            values = pd.to_numeric(raw[column].str.strip(), errors="coerce")
+            bad = ~np.isfinite(values.to_numpy(float))
+            if bad.any():
+                i = int(np.flatnonzero(bad)[0])
+                cell = raw[column].iloc[i]
+                what = "is empty" if cell.strip() == "" else f"= {cell!r} is not a finite number"
+                raise ConfigError(
+                    f"{path}, data row {i + 1}, column {column} {what}; every t, u1, u2 must be a "
+                    "finite number (t in s, u in V)."
+                )
+            table[column] = values.astype(float)
         if not table["t"].is_monotonic_increasing or table["t"].duplicated().any():
             raise ConfigError(f"{path}: column t must be strictly increasing.")
         return table

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -13,6 +14,7 @@ import pytest
 from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
 
+import fishrl.simulate as simulate_module
 from fishrl.errors import ConfigError, PhysicsError
 from fishrl.simulate import CSV_COLUMNS, run
 
@@ -93,10 +95,23 @@ def test_sparse_file_rows_hold_until_the_next(tmp_path):
         ("t,u1,u2\n0.0,1,2\n0.3,1,2\n", "not a multiple of t_a"),
         ("t,u1\n0.0,1\n", "lacks column"),
         ("t,u1,u2\n1.0,1,2\n0.5,1,2\n", "strictly increasing"),
+        ("t,u1,u2\n0.0,inf,2\n", "data row 1, column u1 = 'inf' is not a finite number"),
+        ("t,u1,u2\n0.0,1,2\n0.5,1,-inf\n", "data row 2, column u2 = '-inf' is not a finite number"),
+        ("t,u1,u2\n0.0,1e400,2\n", "column u1 = '1e400' is not a finite number"),
+        ("t,u1,u2\n0.0,1,2\ninf,1,2\n", "data row 2, column t = 'inf'"),
+        ("t,u1,u2\n0.0,nan,2\n", "column u1 = 'nan' is not a finite number"),
+        ("t,u1,u2\n0.0,abc,2\n", "column u1 = 'abc' is not a finite number"),
+        ("t,u1,u2\n0.0,,2\n", "data row 1, column u1 is empty"),
+        ("", "is empty; it needs the header"),
+        ("t,u1,u2\n", "has a header but no rows"),
+        ("t,u1,u2\n0.0,1,2\n0.5,1,2,3\n", "is not a well-formed CSV"),
+        ("t,u1,u2\n\0\x01\x02", "is a binary file"),
+        (b"t,u1,u2\n0.0,\xff\xfe,2\n", "is not UTF-8 text"),
     ],
 )
 def test_bad_input_files_are_refused(tmp_path, content, message):
-    (tmp_path / "U.csv").write_text(content)
+    csv = tmp_path / "U.csv"
+    csv.write_bytes(content) if isinstance(content, bytes) else csv.write_text(content)
     with pytest.raises(ConfigError, match=message):
         run(simulate_cfg("input=file", f"input.path={tmp_path / 'U.csv'}", "duration=1", f"out={tmp_path / 'T.csv'}"))
 
@@ -112,6 +127,8 @@ def test_missing_file_and_bad_values(tmp_path):
         run(simulate_cfg("+fish.Mf=3", "duration=1", f"out={tmp_path / 'T.csv'}"))
     with pytest.raises(ConfigError, match="not a multiple of sim.t_s"):
         run(simulate_cfg("duration=1.005", f"out={tmp_path / 'T.csv'}"))
+    with pytest.raises(ConfigError, match=r"input signal \(SquareInput\) is not finite at t = 0 s"):
+        run(simulate_cfg("input=square", "input.amplitude=nan", "duration=1", f"out={tmp_path / 'T.csv'}"))
 
 
 def test_physics_failure_keeps_rows_already_computed(tmp_path):
@@ -163,3 +180,56 @@ def test_curvature_gallery(tmp_path):
 
     img = cv2.imread(str(curvature_gallery(tmp_path / "g.png")), cv2.IMREAD_GRAYSCALE)
     assert img.shape[0] > 5 * 256 and set(np.unique(img)) >= {0, 128, 255}
+
+
+def test_a_long_run_streams_in_chunks_to_the_same_csv_and_plots_every_kth_row(tmp_path, monkeypatch):
+    whole, chunked = tmp_path / "whole.csv", tmp_path / "chunked.csv"
+    args = ("input=square", "input.one_sided=true", "duration=7", "plot=false")
+    run(simulate_cfg(*args, f"out={whole}"))
+    monkeypatch.setattr(simulate_module, "CHUNK_ACTIONS", 3)  # 150 rows a chunk: 5 chunks, the last short
+    monkeypatch.setattr(simulate_module, "PLOT_ROWS", 100)
+    table = run(simulate_cfg(*args, f"out={chunked}"))
+    assert chunked.read_bytes() == whole.read_bytes()
+    full = pd.read_csv(whole)
+    stride = math.ceil(len(full) / 100)
+    expect = full.iloc[sorted({*range(0, len(full), stride), len(full) - 1})].reset_index(drop=True)
+    pd.testing.assert_frame_equal(table, expect)
+
+
+def test_a_fault_in_a_later_chunk_names_its_time_and_keeps_every_row_before_it(tmp_path, monkeypatch):
+    monkeypatch.setattr(simulate_module, "CHUNK_ACTIONS", 2)
+    out, signal = tmp_path / "T.csv", tmp_path / "U.csv"
+    signal.write_text("t,u1,u2\n0,0,0\n3.0,0,25\n")  # at rest until t = 3 s, then a stroke
+    with pytest.raises(PhysicsError, match="rows before it were written") as err:
+        run(
+            simulate_cfg(
+                "fish.J_z=1e-35", "fish.K_M=0", "input=file", f"input.path={signal}", "duration=20", f"out={out}"
+            )
+        )
+    kept = pd.read_csv(out)
+    t_fault = float(re.search(r"by t = ([0-9.]+)", str(err.value)).group(1))
+    assert kept.t.iloc[-1] > 3.0 and kept.t.is_monotonic_increasing and not kept.t.duplicated().any()
+    assert t_fault == pytest.approx(kept.t.iloc[-1], abs=0.51)
+
+
+@pytest.mark.parametrize(
+    ("overrides", "message"),
+    [
+        (("duration=1e9",), r"is 100,000,000,001 rows, a CSV of ~3e\+04 GB, and .* GB free"),
+        (("duration=1e4", "render=true"), "render=true draws every action step and is limited to 200,000 rows"),
+        (("duration=inf",), "duration = inf must be a"),
+    ],
+)
+def test_outputs_that_cannot_fit_are_refused_before_any_work(tmp_path, overrides, message):
+    out = tmp_path / "T.csv"
+    with pytest.raises(ConfigError, match=message):
+        run(simulate_cfg(*overrides, f"out={out}"))
+    assert not out.exists()
+
+
+def test_a_table_that_cannot_fit_in_memory_is_refused():
+    from fishrl.configs import FishParams, SimConfig
+    from fishrl.inputs import StepInput
+
+    with pytest.raises(ConfigError, match="GiB in memory, more than the .* GiB free; give out="):
+        simulate_module.simulate(FishParams(), SimConfig(), StepInput(), 1e9, out=None)

@@ -99,12 +99,14 @@ class FishSimulator:
                 traj.append(state)
         return state, (torch.stack(traj) if record else None)
 
-    def rollout(self, state: torch.Tensor, actions: torch.Tensor, n_steps: int | None = None) -> torch.Tensor:
+    def rollout(
+        self, state: torch.Tensor, actions: torch.Tensor, n_steps: int | None = None, t0: float = 0.0
+    ) -> torch.Tensor:
         """Open-loop run: `actions` is `(n_actions, B, 2)`, each held for one action step.
 
-        Returns the `(n_steps + 1, B, 14)` states at every physics step from t = 0 (default
-        n_steps: all actions). Stops with `PhysicsError` at the first non-finite action step; the
-        states computed so far are attached to the error as `.trajectory`.
+        Returns the `(n_steps + 1, B, 14)` states at every physics step from `state` at t = t0
+        (default n_steps: all actions). Stops with `PhysicsError` at the first non-finite action
+        step; the states computed so far are attached to the error as `.trajectory`.
         """
         per_action = self.sim.steps_per_action
         n_steps = actions.shape[0] * per_action if n_steps is None else int(n_steps)
@@ -120,7 +122,7 @@ class FishSimulator:
             traj.append(chunk)
             done += steps
             try:
-                raise_if_nonfinite(state, done * self.sim.t_s)
+                raise_if_nonfinite(state, t0 + done * self.sim.t_s)
             except PhysicsError as err:
                 err.trajectory = torch.cat(traj)
                 raise
