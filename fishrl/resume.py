@@ -1,8 +1,12 @@
 """Training state: what a checkpoint holds beyond the policy (networks, targets, optimizers, OU
 noise, counters, RNGs, the replay buffer), how it is written, and how `resume=` finds and checks it.
 
-Everything is written atomically and read with `torch.load(weights_only=True)`; the previous state
-is kept as `training_state.prev.pt`, the fallback when the latest is corrupt.
+Everything is written atomically and read with `torch.load(weights_only=True)`. A checkpoint is
+one generation: the replay buffer goes to a new file named by its frame count (`buffer-<frames>.pt`),
+then `training_state.pt`, which names that file, replaces the last one: the state file is the one
+pointer that switches generations. The previous state is kept as `training_state.prev.pt` with its
+own buffer file, the fallback when the latest is corrupt or was never finished; files no state
+names are deleted. A kill at any stage leaves one whole generation to resume, never a mixture.
 """
 
 from __future__ import annotations
@@ -24,7 +28,11 @@ from fishrl.configs import AgentConfig, BufferConfig, TrainConfig
 log = logging.getLogger(__name__)
 
 STATE_FILE, PREVIOUS_FILE = "training_state.pt", "training_state.prev.pt"
-BUFFER_FILE, BUFFER_FORMAT = "buffer.pt", "fishrl-replay-buffer-v1"
+BUFFER_FORMAT = "fishrl-replay-buffer-v1"
+
+
+def buffer_file(frames: int) -> str:
+    return f"buffer-{frames:012d}.pt"
 
 
 def seed_everything(seed: int) -> None:
@@ -83,16 +91,25 @@ def load_resume_state(resume: str, run_dir: Path) -> tuple[dict, Path] | None:
 
 
 def save_training_state(
-    path: Path, agent: DDPGAgent, env, counters: dict, best: dict, signature: dict, loop: dict | None = None
+    path: Path,
+    agent: DDPGAgent,
+    env,
+    counters: dict,
+    best: dict,
+    signature: dict,
+    loop: dict | None = None,
+    buffer_name: str | None = None,
 ) -> None:
     """Atomically write the training state; the one it replaces becomes `training_state.prev.pt`.
     `loop`: the loop's own bookkeeping (statistics not yet logged, when it last logged and validated,
-    the fractional update debt), so a resumed run logs the same rows as a straight one."""
+    the fractional update debt), so a resumed run logs the same rows as a straight one;
+    `buffer_name`: the replay buffer file of this generation (None: the buffer is not saved)."""
     if path.exists():
         path.replace(path.with_name(PREVIOUS_FILE))
     atomic_save(
         {
             "format": STATE_FORMAT,
+            "buffer_file": buffer_name or "",
             "signature": signature,
             "loss": agent.loss.state_dict(),
             "optim_actor": agent.optim_actor.state_dict(),
@@ -110,23 +127,79 @@ def save_training_state(
 
 def save_buffer(ckpt_dir: Path, buffer, frames: int) -> Path:
     """The replay buffer's transitions (storage order), its writer's cursor and the frame count it
-    belongs to, as tensors in one atomically written file: nothing in it can run code on load
-    (TorchRL's own `dumps` pickles part of its state)."""
+    belongs to, as tensors in one atomically written file `buffer-<frames>.pt`: nothing in it can
+    run code on load (TorchRL's own `dumps` pickles part of its state)."""
     data = buffer.storage[: len(buffer)]
     return atomic_save(
         {"format": BUFFER_FORMAT, "frames": int(frames), "data": data.to_dict(), "writer": buffer.writer.state_dict()},
-        ckpt_dir / BUFFER_FILE,
+        ckpt_dir / buffer_file(frames),
     )
 
 
-def load_buffer(ckpt_dir: Path, buffer, frames: int) -> bool:
-    """Refill the buffer from `buffer.pt` if it belongs to the training state being resumed (same
+def save_checkpoint(
+    ckpt_dir: Path, agent: DDPGAgent, env, buffer, buffer_cfg: BufferConfig, state: dict, reserve: int = 0
+) -> None:
+    """One generation: the buffer's file, then the training state naming it (the switch), then the
+    files neither the new nor the previous state names are deleted. `state`: counters, best,
+    signature, loop. Free space is checked first (`reserve` more bytes are kept free, e.g. for a
+    memmap buffer still growing): a full disk stops the run with the last checkpoint intact."""
+    frames = int(state["counters"]["frames"])
+    with_buffer = buffer_cfg.checkpoint and buffer_cfg.storage == "memory" and len(buffer) > 0
+    need = 4 * sum(t.numel() * t.element_size() for t in agent.loss.state_dict().values())  # nets, targets, Adam
+    if with_buffer:
+        need += len(buffer) * transition_bytes(buffer)
+    require_space(ckpt_dir, need + reserve, f"the checkpoint at {frames} frames")
+    name = save_buffer(ckpt_dir, buffer, frames).name if with_buffer else None
+    save_training_state(
+        ckpt_dir / STATE_FILE, agent, env, state["counters"], state["best"], state["signature"], state["loop"], name
+    )
+    keep = {name} | {_named_buffer(ckpt_dir / PREVIOUS_FILE)}
+    for old in ckpt_dir.glob("buffer-*.pt"):
+        if old.name not in keep:
+            old.unlink(missing_ok=True)
+
+
+def _named_buffer(state_path: Path) -> str | None:
+    try:
+        return safe_load(state_path, STATE_FORMAT).get("buffer_file") or None
+    except CheckpointError:
+        return None
+
+
+def transition_bytes(buffer) -> int:
+    """Bytes one stored transition takes (all its tensors), from the buffer's first entry."""
+    return sum(t.numel() * t.element_size() for t in buffer.storage[:1].values(True, True))
+
+
+def require_space(folder: Path, need: int, what: str) -> None:
+    """Refuse to write `need` bytes into `folder` (a disk error mid-write helps nobody): DiskFullError."""
+    import shutil
+
+    folder = next(p for p in (Path(folder), *Path(folder).parents) if p.exists())
+    free = shutil.disk_usage(folder).free
+    if need > free:
+        raise DiskFullError(
+            f"{what} needs ~{need / 1e6:.1f} MB in {folder}, which has {free / 1e6:.1f} MB free: free some space, "
+            "or train into another folder (hydra.run.dir=...; buffer.scratch_dir=... for a memmap buffer)."
+        )
+
+
+class DiskFullError(OSError):
+    """Not enough free space for a write the run needs; nothing was written."""
+
+
+def load_buffer(ckpt_dir: Path, buffer, frames: int, name: str | None = None) -> bool:
+    """Refill the buffer from the training state's buffer file (`name`) if it belongs to it (same
     frame count); otherwise say why and start with an empty buffer. True when it was loaded."""
-    path = ckpt_dir / BUFFER_FILE
-    if (ckpt_dir / "buffer").is_dir() and not path.exists():
+    if (ckpt_dir / "buffer").is_dir() and not name:
         log.warning("%s holds a buffer in TorchRL's pickled format, which is not loaded (it could run code)", ckpt_dir)
         return False
+    path = ckpt_dir / (name or buffer_file(frames))
+    if not name and not path.exists():
+        path = ckpt_dir / "buffer.pt"  # a checkpoint written before generations (verified by its frames too)
     if not path.exists():
+        if name:
+            log.warning("replay buffer not restored: %s is missing; it refills from the environment", path)
         return False
     try:
         saved = safe_load(path, BUFFER_FORMAT)
@@ -205,6 +278,6 @@ def restore_training_state(
     env.set_rng_state(state["env_rng"])
     counters = dict(state["counters"])
     if buffer_cfg.storage == "memory":
-        load_buffer(path.parent, buffer, counters["frames"])
+        load_buffer(path.parent, buffer, counters["frames"], state.get("buffer_file") or None)
     log.info("resumed from %s at %d frames (%d updates)", path, counters["frames"], counters["updates"])
     return counters, dict(state.get("validation_best", {})), dict(state.get("loop", {}))

@@ -34,12 +34,20 @@ def read_status(job_dir: Path) -> dict:
 
 
 def write_status(job_dir: Path, status: str, **extra: Any) -> None:
+    """`status.json`, atomically; on a full disk it is overwritten in place with the bare status
+    (the blocks of the file it replaces are already allocated), so a failure is still recorded."""
     job_dir.mkdir(parents=True, exist_ok=True)
+    record = {"status": status, "time": time.strftime("%Y-%m-%d %H:%M:%S"), **extra}
     tmp = job_dir / (STATUS + ".tmp")
-    tmp.write_text(
-        json.dumps({"status": status, "time": time.strftime("%Y-%m-%d %H:%M:%S"), **extra}, indent=2, default=str)
-    )
-    tmp.replace(job_dir / STATUS)
+    try:
+        tmp.write_text(json.dumps(record, indent=2, default=str))
+        tmp.replace(job_dir / STATUS)
+    except OSError:
+        tmp.unlink(missing_ok=True)
+        short = json.dumps({"status": status, "error": str(extra.get("error", ""))[:80]})
+        with open(job_dir / STATUS, "r+") as f:
+            f.write(short)
+            f.truncate()
 
 
 def hydra_job(fn: Callable[[DictConfig, Path], Any]) -> Callable[[DictConfig], Any]:
@@ -53,7 +61,8 @@ def hydra_job(fn: Callable[[DictConfig, Path], Any]) -> Callable[[DictConfig], A
         hc = HydraConfig.get()
         job_dir = Path(hc.runtime.output_dir)
         multirun = hc.mode == RunMode.MULTIRUN
-        with RunLock(job_dir):
+        in_worker = multirun and "joblib" in str(hc.launcher.get("_target_", ""))
+        with RunLock(job_dir), EndWithParent(enabled=in_worker):
             return _run_job(fn, cfg, job_dir, hc, multirun)
 
     return wrapper
@@ -82,8 +91,15 @@ def _run_job(fn, cfg: DictConfig, job_dir: Path, hc, multirun: bool) -> Any:
     write_status(job_dir, "running", overrides=overrides)
     try:
         result = fn(cfg, job_dir)
+    except JobStopped as stopped:
+        write_status(job_dir, "stopped", overrides=overrides, reason=str(stopped))
+        log.warning("job %s stopped before its end (%s); run it again to resume", job_dir, stopped)
+        return None
     except BaseException as err:  # noqa: BLE001 - recorded, then re-raised or contained
-        (job_dir / "error.txt").write_text(traceback.format_exc())
+        try:
+            (job_dir / "error.txt").write_text(traceback.format_exc())
+        except OSError as disk:  # a full disk: the log and status.json below still say what happened
+            log.error("could not write %s (%s)", job_dir / "error.txt", disk)
         write_status(job_dir, "failed", error=f"{type(err).__name__}: {err}", overrides=overrides)
         log.error("job %s failed: %s: %s (traceback in %s)", job_dir, type(err).__name__, err, job_dir / "error.txt")
         if not multirun or isinstance(err, KeyboardInterrupt):
@@ -96,6 +112,55 @@ def _run_job(fn, cfg: DictConfig, job_dir: Path, hc, multirun: bool) -> Any:
         result=result if isinstance(result, (int, float, str, dict)) else None,
     )
     return result
+
+
+class JobStopped(Exception):
+    """The job checkpointed and stopped before its end (a signal): status "stopped", so a rerun of
+    the sweep resumes it instead of skipping it as complete."""
+
+
+class EndWithParent:
+    """In a joblib worker, SIGTERM this process when the process that launched it dies.
+
+    Killing a multirun's parent (even with SIGKILL) would otherwise leave its workers training
+    as orphans, racing a rerun for the same folders (the run lock refuses the rerun's jobs). The
+    SIGTERM goes through `StopOnSignal`: the job checkpoints and stops, status "stopped". A thread
+    polls the parent pid: `PR_SET_PDEATHSIG` follows the thread that forked, which in loky is a
+    manager thread, not the process. Once the job has stopped, the worker exits too (its results
+    have nowhere to go).
+    """
+
+    def __init__(self, enabled: bool, poll_s: float = 1.0) -> None:
+        self.enabled, self.poll_s = enabled, poll_s
+        self._done = None
+        self.orphaned = False
+
+    def __enter__(self) -> EndWithParent:
+        if self.enabled:
+            import os
+            import threading
+
+            parent, self._done = os.getppid(), threading.Event()
+
+            def watch() -> None:
+                while not self._done.wait(self.poll_s):
+                    if os.getppid() != parent:
+                        self.orphaned = True
+                        log.warning("the sweep's process %d is gone: stopping this job", parent)
+                        os.kill(os.getpid(), signal.SIGTERM)
+                        return
+
+            threading.Thread(target=watch, name="end-with-parent", daemon=True).start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self._done is not None:
+            self._done.set()
+        if self.orphaned:
+            import os
+
+            logging.shutdown()
+            os._exit(0)
 
 
 class StopOnSignal:

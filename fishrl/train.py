@@ -39,15 +39,14 @@ from fishrl.collect import (
 from fishrl.configs import TrainConfig, resolve_device, typed
 from fishrl.evaluate import validate_policy, validation_score
 from fishrl.resume import (
-    STATE_FILE,
     load_resume_state,
     model_signature,
+    require_space,
     restore_training_state,
-    save_buffer,
-    save_training_state,
+    save_checkpoint,
     seed_everything,
 )
-from fishrl.runs import RunLock, StopOnSignal, hydra_job, sweep_dir, write_card
+from fishrl.runs import JobStopped, RunLock, StopOnSignal, hydra_job, sweep_dir, write_card
 from fishrl.tracking import MetricsLog, close_tracker, make_tracker, plot_learning_curve
 from fishrl.update import make_update, update
 
@@ -92,12 +91,22 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     def meta() -> dict:
         return {"frames": counters["frames"], "task": dataclasses.asdict(cfg.task), "run_dir": str(run_dir)}
 
+    per_transition = sum(
+        t.numel() * t.element_size() for t in env.fake_tensordict().select(*transition_keys(agent)).values(True, True)
+    )
+    memmap = cfg.buffer.storage == "memmap"
+    if memmap:  # a memmap that outgrows its disk ends the process with SIGBUS and no message: check first
+        scratch = Path(cfg.buffer.scratch_dir or run_dir / "buffer")
+        held = sum(f.stat().st_blocks * 512 for f in scratch.rglob("*") if f.is_file()) if scratch.exists() else 0
+        need = cfg.buffer.size * per_transition - held  # a resumed run rewrites its own files in place
+        require_space(scratch, need, f"buffer.storage=memmap with buffer.size={cfg.buffer.size}")
+
     def checkpoint() -> None:
+        reserve = (cfg.buffer.size - len(buffer)) * per_transition if memmap else 0  # the memmap still growing
         save_policy(ckpt_dir / "policy.pt", agent.actor, agent.spec, meta())
-        if cfg.buffer.checkpoint and cfg.buffer.storage == "memory" and len(buffer):
-            save_buffer(ckpt_dir, buffer, counters["frames"])
         loop.update(pending=pending, last=last, timers=timers, update_debt=update_debt)
-        save_training_state(ckpt_dir / STATE_FILE, agent, env, counters, best, signature, loop)
+        state = {"counters": counters, "best": best, "signature": signature, "loop": loop}
+        save_checkpoint(ckpt_dir, agent, env, buffer, cfg.buffer, state, reserve)
 
     collector = make_collector(cfg.collector, env, agent.exploration_policy, counters["frames"], device)
     sync_weights = policy_weight_sync(collector, agent.exploration_policy)
@@ -197,4 +206,6 @@ def train_job(cfg: DictConfig, job_dir: Path) -> float:
     (deg), or NaN when the run validated nothing (`validation.interval_frames=0`)."""
     final = train(cfg, job_dir)
     log.info("final metrics: %s", json.dumps(final, default=float))
+    if final.get("stopped_early"):
+        raise JobStopped(f"a signal at {final['frames']} frames, checkpointed")
     return float(final.get("validation_best", {}).get("mean_abs_error_deg", float("nan")))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -315,20 +316,21 @@ def test_resume_reads_tensors_only_and_a_buffer_only_from_its_own_timeline(tmp_p
     runs nothing), and the replay buffer comes back exactly, but only with the training state it
     was saved with."""
     from fishrl.collect import make_replay_buffer
-    from fishrl.resume import load_buffer
+    from fishrl.resume import buffer_file, load_buffer
 
     run = tmp_path / "run"
     over = ("experiment=debug", "obs=state", "collector.total_frames=48", "checkpoint.interval_frames=16")
     train(compose_cfg("train", *over), run)
     ckpt = run / "checkpoints"
-    saved = torch.load(ckpt / "buffer.pt", weights_only=True)
+    assert sorted(p.name for p in ckpt.glob("buffer-*.pt")) == [buffer_file(32), buffer_file(48)]  # latest, previous
+    saved = torch.load(ckpt / buffer_file(48), weights_only=True)
     assert saved["frames"] == 48 and saved["data"]["action"].shape == (48, 2)
     cfg = typed(compose_cfg("train", *over), "train")
     buffer = make_replay_buffer(cfg.buffer, tmp_path)
-    assert load_buffer(ckpt, buffer, frames=48)
+    assert load_buffer(ckpt, buffer, frames=48, name=buffer_file(48))
     torch.testing.assert_close(buffer.storage[:48]["action"], saved["data"]["action"])
     assert buffer.writer.state_dict() == saved["writer"]
-    assert not load_buffer(ckpt, make_replay_buffer(cfg.buffer, tmp_path), frames=32)  # another timeline
+    assert not load_buffer(ckpt, make_replay_buffer(cfg.buffer, tmp_path), 32, buffer_file(48))  # another timeline
 
     marker = tmp_path / "pwned"
 
@@ -337,7 +339,13 @@ def test_resume_reads_tensors_only_and_a_buffer_only_from_its_own_timeline(tmp_p
             return (os.system, (f"touch {marker}",))
 
     (ckpt / "buffer").mkdir()
-    for name in ("buffer.pt", "buffer/prefetch.pkl", "training_state.prev.pt", "training_state.pt"):
+    for name in (
+        buffer_file(48),
+        buffer_file(32),
+        "buffer/prefetch.pkl",
+        "training_state.prev.pt",
+        "training_state.pt",
+    ):
         torch.save({"format": "fishrl-training-state-v1", "payload": Evil()}, ckpt / name)
     with pytest.raises(CheckpointError, match="no good checkpoint|corrupt or partial"):
         train(compose_cfg("train", *over, f"resume={run}"), tmp_path / "other")
@@ -434,3 +442,147 @@ def test_simulate_refuses_an_unwritable_out_before_simulating(tmp_path):
     with pytest.raises(ConfigError, match="cannot write there"):
         run(cfg, tmp_path)
     assert time.perf_counter() - started < 5  # refused before 1000 s of physics, not after
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"  # a zombie is gone too
+
+
+def test_killing_a_joblib_sweeps_parent_stops_its_workers_which_checkpoint_and_resume(tmp_path):
+    """SIGKILL of the multirun's process: each joblib worker notices, checkpoints, says "stopped"
+    and exits within seconds; the rerun resumes both jobs instead of skipping or racing them."""
+    sweep = tmp_path / "sweep"
+    cmd = [
+        str(BIN / "fishrl-train"),
+        "-m",
+        "experiment=debug",
+        "obs=state",
+        "seed=0,1",
+        "hydra/launcher=joblib",
+        "hydra.launcher.n_jobs=2",
+        f"hydra.sweep.dir={sweep}",
+        "collector.total_frames=1200",
+        "checkpoint.interval_frames=1200",
+        "logger.interval_frames=200",
+    ]
+    parent = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 300
+    while len(jobs := sorted(sweep.glob("[01]_*"))) < 2 or not all((j / "metrics.csv").exists() for j in jobs):
+        assert time.time() < deadline, "the sweep did not start"
+        time.sleep(0.2)
+    workers = [int((j / ".lock").read_text()) for j in jobs]
+    assert parent.pid not in workers and all(map(_alive, workers))
+    parent.kill()
+    parent.wait()
+    deadline = time.time() + 60
+    while any(map(_alive, workers)) and time.time() < deadline:
+        time.sleep(0.2)
+    assert not any(map(_alive, workers)), "orphaned workers still training"
+    for job in jobs:
+        assert json.loads((job / "status.json").read_text())["status"] == "stopped"
+        assert _frames_in_checkpoint(job) > 0
+    stopped_at = [_frames_in_checkpoint(job) for job in jobs]
+    rerun = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    assert rerun.returncode == 0, rerun.stderr[-2000:]
+    for job, frames in zip(jobs, stopped_at):
+        assert json.loads((job / "status.json").read_text())["status"] == "complete"
+        assert f"at {frames} frames" in (job / "train.log").read_text()  # "resumed from ... at N frames"
+
+
+class _Killed(BaseException):
+    """Stands for a SIGKILL at one stage of a checkpoint (nothing after it runs)."""
+
+
+@pytest.mark.parametrize("stage", ["policy", "buffer", "state", "cleanup", "torn"])
+def test_a_kill_at_any_stage_of_a_checkpoint_resumes_one_whole_generation(tmp_path, monkeypatch, caplog, stage):
+    """Each checkpoint is a generation (buffer file, then the training state naming it, then the
+    cleanup): killed before, between or after those writes, resume finds a state and the buffer of
+    the same frame count, never a mixture, and the run ends like a straight one."""
+    import fishrl.agents.checkpoint as checkpoint_module
+    import fishrl.resume as resume_module
+
+    run = tmp_path / "run"
+    over = ("experiment=debug", "obs=state", "checkpoint.interval_frames=16", "logger.interval_frames=24")
+    train(compose_cfg("train", *over, "collector.total_frames=32"), run)  # generations at 16 and 32
+    writes = {"policy": checkpoint_module, "buffer": resume_module, "state": resume_module}
+    if stage in writes:
+        module, real = writes[stage], writes[stage].atomic_save
+
+        def dies_on_its_file(obj, path):
+            wanted = {"policy": "policy.pt", "buffer": "buffer-", "state": "training_state.pt"}[stage]
+            if Path(path).name.startswith(wanted):
+                raise _Killed
+            return real(obj, path)
+
+        monkeypatch.setattr(module, "atomic_save", dies_on_its_file)
+    elif stage == "cleanup":
+        monkeypatch.setattr(resume_module, "_named_buffer", lambda path: (_ for _ in ()).throw(_Killed()))
+    if stage == "torn":  # the checkpoint at 48 completes, then its state file is torn: back to 32's generation
+        train(compose_cfg("train", *over, "collector.total_frames=48", "resume=auto"), run)
+        latest = run / "checkpoints" / "training_state.pt"
+        latest.write_bytes(latest.read_bytes()[:100])
+    else:
+        with pytest.raises(_Killed):
+            train(compose_cfg("train", *over, "collector.total_frames=48", "resume=auto"), run)
+        monkeypatch.undo()
+    loaded = resume_module.load_resume_state("auto", run)
+    state = loaded[0]
+    expect = 48 if stage == "cleanup" else 32
+    assert state["counters"]["frames"] == expect
+    named = torch.load(run / "checkpoints" / state["buffer_file"], weights_only=True)
+    assert named["frames"] == expect
+    caplog.clear()
+    final = train(compose_cfg("train", *over, "collector.total_frames=64", "resume=auto"), run)
+    assert "replay buffer not restored" not in caplog.text
+    assert final["frames"] == 64 and final["updates"] == 64 - 8
+    rows = [24, 32, 48, 64] if expect == 48 else [24, 32, 56, 64]  # as straight runs to `expect`, then to 64
+    assert pd.read_csv(run / "metrics.csv").frames.tolist() == rows
+
+
+def test_a_full_disk_is_refused_before_the_write_and_the_last_checkpoint_stays(tmp_path, monkeypatch):
+    """No space for a checkpoint (injected): a clear error naming the folder and the megabytes, the
+    previous checkpoint intact, status.json failed; a memmap buffer too big for its disk is refused
+    before training; a real ENOSPC mid-write names the file; a status on a full disk is still written."""
+    import errno
+    import shutil
+    from types import SimpleNamespace
+
+    import fishrl.agents.checkpoint as checkpoint_module
+    from fishrl.resume import DiskFullError, load_resume_state
+    from fishrl.runs import _run_job, read_status, write_status
+
+    run = tmp_path / "run"
+    over = ("experiment=debug", "obs=state", "checkpoint.interval_frames=16")
+    train(compose_cfg("train", *over, "collector.total_frames=16"), run)
+    real = shutil.disk_usage
+    monkeypatch.setattr(shutil, "disk_usage", lambda p: real(p)._replace(free=1000))
+    hc = SimpleNamespace(overrides=SimpleNamespace(task=["x=1"]))
+    cfg = compose_cfg("train", *over, "collector.total_frames=32", "resume=auto")
+    with pytest.raises(
+        DiskFullError, match=r"the checkpoint at 32 frames needs ~0\.\d+ MB in .*checkpoints, which has 0\.0 MB free"
+    ):
+        _run_job(lambda c, d: train(c, d), cfg, run, hc, multirun=False)
+    assert read_status(run)["status"] == "failed" and "DiskFullError" in (run / "error.txt").read_text()
+    assert load_resume_state("auto", run)[0]["counters"]["frames"] == 16
+    with pytest.raises(DiskFullError, match="buffer.storage=memmap with buffer.size=1000 needs"):
+        train(compose_cfg("train", *over, "buffer=memmap", "buffer.size=1000"), tmp_path / "memmap")
+    assert not (tmp_path / "memmap" / "metrics.csv").exists()
+    monkeypatch.undo()
+
+    def full(obj, f):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(checkpoint_module.torch, "save", full)
+    with pytest.raises(
+        OSError, match=r"no space left on the device for .*policy.pt \(the file it replaces is intact\)"
+    ):
+        train(compose_cfg("train", *over, "collector.total_frames=32", "resume=auto"), run)
+    monkeypatch.undo()
+    assert load_resume_state("auto", run)[0]["counters"]["frames"] == 16
+    monkeypatch.setattr(Path, "write_text", lambda self, text: (_ for _ in ()).throw(OSError(errno.ENOSPC, "full")))
+    write_status(run, "failed", error="OSError: no space")
+    assert read_status(run) == {"status": "failed", "error": "OSError: no space"}

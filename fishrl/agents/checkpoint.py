@@ -6,6 +6,7 @@ Both are written atomically (to a temporary file, then renamed) and read with
 
 from __future__ import annotations
 
+import errno
 import os
 import tempfile
 from pathlib import Path
@@ -30,11 +31,16 @@ def atomic_save(obj: Any, path: str | Path) -> Path:
     fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
     os.close(fd)
     try:
-        torch.save(obj, tmp)
+        with open(tmp, "wb") as f:  # through a Python file, a full disk is OSError(ENOSPC), not torch's riddle
+            torch.save(obj, f)
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600 files; checkpoints are shared
         os.replace(tmp, path)
+    except OSError as err:
+        if err.errno != errno.ENOSPC:
+            raise
+        raise OSError(errno.ENOSPC, f"no space left on the device for {path} (the file it replaces is intact)") from err
     finally:
         if os.path.exists(tmp):
             os.remove(tmp)
