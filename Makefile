@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 DEMO_POLICY ?= docs/runs/yaw_hold_seed0/checkpoints/policy_best.pt
 
-.PHONY: help venv demo test lint format bench figures reproduce reproduce-smoke clean
+.PHONY: help venv demo test lint format bench figures reproduce reproduce-smoke mutants clean
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-8s %s\n", $$1, $$2}'
@@ -31,15 +31,15 @@ demo: $(STAMP)  ## the main job on small defaults: simulate, train (debug), Figs
 	@echo "Figs 7-9 and paper_comparison.md of $(DEMO_POLICY) beside the baseline: outputs/demo/figures/"
 
 test: $(STAMP)  ## lint and run the whole test suite
-	$(BIN)/ruff check fishrl tests benchmarks
+	$(BIN)/ruff check fishrl tests benchmarks tools
 	$(BIN)/python -m pytest -q
 
 lint: $(STAMP)  ## ruff lint
-	$(BIN)/ruff check fishrl tests benchmarks
+	$(BIN)/ruff check fishrl tests benchmarks tools
 
 format: $(STAMP)  ## ruff format + autofix
-	$(BIN)/ruff format fishrl tests benchmarks
-	$(BIN)/ruff check --fix fishrl tests benchmarks
+	$(BIN)/ruff format fishrl tests benchmarks tools
+	$(BIN)/ruff check --fix fishrl tests benchmarks tools
 
 bench: $(STAMP)  ## throughput tables (docs/performance.md)
 	$(BIN)/python benchmarks/physics.py
@@ -54,6 +54,9 @@ reproduce: $(STAMP)  ## the readings x termination grid over 5 seeds, evaluated 
 
 reproduce-smoke: $(STAMP)  ## the same pipeline on debug settings, 2 configurations x 2 seeds (~2 min)
 	. $(BIN)/activate && bash sweeps/reproduce.sh smoke multirun/reproduce_smoke
+
+mutants: $(STAMP)  ## mutation testing of physics, reward, tasks, env core, resume, evaluate (hours; docs/testing.md)
+	$(BIN)/python tools/mutants.py $(MODULES)
 
 clean:  ## remove the venv and outputs
 	rm -rf $(VENV) outputs multirun

@@ -231,6 +231,7 @@ def test_sigterm_checkpoints_and_exits_cleanly(tmp_path):
     assert proc.returncode == 0, err[-2000:]
     frames = _frames_in_checkpoint(run_dir)
     assert frames > 0 and pd.read_csv(run_dir / "metrics.csv").frames.iloc[-1] == frames
+    assert json.loads((run_dir / "status.json").read_text())["status"] == "stopped"  # a rerun resumes it
 
 
 def test_corrupt_checkpoints_are_reported_and_skipped(tmp_path, caplog):

@@ -1,0 +1,234 @@
+"""Mutation testing: does the suite notice when the code is wrong?
+
+Each mutant is one small change to one expression of a module (a comparison flipped, an operator
+swapped, a constant nudged, a `not` dropped, `and` for `or`, True for False); the tests of that
+module run against it and the mutant is *killed* when they fail (or time out). A survivor is either
+a missing test or an equivalent mutant (one that changes nothing observable); the report lists each
+survivor so a person can say which.
+
+    python tools/mutants.py                                  # every module in MODULES (hours here)
+    python tools/mutants.py fishrl/reward.py fishrl/tasks    # some of them
+    python tools/mutants.py fishrl/evaluate.py --max 30 --seed 1   # a reproducible sample
+    make mutants                                             # the same as the first line
+
+Writes `<out>/mutants.md` (per module: mutants, killed, survived, kill rate, wall time; then every
+survivor as "file:line `before` -> `after`") and `<out>/mutants.csv`, and prints the table.
+
+Our own ~200 lines rather than mutmut or cosmic-ray: no new dependency, each mutant is a source
+edit anyone can redo by hand from its line in the report, the module -> tests map below keeps each
+run to the tests that exercise the module, and each test run gets a fresh bytecode and numba cache
+so no stale compiled code hides a mutant.
+"""
+
+from __future__ import annotations
+
+import argparse
+import ast
+import copy
+import os
+import random
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+# module (file or folder) -> the pytest arguments that exercise it
+MODULES: dict[str, list[str]] = {
+    "fishrl/reward.py": ["tests/test_tasks.py", "tests/test_envs.py"],
+    "fishrl/tasks": ["tests/test_tasks.py", "tests/test_envs.py"],
+    "fishrl/envs/core.py": ["tests/test_envs.py"],
+    "fishrl/physics": ["tests/test_physics.py"],
+    "fishrl/resume.py": ["tests/test_reliability.py", "-k", "resume or sigkill or corrupt or generation or disk"],
+    "fishrl/evaluate.py": ["tests/test_eval.py"],
+}
+
+SWAP_CMP = {ast.Lt: ast.LtE, ast.LtE: ast.Lt, ast.Gt: ast.GtE, ast.GtE: ast.Gt, ast.Eq: ast.NotEq, ast.NotEq: ast.Eq}
+SWAP_CMP |= {ast.Is: ast.IsNot, ast.IsNot: ast.Is, ast.In: ast.NotIn, ast.NotIn: ast.In}
+SWAP_BIN = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult, ast.Pow: ast.Mult}
+SWAP_BIN |= {ast.FloorDiv: ast.Mult, ast.Mod: ast.FloorDiv}
+
+
+@dataclass
+class Mutant:
+    file: Path
+    line: int
+    before: str
+    after: str
+    source: str  # the whole mutated module
+
+
+def _docstring_nodes(tree: ast.AST) -> set[int]:
+    ids = set()
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        if isinstance(body, list) and body and isinstance(body[0], ast.Expr):
+            if isinstance(body[0].value, ast.Constant) and isinstance(body[0].value.value, str):
+                ids.add(id(body[0].value))
+    return ids
+
+
+def _variants(node: ast.AST) -> list[ast.AST]:
+    """The mutated copies of one node (empty when no operator applies)."""
+    out = []
+    if isinstance(node, ast.Compare):
+        for i, op in enumerate(node.ops):
+            if type(op) in SWAP_CMP:
+                m = copy.deepcopy(node)
+                m.ops[i] = SWAP_CMP[type(op)]()
+                out.append(m)
+    elif isinstance(node, ast.BinOp) and type(node.op) in SWAP_BIN:
+        m = copy.deepcopy(node)
+        m.op = SWAP_BIN[type(node.op)]()
+        out.append(m)
+    elif isinstance(node, ast.BoolOp):
+        m = copy.deepcopy(node)
+        m.op = ast.Or() if isinstance(node.op, ast.And) else ast.And()
+        out.append(m)
+    elif isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.Not, ast.USub)):
+        out.append(copy.deepcopy(node.operand))
+    elif isinstance(node, ast.Constant) and type(node.value) in (int, float, bool):
+        v = node.value
+        new = (not v) if isinstance(v, bool) else (v + 1 if isinstance(v, int) else (v * 2 if v else 1.0))
+        out.append(ast.copy_location(ast.Constant(new), node))
+    return out
+
+
+def mutants_of(file: Path) -> list[Mutant]:
+    source = file.read_text()
+    tree = ast.parse(source)
+    skip = _docstring_nodes(tree)
+    for node in ast.walk(tree):  # annotations and f-strings are not behaviour
+        for child in ast.iter_child_nodes(node):
+            child.parent = node  # type: ignore[attr-defined]
+    found = []
+    for node in ast.walk(tree):
+        if id(node) in skip or not hasattr(node, "lineno"):
+            continue
+        parent = getattr(node, "parent", None)
+        if isinstance(parent, (ast.JoinedStr, ast.FormattedValue, ast.arg)) or (
+            isinstance(parent, (ast.AnnAssign, ast.FunctionDef)) and node is getattr(parent, "annotation", None)
+        ):
+            continue
+        for variant in _variants(node):
+            before = ast.get_source_segment(source, node) or ast.unparse(node)
+            holder, field, index = _slot(parent, node)
+            if holder is None:
+                continue
+            original = getattr(holder, field)
+            if index is None:
+                setattr(holder, field, variant)
+            else:
+                original[index] = variant
+            mutated = ast.unparse(tree)
+            if index is None:
+                setattr(holder, field, original)
+            else:
+                original[index] = node
+            found.append(Mutant(file, node.lineno, before.splitlines()[0][:90], ast.unparse(variant)[:90], mutated))
+    return found
+
+
+def _slot(parent: ast.AST | None, node: ast.AST):
+    """Where `node` hangs in `parent`: (parent, field, list index or None)."""
+    if parent is None:
+        return None, None, None
+    for field, value in ast.iter_fields(parent):
+        if value is node:
+            return parent, field, None
+        if isinstance(value, list) and any(v is node for v in value):
+            return parent, field, next(i for i, v in enumerate(value) if v is node)
+    return None, None, None
+
+
+COPIED = ("fishrl", "tests", "conf", "sweeps", "pyproject.toml")
+
+
+def run_tests(work: Path, args: list[str], timeout: float) -> tuple[bool, float]:
+    """True when the tests pass in the copy `work` (first on the path, for the CLIs' subprocesses
+    too); a fresh bytecode and numba cache for each run."""
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "PYTHONPYCACHEPREFIX": cache, "NUMBA_CACHE_DIR": cache, "PYTHONWARNINGS": "ignore"}
+        env["PYTHONPATH"] = os.pathsep.join([str(work), env.get("PYTHONPATH", "")])
+        t = time.perf_counter()
+        try:
+            result = subprocess.run(
+                [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *args],
+                cwd=work,
+                env=env,
+                capture_output=True,
+                timeout=timeout,
+            )
+            passed = result.returncode == 0
+        except subprocess.TimeoutExpired:
+            passed = False  # a mutant that hangs the tests is caught by them
+        return passed, time.perf_counter() - t
+
+
+def files_of(work: Path, module: str) -> list[Path]:
+    path = work / module
+    return sorted(path.rglob("*.py")) if path.is_dir() else [path]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("modules", nargs="*", default=list(MODULES), help="keys of MODULES (default: all)")
+    parser.add_argument("--max", type=int, default=0, help="at most this many mutants per module (0: all)")
+    parser.add_argument("--seed", type=int, default=0, help="which sample --max draws")
+    parser.add_argument("--timeout", type=float, default=600.0, help="seconds per test run")
+    parser.add_argument("--out", default="outputs/mutants")
+    args = parser.parse_args()
+    unknown = [m for m in args.modules if m not in MODULES]
+    if unknown:
+        parser.error(f"unknown module(s) {unknown}; choose from {list(MODULES)}")
+    out = ROOT / args.out
+    out.mkdir(parents=True, exist_ok=True)
+    work = Path(tempfile.mkdtemp(prefix="fishrl-mutants-"))  # mutants are written here, never into the tree
+    for name in COPIED:
+        (shutil.copytree if (ROOT / name).is_dir() else shutil.copy)(ROOT / name, work / name)
+    rows, survivors = [], []
+    for module in args.modules:
+        tests = MODULES[module]
+        ok, base_s = run_tests(work, tests, args.timeout)
+        if not ok:
+            sys.exit(f"{module}: its tests fail on the unmutated code ({' '.join(tests)}); fix that first")
+        mutants = [m for f in files_of(work, module) for m in mutants_of(f)]
+        if args.max and len(mutants) > args.max:
+            mutants = random.Random(args.seed).sample(mutants, args.max)
+        killed, t0 = 0, time.perf_counter()
+        for i, m in enumerate(mutants, 1):
+            original = m.file.read_text()
+            try:
+                m.file.write_text(m.source)
+                passed, _ = run_tests(work, tests, max(args.timeout, 5 * base_s))
+            finally:
+                m.file.write_text(original)
+            killed += not passed
+            where = f"{m.file.relative_to(work)}:{m.line}"
+            if passed:
+                survivors.append((module, where, m.before, m.after))
+            verdict = "SURVIVED" if passed else "killed  "
+            print(f"[{module} {i}/{len(mutants)}] {verdict} {where}  {m.before} -> {m.after}", flush=True)
+        wall = time.perf_counter() - t0
+        rate = 100.0 * killed / len(mutants) if mutants else float("nan")
+        rows.append((module, len(mutants), killed, len(mutants) - killed, rate, wall))
+    lines = ["| module | mutants | killed | survived | kill rate | wall |", "|---|---:|---:|---:|---:|---:|"]
+    lines += [f"| `{m}` | {n} | {k} | {s} | {r:.0f} % | {w / 60:.1f} min |" for m, n, k, s, r, w in rows]
+    lines += ["", "Survivors (a missing test, or an equivalent mutant: say which):", ""]
+    lines += [f"- `{w}` `{b}` -> `{a}`" for _, w, b, a in survivors]
+    (out / "mutants.md").write_text("\n".join(lines) + "\n")
+    (out / "mutants.csv").write_text(
+        "module,mutants,killed,survived,kill_rate,wall_s\n"
+        + "".join(f"{m},{n},{k},{s},{r:.1f},{w:.0f}\n" for m, n, k, s, r, w in rows)
+    )
+    shutil.rmtree(work, ignore_errors=True)
+    print("\n".join(lines[: len(rows) + 2]))
+    print(f"wrote {out / 'mutants.md'}")
+
+
+if __name__ == "__main__":
+    main()
