@@ -112,12 +112,20 @@ def test_reward_terms_and_eq_22():
     volts = torch.tensor([[10.0, 0.0, 0.0, 25.0], [0.0, 5.0, 20.0, 0.0]], dtype=torch.float64)
     u = torch.tensor([[-10.0, 25.0], [5.0, -20.0]], dtype=torch.float64)
     total, terms = reward(err, omega_e, alpha_e, speed_e, volts, u)
-    torch.testing.assert_close(sum(terms.values()), total)
-    q = torch.tensor(cfg.Q, dtype=torch.float64)
-    y_e = torch.stack([err, omega_e, alpha_e, speed_e], -1)
-    r = torch.tensor(cfg.R, dtype=torch.float64)
-    expected = -cfg.eta * ((y_e**2 * q).sum(-1) + (volts**2 * r).sum(-1))
-    torch.testing.assert_close(total, expected)
+    eta = cfg.eta
+    by_hand = {  # Q = diag(2, 0.05, 2000, 0.01) on [theta, omega, alpha, v]; R = 0.001 on V1 and V3
+        "heading": [-eta * 2 * 0.25, -eta * 2 * 9.0],
+        "yaw_rate": [-eta * 0.05 * 0.04, -eta * 0.05 * 1.0],
+        "angle_of_attack": [-eta * 2000 * 1e-4, -eta * 2000 * 0.09],
+        "speed": [-eta * 0.01 * 3.61, -eta * 0.01 * 2.25],
+        "effort": [-eta * 0.001 * 100, -eta * 0.001 * 400],
+    }
+    assert list(cfg.Q) == [2.0, 0.05, 2000.0, 0.01] and list(cfg.R) == [0.001, 0.0, 0.001, 0.0]
+    for name, values in by_hand.items():  # relative only: eta is small, so an absolute tolerance hides terms
+        torch.testing.assert_close(terms[name], torch.tensor(values, dtype=torch.float64), rtol=1e-12, atol=0)
+    torch.testing.assert_close(
+        total, sum(torch.tensor(v, dtype=torch.float64) for v in by_hand.values()), rtol=1e-12, atol=0
+    )
     # R on voltages weighs V1 and V3 only; on inputs, both inputs
     assert terms["effort"][0].item() == pytest.approx(-cfg.eta * 0.001 * 100)
     on_inputs = LQRReward(RewardConfig(R=[0.001, 0.001], effort_on="inputs"))
