@@ -194,7 +194,7 @@ def load_buffer(ckpt_dir: Path, buffer, frames: int, name: str | None = None) ->
     if (ckpt_dir / "buffer").is_dir() and not name:
         log.warning("%s holds a buffer in TorchRL's pickled format, which is not loaded (it could run code)", ckpt_dir)
         return False
-    path = ckpt_dir / (name or buffer_file(frames))
+    path = ckpt_dir / Path(name or buffer_file(frames)).name  # a name, never a path out of the folder
     if not name and not path.exists():
         path = ckpt_dir / "buffer.pt"  # a checkpoint written before generations (verified by its frames too)
     if not path.exists():
