@@ -32,7 +32,7 @@ demo: $(STAMP)  ## the main job on small defaults: simulate, train (debug), Figs
 
 test: $(STAMP)  ## lint and run the whole test suite
 	$(BIN)/ruff check fishrl tests benchmarks tools
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q --durations=15
 
 lint: $(STAMP)  ## ruff lint
 	$(BIN)/ruff check fishrl tests benchmarks tools

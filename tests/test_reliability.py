@@ -587,3 +587,25 @@ def test_a_full_disk_is_refused_before_the_write_and_the_last_checkpoint_stays(t
     monkeypatch.setattr(Path, "write_text", lambda self, text: (_ for _ in ()).throw(OSError(errno.ENOSPC, "full")))
     write_status(run, "failed", error="OSError: no space")
     assert read_status(run) == {"status": "failed", "error": "OSError: no space"}
+
+
+def test_the_counts_reliability_md_cites_are_the_counts_the_tests_hold():
+    """docs/reliability.md says how many bad inputs are tried; those numbers must be the tests' own."""
+    import re
+
+    import test_simulate
+
+    doc = (Path(__file__).resolve().parents[1] / "docs" / "reliability.md").read_text()
+    doc = " ".join(doc.split())
+    files = next(m for m in test_simulate.test_bad_input_files_are_refused.pytestmark if m.name == "parametrize").args[
+        1
+    ]
+    cited = {
+        r"are (\d+) training overrides \(`BAD_TRAIN`\)": len(BAD_TRAIN),
+        r"and (\d+) evaluation overrides \(`BAD_EVAL`": len(BAD_EVAL),
+        r"`fishrl-simulate` has (\d+) malformed input files": len(files),
+    }
+    for pattern, count in cited.items():
+        match = re.search(pattern, doc)
+        assert match, f"docs/reliability.md no longer says {pattern!r}"
+        assert int(match.group(1)) == count, f"docs/reliability.md: {match.group(0)!r}, but the tests hold {count}"
