@@ -179,3 +179,34 @@ def test_line_following_converges_on_an_oblique_line_too():
     travel = torch.atan2(out["info"]["y"] - y0, out["info"]["x"] - x0)
     assert (torch.rad2deg(wrap_angle(travel.double() - math.atan2(-1.0, -1.0))).abs() < 10).all(), travel
     assert ((out["info"]["x"] - x0) ** 2 + (out["info"]["y"] - y0) ** 2 > 50**2).all()  # it swam, not drifted
+
+
+def test_a_non_cyclic_route_stays_on_its_last_waypoint():
+    task = WaypointsTask(1, WaypointsConfig(waypoints=[[10.0, 0.0], [10.0, 10.0]], radius=1.0, cyclic=False))
+    task.reset(torch.ones(1, dtype=torch.bool), torch.Generator())
+    for point in ([10.0, 0.0], [10.0, 10.0], [10.0, 10.0]):
+        task.target_heading(torch.tensor([[*point, 0.0]], dtype=torch.float64))
+    assert task.current.tolist() == [1] and task.reached.tolist() == [3]
+
+
+def test_line_starts_cycle_the_pose_table_over_the_batch():
+    poses = [[0.0, -6.0, 0.0], [-6.0, 8.0, 90.0], [3.0, 3.0, -45.0]]
+    task = LineTask(4, LineConfig(init_poses=poses))
+    start = task.reset(torch.ones(4, dtype=torch.bool), torch.Generator())
+    expect = torch.tensor([poses[0], poses[1], poses[2], poses[0]], dtype=torch.float64)
+    expect[:, 2] = torch.deg2rad(expect[:, 2])
+    torch.testing.assert_close(start, expect)
+
+
+def test_the_target_counts_as_reached_at_exactly_the_threshold():
+    task = YawTask(3, YawConfig(threshold_deg=10.0, terminate_on_speed=False))
+    edge = math.radians(10.0)
+    done = task.terminated(torch.tensor([edge, -edge, edge * 1.001], dtype=torch.float64), torch.zeros(3))
+    assert done.tolist() == [True, True, False]
+
+
+def test_per_fish_yaw_targets_cycle_over_the_batch():
+    task = YawTask(4, YawConfig(targets_deg=[10.0, 20.0, 30.0]))
+    torch.testing.assert_close(
+        task.theta_star, torch.deg2rad(torch.tensor([10.0, 20.0, 30.0, 10.0], dtype=torch.float64))
+    )
