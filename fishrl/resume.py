@@ -24,6 +24,7 @@ from tensordict import TensorDict
 from fishrl.agents.checkpoint import STATE_FORMAT, CheckpointError, atomic_save, safe_load
 from fishrl.agents.ddpg import DDPGAgent
 from fishrl.configs import AgentConfig, BufferConfig, TrainConfig
+from fishrl.runs import free_bytes
 
 log = logging.getLogger(__name__)
 
@@ -145,7 +146,7 @@ def save_checkpoint(
     memmap buffer still growing): a full disk stops the run with the last checkpoint intact."""
     frames = int(state["counters"]["frames"])
     with_buffer = buffer_cfg.checkpoint and buffer_cfg.storage == "memory" and len(buffer) > 0
-    need = 4 * sum(t.numel() * t.element_size() for t in agent.loss.state_dict().values())  # nets, targets, Adam
+    need = 4 * tensor_bytes(agent.loss.state_dict().values())  # nets, targets, Adam's two moments
     if with_buffer:
         need += len(buffer) * transition_bytes(buffer)
     require_space(ckpt_dir, need + reserve, f"the checkpoint at {frames} frames")
@@ -166,17 +167,18 @@ def _named_buffer(state_path: Path) -> str | None:
         return None
 
 
+def tensor_bytes(tensors) -> int:
+    return sum(t.numel() * t.element_size() for t in tensors)
+
+
 def transition_bytes(buffer) -> int:
     """Bytes one stored transition takes (all its tensors), from the buffer's first entry."""
-    return sum(t.numel() * t.element_size() for t in buffer.storage[:1].values(True, True))
+    return tensor_bytes(buffer.storage[:1].values(True, True))
 
 
 def require_space(folder: Path, need: int, what: str) -> None:
     """Refuse to write `need` bytes into `folder` (a disk error mid-write helps nobody): DiskFullError."""
-    import shutil
-
-    folder = next(p for p in (Path(folder), *Path(folder).parents) if p.exists())
-    free = shutil.disk_usage(folder).free
+    folder, free = free_bytes(folder)
     if need > free:
         raise DiskFullError(
             f"{what} needs ~{need / 1e6:.1f} MB in {folder}, which has {free / 1e6:.1f} MB free: free some space, "
@@ -186,6 +188,14 @@ def require_space(folder: Path, need: int, what: str) -> None:
 
 class DiskFullError(OSError):
     """Not enough free space for a write the run needs; nothing was written."""
+
+
+def require_memmap_space(cfg: BufferConfig, run_dir: Path, per_transition: int) -> None:
+    """A memmap buffer that outgrows its disk ends the process with SIGBUS and no message: check its
+    whole size at the start (less what its files already hold: a resumed run rewrites them)."""
+    scratch = Path(cfg.scratch_dir or run_dir / "buffer")
+    held = sum(f.stat().st_blocks * 512 for f in scratch.rglob("*") if f.is_file()) if scratch.exists() else 0
+    require_space(scratch, cfg.size * per_transition - held, f"buffer.storage=memmap with buffer.size={cfg.size}")
 
 
 def load_buffer(ckpt_dir: Path, buffer, frames: int, name: str | None = None) -> bool:

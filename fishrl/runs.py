@@ -50,6 +50,20 @@ def write_status(job_dir: Path, status: str, **extra: Any) -> None:
             f.truncate()
 
 
+def existing_folder(path: Path) -> Path | None:
+    """The nearest of `path` and its parents that exists (where a write under `path` lands)."""
+    path = Path(path)
+    return next((p for p in (path, *path.parents) if p.exists()), None)
+
+
+def free_bytes(path: Path) -> tuple[Path, int]:
+    """(the folder that holds `path`, the bytes free on its disk), for a size check before a write."""
+    import shutil
+
+    folder = existing_folder(path)
+    return folder, shutil.disk_usage(folder).free
+
+
 def hydra_job(fn: Callable[[DictConfig, Path], Any]) -> Callable[[DictConfig], Any]:
     """Wrap `fn(cfg, job_dir)` for a `@hydra.main`: status, crash capture, skip finished jobs."""
 

@@ -11,7 +11,6 @@ import contextlib
 import logging
 import math
 import os
-import shutil
 from pathlib import Path
 from typing import Any
 
@@ -29,6 +28,7 @@ from fishrl.physics.dynamics import outputs
 from fishrl.physics.muscle import inputs_from_voltages, muscle_voltages
 from fishrl.physics.params import ParamView
 from fishrl.physics.state import STATE_FIELDS, rest_state
+from fishrl.runs import existing_folder, free_bytes
 
 log = logging.getLogger(__name__)
 
@@ -62,8 +62,7 @@ def trajectory_table(
 
 def check_writable(out: Path) -> None:
     """Refuse an output path whose folder does not exist and cannot be made, or cannot be written."""
-    folder = out.parent
-    existing = next((p for p in (folder, *folder.parents) if p.exists()), None)
+    existing = existing_folder(out.parent)
     if existing is None or not existing.is_dir() or not os.access(existing, os.W_OK | os.X_OK):
         raise ConfigError(
             f"out = {str(out)!r}: cannot write there ({existing} is not a writable folder); choose a path in a "
@@ -95,8 +94,7 @@ def check_size(rows: int, sim: SimConfig, duration: float, out: Path | None, ren
             f"{what}; render=true draws every action step and is limited to {PLOT_ROWS:,} rows "
             f"({PLOT_ROWS * sim.t_s:g} s): shorten duration or set render=false."
         )
-    folder = next(p for p in (out.parent, *out.parent.parents) if p.exists())
-    need, free = rows * CSV_BYTES_PER_ROW, shutil.disk_usage(folder).free
+    (folder, free), need = free_bytes(out.parent), rows * CSV_BYTES_PER_ROW
     if need > free:
         raise ConfigError(
             f"out = {str(out)!r}: {what}, a CSV of ~{need / 1e9:.3g} GB, and {folder} has {free / 1e9:.3g} GB free; "

@@ -41,10 +41,11 @@ from fishrl.evaluate import validate_policy, validation_score
 from fishrl.resume import (
     load_resume_state,
     model_signature,
-    require_space,
+    require_memmap_space,
     restore_training_state,
     save_checkpoint,
     seed_everything,
+    tensor_bytes,
 )
 from fishrl.runs import JobStopped, RunLock, StopOnSignal, hydra_job, sweep_dir, write_card
 from fishrl.tracking import MetricsLog, close_tracker, make_tracker, plot_learning_curve
@@ -91,15 +92,10 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     def meta() -> dict:
         return {"frames": counters["frames"], "task": dataclasses.asdict(cfg.task), "run_dir": str(run_dir)}
 
-    per_transition = sum(
-        t.numel() * t.element_size() for t in env.fake_tensordict().select(*transition_keys(agent)).values(True, True)
-    )
+    per_transition = tensor_bytes(env.fake_tensordict().select(*transition_keys(agent)).values(True, True))
     memmap = cfg.buffer.storage == "memmap"
-    if memmap:  # a memmap that outgrows its disk ends the process with SIGBUS and no message: check first
-        scratch = Path(cfg.buffer.scratch_dir or run_dir / "buffer")
-        held = sum(f.stat().st_blocks * 512 for f in scratch.rglob("*") if f.is_file()) if scratch.exists() else 0
-        need = cfg.buffer.size * per_transition - held  # a resumed run rewrites its own files in place
-        require_space(scratch, need, f"buffer.storage=memmap with buffer.size={cfg.buffer.size}")
+    if memmap:
+        require_memmap_space(cfg.buffer, run_dir, per_transition)
 
     def checkpoint() -> None:
         reserve = (cfg.buffer.size - len(buffer)) * per_transition if memmap else 0  # the memmap still growing

@@ -102,7 +102,7 @@ def mutants_of(file: Path) -> list[Mutant]:
     source = file.read_text()
     tree = ast.parse(source)
     skip = _docstring_nodes(tree)
-    for node in ast.walk(tree):  # annotations and f-strings are not behaviour
+    for node in ast.walk(tree):  # each node's parent, to skip annotations and f-string parts below
         for child in ast.iter_child_nodes(node):
             child.parent = node  # type: ignore[attr-defined]
     found = []
