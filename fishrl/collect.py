@@ -12,7 +12,7 @@ from torchrl.data import LazyMemmapStorage, LazyTensorStorage, TensorDictReplayB
 from torchrl.data.replay_buffers.samplers import RandomSampler
 from torchrl.envs import Compose, InitTracker, RewardSum, StepCounter, TransformedEnv
 
-from fishrl.agents.ddpg import DDPGAgent
+from fishrl.agents.base import Agent
 from fishrl.configs import BufferConfig, CollectorConfig, TrainConfig
 from fishrl.envs.factory import make_env
 from fishrl.reward import TERMS
@@ -63,7 +63,7 @@ def policy_weight_sync(collector: Collector, policy) -> Callable[[], None]:
     return lambda: collector.update_policy_weights_(TensorDict.from_module(policy))
 
 
-def transition_keys(agent: DDPGAgent) -> list:
+def transition_keys(agent: Agent) -> list:
     """What the loss reads from a transition; the rest (info, counters) stays out of the buffer."""
     obs = set(agent.actor.in_keys) | set(k for k in agent.critic.in_keys if k != "action")
     keys = list(obs) + ["action"]

@@ -454,6 +454,8 @@ class EnvConfig:
 
 # ============================================================================ agent
 CRITIC_INPUTS = ("state", "observation")
+ALGORITHMS = ("ddpg", "td3", "sac")
+NOISE_PROCESSES = ("ou", "gaussian")
 LOSS_FUNCTIONS = ("l1", "l2", "smooth_l1")  # TorchRL's distance_loss
 
 
@@ -477,10 +479,13 @@ class CriticConfig:
 
 @dataclass
 class ExplorationConfig:
-    """Ornstein-Uhlenbeck noise on the action, in volts (TorchRL's OrnsteinUhlenbeckProcessModule)."""
+    """Noise on the deterministic actor's action, in volts (DDPG, TD3; SAC samples its own policy)."""
 
+    process: str = "ou"
+    """'ou' (Ornstein-Uhlenbeck, TorchRL's OrnsteinUhlenbeckProcessModule: the paper's) or
+    'gaussian' (independent per step, TorchRL's AdditiveGaussianModule: TD3's)."""
     variance: float = 0.8
-    """sigma^2 of the OU process (Table 1's 'actor noise variance', V^2): sigma = sqrt(variance)."""
+    """sigma^2 of the noise (Table 1's 'actor noise variance', V^2): sigma = sqrt(variance)."""
     theta: float = 0.15
     """Mean attraction per unit time."""
     dt: float = 1.0
@@ -492,9 +497,37 @@ class ExplorationConfig:
 
 
 @dataclass
+class TD3Config:
+    """TD3's own settings (agent=td3; TorchRL's TD3Loss). Noise in volts: TorchRL's defaults
+    (0.2 and 0.5 of a +-1 action) scaled to +-V_max = 25 V."""
+
+    policy_noise: float = 5.0
+    """Standard deviation of the noise on the target policy's action (target policy smoothing)."""
+    noise_clip: float = 12.5
+    """That noise is clipped to +-noise_clip."""
+    policy_delay: int = 2
+    """The actor and the targets are updated every policy_delay critic updates."""
+
+
+@dataclass
+class SACConfig:
+    """SAC's own settings (agent=sac; TorchRL's SACLoss, the v2 loss without a value network)."""
+
+    alpha_init: float = 1.0
+    """Initial entropy coefficient."""
+    fixed_alpha: bool = False
+    """Keep alpha at alpha_init instead of tuning it to the target entropy."""
+    target_entropy: float | None = None
+    """Target entropy (nats, of the action in volts); None: TorchRL's 'auto', -dim(action) = -2."""
+    lr_alpha: float = 3.0e-4
+
+
+@dataclass
 class AgentConfig:
     """Hyper-parameters (Table 1) and networks (config group `agent`)."""
 
+    algorithm: str = "ddpg"
+    """'ddpg' (the paper's), 'td3' or 'sac': which TorchRL loss (config group agent=ddpg|td3|sac)."""
     actor: ActorConfig = field(default_factory=ActorConfig)
     critic: CriticConfig = field(default_factory=CriticConfig)
     exploration: ExplorationConfig = field(default_factory=ExplorationConfig)
@@ -512,8 +545,12 @@ class AgentConfig:
     weight_decay: float = 0.0
     compile: bool = False
     """torch.compile the whole update into one graph (~5x updates/s for 64 x 64 nets, ~30 s to compile)."""
+    td3: TD3Config = field(default_factory=TD3Config)
+    sac: SACConfig = field(default_factory=SACConfig)
 
     def __post_init__(self) -> None:
+        if self.algorithm not in ALGORITHMS:
+            raise ConfigError(f"agent.algorithm = {self.algorithm!r} is unknown; choose one of {ALGORITHMS} (agent=td3).")
         if self.critic.input not in CRITIC_INPUTS:
             raise ConfigError(f"agent.critic.input = {self.critic.input!r} is unknown; choose one of {CRITIC_INPUTS}.")
         for key in ("lr_actor", "lr_critic", "tau", "batch_size", "reward_scale", "utd_ratio"):
@@ -537,6 +574,25 @@ class AgentConfig:
                 raise ConfigError(f"agent.exploration.{key} = {value!r} must be a finite number >= 0.")
         if ex.annealing_frames < 1:
             raise ConfigError(f"agent.exploration.annealing_frames = {ex.annealing_frames} must be >= 1.")
+        if ex.process not in NOISE_PROCESSES:
+            raise ConfigError(f"agent.exploration.process = {ex.process!r} is unknown; choose one of {NOISE_PROCESSES}.")
+        if ex.process == "gaussian" and ex.eps_end > ex.eps_init:
+            raise ConfigError(
+                f"agent.exploration.eps_end = {ex.eps_end} > eps_init = {ex.eps_init}: Gaussian noise can only "
+                "anneal downwards (TorchRL's AdditiveGaussianModule); lower eps_end."
+            )
+        td3 = self.td3
+        for key in ("policy_noise", "noise_clip"):
+            if not (_finite(getattr(td3, key)) and getattr(td3, key) >= 0):
+                raise ConfigError(f"agent.td3.{key} = {getattr(td3, key)!r} must be a finite number >= 0 (volts).")
+        if td3.policy_delay < 1:
+            raise ConfigError(f"agent.td3.policy_delay = {td3.policy_delay} must be >= 1.")
+        sac = self.sac
+        for key in ("alpha_init", "lr_alpha"):
+            if not (_finite(getattr(sac, key)) and getattr(sac, key) > 0):
+                raise ConfigError(f"agent.sac.{key} = {getattr(sac, key)!r} must be a finite number > 0.")
+        if sac.target_entropy is not None and not _finite(sac.target_entropy):
+            raise ConfigError(f"agent.sac.target_entropy = {sac.target_entropy!r} must be finite, or null for 'auto'.")
 
 
 # ============================================================================ training loop

@@ -22,7 +22,7 @@ import torch
 from tensordict import TensorDict
 
 from fishrl.agents.checkpoint import STATE_FORMAT, CheckpointError, atomic_save, safe_load
-from fishrl.agents.ddpg import DDPGAgent
+from fishrl.agents.base import Agent, noise_scale_buffers
 from fishrl.configs import AgentConfig, BufferConfig, TrainConfig
 from fishrl.runs import free_bytes
 
@@ -61,6 +61,8 @@ def set_rng_state(state: dict) -> None:
 def model_signature(cfg: TrainConfig) -> dict:
     """What a checkpoint must match to be resumed or evaluated: the networks and what they see."""
     sig = {k: dataclasses.asdict(getattr(c, k)) for c, k in ((cfg, "obs"), (cfg.agent, "actor"), (cfg.agent, "critic"))}
+    if cfg.agent.algorithm != "ddpg":  # DDPG checkpoints written before TD3 and SAC existed stay resumable
+        sig["algorithm"] = cfg.agent.algorithm
     return json.loads(json.dumps(sig))
 
 
@@ -93,7 +95,7 @@ def load_resume_state(resume: str, run_dir: Path) -> tuple[dict, Path] | None:
 
 def save_training_state(
     path: Path,
-    agent: DDPGAgent,
+    agent: Agent,
     env,
     counters: dict,
     best: dict,
@@ -113,9 +115,8 @@ def save_training_state(
             "buffer_file": buffer_name or "",
             "signature": signature,
             "loss": agent.loss.state_dict(),
-            "optim_actor": agent.optim_actor.state_dict(),
-            "optim_critic": agent.optim_critic.state_dict(),
-            "ou": agent.ou.state_dict(),
+            "optimizers": {name: optim.state_dict() for name, optim in agent.optimizers.items()},
+            "noise": agent.noise.state_dict() if agent.noise is not None else {},
             "counters": dict(counters),
             "validation_best": dict(best),
             "rng": rng_state(),
@@ -138,7 +139,7 @@ def save_buffer(ckpt_dir: Path, buffer, frames: int) -> Path:
 
 
 def save_checkpoint(
-    ckpt_dir: Path, agent: DDPGAgent, env, buffer, buffer_cfg: BufferConfig, state: dict, reserve: int = 0
+    ckpt_dir: Path, agent: Agent, env, buffer, buffer_cfg: BufferConfig, state: dict, reserve: int = 0
 ) -> None:
     """One generation: the buffer's file, then the training state naming it (the switch), then the
     files neither the new nor the previous state names are deleted. `state`: counters, best,
@@ -236,25 +237,30 @@ def _leaves(tree: dict):
         yield from _leaves(value) if isinstance(value, dict) else (value,)
 
 
-def apply_settings(agent: DDPGAgent, cfg: AgentConfig) -> list[str]:
+def apply_settings(agent: Agent, cfg: AgentConfig) -> list[str]:
     """After a restore, the command line's optimizer and noise settings win over the checkpoint's
     (learning rates, weight decay, the noise scale's start and end; the annealing progress stays):
     each change is logged and returned. The networks and what they see must match (signature);
     gamma, tau, batch size, sigma and the rest are rebuilt from the config anyway."""
     changed = []
-    for name, optim, lr in (("actor", agent.optim_actor, cfg.lr_actor), ("critic", agent.optim_critic, cfg.lr_critic)):
+    settings = {
+        "actor": {"lr_actor": cfg.lr_actor, "weight_decay": cfg.weight_decay},
+        "critic": {"lr_critic": cfg.lr_critic, "weight_decay": cfg.weight_decay},
+        "alpha": {"sac.lr_alpha": cfg.sac.lr_alpha},
+    }
+    for name, optim in agent.optimizers.items():
         for group in optim.param_groups:
-            for key, value in ((f"lr_{name}", lr), ("weight_decay", cfg.weight_decay)):
-                group_key = "lr" if key.startswith("lr") else key
+            for key, value in settings[name].items():
+                group_key = "weight_decay" if key == "weight_decay" else "lr"
                 if group[group_key] != value:
                     changed.append(f"agent.{key} = {value} (the checkpoint had {group[group_key]})")
                     group[group_key] = value
-    ou = agent.ou
-    for key in ("eps_init", "eps_end"):
+    scales = noise_scale_buffers(agent.noise) if agent.noise is not None else {}
+    for key, buffer in scales.items():
         value = getattr(cfg.exploration, key)
-        if abs(float(getattr(ou, key)) - value) > 1e-12:
-            changed.append(f"agent.exploration.{key} = {value} (the checkpoint had {float(getattr(ou, key)):g})")
-            getattr(ou, key).fill_(value)
+        if abs(float(buffer) - value) > 1e-12:
+            changed.append(f"agent.exploration.{key} = {value} (the checkpoint had {float(buffer):g})")
+            buffer.fill_(value)
     for change in dict.fromkeys(changed):
         log.warning("resume takes %s from the command line", change)
     return list(dict.fromkeys(changed))
@@ -262,7 +268,7 @@ def apply_settings(agent: DDPGAgent, cfg: AgentConfig) -> list[str]:
 
 def restore_training_state(
     loaded: tuple[dict, Path],
-    agent: DDPGAgent,
+    agent: Agent,
     env,
     buffer,
     buffer_cfg: BufferConfig,
@@ -279,9 +285,11 @@ def restore_training_state(
             f"  now:   {signature}\nResume with the same obs and agent settings."
         )
     agent.loss.load_state_dict(state["loss"])
-    agent.optim_actor.load_state_dict(state["optim_actor"])
-    agent.optim_critic.load_state_dict(state["optim_critic"])
-    agent.ou.load_state_dict(state["ou"])
+    saved = state.get("optimizers") or {"actor": state["optim_actor"], "critic": state["optim_critic"]}  # or older
+    for name, optim in agent.optimizers.items():
+        optim.load_state_dict(saved[name])
+    if agent.noise is not None:
+        agent.noise.load_state_dict(state["noise"] if "noise" in state else state["ou"])
     if agent_cfg is not None:
         apply_settings(agent, agent_cfg)
     set_rng_state(state["rng"])

@@ -295,13 +295,14 @@ def hydra_choices() -> tuple[dict, list[str]]:
 
 
 def write_card(run_dir: Path, cfg, final: dict) -> dict:
-    """`card.json`: what a shipped run is (experiment, obs, reward, seed, frames, wall_s, commit,
+    """`card.json`: what a shipped run is (experiment, obs, algorithm, reward, seed, frames, wall_s, commit,
     overrides), so a figure drawn from it names where it came from. `cfg` is a `TrainConfig`."""
     choices, overrides = hydra_choices()
     card = {
         "experiment": choices.get("experiment") or cfg.name,
         "name": cfg.name,
         "obs": cfg.obs.mode,
+        "algorithm": cfg.agent.algorithm,
         "reward": choices.get("reward"),
         "reward_Q": list(cfg.reward.Q),
         "terminate_on_target": bool(cfg.task.terminate_on_target),

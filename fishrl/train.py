@@ -1,4 +1,4 @@
-"""`fishrl-train`: DDPG on the batched fish env, in the shape of TorchRL's sota-implementations.
+"""`fishrl-train`: DDPG (or TD3, SAC) on the batched fish env, in the shape of TorchRL's sota-implementations.
 
 The loop only: build (env, agent, buffer, collector, update), restore, then for each collected
 batch extend the buffer, update, and run the log / validate / checkpoint hooks. The pieces live in
@@ -7,7 +7,8 @@ their own modules: `collect` (env, collector, buffer), `update` (the DDPG step),
 
     fishrl-train experiment=debug                    # seconds
     fishrl-train experiment=fast_yaw                 # ~11 min on a 2-core CPU
-    fishrl-train experiment=paper_yaw                # the paper's settings (days)
+    fishrl-train experiment=paper_yaw                # the paper's settings (~1.5 h)
+    fishrl-train experiment=yaw_hold agent=td3       # another algorithm on the hold preset
     fishrl-train experiment=fast_yaw resume=outputs/train/<run>   # continue a killed run
 """
 
@@ -27,7 +28,7 @@ from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from fishrl.agents.checkpoint import save_policy
-from fishrl.agents.ddpg import make_ddpg_agent
+from fishrl.agents import make_agent
 from fishrl.collect import (
     batch_stats,
     make_collector,
@@ -55,7 +56,7 @@ log = logging.getLogger(__name__)
 
 
 def train(cfg: TrainConfig | DictConfig, run_dir: str | Path) -> dict[str, Any]:
-    """Train DDPG per `cfg` into `run_dir` (one process per folder); returns the final metrics."""
+    """Train the agent of `cfg.agent.algorithm` per `cfg` into `run_dir` (one process per folder); returns the final metrics."""
     cfg = cfg if isinstance(cfg, TrainConfig) else typed(cfg, "train")  # every check, before any work
     with RunLock(Path(run_dir)):
         return _train(cfg, Path(run_dir))
@@ -72,7 +73,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     env = make_train_env(cfg)
     env.set_seed(cfg.seed)
     device = resolve_device(cfg.device)
-    agent = make_ddpg_agent(env, cfg.agent, device)
+    agent = make_agent(env, cfg.agent, device)
     buffer = make_replay_buffer(cfg.buffer, run_dir, device)
     signature = model_signature(cfg)
     counters = {"frames": 0, "updates": 0, "episodes": 0, "iteration": 0}
@@ -106,7 +107,8 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
 
     collector = make_collector(cfg.collector, env, agent.exploration_policy, counters["frames"], device)
     sync_weights = policy_weight_sync(collector, agent.exploration_policy)
-    keys, step_fn = transition_keys(agent), make_update(agent, cfg.agent.reward_scale, cfg.agent.compile)
+    keys = transition_keys(agent)
+    step_fn = make_update(agent, cfg.agent.reward_scale, cfg.agent.compile, counters["updates"])
     start_frames = counters["frames"]
     last = {**dict.fromkeys(("log", "val"), start_frames), **loop["last"], "ckpt": start_frames}
     pending: dict[str, list[float]] = {k: list(v) for k, v in loop["pending"].items()}
@@ -130,11 +132,11 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 if n:  # one draw for n updates: the buffer does not change between them (with replacement)
                     batches = buffer.sample(n * cfg.agent.batch_size).reshape(n, cfg.agent.batch_size)
                     for i in range(n):
-                        la, lc = update(step_fn, batches[i])
-                        pending.setdefault("loss/actor", []).append(la)
-                        pending.setdefault("loss/critic", []).append(lc)
+                        for name, value in update(step_fn, batches[i]).items():
+                            pending.setdefault(name, []).append(value)
                         counters["updates"] += 1
-                agent.ou.step(data.numel())
+                if agent.noise is not None:
+                    agent.noise.step(data.numel())
             sync_weights()
             timers["update"] += time.perf_counter() - t1
             interval = cfg.validation.interval_frames

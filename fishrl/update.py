@@ -1,4 +1,4 @@
-"""The DDPG update: TorchRL's `DDPGLoss`, one gradient, two Adam steps and the `SoftUpdate`,
+"""The update: TorchRL's loss (DDPG, TD3, SAC), one gradient, Adam steps and the `SoftUpdate`,
 optionally as one compiled graph (`make_update`), and the guard that refuses non-finite losses
 (`update`). `tests/test_train.py` holds it to the textbook eager step."""
 
@@ -11,7 +11,7 @@ import torch
 from tensordict import TensorDict
 from torch.optim.adam import adam as adam_update
 
-from fishrl.agents.ddpg import DDPGAgent
+from fishrl.agents.base import Agent
 
 
 def _adam_state(optim: torch.optim.Adam) -> None:
@@ -59,14 +59,35 @@ def _adam_apply(optim: torch.optim.Adam, grads: list[torch.Tensor]) -> None:
         i += len(params)
 
 
-def make_update(agent: DDPGAgent, reward_scale: float, compile: bool = False):
-    """One whole DDPG update on a sampled batch -> tensor([loss_actor, loss_critic]).
+# TorchRL's loss keys -> our metric names (DDPGLoss calls the critic's loss_value, TD3/SACLoss loss_qvalue)
+LOSS_NAMES = {"loss_actor": "loss/actor", "loss_value": "loss/critic", "loss_qvalue": "loss/critic", "loss_alpha": "loss/alpha"}
 
-    TorchRL's `DDPGLoss`, one gradient of (actor loss + critic loss) (the actor loss reads the
-    critic through detached parameters, so one gradient serves both), the two Adam steps and the
-    `SoftUpdate` of the targets. With `compile`, all of it is one `torch.compile`d graph
-    (`fullgraph=True`; ~5x the updates/s of eager for 64 x 64 nets on CPU, ~30 s to compile;
-    benchmarks/update.py, docs/performance.md):
+
+def _compiled(step, name: str):
+    """`step` as one `torch.compile`d graph with tensor guards only, on a private copy of its code."""
+    private = types.FunctionType(step.__code__.replace(), step.__globals__, name, None, step.__closure__)
+    compiled = torch.compile(
+        private, fullgraph=True, options={"guard_filter_fn": torch.compiler.keep_tensor_guards_unsafe}
+    )
+
+    def compiled_step(batch: TensorDict) -> dict[str, torch.Tensor]:
+        with torch._dynamo.config.patch(trace_autograd_ops=True):
+            return compiled(batch)
+
+    return compiled_step
+
+
+def make_update(agent: Agent, reward_scale: float, compile: bool = False, updates_done: int = 0):
+    """One whole update on a sampled batch -> {metric name: tensor} (loss/actor, loss/critic, and
+    for SAC loss/alpha and sac/alpha).
+
+    TorchRL's loss (DDPGLoss, TD3Loss or SACLoss), one gradient of the sum of its losses (each loss
+    reads the other networks through detached parameters, so one gradient serves all), one Adam step
+    per optimizer and the `SoftUpdate` of the targets. TD3 updates the actor and the targets only
+    every `agent.policy_delay` updates (the others: the critic loss and its step alone), counted
+    from `updates_done` so a resumed run keeps the phase. With `compile`, each step is one
+    `torch.compile`d graph (`fullgraph=True`; ~5x the updates/s of eager for 64 x 64 nets on CPU,
+    ~30 s to compile; benchmarks/update.py, docs/performance.md):
     - the gradient is `torch.autograd.grad`, traced into the graph (`trace_autograd_ops`), where a
       `.backward()` would break it, and Adam takes it as an argument (`_adam_apply`);
     - each call checks tensor guards only (`keep_tensor_guards_unsafe`): with 64 x 64 networks the
@@ -76,52 +97,80 @@ def make_update(agent: DDPGAgent, reward_scale: float, compile: bool = False):
       other frame is compiled), so a second run in the same process (a multirun over lr or
       reward scale) never reuses the first one's graphs.
     """
-    optims = (agent.optim_critic, agent.optim_actor)
+    optims = list(agent.optimizers.values())
     for optim in optims:
         _adam_state(optim)
-    params = [p for optim in optims for group in optim.param_groups for p in group["params"]]
-    n_critic = sum(len(g["params"]) for g in agent.optim_critic.param_groups)
 
-    def step(batch: TensorDict) -> torch.Tensor:
+    def params_of(*names: str) -> list[torch.Tensor]:
+        return [p for n in names for group in agent.optimizers[n].param_groups for p in group["params"]]
+
+    def scaled(batch: TensorDict) -> TensorDict:
         if reward_scale != 1.0:
             batch = batch.clone(False)
             batch.set(("next", "reward"), batch.get(("next", "reward")) * reward_scale)
-        loss_td = agent.loss(batch)
-        loss_actor, loss_critic = loss_td["loss_actor"], loss_td["loss_value"]
-        losses = torch.stack([loss_actor.detach(), loss_critic.detach()])
-        total = loss_actor + loss_critic
-        del loss_td, loss_actor, loss_critic  # nothing that outlives the gradient may hold its graph
-        grads = torch.autograd.grad(total, params)
+        return batch
+
+    def apply(names, grads) -> None:
+        i = 0
         with torch.no_grad():
-            _adam_apply(agent.optim_critic, grads[:n_critic])
-            _adam_apply(agent.optim_actor, grads[n_critic:])
+            for name in names:
+                n = sum(len(g["params"]) for g in agent.optimizers[name].param_groups)
+                _adam_apply(agent.optimizers[name], grads[i : i + n])
+                i += n
+
+    names = list(agent.optimizers)
+    params = params_of(*names)
+
+    def step(batch: TensorDict) -> dict[str, torch.Tensor]:
+        loss_td = agent.loss(scaled(batch))
+        out, total = {}, None
+        for key in LOSS_NAMES:  # loops, not comprehensions: those would close over loss_td (no `del`)
+            if key in loss_td.keys():
+                out[LOSS_NAMES[key]] = loss_td[key].detach()
+                total = loss_td[key] if total is None else total + loss_td[key]
+        if "alpha" in loss_td.keys():
+            out["sac/alpha"] = loss_td["alpha"].detach()
+        del loss_td  # nothing that outlives the gradient may hold its graph
+        apply(names, torch.autograd.grad(total, params))
         agent.target_updater.step()
-        return losses
+        return out
 
-    if not compile:
-        return step
-    private = types.FunctionType(step.__code__.replace(), step.__globals__, "ddpg_update", None, step.__closure__)
-    compiled = torch.compile(
-        private, fullgraph=True, options={"guard_filter_fn": torch.compiler.keep_tensor_guards_unsafe}
+    if agent.policy_delay == 1:
+        return _compiled(step, f"{agent.algorithm}_update") if compile else step
+
+    critic_params = params_of("critic")
+
+    def critic_step(batch: TensorDict) -> dict[str, torch.Tensor]:
+        loss_critic, _ = agent.loss.value_loss(scaled(batch))
+        out = {"loss/critic": loss_critic.detach()}
+        apply(["critic"], torch.autograd.grad(loss_critic, critic_params))
+        return out
+
+    full, critic_only = (
+        (_compiled(step, f"{agent.algorithm}_update"), _compiled(critic_step, f"{agent.algorithm}_critic_update"))
+        if compile
+        else (step, critic_step)
     )
+    count = [updates_done]
 
-    def compiled_step(batch: TensorDict) -> torch.Tensor:
-        with torch._dynamo.config.patch(trace_autograd_ops=True):
-            return compiled(batch)
+    def delayed_step(batch: TensorDict) -> dict[str, torch.Tensor]:
+        out = (full if count[0] % agent.policy_delay == 0 else critic_only)(batch)
+        count[0] += 1
+        return out
 
-    return compiled_step
+    return delayed_step
 
 
-def update(step_fn, batch: TensorDict) -> tuple[float, float]:
-    """One update (`make_update`), refusing non-finite losses -> (loss_actor, loss_critic)."""
-    loss_actor, loss_critic = step_fn(batch).tolist()
-    for name, value in (("critic", loss_critic), ("actor", loss_actor)):
+def update(step_fn, batch: TensorDict) -> dict[str, float]:
+    """One update (`make_update`), refusing non-finite losses -> {metric name: value}."""
+    out = {name: value.item() for name, value in step_fn(batch).items()}
+    for name, value in out.items():
         if not np.isfinite(value):
             rew = batch.get(("next", "reward"))
             raise FloatingPointError(
-                f"loss/{name} is {value} (non-finite) at this update. Batch rewards: min "
+                f"{name} is {value} (non-finite) at this update. Batch rewards: min "
                 f"{rew.min().item():.3g}, max {rew.max().item():.3g}, all finite: {bool(torch.isfinite(rew).all())}; "
                 f"observations all finite: {bool(torch.isfinite(batch.get('observation')).all())}. "
                 "Lower agent.lr_critic or agent.reward_scale, or check the fish parameters."
             )
-    return loss_actor, loss_critic
+    return out

@@ -9,12 +9,15 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import torch
+import torch._inductor.config  # noqa: F401 - the fallback_random patch below
 from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
 from omegaconf import open_dict
 
 from fishrl.agents import CheckpointError, load_policy
-from fishrl.agents.ddpg import ActorNet, make_ddpg_agent
+from fishrl.agents import make_agent
+from fishrl.agents.ddpg import make_ddpg_agent
+from fishrl.agents.networks import ActorNet
 from fishrl.collect import make_collector, make_train_env, policy_weight_sync, transition_keys
 from fishrl.configs import ActorConfig, TrainConfig, typed
 from fishrl.evaluate import actor_policy, validation_score, yaw_grid, yaw_grid_summary
@@ -197,7 +200,7 @@ def test_the_collector_acts_with_the_updated_weights_with_or_without_a_copy():
     shared = make_collector(cfg.collector, env, agent.exploration_policy, 0)
     copied = make_collector(cfg.collector, env, copy.deepcopy(agent.exploration_policy), 0)  # as on another device
     syncs = [policy_weight_sync(c, agent.exploration_policy) for c in (shared, copied)]
-    agent.ou.eps.fill_(0.0)  # compare the actor, not the noise
+    agent.noise.eps.fill_(0.0)  # compare the actor, not the noise
     with torch.no_grad():
         for p in agent.exploration_policy.parameters():
             p.add_(0.1)
@@ -245,27 +248,89 @@ def test_update_moves_everything_as_the_textbook_step_eager_and_compiled(experim
     def ours(scale, compile):
         agent = fresh_agent()
         step = make_update(agent, scale, compile)
-        return torch.stack([step(batch).clone() for _ in range(3)]), agent
-
-    def moved_alike(a, b) -> float:
-        """Largest difference, relative to the size of the value (Adam's second moment is ~1e8 here)."""
-
-        def rel(x, y):
-            return ((x - y).abs().max() / (1 + y.abs().max())).item()
-
-        diffs = [rel(x, y) for x, y in zip(a.loss.state_dict().values(), b.loss.state_dict().values())]
-        for oa, ob in ((a.optim_critic, b.optim_critic), (a.optim_actor, b.optim_actor)):
-            for sa, sb in zip(oa.state.values(), ob.state.values()):
-                diffs += [rel(sa[k], sb[k]) for k in ("step", "exp_avg", "exp_avg_sq")]
-        return max(diffs)
+        outs = [step(batch) for _ in range(3)]
+        return torch.stack([torch.stack([o["loss/actor"], o["loss/critic"]]) for o in outs]), agent
 
     for scale in (1e5, 1.0):
         ref_losses, ref = textbook(scale)
         for compile in (False, True):
             losses, agent = ours(scale, compile)
             torch.testing.assert_close(losses, ref_losses, rtol=1e-4, atol=1e-6)
-            assert moved_alike(agent, ref) < 1e-5, (scale, compile)
-        assert moved_alike(agent, fresh_agent()) > 1e-4  # it did move
+            assert _moved_alike(agent, ref) < 1e-5, (scale, compile)
+        assert _moved_alike(agent, fresh_agent()) > 1e-4  # it did move
+
+
+def _moved_alike(a, b) -> float:
+    """Largest difference between two agents' networks, targets and optimizer states, relative
+    to the size of the value (Adam's second moment is ~1e8 here)."""
+
+    def rel(x, y):
+        return ((x - y).abs().max() / (1 + y.abs().max())).item()
+
+    diffs = [rel(x, y) for x, y in zip(a.loss.state_dict().values(), b.loss.state_dict().values())]
+    for name in a.optimizers:
+        for sa, sb in zip(a.optimizers[name].state.values(), b.optimizers[name].state.values()):
+            diffs += [rel(sa[k], sb[k]) for k in ("step", "exp_avg", "exp_avg_sq")]
+    return max(diffs)
+
+
+@pytest.mark.parametrize("algorithm", ["td3", "sac"])
+def test_td3_and_sac_updates_move_everything_as_their_textbook_steps(algorithm):
+    """make_update for TD3 (critic every update; actor and targets every policy_delay-th, from the
+    same critic) and SAC (actor, twin critics and alpha, three Adam steps) must move networks,
+    targets, log_alpha and Adam state as the loss -> backward -> Adam.step -> SoftUpdate.step of
+    TorchRL's own recipe does, eager and compiled (the compiled graph drawing its random numbers
+    as eager does: inductor's fallback_random)."""
+    cfg = typed(train_cfg("experiment=yaw_hold", f"agent={algorithm}", "env.num_envs=2"), "train")
+    env = make_train_env(cfg)
+
+    def fresh_agent():
+        torch.manual_seed(0)
+        return make_agent(env, cfg.agent)
+
+    batch = env.rollout(32, break_when_any_done=False).reshape(-1).select(*transition_keys(fresh_agent()))
+    scale, n = cfg.agent.reward_scale, 4
+
+    def textbook():
+        agent = fresh_agent()
+        b = batch.clone()
+        b["next", "reward"] = b["next", "reward"] * scale
+        losses = []
+        for i in range(n):
+            torch.manual_seed(100 + i)
+            for optim in agent.optimizers.values():
+                optim.zero_grad()
+            if i % agent.policy_delay:  # TD3's critic-only update
+                loss, _ = agent.loss.value_loss(b.clone())
+                loss.backward()
+                agent.optim_critic.step()
+                losses.append(loss.detach())
+                continue
+            td = agent.loss(b.clone())
+            sum(v for k, v in td.items() if k.startswith("loss_")).backward()
+            for optim in agent.optimizers.values():
+                optim.step()
+            agent.target_updater.step()
+            losses.append(td["loss_qvalue"].detach())
+        return torch.stack(losses), agent
+
+    def ours(compile):
+        agent = fresh_agent()
+        step = make_update(agent, scale, compile)
+        losses = []
+        for i in range(n):
+            torch.manual_seed(100 + i)
+            losses.append(step(batch)["loss/critic"])
+        return torch.stack(losses), agent
+
+    ref_losses, ref = textbook()
+    assert ("alpha" in ref.optimizers) == (algorithm == "sac") and ref.policy_delay == (2 if algorithm == "td3" else 1)
+    for compile in (False, True):
+        with torch._inductor.config.patch(fallback_random=True):
+            losses, agent = ours(compile)
+        torch.testing.assert_close(losses, ref_losses, rtol=1e-4, atol=1e-6)
+        assert _moved_alike(agent, ref) < 1e-5, compile
+    assert _moved_alike(agent, fresh_agent()) > 1e-4  # it did move
 
 
 @pytest.mark.parametrize("device", ["cpu", "auto"])

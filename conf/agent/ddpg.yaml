@@ -1,4 +1,6 @@
 # DDPG (Table 1, Algorithm 1). Actor: CNN (8x8, stride 2, max pool) + vector -> MLP 300x400 -> tanh*V_max.
+# agent=td3 and agent=sac start from this file (fishrl/agents/: ddpg.py, td3.py, sac.py).
+algorithm: ddpg
 actor:
   conv_channels: 8
   kernel: 8
@@ -8,7 +10,8 @@ actor:
 critic:
   hidden: [300, 400]
   input: state           # state (privileged: vector + psi, psi_dot) | observation
-exploration:             # Ornstein-Uhlenbeck on the action (V)
+exploration:             # noise on the action (V): Ornstein-Uhlenbeck (the paper) | gaussian
+  process: ou
   variance: 0.8          # sigma^2 (Table 1), sigma = 0.894 V per action step
   theta: 0.15
   dt: 1.0

@@ -15,7 +15,7 @@ from typing import Any
 import torch
 from tensordict.nn import TensorDictModule
 
-from fishrl.agents.ddpg import PolicySpec, make_actor
+from fishrl.agents.networks import PolicySpec, make_actor
 
 POLICY_FORMAT = "fishrl-policy-v1"
 STATE_FORMAT = "fishrl-training-state-v1"

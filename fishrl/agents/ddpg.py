@@ -1,214 +1,29 @@
-"""The paper's DDPG agent from TorchRL parts (SPEC "Learning", Algorithm 1).
-
-Actor: CNN on `pixels` (kernel 8x8, stride 2, ReLU, max pooling, flatten) concatenated with the
-`observation` vector, then an MLP 300 x 400, tanh scaled to +-V_max (for `obs=state` the CNN is
-dropped and the MLP reads the vector). Critic: MLP 300 x 400 on (critic input, action); by default
-the critic input is the env's privileged `state` (the vector plus psi1, psi1_dot, psi2, psi2_dot),
-not the image: the critic only exists during training, the joint angles and rates are exactly what
-the image encodes (Eqs 19-21), and skipping a second CNN halves the cost of each update.
-"""
+"""The paper's DDPG agent from TorchRL parts (SPEC "Learning", Algorithm 1): the actor and critic
+of `networks`, Ornstein-Uhlenbeck exploration, `DDPGLoss` with a TD(0) target at gamma, the
+`SoftUpdate` of both targets and one Adam per network."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
-import torch
-from tensordict.nn import TensorDictModule, TensorDictSequential
-from torch import nn
-from torch.nn import functional as F
-from torchrl.modules import MLP, OrnsteinUhlenbeckProcessModule, ValueOperator
+from tensordict.nn import TensorDictSequential
 from torchrl.objectives import DDPGLoss, SoftUpdate, ValueEstimators
 
-from fishrl.configs import ActorConfig, AgentConfig, CriticConfig
+from fishrl.agents.base import Agent, adam, init_lazy, make_critic, make_noise
+from fishrl.agents.networks import make_actor, policy_spec_for
+from fishrl.configs import AgentConfig
 
 
-class _MaxPool(torch.autograd.Function):
-    """`max_pool2d` (window = stride = k) whose backward is one elementwise select on its indices.
-
-    The same values and gradients as `nn.MaxPool2d(k)`; inside the compiled update inductor turns
-    max_pool2d's own backward into a scatter that took 7 of the 47 ms of a paper_yaw update, this
-    `where` takes ~3 (`benchmarks/update.py`, docs/performance.md).
-    """
-
-    @staticmethod
-    def forward(x: torch.Tensor, k: int) -> tuple[torch.Tensor, torch.Tensor]:
-        return F.max_pool2d_with_indices(x, k)
-
-    @staticmethod
-    def setup_context(ctx, inputs, output) -> None:
-        x, k = inputs
-        ctx.save_for_backward(output[1])
-        ctx.mark_non_differentiable(output[1])
-        ctx.k, ctx.hw = k, x.shape[-2:]
-
-    @staticmethod
-    def backward(ctx, grad: torch.Tensor, _: torch.Tensor) -> tuple[torch.Tensor, None]:
-        (idx,) = ctx.saved_tensors
-        k, (h, w) = ctx.k, ctx.hw
-        b, c, ho, wo = idx.shape
-
-        def up(t: torch.Tensor) -> torch.Tensor:  # each window's value over its k x k inputs
-            return t[:, :, :, None, :, None].expand(b, c, ho, k, wo, k).reshape(b, c, ho * k, wo * k)
-
-        where = torch.arange(ho * k, device=grad.device)[:, None] * w + torch.arange(wo * k, device=grad.device)
-        out = torch.where(up(idx) == where, up(grad), torch.zeros((), dtype=grad.dtype, device=grad.device))
-        return F.pad(out, (0, w - wo * k, 0, h - ho * k)), None
-
-
-def max_pool(x: torch.Tensor, k: int) -> torch.Tensor:
-    """`nn.MaxPool2d(k)(x)`, values and gradients alike, with the cheaper backward of `_MaxPool`."""
-    return _MaxPool.apply(x, k)[0]
-
-
-class ActorNet(nn.Module):
-    """pixels (B, 1, H, W) uint8 + vector (B, n) -> action (B, 2) in +-v_max.
-
-    The CNN is conv -> ReLU -> max-pool(k) -> flatten, computed as conv -> max-pool -> ReLU
-    (the same values and gradients: ReLU is monotone and zero-gradient where the window's max is
-    <= 0) on the image cropped to the rows and columns the pooling reads (max-pool drops a
-    remainder: 128 -> 61 conv outputs -> 60 pooled, so 126 input pixels).
-    """
-
-    def __init__(self, vector_dim: int, image_size: int | None, cfg: ActorConfig, v_max: float) -> None:
-        super().__init__()
-        self.v_max = v_max
-        self.cnn = None
-        features = 0
-        if image_size is not None:
-            self.cnn = nn.Sequential(
-                nn.Conv2d(1, cfg.conv_channels, cfg.kernel, stride=cfg.stride),
-                nn.ReLU(),
-                nn.MaxPool2d(cfg.pool),
-                nn.Flatten(),
-            )
-            # channels_last: oneDNN's backward for a 1-channel 8x8 convolution is ~5x faster in it
-            self.cnn.to(memory_format=torch.channels_last)
-            self.pool = cfg.pool
-            pooled = ((image_size - cfg.kernel) // cfg.stride + 1) // cfg.pool
-            if pooled < 1:
-                raise ValueError(
-                    f"obs.size={image_size} is too small for the actor's kernel {cfg.kernel}, stride {cfg.stride} "
-                    f"and pool {cfg.pool}: raise obs.size or lower agent.actor.kernel/pool"
-                )
-            self.crop = (pooled * cfg.pool - 1) * cfg.stride + cfg.kernel
-            features = cfg.conv_channels * pooled * pooled
-        self.mlp = MLP(
-            in_features=features + vector_dim, out_features=2, num_cells=list(cfg.hidden), activation_class=nn.ReLU
-        )
-
-    def features(self, pixels: torch.Tensor) -> torch.Tensor:
-        """uint8 images (N, 1, H, W) -> CNN features (N, F), what `self.cnn` computes."""
-        conv = self.cnn[0]
-        img = pixels[..., : self.crop, : self.crop].float() / 255.0
-        y = conv(img.contiguous(memory_format=torch.channels_last))
-        return torch.relu(max_pool(y, self.pool)).flatten(1)
-
-    def forward(self, *inputs: torch.Tensor) -> torch.Tensor:
-        if self.cnn is not None:
-            pixels, vector = inputs
-            batch = pixels.shape[:-3]
-            feats = self.features(pixels.reshape(-1, *pixels.shape[-3:])).reshape(*batch, -1)
-            x = torch.cat([feats, vector], -1)
-        else:
-            (x,) = inputs
-        return self.v_max * torch.tanh(self.mlp(x))
-
-
-class CriticNet(nn.Module):
-    def __init__(self, in_dim: int, cfg: CriticConfig) -> None:
-        super().__init__()
-        self.mlp = MLP(in_features=in_dim + 2, out_features=1, num_cells=list(cfg.hidden), activation_class=nn.ReLU)
-
-    def forward(self, state: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
-        return self.mlp(torch.cat([state, action], -1))
-
-
-@dataclass
-class PolicySpec:
-    """Everything needed to rebuild the actor without Hydra (saved in policy checkpoints)."""
-
-    vector_dim: int
-    image_size: int | None
-    v_max: float
-    obs_mode: str
-    actor: ActorConfig
-
-    def to_dict(self) -> dict:
-        return {
-            "vector_dim": self.vector_dim,
-            "image_size": self.image_size,
-            "v_max": self.v_max,
-            "obs_mode": self.obs_mode,
-            "actor": dict(vars(self.actor)),
-        }
-
-    @classmethod
-    def from_dict(cls, d: dict) -> PolicySpec:
-        return cls(d["vector_dim"], d["image_size"], d["v_max"], d["obs_mode"], ActorConfig(**d["actor"]))
-
-
-def actor_in_keys(spec: PolicySpec) -> list[str]:
-    return ["pixels", "observation"] if spec.image_size is not None else ["observation"]
-
-
-def make_actor(spec: PolicySpec) -> TensorDictModule:
-    net = ActorNet(spec.vector_dim, spec.image_size, spec.actor, spec.v_max)
-    return TensorDictModule(net, in_keys=actor_in_keys(spec), out_keys=["action"])
-
-
-def policy_spec_for(env, cfg: AgentConfig) -> PolicySpec:
-    """The actor's shape from the env's specs: the vector, the image (when there is one), the bounds."""
-    obs = env.observation_spec
-    image = obs["pixels"].shape[-1] if "pixels" in obs.keys() else None
-    v_max = float(env.action_spec.space.high.min())
-    return PolicySpec(obs["observation"].shape[-1], image, v_max, "pixels" if image else "state", cfg.actor)
-
-
-@dataclass
-class DDPGAgent:
-    actor: TensorDictModule
-    critic: ValueOperator
-    exploration_policy: TensorDictSequential
-    ou: OrnsteinUhlenbeckProcessModule
-    loss: DDPGLoss
-    target_updater: SoftUpdate
-    optim_actor: torch.optim.Optimizer
-    optim_critic: torch.optim.Optimizer
-    spec: PolicySpec
-
-
-def make_ddpg_agent(env, cfg: AgentConfig, device: str = "cpu") -> DDPGAgent:
-    """Actor, critic, OU exploration, DDPGLoss with a TD(0) estimator at gamma, SoftUpdate, Adam,
-    all on `device` (the env may stay on the CPU: the collector moves its outputs)."""
-    spec = policy_spec_for(env, cfg)
+def make_ddpg_agent(env, cfg: AgentConfig, device: str = "cpu") -> Agent:
+    """All on `device` (the env may stay on the CPU: the collector moves its outputs)."""
+    spec = policy_spec_for(env, cfg.actor)
     actor = make_actor(spec).to(device)
-    critic_key = cfg.critic.input
-    critic_dim = env.observation_spec[critic_key].shape[-1]
-    critic = ValueOperator(CriticNet(critic_dim, cfg.critic), in_keys=[critic_key, "action"]).to(device)
-    # initialise lazy shapes with a fake batch
-    td = env.fake_tensordict().to(device)
-    actor(td)
-    critic(td)
-    ex = cfg.exploration
-    ou = OrnsteinUhlenbeckProcessModule(
-        spec=env.action_spec.clone().to(device),
-        sigma=float(ex.variance) ** 0.5,
-        theta=ex.theta,
-        dt=ex.dt,
-        eps_init=ex.eps_init,
-        eps_end=ex.eps_end,
-        annealing_num_steps=max(1, ex.annealing_frames),
-        safe=True,  # keep noisy actions inside +-V_max
-    )
-    ou = ou.to(device)
-    exploration_policy = TensorDictSequential(actor, ou)
+    critic = make_critic(env, cfg, device)
+    init_lazy(env, device, actor, critic)
+    noise = make_noise(env, cfg.exploration, device)
     loss = DDPGLoss(actor, critic, loss_function=cfg.loss_function, delay_actor=True, delay_value=True)
     loss.make_value_estimator(ValueEstimators.TD0, gamma=cfg.gamma)
-    updater = SoftUpdate(loss, tau=cfg.tau)
-    optim_actor = torch.optim.Adam(
-        loss.actor_network_params.values(True, True), lr=cfg.lr_actor, weight_decay=cfg.weight_decay
-    )
-    optim_critic = torch.optim.Adam(
-        loss.value_network_params.values(True, True), lr=cfg.lr_critic, weight_decay=cfg.weight_decay
-    )
-    return DDPGAgent(actor, critic, exploration_policy, ou, loss, updater, optim_actor, optim_critic, spec)
+    optimizers = {
+        "critic": adam(loss.value_network_params.values(True, True), cfg.lr_critic, cfg.weight_decay),
+        "actor": adam(loss.actor_network_params.values(True, True), cfg.lr_actor, cfg.weight_decay),
+    }
+    explore = TensorDictSequential(actor, noise)
+    return Agent("ddpg", actor, critic, explore, noise, loss, SoftUpdate(loss, tau=cfg.tau), optimizers, spec)

@@ -1,0 +1,205 @@
+"""The networks every agent shares (SPEC "Learning"): the paper's actor and the critic.
+
+Actor: CNN on `pixels` (kernel 8x8, stride 2, ReLU, max pooling, flatten) concatenated with the
+`observation` vector, then an MLP 300 x 400, tanh scaled to +-V_max (for `obs=state` the CNN is
+dropped and the MLP reads the vector). With `head="tanh_normal"` (SAC) the MLP gives the loc and
+scale of a TanhNormal instead, and the module's own output is that distribution's deterministic
+action, v_max * tanh(loc): what evaluation and checkpoints use. Critic: MLP 300 x 400 on (critic
+input, action); by default the critic input is the env's privileged `state` (the vector plus psi1,
+psi1_dot, psi2, psi2_dot), not the image: the critic only exists during training, the joint angles
+and rates are exactly what the image encodes (Eqs 19-21), and skipping a second CNN halves the
+cost of each update.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+from tensordict.nn import TensorDictModule
+from torch import nn
+from torch.nn import functional as F
+from torchrl.modules import MLP, NormalParamExtractor
+
+from fishrl.configs import ActorConfig, CriticConfig
+
+HEADS = ("deterministic", "tanh_normal")
+
+
+class _MaxPool(torch.autograd.Function):
+    """`max_pool2d` (window = stride = k) whose backward is one elementwise select on its indices.
+
+    The same values and gradients as `nn.MaxPool2d(k)`; inside the compiled update inductor turns
+    max_pool2d's own backward into a scatter that took 7 of the 47 ms of a paper_yaw update, this
+    `where` takes ~3 (`benchmarks/update.py`, docs/performance.md).
+    """
+
+    @staticmethod
+    def forward(x: torch.Tensor, k: int) -> tuple[torch.Tensor, torch.Tensor]:
+        return F.max_pool2d_with_indices(x, k)
+
+    @staticmethod
+    def setup_context(ctx, inputs, output) -> None:
+        x, k = inputs
+        ctx.save_for_backward(output[1])
+        ctx.mark_non_differentiable(output[1])
+        ctx.k, ctx.hw = k, x.shape[-2:]
+
+    @staticmethod
+    def backward(ctx, grad: torch.Tensor, _: torch.Tensor) -> tuple[torch.Tensor, None]:
+        (idx,) = ctx.saved_tensors
+        k, (h, w) = ctx.k, ctx.hw
+        b, c, ho, wo = idx.shape
+
+        def up(t: torch.Tensor) -> torch.Tensor:  # each window's value over its k x k inputs
+            return t[:, :, :, None, :, None].expand(b, c, ho, k, wo, k).reshape(b, c, ho * k, wo * k)
+
+        where = torch.arange(ho * k, device=grad.device)[:, None] * w + torch.arange(wo * k, device=grad.device)
+        out = torch.where(up(idx) == where, up(grad), torch.zeros((), dtype=grad.dtype, device=grad.device))
+        return F.pad(out, (0, w - wo * k, 0, h - ho * k)), None
+
+
+def max_pool(x: torch.Tensor, k: int) -> torch.Tensor:
+    """`nn.MaxPool2d(k)(x)`, values and gradients alike, with the cheaper backward of `_MaxPool`."""
+    return _MaxPool.apply(x, k)[0]
+
+
+class ActorNet(nn.Module):
+    """pixels (B, 1, H, W) uint8 + vector (B, n) -> action (B, 2) in +-v_max.
+
+    The CNN is conv -> ReLU -> max-pool(k) -> flatten, computed as conv -> max-pool -> ReLU
+    (the same values and gradients: ReLU is monotone and zero-gradient where the window's max is
+    <= 0) on the image cropped to the rows and columns the pooling reads (max-pool drops a
+    remainder: 128 -> 61 conv outputs -> 60 pooled, so 126 input pixels).
+    """
+
+    def __init__(
+        self, vector_dim: int, image_size: int | None, cfg: ActorConfig, v_max: float, head: str = "deterministic"
+    ) -> None:
+        super().__init__()
+        if head not in HEADS:
+            raise ValueError(f"actor head {head!r} is unknown; choose one of {HEADS}")
+        self.v_max, self.head = v_max, head
+        self.cnn = None
+        features = 0
+        if image_size is not None:
+            self.cnn = nn.Sequential(
+                nn.Conv2d(1, cfg.conv_channels, cfg.kernel, stride=cfg.stride),
+                nn.ReLU(),
+                nn.MaxPool2d(cfg.pool),
+                nn.Flatten(),
+            )
+            # channels_last: oneDNN's backward for a 1-channel 8x8 convolution is ~5x faster in it
+            self.cnn.to(memory_format=torch.channels_last)
+            self.pool = cfg.pool
+            pooled = ((image_size - cfg.kernel) // cfg.stride + 1) // cfg.pool
+            if pooled < 1:
+                raise ValueError(
+                    f"obs.size={image_size} is too small for the actor's kernel {cfg.kernel}, stride {cfg.stride} "
+                    f"and pool {cfg.pool}: raise obs.size or lower agent.actor.kernel/pool"
+                )
+            self.crop = (pooled * cfg.pool - 1) * cfg.stride + cfg.kernel
+            features = cfg.conv_channels * pooled * pooled
+        out = 2 if head == "deterministic" else 4  # (loc, scale) per action for tanh_normal
+        self.mlp = MLP(
+            in_features=features + vector_dim, out_features=out, num_cells=list(cfg.hidden), activation_class=nn.ReLU
+        )
+        self.extract = NormalParamExtractor()  # scale = softplus biased to 1 at 0 (TorchRL's default)
+
+    def features(self, pixels: torch.Tensor) -> torch.Tensor:
+        """uint8 images (N, 1, H, W) -> CNN features (N, F), what `self.cnn` computes."""
+        conv = self.cnn[0]
+        img = pixels[..., : self.crop, : self.crop].float() / 255.0
+        y = conv(img.contiguous(memory_format=torch.channels_last))
+        return torch.relu(max_pool(y, self.pool)).flatten(1)
+
+    def trunk(self, *inputs: torch.Tensor) -> torch.Tensor:
+        """(pixels, vector) or (vector,) -> the MLP's raw output."""
+        if self.cnn is not None:
+            pixels, vector = inputs
+            batch = pixels.shape[:-3]
+            feats = self.features(pixels.reshape(-1, *pixels.shape[-3:])).reshape(*batch, -1)
+            x = torch.cat([feats, vector], -1)
+        else:
+            (x,) = inputs
+        return self.mlp(x)
+
+    def distribution_params(self, *inputs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """loc and scale of the TanhNormal (head tanh_normal): what SAC's ProbabilisticActor reads."""
+        return self.extract(self.trunk(*inputs))
+
+    def forward(self, *inputs: torch.Tensor) -> torch.Tensor:
+        """The deterministic action in +-v_max (for tanh_normal: the TanhNormal's deterministic
+        sample, v_max * tanh(loc))."""
+        out = self.trunk(*inputs)
+        if self.head == "tanh_normal":
+            out = out[..., :2]  # NormalParamExtractor's loc half
+        return self.v_max * torch.tanh(out)
+
+
+class DistributionParams(nn.Module):
+    """An `ActorNet`'s (loc, scale), as a module for TorchRL's ProbabilisticActor (same parameters)."""
+
+    def __init__(self, net: ActorNet) -> None:
+        super().__init__()
+        self.net = net
+
+    def forward(self, *inputs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        return self.net.distribution_params(*inputs)
+
+
+class CriticNet(nn.Module):
+    def __init__(self, in_dim: int, cfg: CriticConfig) -> None:
+        super().__init__()
+        self.mlp = MLP(in_features=in_dim + 2, out_features=1, num_cells=list(cfg.hidden), activation_class=nn.ReLU)
+
+    def forward(self, state: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+        return self.mlp(torch.cat([state, action], -1))
+
+
+@dataclass
+class PolicySpec:
+    """Everything needed to rebuild the actor without Hydra (saved in policy checkpoints)."""
+
+    vector_dim: int
+    image_size: int | None
+    v_max: float
+    obs_mode: str
+    actor: ActorConfig
+    head: str = "deterministic"
+    """'deterministic' (DDPG, TD3) or 'tanh_normal' (SAC): the actor's output layer."""
+
+    def to_dict(self) -> dict:
+        return {
+            "vector_dim": self.vector_dim,
+            "image_size": self.image_size,
+            "v_max": self.v_max,
+            "obs_mode": self.obs_mode,
+            "actor": dict(vars(self.actor)),
+            "head": self.head,
+        }
+
+    @classmethod
+    def from_dict(cls, d: dict) -> PolicySpec:
+        head = d.get("head", "deterministic")  # policies saved before SAC existed
+        return cls(d["vector_dim"], d["image_size"], d["v_max"], d["obs_mode"], ActorConfig(**d["actor"]), head)
+
+
+def actor_in_keys(spec: PolicySpec) -> list[str]:
+    return ["pixels", "observation"] if spec.image_size is not None else ["observation"]
+
+
+def make_actor(spec: PolicySpec) -> TensorDictModule:
+    """The deterministic policy: inputs -> `action` (evaluation, validation, checkpoints)."""
+    net = ActorNet(spec.vector_dim, spec.image_size, spec.actor, spec.v_max, spec.head)
+    return TensorDictModule(net, in_keys=actor_in_keys(spec), out_keys=["action"])
+
+
+def policy_spec_for(env, cfg: ActorConfig, head: str = "deterministic") -> PolicySpec:
+    """The actor's shape from the env's specs: the vector, the image (when there is one), the bounds."""
+    obs = env.observation_spec
+    image = obs["pixels"].shape[-1] if "pixels" in obs.keys() else None
+    v_max = float(env.action_spec.space.high.min())
+    return PolicySpec(obs["observation"].shape[-1], image, v_max, "pixels" if image else "state", cfg, head)
+
+
