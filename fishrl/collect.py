@@ -77,6 +77,9 @@ def batch_stats(data: TensorDict) -> dict[str, float]:
     stats = {f"reward/{t}": nxt.get(("info", f"reward_{t}")).mean().item() for t in TERMS}
     stats["train/step_reward"] = nxt.get("reward").mean().item()
     stats["train/physics_faults"] = nxt.get(("info", "physics_fault")).float().sum().item()
+    for key in nxt.get("info").keys():
+        if key.startswith("fish_"):  # domain randomization: the mean factor drawn, per parameter
+            stats[f"fish/{key[5:]}"] = nxt.get(("info", key)).mean().item()
     if done.any():
         stats["train/episode_reward"] = nxt.get("episode_reward")[done].mean().item()
         stats["train/episode_length"] = nxt.get("step_count")[done].float().mean().item()

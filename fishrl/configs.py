@@ -131,6 +131,9 @@ _FISH_RULES: dict[str, str | None] = {
 }
 
 PARAM_NAMES: tuple[str, ...] = tuple(f.name for f in fields(FishParams))
+# Not randomized (env.randomize): the geometry (renderer, link lengths), the supply voltage and the
+# regularization are fixed properties of the set-up, not uncertain coefficients.
+FIXED_PARAMS = ("l1", "l2", "l3", "V_max", "T0", "psi_dot_eps")
 
 INTEGRATORS = ("rk4", "euler")
 PRECISIONS = ("float32", "float64")
@@ -444,12 +447,25 @@ class EnvConfig:
     t_total: float = 300.0
     """Episode length (s); truncation after t_total / t_a action steps."""
     seed: int = 0
+    randomize: dict[str, list[float]] = field(default_factory=dict)
+    """Domain randomization: {fish parameter: [low, high]} factors of the fish group's value, drawn
+    log-uniformly per fish at every reset (fishrl/envs/randomization.py; env=randomized). {}: off."""
 
     def __post_init__(self) -> None:
         if not isinstance(self.num_envs, int) or self.num_envs < 1:
             raise ConfigError(f"env.num_envs = {self.num_envs!r} must be an integer >= 1.")
         if not (_finite(self.t_total) and self.t_total > 0):
             raise ConfigError(f"env.t_total = {self.t_total!r} must be a finite number of seconds > 0.")
+        for name, bounds in self.randomize.items():
+            if name not in PARAM_NAMES or name in FIXED_PARAMS:
+                allowed = [n for n in PARAM_NAMES if n not in FIXED_PARAMS]
+                raise ConfigError(f"env.randomize.{name} is not a parameter that can be randomized; choose from {allowed}.")
+            ok = len(bounds) == 2 and all(_finite(b) for b in bounds) and 0 < bounds[0] <= bounds[1]
+            if not ok:
+                raise ConfigError(
+                    f"env.randomize.{name} = {list(bounds)} must be [low, high] factors with 0 < low <= high, "
+                    f"e.g. env.randomize.{name}=[0.5,2.0]."
+                )
 
 
 # ============================================================================ agent
@@ -760,7 +776,7 @@ class TrainConfig:
 
 
 # ============================================================================ evaluation
-EVAL_SUITES = ("yaw_grid", "yaw_manoeuvre", "waypoints", "line")
+EVAL_SUITES = ("yaw_grid", "yaw_manoeuvre", "waypoints", "line", "robustness")
 
 
 @dataclass
@@ -842,7 +858,34 @@ class LineSuite(SuiteConfig):
     kind = "line"
 
 
+@dataclass
+class RobustnessSuite(YawGridSuite):
+    """The yaw grid on fish that differ from the fish group's: for each group of parameters and
+    each factor, every parameter of the group scaled by the factor (all cases in one batch)."""
+
+    suite: str = "robustness"
+    factors: list[float] = field(default_factory=lambda: [0.5, 0.71, 1.0, 1.41, 2.0])
+    groups: dict[str, list[str]] = field(
+        default_factory=lambda: {"inertia_damping": ["J_z", "K_M"], "muscle_tau": ["C_th"], "thrust": ["K_j1", "K_j2"]}
+    )
+    """{name: fish parameters scaled together}; muscle_tau scales C_th, i.e. tau = C_th / lambda."""
+    kind = "robustness"
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if not self.factors or not all(_finite(f) and f > 0 for f in self.factors):
+            raise ConfigError(f"eval.factors = {list(self.factors)} must be a non-empty list of numbers > 0.")
+        if not self.groups:
+            raise ConfigError("eval.groups is empty; give {name: [fish parameters]}, e.g. {inertia: [J_z]}.")
+        for name, params in self.groups.items():
+            bad = [p for p in params if p not in PARAM_NAMES or p in FIXED_PARAMS]
+            if bad or not params:
+                allowed = [n for n in PARAM_NAMES if n not in FIXED_PARAMS]
+                raise ConfigError(f"eval.groups.{name} = {list(params)}: {bad or 'empty'}; choose from {allowed}.")
+
+
 SUITE_SCHEMAS: dict[str, type[SuiteConfig]] = {
+    "robustness": RobustnessSuite,
     "yaw_grid": YawGridSuite,
     "yaw_manoeuvre": YawManoeuvreSuite,
     "waypoints": WaypointsSuite,

@@ -6,6 +6,7 @@ and `baseline_policy` make one. Every suite runs all its cases in one batch.
 - `yaw_grid` (Figs 8-9): from theta = 0 to every target in (-180, 180] deg at 10 deg steps, 60 s.
 - `yaw_manoeuvre` (Fig 7): from (0, 0, -178 deg) to theta* = 0.
 - `waypoints` (Fig 10A), `line` (Fig 10B): the yaw policy with a moving theta*.
+- `robustness`: the yaw grid on fish whose parameters are scaled (beyond the paper).
 """
 
 from __future__ import annotations
@@ -153,9 +154,14 @@ def yaw_grid(
     targets = grid_targets_deg(step_deg, offset_deg)
     task = _yaw_task(threshold_deg, init_theta_deg=[0.0], targets_deg=[float(t) for t in targets])
     roll = _suite_rollout(policy, obs_mode, fish, sim, task, len(targets), duration_s)
+    return pd.DataFrame(_grid_rows(roll, targets, threshold_deg, hold_window_s)), roll
+
+
+def _grid_rows(roll: Rollout, targets, threshold_deg: float, hold_window_s: float) -> list[dict]:
+    """One yaw-grid row per fish of `roll` (fish b turned to targets[b])."""
     err = np.degrees(roll.frames["theta_error"])
     last = roll.t >= roll.t[-1] - hold_window_s - 1e-9
-    rows = [
+    return [
         {
             "target_deg": float(target),
             **settling_metrics(roll.t, err[:, b], threshold_deg),
@@ -164,7 +170,48 @@ def yaw_grid(
         }
         for b, target in enumerate(targets)
     ]
-    return pd.DataFrame(rows), roll
+
+
+def robustness(
+    policy: Policy,
+    obs_mode: str = "state",
+    fish=None,
+    sim=None,
+    duration_s: float = 60.0,
+    step_deg: float = 10.0,
+    threshold_deg: float = 10.0,
+    hold_window_s: float = 30.0,
+    factors=(0.5, 1.0, 2.0),
+    groups=None,
+) -> tuple[pd.DataFrame, Rollout]:
+    """The yaw grid on scaled fish: one row per (group, factor, target). Every case is one fish of
+    one batch, its own row of the parameter table (`fish` scaled: each parameter of the group times
+    the factor)."""
+    from fishrl.configs import FishParams
+    from fishrl.physics.params import stack_params
+
+    base = fish or FishParams()
+    groups = groups or {"inertia_damping": ["J_z", "K_M"]}
+    targets = grid_targets_deg(step_deg)
+    cases = [(name, float(f)) for name, params in groups.items() for f in factors]
+    fishes = [base.replace(**{p: getattr(base, p) * f for p in groups[name]}) for name, f in cases]
+    table = stack_params([f for f in fishes for _ in targets], torch.float64)
+    task = _yaw_task(threshold_deg, init_theta_deg=[0.0], targets_deg=[float(t) for t in targets] * len(cases))
+    roll = _suite_rollout(policy, obs_mode, table, sim, task, len(table), duration_s)
+    rows = _grid_rows(roll, list(targets) * len(cases), threshold_deg, hold_window_s)
+    for i, row in enumerate(rows):
+        row["group"], row["factor"] = cases[i // len(targets)]
+    columns = ["group", "factor", *[k for k in rows[0] if k not in ("group", "factor")]]
+    return pd.DataFrame(rows)[columns], roll
+
+
+def robustness_summary(table: pd.DataFrame) -> pd.DataFrame:
+    """A robustness table in one row per (group, factor): `yaw_grid_summary` of its targets."""
+    rows = [
+        {"group": group, "factor": factor, **yaw_grid_summary(part)}
+        for (group, factor), part in table.groupby(["group", "factor"], sort=False)
+    ]
+    return pd.DataFrame(rows)
 
 
 def yaw_manoeuvre(
@@ -231,7 +278,13 @@ def line(
     return pd.DataFrame(rows), roll
 
 
-SUITES = {"yaw_grid": yaw_grid, "yaw_manoeuvre": yaw_manoeuvre, "waypoints": waypoints, "line": line}
+SUITES = {
+    "yaw_grid": yaw_grid,
+    "yaw_manoeuvre": yaw_manoeuvre,
+    "waypoints": waypoints,
+    "line": line,
+    "robustness": robustness,
+}
 
 
 def yaw_grid_summary(table: pd.DataFrame) -> dict[str, float]:
@@ -343,6 +396,11 @@ def evaluate(
     traj.to_parquet(out_dir / f"{suite}_trajectories.parquet", engine="pyarrow")
     if render:
         write_world_videos(suite, roll, names, out_dir / suite, kwargs.get("task"))
+    if suite == "robustness":
+        from fishrl.figures import fig_robustness
+
+        robustness_summary(table).to_csv(out_dir / "robustness_summary.csv", index=False)
+        fig_robustness({label: {"table": table}}, out_dir)
     meta = {"suite": suite, "policy": label, "obs_mode": obs_mode, "kwargs": kwargs}
     (out_dir / "eval_meta.json").write_text(json.dumps(meta, indent=2, default=str))
     return table
@@ -366,6 +424,8 @@ def case_names(suite: str, table: pd.DataFrame, roll: Rollout) -> list[str]:
     n = next(iter(roll.frames.values())).shape[1]
     if suite == "yaw_grid":
         return [f"{t:g}" for t in table.target_deg]
+    if suite == "robustness":
+        return [f"{r.group} x{r.factor:g} {r.target_deg:g}" for r in table.itertuples()]
     if suite == "line":
         return [f"({r.x0:g},{r.y0:g},{r.theta0_deg:g})" for r in table.itertuples()]
     return [str(i) for i in range(n)]

@@ -153,6 +153,46 @@ def fig9(results: dict[str, dict], out: Path) -> list[Path]:
     return _save(fig, out, "fig9_steady_state_error")
 
 
+def fig_robustness(results: dict[str, dict], out: Path) -> list[Path]:
+    """The robustness suite: average abs(theta_e) and targets settled against the scale factor,
+    one column per parameter group, one line per policy (a configuration with seeds: their mean,
+    band min-max)."""
+    from fishrl.evaluate import robustness_summary
+
+    summaries: dict[str, list[pd.DataFrame]] = {}
+    for label, r in results.items():
+        summaries.setdefault(configuration(label), []).append(robustness_summary(r["table"]))
+    groups = list(dict.fromkeys(g for tables in summaries.values() for t in tables for g in t.group))
+    fig, axes = plt.subplots(2, len(groups), figsize=(4.5 * len(groups), 6.5), squeeze=False, sharex=True)
+    panels = (("mean_abs_error_deg", 0, "o-", ""), ("settled", 1, "o-", " settled"), ("held_5deg_last", 1, "s--", " held"))
+    for k, (name, tables) in enumerate(summaries.items()):
+        colour = f"C{k}"
+        for j, group in enumerate(groups):
+            for metric, i, style, suffix in panels:
+                values = pd.concat([t[t.group == group].set_index("factor")[metric] for t in tables], axis=1)
+                ax = axes[i, j]
+                ax.plot(values.index, values.mean(axis=1), style, color=colour, ms=4, label=name + suffix)
+                if len(tables) > 1:
+                    ax.fill_between(values.index, values.min(axis=1), values.max(axis=1), color=colour, alpha=0.2)
+    n_targets = int(max(t.settled.max() for tables in summaries.values() for t in tables))
+    factors = sorted({f for tables in summaries.values() for t in tables for f in t.factor})
+    for j, group in enumerate(groups):
+        axes[0, j].set(title=group, ylabel="average |theta_e| (deg)" if j == 0 else None)
+        axes[1, j].set(xlabel="scale factor", ylim=(-1, n_targets + 1))
+        axes[1, j].set_ylabel("targets: settled / held +-5 deg, last 30 s" if j == 0 else "")
+        for ax in axes[:, j]:
+            ax.set_xscale("log", base=2)
+            ax.set_xticks(factors, [f"{f:g}" for f in factors])
+            ax.minorticks_off()
+            ax.axvline(1.0, color="k", lw=0.8, ls=":")
+            ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=8)
+    axes[1, 0].legend(fontsize=8)
+    fig.suptitle("Robustness: the yaw grid on fish scaled from Table 1")
+    fig.tight_layout()
+    return _save(fig, out, "robustness")
+
+
 def fig10(results: dict[str, dict], out: Path, suite: str) -> list[Path]:
     fig, axes = plt.subplots(1, len(results), figsize=(6 * len(results), 5.5), squeeze=False)
     for ax, (label, r) in zip(axes[0], results.items()):
@@ -322,6 +362,8 @@ def make_figures(result_dirs: list[str | Path], out: str | Path) -> list[Path]:
     for suite in ("waypoints", "line"):
         if suite in res:
             written += fig10(res[suite], out, suite)
+    if "robustness" in res:
+        written += fig_robustness(res["robustness"], out)
     md = out / "paper_comparison.md"
     md.write_text(comparison_table(res))
     written.append(md)

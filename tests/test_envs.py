@@ -243,3 +243,50 @@ def test_third_party_library_trains_unmodified():
         "MultiInputPolicy", image_env, learning_starts=20, batch_size=8, buffer_size=200, seed=0, device="cpu"
     )
     model.learn(total_timesteps=40)
+
+
+def test_domain_randomization_per_fish_in_range_seeded_and_in_the_physics():
+    """env.randomize: each reset draws every reset fish's factors inside its range, different per
+    fish, the same for the same seed; the simulator's table holds nominal x factor (the rest is
+    untouched); a partial reset redraws only those fish; and the physics sees it: under the same
+    input, a heavier J_z turns slower."""
+    from fishrl.configs import PARAM_NAMES, FishParams
+
+    ranges = {"J_z": [0.25, 4.0], "K_M": [0.8, 1.25]}
+
+    def core(seed):
+        c = make_core(
+            task={"name": "yaw", "terminate_on_target": False},
+            obs={"mode": "state"},
+            env={"num_envs": 16, "t_total": 60.0, "randomize": ranges},
+        )
+        c.seed(seed)
+        out = c.reset()
+        return c, out
+
+    (a, out), (b, _), (c, _) = core(3), core(3), core(4)
+    f = a.randomizer.factors
+    for i, (low, high) in enumerate(ranges.values()):
+        assert ((f[:, i] >= low) & (f[:, i] <= high)).all() and len(set(f[:, i].tolist())) == 16
+    assert f[:, 0].max() / f[:, 0].min() > 4  # spread over the range, not a corner of it
+    torch.testing.assert_close(out["info"]["fish_J_z"], f[:, 0].float())
+    nominal = FishParams()
+    torch.testing.assert_close(a.sim.p.J_z.double(), nominal.J_z * f[:, 0])
+    torch.testing.assert_close(a.sim.p.K_M.double(), nominal.K_M * f[:, 1])
+    for name in set(PARAM_NAMES) - set(ranges):
+        assert (getattr(a.sim.p, name) == torch.tensor(getattr(nominal, name), dtype=a.sim.dtype)).all(), name
+    assert torch.equal(a.sim.table, b.sim.table) and not torch.equal(a.sim.table, c.sim.table)
+
+    before = a.sim.table.clone()
+    mask = torch.zeros(16, dtype=torch.bool)
+    mask[:4] = True
+    a.reset(mask)
+    changed = (a.sim.table != before).any(-1)
+    assert changed.tolist() == mask.tolist()
+    torch.testing.assert_close(a.sim.p.J_z.double(), nominal.J_z * a.randomizer.factors[:, 0])  # not compounded
+
+    th0 = a.state[:, 2].clone()
+    for _ in range(3):
+        a.step(torch.tensor([[25.0, 0.0]]).expand(16, 2))
+    turned = (a.state[:, 2] - th0).abs()[torch.argsort(a.randomizer.factors[:, 0])]
+    assert (turned[1:] < turned[:-1]).all(), turned  # heavier turns slower, fish by fish

@@ -80,6 +80,13 @@ BAD_TRAIN = [
     ("checkpoint.interval_frames=-1", ["checkpoint.interval_frames = -1 must be >= 1"]),
     ("logger.interval_frames=0", ["logger.interval_frames = 0 must be >= 1"]),
     ("device=tpu", ["device = 'tpu' is unknown"]),
+    # TD3, SAC and domain randomization (issue 12)
+    ("agent.algorithm=ppo", ["agent.algorithm = 'ppo' is unknown", "td3"]),
+    ("agent=td3 agent.td3.policy_delay=0", ["agent.td3.policy_delay = 0 must be >= 1"]),
+    ("agent=sac agent.sac.lr_alpha=0", ["agent.sac.lr_alpha = 0.0", "> 0"]),
+    ("agent.exploration.process=pink", ["agent.exploration.process = 'pink' is unknown", "gaussian"]),
+    ("+env.randomize.l1=[0.5,2.0]", ["env.randomize.l1 is not a parameter that can be randomized", "J_z"]),
+    ("+env.randomize.J_z=[2.0,0.5]", ["env.randomize.J_z = [2.0, 0.5]", "0 < low <= high"]),
 ]
 
 BAD_EVAL = [
@@ -94,6 +101,8 @@ BAD_EVAL = [
     ("eval.step_deg=0", ["eval.step_deg = 0.0 must be > 0"]),
     ("policy=runs/a=b/policy.pt", ["cannot parse the command line", "must be quoted for Hydra"]),
     ("eval.threshold_deg=-1", ["eval.threshold_deg = -1.0 >= 0"]),
+    ("eval=robustness eval.factors=[]", ["eval.factors = []", "numbers > 0"]),
+    ("eval=robustness +eval.groups.supply=[V_max]", ["eval.groups.supply = ['V_max']", "choose from"]),
 ]
 
 
@@ -112,19 +121,19 @@ def _refused_before_the_run_folder(capsys, app: str, args: list[str], run_dir: P
 @pytest.mark.parametrize(("override", "words"), BAD_TRAIN, ids=[o for o, _ in BAD_TRAIN])
 def test_bad_train_inputs_fail_before_any_work(tmp_path, capsys, override, words):
     with pytest.raises(ConfigError) as info:
-        load_config("train", ["experiment=debug", override])
+        load_config("train", ["experiment=debug", *override.split()])
     for w in words:
         assert w in str(info.value), str(info.value)
-    _refused_before_the_run_folder(capsys, "train", ["experiment=debug", override], tmp_path / "run", words)
+    _refused_before_the_run_folder(capsys, "train", ["experiment=debug", *override.split()], tmp_path / "run", words)
 
 
 @pytest.mark.parametrize(("override", "words"), BAD_EVAL, ids=[o for o, _ in BAD_EVAL])
 def test_bad_eval_inputs_fail_before_any_work(tmp_path, capsys, override, words):
     with pytest.raises(ConfigError) as info:
-        load_config("evaluate", ["policy=baseline", override])
+        load_config("evaluate", ["policy=baseline", *override.split()])
     for w in words:
         assert w in str(info.value), str(info.value)
-    _refused_before_the_run_folder(capsys, "evaluate", ["policy=baseline", override], tmp_path / "run", words)
+    _refused_before_the_run_folder(capsys, "evaluate", ["policy=baseline", *override.split()], tmp_path / "run", words)
 
 
 def test_the_real_command_exits_2_on_bad_input_and_makes_no_folder(tmp_path):

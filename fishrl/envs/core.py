@@ -11,6 +11,7 @@ import numpy as np
 import torch
 
 from fishrl.configs import EnvConfig, FishParams, ObsConfig, SimConfig
+from fishrl.envs.randomization import FishRandomizer
 from fishrl.errors import ConfigError
 from fishrl.physics import FishSimulator, rest_state
 from fishrl.physics.muscle import inputs_from_voltages, muscle_voltages
@@ -57,6 +58,8 @@ class FishCore:
         self.faults = 0
         lengths = self.sim.table.double().numpy()
         self._link_lengths = [lengths[:, PARAM_INDEX[k]] for k in ("l1", "l2", "l3")]  # cm, per fish
+        ranges = self.env_cfg.randomize
+        self.randomizer = FishRandomizer(self.sim.table, ranges) if ranges else None
 
     # ------------------------------------------------------------------ API
     @property
@@ -72,6 +75,8 @@ class FishCore:
         n = int(mask.sum())
         if n:
             pose = self.task.reset(mask, self.generator)
+            if self.randomizer is not None:
+                self.randomizer.reset(mask, self.generator)
             self.state[mask] = rest_state(n, self.sim.dtype, pose[:, 0], pose[:, 1], pose[:, 2])
             self.steps[mask] = 0
             self.terminated[mask] = False
@@ -165,11 +170,14 @@ class FishCore:
         }
         for key, value in self.task.info().items():
             info[key] = value.float()
+        if self.randomizer is not None:
+            info.update(self.randomizer.info())
         return info
 
 
-def info_keys(task: Task) -> tuple[str, ...]:
-    """Names of the per-step info entries for this task (reward terms, pose, task extras)."""
+def info_keys(task: Task, randomized: tuple[str, ...] = ()) -> tuple[str, ...]:
+    """Names of the per-step info entries for this task (reward terms, pose, task extras, and the
+    factor drawn for each `randomized` fish parameter)."""
     return (
         *(f"reward_{t}" for t in TERMS),
         "theta_error",
@@ -178,5 +186,6 @@ def info_keys(task: Task) -> tuple[str, ...]:
         "y",
         "theta",
         *task.info().keys(),
+        *(f"fish_{n}" for n in randomized),
         "physics_fault",
     )

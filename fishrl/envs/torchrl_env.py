@@ -36,7 +36,7 @@ class FishEnv(EnvBase):
             size = core.obs_cfg.size
             obs["pixels"] = Bounded(low=0, high=255, shape=(b, 1, size, size), dtype=torch.uint8)
         info = {}
-        for key in info_keys(core.task):
+        for key in info_keys(core.task, core.randomizer.names if core.randomizer else ()):
             dtype = torch.bool if key == "physics_fault" else torch.float32
             info[key] = (
                 Categorical(2, shape=(b,), dtype=torch.bool)

@@ -1,0 +1,16 @@
+# Beyond the paper: the yaw grid (60 s, 10 deg steps) on fish scaled from the fish group's values,
+# all cases in one batch; writes robustness.csv (per target), robustness_summary.csv and robustness.png.
+#   fishrl-eval policy=<run> eval=robustness
+defaults:
+  - /schema/eval@_here_: robustness   # fishrl/configs.py
+  - _self_
+suite: robustness
+duration_s: 60.0
+step_deg: 10.0
+threshold_deg: 10.0
+hold_window_s: 30.0
+factors: [0.5, 0.71, 1.0, 1.41, 2.0]
+groups:
+  inertia_damping: [J_z, K_M]   # yaw inertia and damping together
+  muscle_tau: [C_th]            # the muscle's thermal time constant tau = C_th / lambda
+  thrust: [K_j1, K_j2]          # thrust coefficients of both joints
