@@ -459,7 +459,9 @@ class EnvConfig:
         for name, bounds in self.randomize.items():
             if name not in PARAM_NAMES or name in FIXED_PARAMS:
                 allowed = [n for n in PARAM_NAMES if n not in FIXED_PARAMS]
-                raise ConfigError(f"env.randomize.{name} is not a parameter that can be randomized; choose from {allowed}.")
+                raise ConfigError(
+                    f"env.randomize.{name} is not a parameter that can be randomized; choose from {allowed}"
+                )
             ok = len(bounds) == 2 and all(_finite(b) for b in bounds) and 0 < bounds[0] <= bounds[1]
             if not ok:
                 raise ConfigError(
@@ -566,7 +568,9 @@ class AgentConfig:
 
     def __post_init__(self) -> None:
         if self.algorithm not in ALGORITHMS:
-            raise ConfigError(f"agent.algorithm = {self.algorithm!r} is unknown; choose one of {ALGORITHMS} (agent=td3).")
+            raise ConfigError(
+                f"agent.algorithm = {self.algorithm!r} is unknown; choose one of {ALGORITHMS} (agent=...)"
+            )
         if self.critic.input not in CRITIC_INPUTS:
             raise ConfigError(f"agent.critic.input = {self.critic.input!r} is unknown; choose one of {CRITIC_INPUTS}.")
         for key in ("lr_actor", "lr_critic", "tau", "batch_size", "reward_scale", "utd_ratio"):
@@ -591,7 +595,7 @@ class AgentConfig:
         if ex.annealing_frames < 1:
             raise ConfigError(f"agent.exploration.annealing_frames = {ex.annealing_frames} must be >= 1.")
         if ex.process not in NOISE_PROCESSES:
-            raise ConfigError(f"agent.exploration.process = {ex.process!r} is unknown; choose one of {NOISE_PROCESSES}.")
+            raise ConfigError(f"agent.exploration.process = {ex.process!r} is unknown; choose one of {NOISE_PROCESSES}")
         if ex.process == "gaussian" and ex.eps_end > ex.eps_init:
             raise ConfigError(
                 f"agent.exploration.eps_end = {ex.eps_end} > eps_init = {ex.eps_init}: Gaussian noise can only "
@@ -865,10 +869,9 @@ class RobustnessSuite(YawGridSuite):
 
     suite: str = "robustness"
     factors: list[float] = field(default_factory=lambda: [0.5, 0.71, 1.0, 1.41, 2.0])
-    groups: dict[str, list[str]] = field(
-        default_factory=lambda: {"inertia_damping": ["J_z", "K_M"], "muscle_tau": ["C_th"], "thrust": ["K_j1", "K_j2"]}
-    )
-    """{name: fish parameters scaled together}; muscle_tau scales C_th, i.e. tau = C_th / lambda."""
+    groups: list[list[str]] = field(default_factory=lambda: [["J_z", "K_M"], ["C_th"], ["K_j1", "K_j2"]])
+    """Fish parameters scaled together, one list per group (named "J_z+K_M" in tables); [C_th] is
+    the muscle's time constant tau = C_th / lambda. A list: an override replaces it."""
     kind = "robustness"
 
     def __post_init__(self) -> None:
@@ -876,12 +879,14 @@ class RobustnessSuite(YawGridSuite):
         if not self.factors or not all(_finite(f) and f > 0 for f in self.factors):
             raise ConfigError(f"eval.factors = {list(self.factors)} must be a non-empty list of numbers > 0.")
         if not self.groups:
-            raise ConfigError("eval.groups is empty; give {name: [fish parameters]}, e.g. {inertia: [J_z]}.")
-        for name, params in self.groups.items():
+            raise ConfigError(
+                "eval.groups is empty; give lists of fish parameters, e.g. eval.groups=[[J_z,K_M],[C_th]]"
+            )
+        for i, params in enumerate(self.groups):
             bad = [p for p in params if p not in PARAM_NAMES or p in FIXED_PARAMS]
             if bad or not params:
                 allowed = [n for n in PARAM_NAMES if n not in FIXED_PARAMS]
-                raise ConfigError(f"eval.groups.{name} = {list(params)}: {bad or 'empty'}; choose from {allowed}.")
+                raise ConfigError(f"eval.groups[{i}] = {list(params)}: {bad or 'empty'}; choose from {allowed}.")
 
 
 SUITE_SCHEMAS: dict[str, type[SuiteConfig]] = {

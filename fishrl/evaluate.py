@@ -184,16 +184,16 @@ def robustness(
     factors=(0.5, 1.0, 2.0),
     groups=None,
 ) -> tuple[pd.DataFrame, Rollout]:
-    """The yaw grid on scaled fish: one row per (group, factor, target). Every case is one fish of
-    one batch, its own row of the parameter table (`fish` scaled: each parameter of the group times
-    the factor)."""
+    """The yaw grid on scaled fish: one row per (group, factor, target); `groups` are lists of
+    parameters scaled together, named "J_z+K_M". Every case is one fish of one batch, its own row
+    of the parameter table (`fish` with each parameter of the group times the factor)."""
     from fishrl.configs import FishParams
     from fishrl.physics.params import stack_params
 
     base = fish or FishParams()
-    groups = groups or {"inertia_damping": ["J_z", "K_M"]}
+    groups = {"+".join(params): list(params) for params in (groups or [["J_z", "K_M"]])}
     targets = grid_targets_deg(step_deg)
-    cases = [(name, float(f)) for name, params in groups.items() for f in factors]
+    cases = [(name, float(f)) for name in groups for f in factors]
     fishes = [base.replace(**{p: getattr(base, p) * f for p in groups[name]}) for name, f in cases]
     table = stack_params([f for f in fishes for _ in targets], torch.float64)
     task = _yaw_task(threshold_deg, init_theta_deg=[0.0], targets_deg=[float(t) for t in targets] * len(cases))

@@ -164,7 +164,11 @@ def fig_robustness(results: dict[str, dict], out: Path) -> list[Path]:
         summaries.setdefault(configuration(label), []).append(robustness_summary(r["table"]))
     groups = list(dict.fromkeys(g for tables in summaries.values() for t in tables for g in t.group))
     fig, axes = plt.subplots(2, len(groups), figsize=(4.5 * len(groups), 6.5), squeeze=False, sharex=True)
-    panels = (("mean_abs_error_deg", 0, "o-", ""), ("settled", 1, "o-", " settled"), ("held_5deg_last", 1, "s--", " held"))
+    panels = (
+        ("mean_abs_error_deg", 0, "o-", ""),
+        ("settled", 1, "o-", " settled"),
+        ("held_5deg_last", 1, "s--", " held"),
+    )
     for k, (name, tables) in enumerate(summaries.items()):
         colour = f"C{k}"
         for j, group in enumerate(groups):
@@ -191,6 +195,38 @@ def fig_robustness(results: dict[str, dict], out: Path) -> list[Path]:
     fig.suptitle("Robustness: the yaw grid on fish scaled from Table 1")
     fig.tight_layout()
     return _save(fig, out, "robustness")
+
+
+def fig_validation_curves(run_dirs: list[str | Path], out: Path) -> list[Path]:
+    """Training runs side by side: the validation grid's average abs(theta_e) against the run's
+    own wall time (collection + updates + validation, from metrics.csv), one line per algorithm
+    (card.json; cards from before TD3 and SAC are DDPG's), the mean over its seeds and the min-max
+    band on a common time axis. Which algorithm gets the best grid in the same wall time."""
+    curves: dict[str, list[pd.Series]] = {}
+    for d in map(Path, run_dirs):
+        card = json.loads((d / "card.json").read_text()) if (d / "card.json").exists() else {}
+        m = pd.read_csv(d / "metrics.csv").dropna(subset=["eval/mean_abs_error_deg"])
+        wall = (m["time/collect"] + m["time/update"] + m["time/eval"]) / 60.0
+        curves.setdefault(card.get("algorithm", "ddpg"), []).append(
+            pd.Series(m["eval/mean_abs_error_deg"].to_numpy(), index=wall.to_numpy())
+        )
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for name, runs in curves.items():
+        grid = np.linspace(0, min(r.index.max() for r in runs), 60)
+        values = np.stack([np.interp(grid, r.index, r.cummin().to_numpy()) for r in runs])
+        label = f"{name} (best so far; mean of {len(runs)}, band min-max)" if len(runs) > 1 else name
+        (line,) = ax.plot(grid, values.mean(0), label=label)
+        if len(runs) > 1:
+            ax.fill_between(grid, values.min(0), values.max(0), color=line.get_color(), alpha=0.2)
+    ax.set(
+        xlabel="training wall time (min): collection + updates + validation",
+        ylabel="validation: average |theta_e| (deg)",
+        title="Validation grid during training (the policy_best.pt so far)",
+        yscale="log",
+    )
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    return _save(fig, out, "validation_vs_wall_time")
 
 
 def fig10(results: dict[str, dict], out: Path, suite: str) -> list[Path]:
@@ -350,11 +386,15 @@ def _fmt(v) -> str:
     return "not settled" if v is None or (isinstance(v, float) and np.isnan(v)) else f"{float(v):.1f}"
 
 
-def make_figures(result_dirs: list[str | Path], out: str | Path) -> list[Path]:
+def make_figures(result_dirs: list[str | Path], out: str | Path, run_dirs: list[str | Path] = ()) -> list[Path]:
+    """Figs 7-10, the robustness figure and paper_comparison.md from evaluation results; with
+    `run_dirs` (training runs), also their validation curves against wall time."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    written: list[Path] = fig_validation_curves(run_dirs, out) if run_dirs else []
+    if not result_dirs:
+        return written
     res = load_results(result_dirs)
-    written: list[Path] = []
     if "yaw_manoeuvre" in res:
         written += fig7(res["yaw_manoeuvre"], out)
     if "yaw_grid" in res:
@@ -379,7 +419,7 @@ def make_figures(result_dirs: list[str | Path], out: str | Path) -> list[Path]:
 
 @hydra.main(version_base="1.3", config_path="conf", config_name="figures")
 def main(cfg: DictConfig) -> None:
-    for p in make_figures(list(cfg.results), cfg.out):
+    for p in make_figures(list(cfg.results), cfg.out, list(cfg.get("runs", []))):
         log.info("wrote %s", p)
 
 

@@ -27,8 +27,8 @@ import torch
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
-from fishrl.agents.checkpoint import save_policy
 from fishrl.agents import make_agent
+from fishrl.agents.checkpoint import save_policy
 from fishrl.collect import (
     batch_stats,
     make_collector,
@@ -56,7 +56,7 @@ log = logging.getLogger(__name__)
 
 
 def train(cfg: TrainConfig | DictConfig, run_dir: str | Path) -> dict[str, Any]:
-    """Train the agent of `cfg.agent.algorithm` per `cfg` into `run_dir` (one process per folder); returns the final metrics."""
+    """Train `cfg.agent.algorithm` per `cfg` into `run_dir` (one process per folder) -> the final metrics."""
     cfg = cfg if isinstance(cfg, TrainConfig) else typed(cfg, "train")  # every check, before any work
     with RunLock(Path(run_dir)):
         return _train(cfg, Path(run_dir))

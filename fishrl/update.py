@@ -60,7 +60,12 @@ def _adam_apply(optim: torch.optim.Adam, grads: list[torch.Tensor]) -> None:
 
 
 # TorchRL's loss keys -> our metric names (DDPGLoss calls the critic's loss_value, TD3/SACLoss loss_qvalue)
-LOSS_NAMES = {"loss_actor": "loss/actor", "loss_value": "loss/critic", "loss_qvalue": "loss/critic", "loss_alpha": "loss/alpha"}
+LOSS_NAMES = {
+    "loss_actor": "loss/actor",
+    "loss_value": "loss/critic",
+    "loss_qvalue": "loss/critic",
+    "loss_alpha": "loss/alpha",
+}
 
 
 def _compiled(step, name: str):

@@ -82,6 +82,34 @@ def test_fishrl_eval_baseline_writes_tables(tmp_path, suite):
         assert (table.final_abs_cte_cm < table.initial_abs_cte_cm).all()
 
 
+def test_robustness_cases_are_the_yaw_grid_on_each_scaled_fish(tmp_path):
+    """eval=robustness: each (group, factor) block of the one-batch table equals the plain yaw
+    grid run on that scaled fish alone (so fish, factor and target line up), x1 is the nominal
+    fish's grid, scaling changes the result, and the summary has one row per case."""
+    from fishrl.configs import FishParams
+
+    short = ["eval.duration_s=20", "eval.step_deg=60", "eval.hold_window_s=10"]
+    over = ["policy=baseline", "eval=robustness", *short, "eval.factors=[0.5,1.0,2.0]"]
+    over += ["eval.groups=[[J_z,K_M],[C_th]]"]
+    table = run_eval(eval_cfg(*over), tmp_path)
+    assert (tmp_path / "robustness.png").exists() and len(table) == 2 * 3 * 6
+    summary = pd.read_csv(tmp_path / "robustness_summary.csv")
+    cases = [[g, f] for g in ("J_z+K_M", "C_th") for f in (0.5, 1.0, 2.0)]
+    assert summary[["group", "factor"]].values.tolist() == cases
+    policy, nominal = baseline_policy(), FishParams()
+    metrics = ["settled", "settling_time_s", "sse_mean_deg", "mean_abs_error_deg", "last_abs_max_deg"]
+    for group, factor, fish in [
+        ("J_z+K_M", 2.0, nominal.replace(J_z=2 * nominal.J_z, K_M=2 * nominal.K_M)),
+        ("C_th", 0.5, nominal.replace(C_th=0.5 * nominal.C_th)),
+        ("C_th", 1.0, nominal),
+    ]:
+        alone, _ = yaw_grid(policy, fish=fish, duration_s=20, step_deg=60, hold_window_s=10)
+        block = table[(table.group == group) & (table.factor == factor)].reset_index(drop=True)
+        pd.testing.assert_frame_equal(block[["target_deg", *metrics]], alone[["target_deg", *metrics]], rtol=1e-9)
+    nominal_block = table[table.factor == 1.0].mean_abs_error_deg.to_numpy()
+    assert not np.allclose(table[table.factor == 2.0].mean_abs_error_deg.to_numpy(), nominal_block)
+
+
 def test_eval_refuses_missing_or_mismatched_checkpoints(tmp_path):
     with pytest.raises(CheckpointError, match="does not exist"):
         run_eval(eval_cfg(f"policy={tmp_path / 'missing.pt'}"), tmp_path)

@@ -102,7 +102,7 @@ BAD_EVAL = [
     ("policy=runs/a=b/policy.pt", ["cannot parse the command line", "must be quoted for Hydra"]),
     ("eval.threshold_deg=-1", ["eval.threshold_deg = -1.0 >= 0"]),
     ("eval=robustness eval.factors=[]", ["eval.factors = []", "numbers > 0"]),
-    ("eval=robustness +eval.groups.supply=[V_max]", ["eval.groups.supply = ['V_max']", "choose from"]),
+    ("eval=robustness eval.groups=[[J_z],[V_max]]", ["eval.groups[1] = ['V_max']", "choose from"]),
 ]
 
 

@@ -14,8 +14,7 @@ from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
 from omegaconf import open_dict
 
-from fishrl.agents import CheckpointError, load_policy
-from fishrl.agents import make_agent
+from fishrl.agents import CheckpointError, load_policy, make_agent
 from fishrl.agents.ddpg import make_ddpg_agent
 from fishrl.agents.networks import ActorNet
 from fishrl.collect import make_collector, make_train_env, policy_weight_sync, transition_keys
@@ -331,6 +330,43 @@ def test_td3_and_sac_updates_move_everything_as_their_textbook_steps(algorithm):
         torch.testing.assert_close(losses, ref_losses, rtol=1e-4, atol=1e-6)
         assert _moved_alike(agent, ref) < 1e-5, compile
     assert _moved_alike(agent, fresh_agent()) > 1e-4  # it did move
+
+
+@pytest.mark.parametrize("algorithm", ["td3", "sac"])
+def test_td3_and_sac_train_checkpoint_resume_and_evaluate(tmp_path, caplog, algorithm):
+    """fishrl-train experiment=debug agent=td3|sac (pixels, the paper's CNN actor): trains, writes
+    its optimizers (SAC: alpha's too) and card, resumes from its checkpoint to the end, and the
+    policy it saved is evaluated by fishrl-eval; SAC's saved policy is its TanhNormal's
+    deterministic action."""
+    from torchrl.envs.utils import ExplorationType, set_exploration_type
+
+    from fishrl.eval_cli import run_eval
+    from tests.test_eval import eval_cfg
+
+    run = tmp_path / "run"
+    first = train(train_cfg("experiment=debug", f"agent={algorithm}", "collector.total_frames=64"), run)
+    state = torch.load(run / "checkpoints" / "training_state.pt", weights_only=True)
+    assert set(state["optimizers"]) == ({"critic", "actor", "alpha"} if algorithm == "sac" else {"critic", "actor"})
+    assert json.loads((run / "card.json").read_text())["algorithm"] == algorithm
+    with caplog.at_level("INFO", logger="fishrl.resume"):
+        longer = train_cfg("experiment=debug", f"agent={algorithm}", "collector.total_frames=96", "resume=auto")
+        again = train(longer, run)
+    assert "at 64 frames" in caplog.text and again["frames"] == 96 and again["updates"] == first["updates"] + 32
+    table = run_eval(eval_cfg(f"policy={run}", "eval=yaw_manoeuvre", "eval.duration_s=5"), tmp_path / "eval")
+    assert len(table) == 1 and (tmp_path / "eval" / "yaw_manoeuvre.csv").exists()
+
+    actor, spec, _ = load_policy(run / "checkpoints" / "policy.pt")
+    assert spec.head == ("tanh_normal" if algorithm == "sac" else "deterministic")
+    if algorithm == "sac":
+        cfg = typed(train_cfg("experiment=debug", "agent=sac"), "train")
+        env = make_train_env(cfg)
+        agent = make_agent(env, cfg.agent)
+        td = env.rollout(3, break_when_any_done=False)
+        with set_exploration_type(ExplorationType.DETERMINISTIC):
+            sampled = agent.exploration_policy(td.clone())["action"]
+        torch.testing.assert_close(agent.actor(td.clone())["action"], sampled)
+        with set_exploration_type(ExplorationType.RANDOM):
+            assert not torch.allclose(agent.exploration_policy(td.clone())["action"], sampled)  # it explores
 
 
 @pytest.mark.parametrize("device", ["cpu", "auto"])

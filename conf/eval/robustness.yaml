@@ -10,7 +10,7 @@ step_deg: 10.0
 threshold_deg: 10.0
 hold_window_s: 30.0
 factors: [0.5, 0.71, 1.0, 1.41, 2.0]
-groups:
-  inertia_damping: [J_z, K_M]   # yaw inertia and damping together
-  muscle_tau: [C_th]            # the muscle's thermal time constant tau = C_th / lambda
-  thrust: [K_j1, K_j2]          # thrust coefficients of both joints
+groups:                 # parameters scaled together (an override replaces the list)
+  - [J_z, K_M]          # yaw inertia and damping
+  - [C_th]              # the muscle's thermal time constant tau = C_th / lambda
+  - [K_j1, K_j2]        # thrust coefficients of both joints

@@ -201,5 +201,3 @@ def policy_spec_for(env, cfg: ActorConfig, head: str = "deterministic") -> Polic
     image = obs["pixels"].shape[-1] if "pixels" in obs.keys() else None
     v_max = float(env.action_spec.space.high.min())
     return PolicySpec(obs["observation"].shape[-1], image, v_max, "pixels" if image else "state", cfg, head)
-
-
