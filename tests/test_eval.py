@@ -109,6 +109,13 @@ def test_robustness_cases_are_the_yaw_grid_on_each_scaled_fish(tmp_path):
     nominal_block = table[table.factor == 1.0].mean_abs_error_deg.to_numpy()
     assert not np.allclose(table[table.factor == 2.0].mean_abs_error_deg.to_numpy(), nominal_block)
 
+    make_figures([tmp_path], tmp_path / "figures")  # robustness.md: the values of the table above
+    assert not (tmp_path / "figures" / "paper_comparison.md").exists()  # none of the paper's suites
+    md = (tmp_path / "figures" / "robustness.md").read_text()
+    block = table[(table.group == "C_th") & (table.factor == 2.0)]
+    held = int((block.last_abs_max_deg <= 5).sum())
+    assert f"| C_th | x2 | {block.mean_abs_error_deg.mean():.1f} / {held:.1f} |" in md, md
+
 
 def test_eval_refuses_missing_or_mismatched_checkpoints(tmp_path):
     with pytest.raises(CheckpointError, match="does not exist"):
