@@ -304,7 +304,7 @@ def robustness_table(results: dict[str, dict]) -> str:
     ]
     for group, factor in first[["group", "factor"]].itertuples(index=False):
         cells = [
-            f"{cell(pooled[n], group, factor, 'mean_abs_error_deg')} / {cell(pooled[n], group, factor, 'held_5deg_last')}"
+            " / ".join(cell(pooled[n], group, factor, m) for m in ("mean_abs_error_deg", "held_5deg_last"))
             for n in names
         ]
         lines.append(f"| {group} | x{factor:g} | " + " | ".join(cells) + " |")
