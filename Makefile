@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 DEMO_POLICY ?= docs/runs/yaw_hold_seed0/checkpoints/policy_best.pt
 
-.PHONY: help venv demo test lint format bench figures reproduce reproduce-smoke mutants clean
+.PHONY: help venv demo test test-fast lint format bench figures reproduce reproduce-smoke mutants clean
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-8s %s\n", $$1, $$2}'
@@ -33,6 +33,9 @@ demo: $(STAMP)  ## the main job on small defaults: simulate, train (debug), Figs
 test: $(STAMP)  ## lint and run the whole test suite
 	$(BIN)/ruff check fishrl tests benchmarks tools
 	$(BIN)/python -m pytest -q --durations=15
+
+test-fast: $(STAMP)  ## the fast layer: every test not marked slow (under a minute here)
+	$(BIN)/python -m pytest -q -m "not slow" --durations=5
 
 lint: $(STAMP)  ## ruff lint
 	$(BIN)/ruff check fishrl tests benchmarks tools

@@ -5,7 +5,7 @@
 defaults:
   - evaluate_schema   # the typed tree (fishrl/configs.py: EvalConfig)
   - _self_
-  - eval: yaw_grid        # yaw_grid | yaw_manoeuvre | waypoints | line
+  - eval: yaw_grid        # yaw_grid | yaw_manoeuvre | waypoints | line | robustness
   - fish: paper
   - sim: default
   - controller: stroke    # used when policy=baseline
@@ -32,6 +32,7 @@ hydra:
         yaw_manoeuvre   Fig 7: from -178 deg to 0 deg
         waypoints       Fig 10A: four waypoints on a square, visited cyclically, 600 s
         line            Fig 10B: the x axis from five start poses, 300 s
+        robustness      the yaw grid on fish scaled x0.5..x2 (J_z+K_M, muscle tau, thrust), one batch
 
       Groups, group=option
         fish: paper | twitchy_damped   sim: default   controller: stroke | stroke_fast (the baseline)

@@ -1,4 +1,4 @@
-# fishrl-train: DDPG on the batched fish env. The defaults list is the table of contents.
+# fishrl-train: DDPG (or TD3, SAC) on the batched fish env. The defaults list is the table of contents.
 #   fishrl-train experiment=debug | fast_yaw | fast_yaw_hold | paper_yaw
 defaults:
   - train_schema   # the typed tree (fishrl/configs.py: TrainConfig): wrong keys and types stop here
@@ -8,8 +8,8 @@ defaults:
   - task: yaw            # yaw | waypoints | line                          -> fishrl/tasks/
   - reward: paper        # Eq 22 weights: paper | paper_inputs | no_alpha  -> fishrl/reward.py
   - obs: pixels          # pixels (image + vector) | state                 -> fishrl/envs/core.py
-  - env: default         # fish per batched env, episode length            -> fishrl/envs/core.py
-  - agent: ddpg          # networks and Table 1 hyper-parameters           -> fishrl/agents/ddpg.py
+  - env: default         # fish per batched env, episode length, randomization -> fishrl/envs/
+  - agent: ddpg          # ddpg | td3 | sac: networks, Table 1 settings     -> fishrl/agents/
   - collector: default   # frames per batch, total frames, random warm-up  -> fishrl/train.py
   - buffer: memory       # replay storage: memory | memmap                 -> fishrl/train.py
   - logger: csv          # csv | tensorboard | mlflow | wandb | none       -> fishrl/tracking.py
@@ -34,19 +34,20 @@ hydra:
   help:
     app_name: fishrl-train
     template: |-
-      fishrl-train: DDPG (TorchRL) steering the soft SCP fish of Rajendran & Zhang (2022).
+      fishrl-train: DDPG (TorchRL; TD3 and SAC beside it) steering the soft SCP fish of Rajendran & Zhang (2022).
 
       Presets, experiment=...
         debug             seconds: the pixel pipeline end to end on tiny settings (CI)
         fast_yaw          ~11 min here: the yaw task from the joint angles (obs=state), 16 fish
         fast_yaw_hold     fast_yaw without the paper's early termination
         fast_yaw_pixels   ~25 min here: the paper's observation (image + vector) and CNN actor
-        paper_yaw         Table 1 as printed (pixels, 300 s episodes, 5000 episodes; days on a CPU)
+        yaw_hold          recommended: reach and hold (~15 min here, obs=state)
+        paper_yaw         Table 1 as printed (pixels, 300 s episodes, 5000 episodes; ~1.5 h here)
 
       Groups, group=option
         fish: paper | twitchy_damped     sim: default          task: yaw | waypoints | line
         reward: paper | paper_text | paper_inputs | no_alpha    obs: pixels | state
-        env: default   agent: ddpg   collector: default   buffer: memory | memmap
+        env: default | randomized   agent: ddpg | td3 | sac   collector: default   buffer: memory | memmap
         logger: csv | tensorboard | mlflow | wandb | none    debug: default (tiny settings)
 
       Any key: key=value (fishrl-train experiment=fast_yaw --cfg job prints them all).

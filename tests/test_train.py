@@ -320,6 +320,7 @@ def test_td3_and_sac_updates_move_everything_as_their_textbook_steps(algorithm):
         for i in range(n):
             torch.manual_seed(100 + i)
             losses.append(step(batch)["loss/critic"])
+            agent.loss.state_dict()  # a checkpoint between updates (SACLoss once broke here after compiling)
         return torch.stack(losses), agent
 
     ref_losses, ref = textbook()

@@ -40,6 +40,9 @@ def make_sac_agent(env, cfg: AgentConfig, device: str = "cpu") -> Agent:
         action_spec=env.action_spec,
     )
     loss.make_value_estimator(ValueEstimators.TD0, gamma=cfg.gamma)
+    # SACLoss resolves target_entropy="auto" lazily, deleting an attribute and registering a buffer on
+    # first use; inside a compiled update that mutation is replayed on every call and breaks state_dict()
+    loss.target_entropy  # noqa: B018 - resolve it now, eagerly
     optimizers = {
         "critic": adam(loss.qvalue_network_params.values(True, True), cfg.lr_critic, cfg.weight_decay),
         "actor": adam(loss.actor_network_params.values(True, True), cfg.lr_actor, cfg.weight_decay),
