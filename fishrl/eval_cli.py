@@ -47,6 +47,10 @@ def run_eval(cfg: EvalConfig | DictConfig, out_dir: str | Path) -> pd.DataFrame:
     table = evaluate(
         suite, policy, obs_mode, out_dir, label, fish=cfg.fish, sim=cfg.sim, render=cfg.render, **cfg.eval.kwargs()
     )
+    if suite == "robustness":  # one policy's robustness figure beside its tables
+        from fishrl.figures import fig_robustness
+
+        fig_robustness({label: {"table": table}}, Path(out_dir))
     log.info("%s on %s:\n%s", label, suite, table.to_string(max_rows=40))
     return table
 

@@ -397,10 +397,7 @@ def evaluate(
     if render:
         write_world_videos(suite, roll, names, out_dir / suite, kwargs.get("task"))
     if suite == "robustness":
-        from fishrl.figures import fig_robustness
-
         robustness_summary(table).to_csv(out_dir / "robustness_summary.csv", index=False)
-        fig_robustness({label: {"table": table}}, out_dir)
     meta = {"suite": suite, "policy": label, "obs_mode": obs_mode, "kwargs": kwargs}
     (out_dir / "eval_meta.json").write_text(json.dumps(meta, indent=2, default=str))
     return table
