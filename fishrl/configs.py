@@ -254,7 +254,20 @@ class YawConfig(TaskConfig):
     init_theta_deg: list[float] | None = None
     """Start headings (deg), cycled over the batch; None samples U[init_range_deg]."""
     init_range_deg: list[float] = field(default_factory=lambda: [-180.0, 180.0])
+    retarget_prob: float = 0.0
+    """Moving targets (training for path following): after every action step each fish draws a
+    new theta* ~ U[init_range_deg] with this probability (mean 1/p steps between changes), from the
+    env's seeded generator. 0: the target stays put for the whole episode (the paper)."""
     kind = "yaw"
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if not (_finite(self.retarget_prob) and 0.0 <= self.retarget_prob <= 1.0):
+            raise ConfigError(
+                f"task.retarget_prob = {self.retarget_prob!r} must be a probability in [0, 1] (0: a fixed target)."
+            )
+        if self.retarget_prob and self.targets_deg:
+            raise ConfigError("task.retarget_prob > 0 draws its own targets; leave task.targets_deg unset (null).")
 
 
 @dataclass
@@ -693,6 +706,9 @@ class CheckpointConfig:
             raise ConfigError(f"checkpoint.interval_frames = {self.interval_frames} must be >= 1 env frames.")
 
 
+VALIDATION_SUITES = ("yaw_grid", "paths")
+
+
 @dataclass
 class ValidationConfig:
     """A deterministic yaw grid with the current actor during training: eval/* metrics, and the
@@ -707,12 +723,30 @@ class ValidationConfig:
     """Shift of the grid. 5 puts its targets (-175, ..., 175) between the test grid's (-170, ...,
     180; fishrl-eval eval=yaw_grid), so choosing the best policy never looks at the test targets."""
     duration_s: float = 60.0
+    suite: str = "yaw_grid"
+    """What "best" means: `yaw_grid` (the grid above: reach and hold) or `paths` (a waypoint square
+    and line starts that differ from fishrl-eval's, `validation_score`: waypoints visited in
+    order plus line convergence), for policies trained to follow paths."""
+    waypoints: list[list[float]] = field(
+        default_factory=lambda: [[22.6, 0.0], [0.0, 22.6], [-22.6, 0.0], [0.0, -22.6]]
+    )
+    """`paths`: the validation square (the test's, turned 45 deg), from the origin heading +y."""
+    waypoints_duration_s: float = 600.0
+    line_poses: list[list[float]] = field(
+        default_factory=lambda: [[0.0, 7.0, 45.0], [0.0, -7.0, -45.0], [0.0, 4.0, 180.0], [0.0, -8.0, -90.0]]
+    )
+    """`paths`: start poses [x, y, theta (deg)] on the x-axis line (the test's are other poses)."""
+    line_duration_s: float = 300.0
 
     def __post_init__(self) -> None:
         if self.interval_frames < 0 or not self.step_deg > 0 or not self.duration_s > 0:
             raise ConfigError(
                 "validation.interval_frames must be >= 0 (0: off), validation.step_deg and validation.duration_s > 0."
             )
+        if self.suite not in VALIDATION_SUITES:
+            raise ConfigError(f"validation.suite = {self.suite!r}; choose one of {list(VALIDATION_SUITES)}.")
+        if not (self.waypoints_duration_s > 0 and self.line_duration_s > 0):
+            raise ConfigError("validation.waypoints_duration_s and validation.line_duration_s must be > 0 s.")
 
 
 DEVICES = ("cpu", "cuda", "auto")

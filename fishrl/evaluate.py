@@ -308,10 +308,20 @@ def yaw_grid_summary(table: pd.DataFrame) -> dict[str, float]:
 
 
 def validate_policy(actor, obs_mode: str, cfg: TrainConfig) -> dict[str, float]:
-    """Training's validation: the yaw grid with the actor (no exploration noise) -> `yaw_grid_summary`."""
+    """Training's validation with the actor (no exploration noise): the yaw grid
+    (`yaw_grid_summary`), or with `validation.suite=paths` the validation square and line starts
+    (`paths_summary`)."""
     val = cfg.validation
+    policy = actor_policy(actor)
+    if val.suite == "paths":
+        route, _ = waypoints(
+            policy, obs_mode, cfg.fish, cfg.sim, val.waypoints_duration_s,
+            task={"waypoints": val.waypoints, "init_pose": [0.0, 0.0, 90.0]},
+        )
+        lines, _ = line(policy, obs_mode, cfg.fish, cfg.sim, val.line_duration_s, task={"init_poses": val.line_poses})
+        return paths_summary(route, lines, len(val.waypoints))
     table, _ = yaw_grid(
-        actor_policy(actor),
+        policy,
         obs_mode=obs_mode,
         fish=cfg.fish,
         sim=cfg.sim,
@@ -323,13 +333,33 @@ def validate_policy(actor, obs_mode: str, cfg: TrainConfig) -> dict[str, float]:
     return yaw_grid_summary(table)
 
 
-def validation_score(summary: dict[str, float]) -> float:
-    """Higher is better: minus abs(theta_e) averaged over the grid's targets and time.
+def paths_summary(route: pd.DataFrame, lines: pd.DataFrame, n_points: int) -> dict[str, float]:
+    """The waypoint and line tables in a few numbers: visits in order (laps count on), when the
+    last came, and the line's final |CTE| at its worst start and on average."""
+    final = lines["final_abs_cte_cm"]
+    return {
+        "waypoints_visited": float(len(route)),
+        "waypoints_total": float(n_points),
+        "waypoints_last_s": float(route["time_s"].iloc[-1]) if len(route) else float("nan"),
+        "line_worst_final_cte_cm": float(final.max()),
+        "line_mean_final_cte_cm": float(final.mean()),
+    }
 
-    One number for reaching and holding. Counting targets settled would not do: a fish that just
-    keeps turning crosses every target's band within 60 s, and its mean steady-state error
-    averages out near 0; its average abs(theta_e) (~90 deg) gives it away.
+
+def validation_score(summary: dict[str, float]) -> float:
+    """Higher is better.
+
+    Yaw grid: minus abs(theta_e) averaged over the grid's targets and time, one number for reaching
+    and holding. Counting targets settled would not do: a fish that just keeps turning crosses
+    every target's band within 60 s, and its mean steady-state error averages out near 0; its
+    average abs(theta_e) (~90 deg) gives it away.
+
+    Paths: the waypoints visited in order, up to one lap (so one more waypoint beats any line
+    result, and a full lap is the target), plus 1 - worst final |CTE| / 10 cm (0 at 10 cm or worse).
     """
+    if "waypoints_visited" in summary:
+        line_part = 1.0 - min(summary["line_worst_final_cte_cm"], 10.0) / 10.0
+        return min(summary["waypoints_visited"], summary["waypoints_total"]) + line_part
     return -summary["mean_abs_error_deg"]
 
 

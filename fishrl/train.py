@@ -200,10 +200,12 @@ def log_row(pending: dict[str, list[float]], counters: dict, timers: dict, fps: 
 
 @hydra_job
 def train_job(cfg: DictConfig, job_dir: Path) -> float:
-    """One Hydra job; returns what a sweeper minimizes: the best validation's average abs(theta_e)
-    (deg), or NaN when the run validated nothing (`validation.interval_frames=0`)."""
+    """One Hydra job; returns what a sweeper minimizes: minus the best validation's score (the yaw
+    grid's: its average abs(theta_e) in deg), or NaN when the run validated nothing
+    (`validation.interval_frames=0`)."""
     final = train(cfg, job_dir)
     log.info("final metrics: %s", json.dumps(final, default=float))
     if final.get("stopped_early"):
         raise JobStopped(f"a signal at {final['frames']} frames, checkpointed")
-    return float(final.get("validation_best", {}).get("mean_abs_error_deg", float("nan")))
+    best = final.get("validation_best")
+    return -validation_score(best) if best else float("nan")

@@ -2,6 +2,8 @@
 
 Training (SPEC): theta* = 0 and theta(0) ~ U[-pi, pi], everything else at rest; the episode ends as
 soon as |theta_e| <= 10 deg or v_total >= v*. Evaluation sets per-fish targets and start headings.
+With `retarget_prob` > 0 the target moves: a fish draws a fresh theta* at random action steps, so
+one episode holds several turns from a swimming start, as path following asks of the policy.
 """
 
 from __future__ import annotations
@@ -26,10 +28,14 @@ class YawTask(Task):
             self.theta_star = table[torch.arange(batch_size) % len(table)]
         else:
             self.theta_star = torch.full((batch_size,), math.radians(cfg.target_deg), dtype=torch.float64)
+        self.generator: torch.Generator | None = None  # the env's, kept from reset for moving targets
 
     def reset(self, mask: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
+        self.generator = generator
         idx = mask.nonzero().flatten()
         n = idx.numel()
+        if self.cfg.retarget_prob:  # a new episode starts from the task's own target again
+            self.theta_star[mask] = math.radians(self.cfg.target_deg)
         if self.cfg.init_theta_deg:
             table = torch.tensor(self.cfg.init_theta_deg, dtype=torch.float64)
             theta = torch.deg2rad(table[idx % len(table)])
@@ -39,4 +45,12 @@ class YawTask(Task):
         return torch.stack([torch.zeros(n, dtype=torch.float64), torch.zeros(n, dtype=torch.float64), theta], -1)
 
     def target_heading(self, pose: torch.Tensor, mask: torch.Tensor | None = None) -> torch.Tensor:
+        """theta*; after an action step (`mask` None) each fish redraws it with `retarget_prob`."""
+        p = self.cfg.retarget_prob
+        if p and mask is None and self.generator is not None:
+            b = self.batch_size
+            move = torch.rand(b, generator=self.generator, dtype=torch.float64) < p
+            lo, hi = (math.radians(v) for v in self.cfg.init_range_deg)
+            fresh = lo + (hi - lo) * torch.rand(b, generator=self.generator, dtype=torch.float64)
+            self.theta_star = torch.where(move, fresh, self.theta_star)
         return self.theta_star
