@@ -43,10 +43,11 @@ hydra:
         fast_yaw_pixels   ~25 min here: the paper's observation (image + vector) and CNN actor
         yaw_hold          recommended: reach and hold (~15 min here, obs=state)
         paper_yaw         Table 1 as printed (pixels, 300 s episodes, 5000 episodes; ~1.5 h here)
+        path_follow       a yaw policy for waypoints and lines: moving targets, pays for speed (~15 min)
 
       Groups, group=option
         fish: paper | twitchy_damped     sim: default          task: yaw | waypoints | line
-        reward: paper | paper_text | paper_inputs | no_alpha    obs: pixels | state
+        reward: paper | paper_text | paper_inputs | no_alpha | hold | swim    obs: pixels | state
         env: default | randomized   agent: ddpg | td3 | sac   collector: default   buffer: memory | memmap
         logger: csv | tensorboard | mlflow | wandb | none    debug: default (tiny settings)
 

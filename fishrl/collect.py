@@ -37,6 +37,9 @@ def make_replay_buffer(cfg: BufferConfig, run_dir: Path, device: str = "cpu") ->
 def make_collector(cfg: CollectorConfig, env, policy, frames_done: int, device: str = "cpu") -> Collector:
     """TorchRL's collector: the env on the CPU, the policy (and the batches it stores) on `device`."""
     cfg.check_fits(env.batch_size.numel())
+    fpb = cfg.frames_per_batch
+    # random frames come in whole batches: round up as the collector would, without its warning
+    random_frames = -(-max(0, cfg.init_random_frames - frames_done) // fpb) * fpb
     return Collector(
         env,
         policy,
@@ -45,7 +48,7 @@ def make_collector(cfg: CollectorConfig, env, policy, frames_done: int, device: 
         storing_device=device,
         frames_per_batch=cfg.frames_per_batch,
         total_frames=max(cfg.frames_per_batch, cfg.total_frames - frames_done),
-        init_random_frames=max(0, cfg.init_random_frames - frames_done),
+        init_random_frames=random_frames,
     )
 
 

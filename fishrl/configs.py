@@ -284,6 +284,8 @@ class WaypointsConfig(TaskConfig):
     cyclic: bool = True
     init_pose: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
     """x (cm), y (cm), theta (deg)."""
+    init_poses: list[list[float]] | None = None
+    """Several start poses [x, y, theta (deg)], cycled over the batch (validation); None: init_pose."""
     terminate_on_target: bool = False
     terminate_on_speed: bool = False
     kind = "waypoints"
@@ -294,6 +296,9 @@ class WaypointsConfig(TaskConfig):
             raise ConfigError(f"task.waypoints = {self.waypoints} must be a non-empty list of [x, y] in cm.")
         if not self.radius > 0:
             raise ConfigError(f"task.radius = {self.radius} must be > 0 cm.")
+        for pose in [self.init_pose, *(self.init_poses or [])]:
+            if len(pose) != 3:
+                raise ConfigError(f"task start pose {list(pose)} must be [x (cm), y (cm), theta (deg)].")
 
 
 @dataclass
@@ -730,7 +735,12 @@ class ValidationConfig:
     waypoints: list[list[float]] = field(
         default_factory=lambda: [[22.6, 0.0], [0.0, 22.6], [-22.6, 0.0], [0.0, -22.6]]
     )
-    """`paths`: the validation square (the test's, turned 45 deg), from the origin heading +y."""
+    """`paths`: the validation square (the test's, turned 45 deg)."""
+    waypoint_starts: list[list[float]] = field(
+        default_factory=lambda: [[0.0, 0.0, 90.0], [0.0, 0.0, -135.0], [5.0, -5.0, 0.0], [-5.0, 5.0, 180.0]]
+    )
+    """`paths`: start poses [x, y, theta (deg)] for the square, one fish each (a visit within 1 cm
+    is hit or miss; several starts make the score less so). The test starts at the origin, heading 0."""
     waypoints_duration_s: float = 600.0
     line_poses: list[list[float]] = field(
         default_factory=lambda: [[0.0, 7.0, 45.0], [0.0, -7.0, -45.0], [0.0, 4.0, 180.0], [0.0, -8.0, -90.0]]

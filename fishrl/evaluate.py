@@ -314,12 +314,11 @@ def validate_policy(actor, obs_mode: str, cfg: TrainConfig) -> dict[str, float]:
     val = cfg.validation
     policy = actor_policy(actor)
     if val.suite == "paths":
-        route, _ = waypoints(
-            policy, obs_mode, cfg.fish, cfg.sim, val.waypoints_duration_s,
-            task={"waypoints": val.waypoints, "init_pose": [0.0, 0.0, 90.0]},
-        )
+        task = {"name": "waypoints", "waypoints": val.waypoints, "init_poses": val.waypoint_starts}
+        n = len(val.waypoint_starts)
+        route = _suite_rollout(policy, obs_mode, cfg.fish, cfg.sim, task, n, val.waypoints_duration_s)
         lines, _ = line(policy, obs_mode, cfg.fish, cfg.sim, val.line_duration_s, task={"init_poses": val.line_poses})
-        return paths_summary(route, lines, len(val.waypoints))
+        return paths_summary(route.frames["waypoints_reached"][-1], lines, len(val.waypoints))
     table, _ = yaw_grid(
         policy,
         obs_mode=obs_mode,
@@ -333,14 +332,16 @@ def validate_policy(actor, obs_mode: str, cfg: TrainConfig) -> dict[str, float]:
     return yaw_grid_summary(table)
 
 
-def paths_summary(route: pd.DataFrame, lines: pd.DataFrame, n_points: int) -> dict[str, float]:
-    """The waypoint and line tables in a few numbers: visits in order (laps count on), when the
-    last came, and the line's final |CTE| at its worst start and on average."""
+def paths_summary(visits, lines: pd.DataFrame, n_points: int) -> dict[str, float]:
+    """Waypoints visited in order by each start's fish (`visits`, laps counted on) and the line
+    table in a few numbers: visits up to one lap averaged over the starts, the fewest, and the
+    line's final |CTE| at its worst start and on average."""
+    visits = np.asarray(visits, dtype=float)
     final = lines["final_abs_cte_cm"]
     return {
-        "waypoints_visited": float(len(route)),
+        "waypoints_visited": float(np.minimum(visits, n_points).mean()),
+        "waypoints_fewest": float(visits.min()),
         "waypoints_total": float(n_points),
-        "waypoints_last_s": float(route["time_s"].iloc[-1]) if len(route) else float("nan"),
         "line_worst_final_cte_cm": float(final.max()),
         "line_mean_final_cte_cm": float(final.mean()),
     }
@@ -354,12 +355,13 @@ def validation_score(summary: dict[str, float]) -> float:
     every target's band within 60 s, and its mean steady-state error averages out near 0; its
     average abs(theta_e) (~90 deg) gives it away.
 
-    Paths: the waypoints visited in order, up to one lap (so one more waypoint beats any line
-    result, and a full lap is the target), plus 1 - worst final |CTE| / 10 cm (0 at 10 cm or worse).
+    Paths: the waypoints visited in order up to one lap, averaged over the starts (so one more
+    waypoint from every start beats any line result, and 4 is the target), plus 1 - worst final
+    |CTE| / 10 cm (0 at 10 cm or worse).
     """
     if "waypoints_visited" in summary:
         line_part = 1.0 - min(summary["line_worst_final_cte_cm"], 10.0) / 10.0
-        return min(summary["waypoints_visited"], summary["waypoints_total"]) + line_part
+        return summary["waypoints_visited"] + line_part
     return -summary["mean_abs_error_deg"]
 
 

@@ -5,6 +5,7 @@ optionally as one compiled graph (`make_update`), and the guard that refuses non
 from __future__ import annotations
 
 import types
+import warnings
 
 import numpy as np
 import torch
@@ -66,6 +67,12 @@ LOSS_NAMES = {
     "loss_qvalue": "loss/critic",
     "loss_alpha": "loss/alpha",
 }
+
+
+# tensordict 0.14 warns while dynamo traces our update (a deprecated dynamo flag it still reads,
+# and lock_() in a graph, which our losses do not rely on): noise on every compiled run, not ours.
+warnings.filterwarnings("ignore", message=r"torch\._dynamo\.config\.inline_inbuilt_nn_modules is deprecated")
+warnings.filterwarnings("ignore", message=r"Using lock_\(\) inside a compiled graph")
 
 
 def _compiled(step, name: str):

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+import torch
 from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
 
@@ -338,3 +339,52 @@ def test_reproduce_smoke_goes_from_training_to_figures_with_seeds_pooled(tmp_pat
     for stem in ("fig7_yaw_manoeuvre", "fig8_settling_time", "fig9_steady_state_error"):
         assert (tmp_path / "r" / "figures" / f"{stem}.png").exists()
     assert len(list((tmp_path / "r" / "figures" / "tables").glob("debug_*_seed*_yaw_grid.csv"))) == 4
+
+
+def test_path_validation_ranks_waypoints_first_then_the_line():
+    """validation.suite=paths: one more waypoint from every start beats any line result; then the
+    worst final CTE; laps beyond one do not count."""
+    import pandas as pd
+
+    from fishrl.evaluate import paths_summary, validation_score
+
+    def score(visits: list[int], worst_cte: float) -> float:
+        lines = pd.DataFrame({"final_abs_cte_cm": [worst_cte / 2, worst_cte]})
+        summary = paths_summary(visits, lines, 4)
+        assert summary["waypoints_fewest"] == min(visits) and summary["line_worst_final_cte_cm"] == worst_cte
+        return validation_score(summary)
+
+    assert score([2, 2], 9.9) > score([1, 1], 0.0)
+    assert score([4, 4], 1.0) > score([4, 4], 3.0) > score([3, 3], 0.0)
+    assert score([6, 4], 1.0) == score([4, 4], 1.0)
+    assert score([4, 2], 0.0) == pytest.approx(score([3, 3], 0.0))
+    assert score([0], 50.0) == score([0], 10.0) == 0.0
+
+
+def test_path_validation_runs_every_start_and_the_line():
+    """validate_policy with suite=paths: one fish per start on the validation square, the line's
+    starts, and the summary from those rollouts (a still fish visits nothing and stays off the line)."""
+    from fishrl.configs import TrainConfig, ValidationConfig, YawConfig
+    from fishrl.evaluate import validate_policy
+
+    starts = [[22.0, 0.0, 0.0], [0.0, 0.0, 0.0], [-5.0, 5.0, 180.0]]
+    cfg = TrainConfig(
+        task=YawConfig(),
+        validation=ValidationConfig(
+            suite="paths", waypoint_starts=starts, waypoints_duration_s=2.0,
+            line_poses=[[0.0, 3.0, 0.0], [0.0, -6.0, 0.0]], line_duration_s=2.0,
+        )
+    )
+    from tensordict.nn import TensorDictModule
+
+    from fishrl.envs.factory import make_core
+
+    n_obs = make_core(obs={"mode": "state"}).observe()["observation"].shape[-1]
+    linear = torch.nn.Linear(n_obs, 2)
+    torch.nn.init.zeros_(linear.weight), torch.nn.init.zeros_(linear.bias)
+    still = TensorDictModule(linear, in_keys=["observation"], out_keys=["action"])
+    summary = validate_policy(still, "state", cfg)
+    # the first start lies within 1 cm of the first waypoint (22.6, 0): one visit, the others none
+    assert summary["waypoints_visited"] == pytest.approx(1 / 3) and summary["waypoints_fewest"] == 0
+    assert summary["line_worst_final_cte_cm"] == pytest.approx(6.0, abs=0.05)
+    assert summary["line_mean_final_cte_cm"] == pytest.approx(4.5, abs=0.05)

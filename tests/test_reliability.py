@@ -87,6 +87,9 @@ BAD_TRAIN = [
     ("agent.exploration.process=pink", ["agent.exploration.process = 'pink' is unknown", "gaussian"]),
     ("+env.randomize.l1=[0.5,2.0]", ["env.randomize.l1 is not a parameter that can be randomized", "J_z"]),
     ("+env.randomize.J_z=[2.0,0.5]", ["env.randomize.J_z = [2.0, 0.5]", "0 < low <= high"]),
+    # path following (issue 12 item 3)
+    ("task.retarget_prob=1.5", ["task.retarget_prob = 1.5", "probability in [0, 1]"]),
+    ("validation.suite=maze", ["validation.suite = 'maze'", "paths"]),
 ]
 
 BAD_EVAL = [

@@ -210,3 +210,36 @@ def test_per_fish_yaw_targets_cycle_over_the_batch():
     torch.testing.assert_close(
         task.theta_star, torch.deg2rad(torch.tensor([10.0, 20.0, 30.0, 10.0], dtype=torch.float64))
     )
+
+
+def test_moving_yaw_targets_are_redrawn_in_range_and_seeded():
+    """retarget_prob: theta* moves at random steps, stays in init_range_deg, repeats with the seed,
+    and comes back to target_deg at a reset; the reset call itself never moves it."""
+    cfg = YawConfig(retarget_prob=0.25, init_range_deg=[-90.0, 90.0], target_deg=0.0)
+
+    def targets(seed: int) -> torch.Tensor:
+        task = YawTask(64, cfg)
+        everyone = torch.ones(64, dtype=torch.bool)
+        task.reset(everyone, torch.Generator().manual_seed(seed))
+        assert task.target_heading(torch.zeros(64, 3), everyone).abs().max() == 0
+        return torch.stack([task.target_heading(torch.zeros(64, 3)).clone() for _ in range(40)])
+
+    run = targets(0)
+    changes = (run.diff(dim=0) != 0).double().mean()
+    assert 0.15 < changes < 0.35  # ~retarget_prob of the fish each step
+    assert run.abs().max() <= math.pi / 2 and (run != 0).any(dim=0).all()
+    torch.testing.assert_close(run, targets(0))
+    assert not torch.equal(run, targets(1))
+    fixed = YawTask(4, YawConfig())
+    fixed.reset(torch.ones(4, dtype=torch.bool), torch.Generator().manual_seed(0))
+    assert all(fixed.target_heading(torch.zeros(4, 3)).abs().max() == 0 for _ in range(20))
+
+
+def test_moving_targets_reach_the_env_and_reset_per_fish():
+    core = make_core(task={"name": "yaw", "retarget_prob": 1.0}, env={"num_envs": 3, "t_total": 5.0})
+    core.reset()
+    first = core.step(torch.zeros(3, 2))["info"]["theta_target"].clone()
+    second = core.step(torch.zeros(3, 2))["info"]["theta_target"]
+    assert (first != 0).all() and (first != second).all()
+    out = core.reset(torch.tensor([True, False, False]))["info"]["theta_target"]
+    assert out[0] == 0 and out[1] == second[1]

@@ -26,9 +26,10 @@ class WaypointsTask(Task):
     def reset(self, mask: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
         self.current[mask] = 0
         self.reached[mask] = 0
-        x, y, theta_deg = self.cfg.init_pose
-        pose = torch.tensor([x, y, torch.pi * theta_deg / 180.0], dtype=torch.float64)
-        return pose.expand(int(mask.sum()), 3).clone()
+        table = torch.tensor(self.cfg.init_poses or [self.cfg.init_pose], dtype=torch.float64)
+        pose = table[mask.nonzero().flatten() % len(table)]
+        pose[:, 2] = torch.deg2rad(pose[:, 2])
+        return pose
 
     def target_heading(self, pose: torch.Tensor, mask: torch.Tensor | None = None) -> torch.Tensor:
         """Switch every fish (in `mask`) within `radius` of its waypoint to the next one, then aim at it."""
