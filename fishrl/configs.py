@@ -732,9 +732,7 @@ class ValidationConfig:
     """What "best" means: `yaw_grid` (the grid above: reach and hold) or `paths` (a waypoint square
     and line starts that differ from fishrl-eval's, `validation_score`: waypoints visited in
     order plus line convergence), for policies trained to follow paths."""
-    waypoints: list[list[float]] = field(
-        default_factory=lambda: [[22.6, 0.0], [0.0, 22.6], [-22.6, 0.0], [0.0, -22.6]]
-    )
+    waypoints: list[list[float]] = field(default_factory=lambda: [[22.6, 0.0], [0.0, 22.6], [-22.6, 0.0], [0.0, -22.6]])
     """`paths`: the validation square (the test's, turned 45 deg)."""
     waypoint_starts: list[list[float]] = field(
         default_factory=lambda: [[0.0, 0.0, 90.0], [0.0, 0.0, -135.0], [5.0, -5.0, 0.0], [-5.0, 5.0, 180.0]]

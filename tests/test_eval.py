@@ -371,9 +371,12 @@ def test_path_validation_runs_every_start_and_the_line():
     cfg = TrainConfig(
         task=YawConfig(),
         validation=ValidationConfig(
-            suite="paths", waypoint_starts=starts, waypoints_duration_s=2.0,
-            line_poses=[[0.0, 3.0, 0.0], [0.0, -6.0, 0.0]], line_duration_s=2.0,
-        )
+            suite="paths",
+            waypoint_starts=starts,
+            waypoints_duration_s=2.0,
+            line_poses=[[0.0, 3.0, 0.0], [0.0, -6.0, 0.0]],
+            line_duration_s=2.0,
+        ),
     )
     from tensordict.nn import TensorDictModule
 
