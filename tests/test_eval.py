@@ -391,3 +391,17 @@ def test_path_validation_runs_every_start_and_the_line():
     assert summary["waypoints_visited"] == pytest.approx(1 / 3) and summary["waypoints_fewest"] == 0
     assert summary["line_worst_final_cte_cm"] == pytest.approx(6.0, abs=0.05)
     assert summary["line_mean_final_cte_cm"] == pytest.approx(4.5, abs=0.05)
+
+
+def test_path_only_results_give_a_fig_10_table_without_the_yaw_rows(tmp_path):
+    """paper_comparison.md from waypoint and line results alone (sweeps/path_figures.sh): only the
+    Fig 10 rows, and the time of the fourth visit is the result's own."""
+    near = "eval.task.waypoints=[[0.5,0.0],[0.6,0.0],[0.7,0.0],[0.8,0.0]]"  # all within 1 cm of the start
+    run_eval(eval_cfg("policy=baseline", "eval=waypoints", "eval.duration_s=5", near), tmp_path / "wp")
+    run_eval(eval_cfg("policy=baseline", "eval=line", "eval.duration_s=5"), tmp_path / "line")
+    make_figures([tmp_path / "wp", tmp_path / "line"], tmp_path / "figs")
+    md = (tmp_path / "figs" / "paper_comparison.md").read_text()
+    visits = pd.read_csv(tmp_path / "wp" / "waypoints.csv")
+    assert len(visits) >= 4
+    assert f"| Fig 10A: time to the fourth waypoint (s) | — (600 s shown) | {visits.time_s.iloc[3]:.1f} |" in md
+    assert "Fig 8" not in md and "Fig 7" not in md and "Counts are out of" not in md
