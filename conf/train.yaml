@@ -24,7 +24,7 @@ progress_bar: true
 resume: null           # auto (latest good checkpoint in run_dir) | a run directory | a training_state.pt
 checkpoint:
   interval_frames: 10000   # policy.pt + training_state.pt every this many env frames (and at the end)
-validation:               # a deterministic yaw grid with the current actor -> eval/* metrics + policy_best.pt
+validation:               # a deterministic yaw grid (suite=paths: square + line) with the current actor -> eval/* + policy_best.pt
   interval_frames: 0       # every this many env frames; 0: off
   step_deg: 10.0
   offset_deg: 5.0          # -175..175: between fishrl-eval's test targets (-170..180), so selection never sees them

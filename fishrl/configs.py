@@ -716,10 +716,11 @@ VALIDATION_SUITES = ("yaw_grid", "paths")
 
 @dataclass
 class ValidationConfig:
-    """A deterministic yaw grid with the current actor during training: eval/* metrics, and the
-    best policy so far (lowest average abs(theta_e), `validation_score`) kept as
-    checkpoints/policy_best.pt (DDPG's policy can get worse late in a run; policy.pt stays the
-    last one)."""
+    """A deterministic suite with the current actor during training (a yaw grid, or with
+    `suite=paths` a waypoint square and line starts): eval/* metrics, and the best policy so far
+    (`validation_score`: the lowest average abs(theta_e), or the most waypoints then the tightest
+    line) kept as checkpoints/policy_best.pt (DDPG's policy can get worse late in a run; policy.pt
+    stays the last one)."""
 
     interval_frames: int = 0
     """Every this many env frames once updates have begun; 0: never."""
