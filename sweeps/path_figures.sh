@@ -9,7 +9,9 @@ out=$1; shift
 root=outputs/path_eval
 rm -rf "$root"
 for run in "$@"; do
-  label=$(basename "$run")
+  label=$(basename "$run")   # a sweep's job folder: <experiment>_seed<N> from its card, so seeds pool
+  [[ $label == *_seed[0-9]* ]] || label=$(python -c "import json, sys; c = json.load(open(sys.argv[1]))
+print(f\"{c['experiment']}_seed{c['seed']}\")" "$run/card.json")
   fishrl-eval -m "policy=\"$run/checkpoints/policy_best.pt\"" label="$label" eval=waypoints,line \
     hydra.sweep.dir="$root/$label" hydra/job_logging=disabled
 done
