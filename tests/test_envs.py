@@ -230,6 +230,7 @@ def test_waypoints_env_reports_progress():
     assert out["info"]["waypoint"].item() == 1  # the start is within 1 cm of the first waypoint
 
 
+@pytest.mark.slow
 def test_third_party_library_trains_unmodified():
     """Stable-Baselines3 TD3 learns for a few hundred steps on the gymnasium envs as registered."""
     sb3 = pytest.importorskip("stable_baselines3")

@@ -83,6 +83,7 @@ def test_fishrl_eval_baseline_writes_tables(tmp_path, suite):
         assert (table.final_abs_cte_cm < table.initial_abs_cte_cm).all()
 
 
+@pytest.mark.slow
 def test_robustness_cases_are_the_yaw_grid_on_each_scaled_fish(tmp_path):
     """eval=robustness: each (group, factor) block of the one-batch table equals the plain yaw
     grid run on that scaled fish alone (so fish, factor and target line up), x1 is the nominal
@@ -140,6 +141,7 @@ def _fake_results(root: Path) -> list[Path]:
     return dirs
 
 
+@pytest.mark.slow
 def test_figures_from_a_small_results_folder(tmp_path):
     written = make_figures(_fake_results(tmp_path / "res"), tmp_path / "figs")
     names = {p.name for p in written}
@@ -190,6 +192,7 @@ def _run(cmd: list[str], cwd: Path, timeout: int = 600) -> subprocess.CompletedP
     return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("launcher", ["joblib", "submitit_local"])
 def test_sweep_over_two_seeds_runs_and_is_reported(tmp_path, launcher):
     sweep = tmp_path / "sweep"
@@ -213,6 +216,7 @@ def test_sweep_over_two_seeds_runs_and_is_reported(tmp_path, launcher):
     assert (sweep / "report.csv").exists() and (sweep / "report.png").exists()
 
 
+@pytest.mark.slow
 def test_a_failing_job_does_not_stop_the_sweep_and_reruns_skip_finished_jobs(tmp_path):
     sweep = tmp_path / "sweep"
     cmd = [
@@ -291,6 +295,7 @@ def test_seeds_of_one_configuration_are_pooled_with_a_confidence_interval(tmp_pa
     assert f"4.0 ± {12.706 * math.sqrt(2.0) / math.sqrt(2):.1f} (n = 2)" in at_180
 
 
+@pytest.mark.slow
 def test_a_rerun_sweep_job_resumes_from_its_checkpoint_and_returns_the_sweep_objective(tmp_path):
     """In a multirun resume=auto is the default: a job that did not complete (killed, requeued)
     goes on from its checkpoint when the sweep runs again; status.json holds the objective the job
@@ -318,6 +323,7 @@ def test_a_rerun_sweep_job_resumes_from_its_checkpoint_and_returns_the_sweep_obj
     assert "resumed from" in (job / "train.log").read_text()
 
 
+@pytest.mark.slow
 def test_reproduce_smoke_goes_from_training_to_figures_with_seeds_pooled(tmp_path):
     """make reproduce-smoke's pipeline: 2 configurations x 2 seeds trained, every policy evaluated,
     Figs 7-9 and paper_comparison.md with one column per configuration (n = 2) beside the baseline."""

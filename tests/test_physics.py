@@ -39,6 +39,7 @@ def deg(x):
 
 
 # --------------------------------------------------------------------------- SPEC facts
+@pytest.mark.slow
 def test_step_response_25V_matches_spec():
     sim = make()
     actions = StepInput(u1=0.0, u2=25.0).actions(20, 0.5).unsqueeze(1)
@@ -122,6 +123,7 @@ def test_rest_stays_at_rest(backend):
     assert torch.equal(end, state)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_mirror_symmetry(backend):
     actions = random_actions(8, seed=4)
@@ -150,6 +152,7 @@ def test_inputs_clip_at_v_max(backend):
     assert torch.equal(c, d)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_batch_equals_fish_one_by_one(backend):
     fish = [FishParams(), FishParams(J_z=0.01), FishParams(K_M=0.01, l3=4.0), FishParams(c_m=0.02)]
@@ -182,6 +185,7 @@ def test_fused_kernel_agrees_with_eager_reference(readings):
         assert fused[:, :, IDX["dL1"]].abs().max() == 0 and fused[:, :, IDX["x"]].abs().max() == 0
 
 
+@pytest.mark.slow
 def test_fused_kernel_agrees_with_eager_in_float32_on_its_parallel_path():
     """float32, 300 fish (the kernel's parallel path from 256 on, 2 threads), 20 s of random inputs:
     the heading agrees with the eager reference within 0.01 deg (0.003 deg measured), every state
@@ -203,6 +207,7 @@ def test_fused_kernel_agrees_with_eager_euler():
     torch.testing.assert_close(euler_f, euler_e, rtol=1e-9, atol=1e-10)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_float32_close_to_float64(backend):
     actions = random_actions(10, seed=7)

@@ -195,6 +195,7 @@ def _frames_in_checkpoint(run_dir: Path) -> int:
         return 0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("checkpoint_every", [64, 40])  # 40: checkpoints between two logged rows
 def test_sigkill_mid_run_then_resume_auto_loses_and_repeats_nothing(tmp_path, checkpoint_every):
     run_dir = tmp_path / "run"
@@ -225,6 +226,7 @@ def test_sigkill_mid_run_then_resume_auto_loses_and_repeats_nothing(tmp_path, ch
     assert metrics["train/updates"].iloc[-1] == 472  # as a straight run: one per frame after the first 8
 
 
+@pytest.mark.slow
 def test_sigterm_checkpoints_and_exits_cleanly(tmp_path):
     run_dir = tmp_path / "run"
     proc = subprocess.Popen(
@@ -246,6 +248,7 @@ def test_sigterm_checkpoints_and_exits_cleanly(tmp_path):
     assert json.loads((run_dir / "status.json").read_text())["status"] == "stopped"  # a rerun resumes it
 
 
+@pytest.mark.slow
 def test_corrupt_checkpoints_are_reported_and_skipped(tmp_path, caplog):
     cfg = compose_cfg("train", "experiment=debug", "collector.total_frames=64", "checkpoint.interval_frames=32")
     train(cfg, tmp_path)
@@ -283,6 +286,7 @@ def test_checkpoints_cannot_execute_code(tmp_path):
     assert not marker.exists()
 
 
+@pytest.mark.slow
 def test_a_policy_for_another_observation_is_refused(tmp_path):
     train(compose_cfg("train", "experiment=debug", "collector.total_frames=32"), tmp_path)
     policy = tmp_path / "checkpoints" / "policy.pt"
@@ -290,6 +294,7 @@ def test_a_policy_for_another_observation_is_refused(tmp_path):
         run_eval(compose_cfg("evaluate", f"policy={policy}", "obs_mode=state"), tmp_path / "eval")
 
 
+@pytest.mark.slow
 def test_same_seed_gives_identical_eval_tables_and_training_metrics(tmp_path):
     a = train(compose_cfg("train", "experiment=debug", "collector.total_frames=48"), tmp_path / "a")
     b = train(compose_cfg("train", "experiment=debug", "collector.total_frames=48"), tmp_path / "b")
@@ -324,6 +329,7 @@ def test_physics_fault_in_training_is_contained(tmp_path):
     assert final["frames"] == 48
 
 
+@pytest.mark.slow
 def test_resume_reads_tensors_only_and_a_buffer_only_from_its_own_timeline(tmp_path):
     """Everything resume reads is loaded without unpickling code (a crafted pickle in any of them
     runs nothing), and the replay buffer comes back exactly, but only with the training state it
@@ -366,6 +372,7 @@ def test_resume_reads_tensors_only_and_a_buffer_only_from_its_own_timeline(tmp_p
     assert final["frames"] == 48 and not marker.exists()
 
 
+@pytest.mark.slow
 def test_logging_more_often_than_learning_starts_does_not_crash_the_learning_curve(tmp_path):
     """logger.interval_frames=8 with 32 random warm-up frames: the first rows have no losses yet."""
     final = train(
@@ -383,6 +390,7 @@ def test_a_random_bytes_checkpoint_is_refused_without_torchs_unsafe_advice(tmp_p
     assert "corrupt or partial" in str(info.value) and "weights_only=False" not in str(info.value)
 
 
+@pytest.mark.slow
 def test_a_second_process_on_a_run_folder_is_refused_and_a_killed_ones_lock_dies_with_it(tmp_path):
     from fishrl.runs import RunLocked
 
@@ -465,6 +473,7 @@ def _alive(pid: int) -> bool:
     return Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"  # a zombie is gone too
 
 
+@pytest.mark.slow
 def test_killing_a_joblib_sweeps_parent_stops_its_workers_which_checkpoint_and_resume(tmp_path):
     """SIGKILL of the multirun's process: each joblib worker notices, checkpoints, says "stopped"
     and exits within seconds; the rerun resumes both jobs instead of skipping or racing them."""
@@ -510,6 +519,7 @@ class _Killed(BaseException):
     """Stands for a SIGKILL at one stage of a checkpoint (nothing after it runs)."""
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("stage", ["policy", "buffer", "state", "cleanup", "torn"])
 def test_a_kill_at_any_stage_of_a_checkpoint_resumes_one_whole_generation(tmp_path, monkeypatch, caplog, stage):
     """Each checkpoint is a generation (buffer file, then the training state naming it, then the
@@ -556,6 +566,7 @@ def test_a_kill_at_any_stage_of_a_checkpoint_resumes_one_whole_generation(tmp_pa
     assert pd.read_csv(run / "metrics.csv").frames.tolist() == rows
 
 
+@pytest.mark.slow
 def test_a_full_disk_is_refused_before_the_write_and_the_last_checkpoint_stays(tmp_path, monkeypatch):
     """No space for a checkpoint (injected): a clear error naming the folder and the megabytes, the
     previous checkpoint intact, status.json failed; a memmap buffer too big for its disk is refused

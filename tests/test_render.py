@@ -95,6 +95,7 @@ def test_bad_render_config():
         RenderConfig(rho=0.0)
 
 
+@pytest.mark.slow
 def test_a_small_cnn_learns_the_joint_angles_from_frames(renderer):
     """The image carries the curvature: a small CNN regresses psi1, psi2 to under 2 degrees."""
     torch.manual_seed(0)

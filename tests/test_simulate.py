@@ -139,6 +139,7 @@ def test_physics_failure_keeps_rows_already_computed(tmp_path):
     assert len(kept) > 1 and list(kept.columns) == EXPECTED_COLUMNS
 
 
+@pytest.mark.slow
 def test_console_script_end_to_end(tmp_path):
     out = tmp_path / "T.csv"
     exe = Path(sys.executable).with_name("fishrl-simulate")

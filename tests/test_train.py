@@ -69,6 +69,7 @@ def test_experiment_headers_give_their_command():
         assert text.startswith("# @package _global_") and f"experiment={name}" in text
 
 
+@pytest.mark.slow
 def test_debug_run_writes_its_artefacts(tmp_path):
     final = train(train_cfg("experiment=debug"), tmp_path)
     assert final["frames"] == 96 and final["updates"] > 50
@@ -93,6 +94,7 @@ def test_debug_run_writes_its_artefacts(tmp_path):
     assert action.shape == (2, 2) and action.abs().max() <= 25.0
 
 
+@pytest.mark.slow
 def test_validation_logs_eval_metrics_and_keeps_the_best_policy(tmp_path):
     """validation.interval_frames: eval/* metrics, policy_best.pt = the best-scoring validation
     (re-validating the saved weights gives the same numbers), remembered across a resume."""
@@ -112,6 +114,7 @@ def test_validation_logs_eval_metrics_and_keeps_the_best_policy(tmp_path):
     assert again == pytest.approx({k: v for k, v in best.items() if k != "frames"}, nan_ok=True)
 
 
+@pytest.mark.slow
 def test_killed_and_resumed_run_ends_like_a_straight_one(tmp_path):
     straight = train(train_cfg("experiment=debug"), tmp_path / "straight")
     first = train(train_cfg("experiment=debug", "collector.total_frames=48"), tmp_path / "resumed")
@@ -124,6 +127,7 @@ def test_killed_and_resumed_run_ends_like_a_straight_one(tmp_path):
     assert b.frames.tolist() == sorted(set(b.frames)) and b.frames.iloc[-1] == 96  # no repeated rows
 
 
+@pytest.mark.slow
 def test_same_seed_same_first_losses(tmp_path):
     a = train(train_cfg("experiment=debug", "collector.total_frames=48"), tmp_path / "a")
     b = train(train_cfg("experiment=debug", "collector.total_frames=48"), tmp_path / "b")
@@ -136,6 +140,7 @@ def test_same_seed_same_first_losses(tmp_path):
     assert a["frames"] == b["frames"] == c["frames"]
 
 
+@pytest.mark.slow
 def test_resume_refuses_another_model_config(tmp_path):
     train(train_cfg("experiment=debug", "collector.total_frames=32"), tmp_path)
     with pytest.raises(CheckpointError, match="another model/obs config"):
@@ -144,6 +149,7 @@ def test_resume_refuses_another_model_config(tmp_path):
         train(train_cfg("experiment=debug", f"resume={tmp_path / 'nowhere'}"), tmp_path / "x")
 
 
+@pytest.mark.slow
 def test_final_metrics_json(tmp_path):
     train(train_cfg("experiment=debug", "collector.total_frames=32", "logger=none"), tmp_path)
     final = json.loads((tmp_path / "final_metrics.json").read_text())
@@ -153,6 +159,7 @@ def test_final_metrics_json(tmp_path):
 @pytest.mark.parametrize(
     ("backend", "package"), [("tensorboard", "tensorboard"), ("mlflow", "mlflow"), ("wandb", "wandb")]
 )
+@pytest.mark.slow
 def test_tracking_backends(tmp_path, backend, package, monkeypatch):
     pytest.importorskip(package)
     monkeypatch.setenv("WANDB_MODE", "offline")
@@ -209,6 +216,7 @@ def test_the_collector_acts_with_the_updated_weights_with_or_without_a_copy():
     assert acts_alike(shared) and acts_alike(copied)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("experiment", ["fast_yaw", "fast_yaw_pixels"])
 def test_update_moves_everything_as_the_textbook_step_eager_and_compiled(experiment, monkeypatch):
     """make_update (Adam on autograd.grad, SoftUpdate inside, optionally one compiled graph with
@@ -273,6 +281,7 @@ def _moved_alike(a, b) -> float:
     return max(diffs)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("algorithm", ["td3", "sac"])
 def test_td3_and_sac_updates_move_everything_as_their_textbook_steps(algorithm):
     """make_update for TD3 (critic every update; actor and targets every policy_delay-th, from the
@@ -333,6 +342,7 @@ def test_td3_and_sac_updates_move_everything_as_their_textbook_steps(algorithm):
     assert _moved_alike(agent, fresh_agent()) > 1e-4  # it did move
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("algorithm", ["td3", "sac"])
 def test_td3_and_sac_train_checkpoint_resume_and_evaluate(tmp_path, caplog, algorithm):
     """fishrl-train experiment=debug agent=td3|sac (pixels, the paper's CNN actor): trains, writes
@@ -370,6 +380,7 @@ def test_td3_and_sac_train_checkpoint_resume_and_evaluate(tmp_path, caplog, algo
             assert not torch.allclose(agent.exploration_policy(td.clone())["action"], sampled)  # it explores
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("device", ["cpu", "auto"])
 def test_device_cpu_and_auto_train_a_debug_run(tmp_path, device):
     final = train(train_cfg("experiment=debug", "collector.total_frames=32", f"device={device}"), tmp_path)
@@ -388,6 +399,7 @@ def test_device_cuda_without_a_gpu_and_unknown_devices_are_refused(tmp_path):
             train(train_cfg("experiment=debug", "device=cuda"), tmp_path / "cuda")
 
 
+@pytest.mark.slow
 def test_an_mlflow_sweep_lands_in_one_store_with_flat_params_and_the_logged_scalars(tmp_path):
     """Two seeds of a multirun share the sweep's SQLite store; each run's params are one per config
     key (agent.lr_actor, ...), and its last logged loss/critic is the one in its metrics.csv."""
