@@ -340,7 +340,9 @@ def comparison_table(res: dict[str, dict[str, dict]]) -> str:
                 cells.append(_fmt_or(vals[0], fmt))
             else:
                 m, ci, n = mean_ci(vals)
-                cells.append(f"{m:.1f} ± {ci:.1f} (n = {n})" if n > 1 else _fmt_or(m, fmt))
+                cell = f"{m:.1f} ± {ci:.1f} (n = {n})" if n > 1 else _fmt_or(m, fmt)
+                # seeds without the quantity (e.g. no fourth waypoint) are counted, not averaged in
+                cells.append(cell + (f" ({len(vals)} of {len(members)} seeds)" if len(vals) < len(members) else ""))
         if any(c != "—" for c in cells):  # a quantity no result measures is left out
             lines.append(f"| {name} | {paper} | " + " | ".join(cells) + " |")
 

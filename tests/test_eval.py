@@ -411,3 +411,10 @@ def test_path_only_results_give_a_fig_10_table_without_the_yaw_rows(tmp_path):
     assert len(visits) >= 4
     assert f"| Fig 10A: time to the fourth waypoint (s) | — (600 s shown) | {visits.time_s.iloc[3]:.1f} |" in md
     assert "Fig 8" not in md and "Fig 7" not in md and "Counts are out of" not in md
+    # two seeds of one configuration, one without a fourth visit: counted, not averaged in
+    for seed, task in ((0, near), (1, "eval.task.waypoints=[[30.0,0.0],[0.6,0.0],[0.7,0.0],[0.8,0.0]]")):
+        over = ("policy=baseline", "eval=waypoints", "eval.duration_s=5", task, f"label=p_seed{seed}")
+        run_eval(eval_cfg(*over), tmp_path / f"p{seed}")
+    make_figures([tmp_path / "p0", tmp_path / "p1"], tmp_path / "pooled")
+    md = (tmp_path / "pooled" / "paper_comparison.md").read_text()
+    assert f"| {visits.time_s.iloc[3]:.1f} (1 of 2 seeds) |" in md, md
