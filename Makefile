@@ -34,7 +34,7 @@ test: $(STAMP)  ## lint and run the whole test suite
 	$(BIN)/ruff check fishrl tests benchmarks tools
 	$(BIN)/python -m pytest -q --durations=15
 
-test-fast: $(STAMP)  ## the fast layer: every test not marked slow (~1 min on an idle machine; docs/testing.md)
+test-fast: $(STAMP)  ## the fast layer: every test not marked slow (under a minute here; docs/testing.md)
 	$(BIN)/python -m pytest -q -m "not slow" --durations=5
 
 lint: $(STAMP)  ## ruff lint

@@ -249,6 +249,7 @@ def test_a_failing_job_does_not_stop_the_sweep_and_reruns_skip_finished_jobs(tmp
     assert (done_dir / "final_metrics.json").stat().st_mtime > stamp
 
 
+@pytest.mark.slow
 def test_report_cli(tmp_path):
     (tmp_path / "job0" / ".hydra").mkdir(parents=True)
     (tmp_path / "job0" / ".hydra" / "overrides.yaml").write_text("- seed=0\n")
@@ -399,6 +400,7 @@ def test_path_validation_runs_every_start_and_the_line():
     assert summary["line_mean_final_cte_cm"] == pytest.approx(4.5, abs=0.05)
 
 
+@pytest.mark.slow
 def test_path_only_results_give_a_fig_10_table_without_the_yaw_rows(tmp_path):
     """paper_comparison.md from waypoint and line results alone (sweeps/path_figures.sh): only the
     Fig 10 rows, and the time of the fourth visit is the result's own."""

@@ -121,7 +121,16 @@ def _refused_before_the_run_folder(capsys, app: str, args: list[str], run_dir: P
     assert not run_dir.exists()
 
 
-@pytest.mark.parametrize(("override", "words"), BAD_TRAIN, ids=[o for o, _ in BAD_TRAIN])
+# the fast layer (make test-fast) keeps the first dozen cases (fish, sim, task, reward keys); each
+# case composes twice (~0.6 s), so the rest run with the slow tests
+FAST_BAD_TRAIN = 12
+
+
+@pytest.mark.parametrize(
+    ("override", "words"),
+    [pytest.param(*case, marks=[pytest.mark.slow] if i >= FAST_BAD_TRAIN else []) for i, case in enumerate(BAD_TRAIN)],
+    ids=[o for o, _ in BAD_TRAIN],
+)
 def test_bad_train_inputs_fail_before_any_work(tmp_path, capsys, override, words):
     with pytest.raises(ConfigError) as info:
         load_config("train", ["experiment=debug", *override.split()])
@@ -316,6 +325,7 @@ def test_same_seed_gives_identical_eval_tables_and_training_metrics(tmp_path):
         ).read_bytes()
 
 
+@pytest.mark.slow
 def test_physics_fault_in_training_is_contained(tmp_path):
     final = train(
         compose_cfg(
@@ -415,6 +425,7 @@ def test_a_second_process_on_a_run_folder_is_refused_and_a_killed_ones_lock_dies
     assert final["frames"] >= 480  # the lock died with the killed process: the resume ran
 
 
+@pytest.mark.slow
 def test_resume_applies_the_command_lines_learning_rates_and_says_so(tmp_path, caplog):
     """resume=... agent.lr_actor=0.05: the restored optimizer uses 0.05, not the checkpoint's 1e-4,
     and the log says which setting came from where; a different network is still refused."""
@@ -443,6 +454,7 @@ def test_resume_applies_the_command_lines_learning_rates_and_says_so(tmp_path, c
     assert int(agent.optim_actor.state_dict()["state"][0]["step"]) > 0  # Adam's moments were restored
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["../../escaped", "${oc.env:HOME}"])
 def test_tracker_names_cannot_write_outside_the_run_folder(tmp_path, name):
     run = tmp_path / "a" / "b" / "run"

@@ -36,6 +36,7 @@ def test_csv_columns_are_the_contract():
     assert list(CSV_COLUMNS) == EXPECTED_COLUMNS
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("signal", ["step", "square", "sine"])
 def test_every_input_composes_and_runs(tmp_path, signal):
     out = tmp_path / "T.csv"
@@ -49,6 +50,7 @@ def test_every_input_composes_and_runs(tmp_path, signal):
     assert written.psi2.abs().max() > 0  # the inputs move the tail
 
 
+@pytest.mark.slow
 def test_file_input_zero_order_hold_and_agreement(tmp_path):
     rng = np.random.default_rng(11)
     t = np.arange(0, 20, 0.5)
@@ -163,6 +165,7 @@ def test_console_script_end_to_end(tmp_path):
     assert (tmp_path / "run" / ".hydra" / "config.yaml").exists()
 
 
+@pytest.mark.slow
 def test_render_writes_animation_and_contact_sheet(tmp_path):
     import imageio.v3 as iio
 
