@@ -351,8 +351,6 @@ def test_reproduce_smoke_goes_from_training_to_figures_with_seeds_pooled(tmp_pat
 def test_path_validation_ranks_waypoints_first_then_the_line():
     """validation.suite=paths: one more waypoint from every start beats any line result; then the
     worst final CTE; laps beyond one do not count."""
-    import pandas as pd
-
     from fishrl.evaluate import paths_summary, validation_score
 
     def score(visits: list[int], worst_cte: float) -> float:
@@ -371,7 +369,10 @@ def test_path_validation_ranks_waypoints_first_then_the_line():
 def test_path_validation_runs_every_start_and_the_line():
     """validate_policy with suite=paths: one fish per start on the validation square, the line's
     starts, and the summary from those rollouts (a still fish visits nothing and stays off the line)."""
+    from tensordict.nn import TensorDictModule
+
     from fishrl.configs import TrainConfig, ValidationConfig, YawConfig
+    from fishrl.envs.factory import make_core
     from fishrl.evaluate import validate_policy
 
     starts = [[22.0, 0.0, 0.0], [0.0, 0.0, 0.0], [-5.0, 5.0, 180.0]]
@@ -385,10 +386,6 @@ def test_path_validation_runs_every_start_and_the_line():
             line_duration_s=2.0,
         ),
     )
-    from tensordict.nn import TensorDictModule
-
-    from fishrl.envs.factory import make_core
-
     n_obs = make_core(obs={"mode": "state"}).observe()["observation"].shape[-1]
     linear = torch.nn.Linear(n_obs, 2)
     torch.nn.init.zeros_(linear.weight), torch.nn.init.zeros_(linear.bias)

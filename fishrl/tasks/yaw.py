@@ -40,8 +40,7 @@ class YawTask(Task):
             table = torch.tensor(self.cfg.init_theta_deg, dtype=torch.float64)
             theta = torch.deg2rad(table[idx % len(table)])
         else:
-            lo, hi = (math.radians(v) for v in self.cfg.init_range_deg)
-            theta = lo + (hi - lo) * torch.rand(n, generator=generator, dtype=torch.float64)
+            theta = self._uniform_heading(n)
         return torch.stack([torch.zeros(n, dtype=torch.float64), torch.zeros(n, dtype=torch.float64), theta], -1)
 
     def target_heading(self, pose: torch.Tensor, mask: torch.Tensor | None = None) -> torch.Tensor:
@@ -50,7 +49,10 @@ class YawTask(Task):
         if p and mask is None and self.generator is not None:
             b = self.batch_size
             move = torch.rand(b, generator=self.generator, dtype=torch.float64) < p
-            lo, hi = (math.radians(v) for v in self.cfg.init_range_deg)
-            fresh = lo + (hi - lo) * torch.rand(b, generator=self.generator, dtype=torch.float64)
-            self.theta_star = torch.where(move, fresh, self.theta_star)
+            self.theta_star = torch.where(move, self._uniform_heading(b), self.theta_star)
         return self.theta_star
+
+    def _uniform_heading(self, n: int) -> torch.Tensor:
+        """`n` headings ~ U[init_range_deg] (rad): start headings and moving targets alike."""
+        lo, hi = (math.radians(v) for v in self.cfg.init_range_deg)
+        return lo + (hi - lo) * torch.rand(n, generator=self.generator, dtype=torch.float64)
