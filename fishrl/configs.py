@@ -429,6 +429,9 @@ class RenderConfig:
 OBS_MODES = ("pixels", "state")
 VECTOR_FIELDS = ("theta_error", "vx", "vy", "omega", "omega_target", "speed_target", "alpha_target")
 STATE_EXTRA_FIELDS = ("psi1", "psi1_dot", "psi2", "psi2_dot")
+TEMPERATURE_FIELDS = ("dT1", "dT2", "dT3", "dT4")
+TEMPERATURE_SCALE = 50.0
+"""degC per observed unit: the muscles run 0-80 degC above ambient, the other inputs are O(1)."""
 
 
 @dataclass
@@ -442,6 +445,10 @@ class ObsConfig:
     rho: float = 5.0
     filler: str = "numba"
     shape: BodyShape = field(default_factory=BodyShape)
+    temperatures: bool = False
+    """Append the four muscles' temperatures above ambient (dT1..dT4, in units of 50 degC) to the
+    vector: the hidden state that decides what the next voltage does (beyond the paper, which
+    observes only the image and the task vector)."""
 
     def __post_init__(self) -> None:
         if self.mode not in OBS_MODES:
@@ -454,7 +461,8 @@ class ObsConfig:
 
     @property
     def vector_fields(self) -> tuple[str, ...]:
-        return VECTOR_FIELDS + (STATE_EXTRA_FIELDS if self.mode == "state" else ())
+        extra = (STATE_EXTRA_FIELDS if self.mode == "state" else ()) + (TEMPERATURE_FIELDS if self.temperatures else ())
+        return VECTOR_FIELDS + extra
 
 
 @dataclass

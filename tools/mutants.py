@@ -37,14 +37,19 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 
-# module (file or folder) -> the pytest arguments that exercise it
-MODULES: dict[str, list[str]] = {
-    "fishrl/reward.py": ["tests/test_tasks.py", "tests/test_envs.py"],
-    "fishrl/tasks": ["tests/test_tasks.py", "tests/test_envs.py"],
-    "fishrl/envs/core.py": ["tests/test_envs.py"],
-    "fishrl/physics": ["tests/test_physics.py"],
-    "fishrl/resume.py": ["tests/test_reliability.py", "-k", "resume or sigkill or corrupt or generation or disk"],
-    "fishrl/evaluate.py": ["tests/test_eval.py"],
+# module (file or folder) -> the test stages that exercise it, fast first: a mutant is killed by
+# the first stage that fails, so only the mutants the fast tests miss pay for the slow ones
+MODULES: dict[str, list[list[str]]] = {
+    "fishrl/reward.py": [["tests/test_tasks.py", "tests/test_envs.py"]],
+    "fishrl/tasks": [["tests/test_tasks.py", "tests/test_envs.py"]],
+    "fishrl/envs/core.py": [["tests/test_envs.py"]],
+    "fishrl/physics": [["tests/test_physics.py"]],
+    "fishrl/resume.py": [
+        ["tests/test_train.py", "tests/test_reliability.py", "-k",
+         "(resume or corrupt or generation or disk) and not sigkill and not joblib"],
+        ["tests/test_reliability.py", "-k", "sigkill or joblib"],
+    ],
+    "fishrl/evaluate.py": [["tests/test_eval.py", "-m", "not slow"], ["tests/test_eval.py", "-m", "slow"]],
 }
 
 SWAP_CMP = {ast.Lt: ast.LtE, ast.LtE: ast.Lt, ast.Gt: ast.GtE, ast.GtE: ast.Gt, ast.Eq: ast.NotEq, ast.NotEq: ast.Eq}
@@ -174,6 +179,22 @@ def files_of(work: Path, module: str) -> list[Path]:
     return sorted(path.rglob("*.py")) if path.is_dir() else [path]
 
 
+def _write_report(out: Path, rows: list[tuple], survivors: list[tuple]) -> list[str]:
+    lines = [
+        "| module | mutants | run (sample) | killed | survived | kill rate | wall |",
+        "|---|---:|---:|---:|---:|---:|---:|",
+    ]
+    lines += [f"| `{m}` | {t} | {n} | {k} | {s} | {r:.0f} % | {w / 60:.1f} min |" for m, t, n, k, s, r, w in rows]
+    lines += ["", "Survivors (a missing test, or an equivalent mutant: say which):", ""]
+    lines += [f"- `{w}` `{b}` -> `{a}`" for _, w, b, a in survivors]
+    (out / "mutants.md").write_text("\n".join(lines) + "\n")
+    (out / "mutants.csv").write_text(
+        "module,mutants,run,killed,survived,kill_rate,wall_s\n"
+        + "".join(f"{m},{t},{n},{k},{s},{r:.1f},{w:.0f}\n" for m, t, n, k, s, r, w in rows)
+    )
+    return lines
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("modules", nargs="*", default=list(MODULES), help="keys of MODULES (default: all)")
@@ -192,19 +213,25 @@ def main() -> None:
         (shutil.copytree if (ROOT / name).is_dir() else shutil.copy)(ROOT / name, work / name)
     rows, survivors = [], []
     for module in args.modules:
-        tests = MODULES[module]
-        ok, base_s = run_tests(work, tests, args.timeout)
-        if not ok:
-            sys.exit(f"{module}: its tests fail on the unmutated code ({' '.join(tests)}); fix that first")
+        stages = MODULES[module]
+        base_s = []
+        for tests in stages:
+            ok, seconds = run_tests(work, tests, args.timeout)
+            if not ok:
+                sys.exit(f"{module}: its tests fail on the unmutated code ({' '.join(tests)}); fix that first")
+            base_s.append(seconds)
         mutants = [m for f in files_of(work, module) for m in mutants_of(f)]
-        if args.max and len(mutants) > args.max:
+        total = len(mutants)
+        if args.max and total > args.max:
             mutants = random.Random(args.seed).sample(mutants, args.max)
         killed, t0 = 0, time.perf_counter()
         for i, m in enumerate(mutants, 1):
             original = m.file.read_text()
             try:
                 m.file.write_text(m.source)
-                passed, _ = run_tests(work, tests, max(args.timeout, 5 * base_s))
+                passed = all(
+                    run_tests(work, tests, max(args.timeout, 5 * base))[0] for tests, base in zip(stages, base_s)
+                )
             finally:
                 m.file.write_text(original)
             killed += not passed
@@ -215,18 +242,10 @@ def main() -> None:
             print(f"[{module} {i}/{len(mutants)}] {verdict} {where}  {m.before} -> {m.after}", flush=True)
         wall = time.perf_counter() - t0
         rate = 100.0 * killed / len(mutants) if mutants else float("nan")
-        rows.append((module, len(mutants), killed, len(mutants) - killed, rate, wall))
-    lines = ["| module | mutants | killed | survived | kill rate | wall |", "|---|---:|---:|---:|---:|---:|"]
-    lines += [f"| `{m}` | {n} | {k} | {s} | {r:.0f} % | {w / 60:.1f} min |" for m, n, k, s, r, w in rows]
-    lines += ["", "Survivors (a missing test, or an equivalent mutant: say which):", ""]
-    lines += [f"- `{w}` `{b}` -> `{a}`" for _, w, b, a in survivors]
-    (out / "mutants.md").write_text("\n".join(lines) + "\n")
-    (out / "mutants.csv").write_text(
-        "module,mutants,killed,survived,kill_rate,wall_s\n"
-        + "".join(f"{m},{n},{k},{s},{r:.1f},{w:.0f}\n" for m, n, k, s, r, w in rows)
-    )
+        rows.append((module, total, len(mutants), killed, len(mutants) - killed, rate, wall))
+        _write_report(out, rows, survivors)  # after every module, so a stopped run keeps what it measured
     shutil.rmtree(work, ignore_errors=True)
-    print("\n".join(lines[: len(rows) + 2]))
+    print("\n".join(_write_report(out, rows, survivors)[: len(rows) + 2]))
     print(f"wrote {out / 'mutants.md'}")
 
 

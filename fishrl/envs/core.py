@@ -10,13 +10,13 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from fishrl.configs import EnvConfig, FishParams, ObsConfig, SimConfig
+from fishrl.configs import TEMPERATURE_SCALE, EnvConfig, FishParams, ObsConfig, SimConfig
 from fishrl.envs.randomization import FishRandomizer
 from fishrl.errors import ConfigError
 from fishrl.physics import FishSimulator, rest_state
 from fishrl.physics.muscle import inputs_from_voltages, muscle_voltages
 from fishrl.physics.params import PARAM_INDEX
-from fishrl.physics.state import BODY_VELOCITY, IDX
+from fishrl.physics.state import BODY_VELOCITY, IDX, TEMPERATURES
 from fishrl.render import BodyRenderer, overlay
 from fishrl.reward import TERMS, LQRReward
 from fishrl.tasks import Task, wrap_angle
@@ -138,7 +138,10 @@ class FishCore:
         joints = [o.psi1.float(), o.psi1_dot.float(), o.psi2.float(), o.psi2_dot.float()]
         state = torch.stack(cols + joints, -1)
         # `state` is the privileged physical state (vector + joint angles and rates) for critics
-        obs = {"observation": state.clone() if self.obs_cfg.mode == "state" else torch.stack(cols, -1), "state": state}
+        vector = state.clone() if self.obs_cfg.mode == "state" else torch.stack(cols, -1)
+        if self.obs_cfg.temperatures:
+            vector = torch.cat([vector, s[:, TEMPERATURES].float() / TEMPERATURE_SCALE], -1)
+        obs = {"observation": vector, "state": state}
         if self.renderer is not None:
             obs["pixels"] = torch.from_numpy(self.pixels.copy()).unsqueeze(1)
         return obs
