@@ -182,6 +182,23 @@ def test_no_constant_observation_entries_except_targets():
     assert (std[4:7] == 0).all()  # the targets omega*, v*, alpha*
 
 
+@pytest.mark.parametrize("mode", OBS)
+def test_obs_temperatures_appends_the_four_muscle_temperatures_in_units_of_50_degc(mode):
+    from fishrl.physics.state import TEMPERATURES
+
+    kw = dict(obs={"mode": mode}, env={"num_envs": 3})
+    plain, hot = make_core(**kw), make_core(**{**kw, "obs": {"mode": mode, "temperatures": True}})
+    for core in (plain, hot):
+        for _ in range(4):  # heat the muscles: m1 and m3 driven, m2 and m4 not
+            obs = core.step(torch.tensor([[25.0, 25.0], [-25.0, 10.0], [5.0, -25.0]]))
+    assert hot.vector_dim == plain.vector_dim + 4 and hot.obs_cfg.vector_fields[-4:] == ("dT1", "dT2", "dT3", "dT4")
+    vector = obs["observation"]
+    assert torch.equal(vector[:, : plain.vector_dim], plain.observe()["observation"])  # the rest unchanged
+    temps = hot.state[:, TEMPERATURES].float()
+    assert temps.max() > 1.0  # the muscles did heat
+    torch.testing.assert_close(vector[:, -4:], temps / 50.0)
+
+
 def test_pixel_observation_shows_the_previous_body():
     env = make_env(env={"num_envs": 1}, task={"name": "yaw", "terminate_on_target": False})
     td = env.reset()
