@@ -427,6 +427,16 @@ class RenderConfig:
 
 
 OBS_MODES = ("pixels", "state")
+OBS_KEYS = OBS_MODES + tuple(f"{m}+temperatures" for m in OBS_MODES)
+"""What a checkpoint records of its observation: the mode, and whether the temperatures were in it."""
+
+
+def obs_of(key: str) -> dict:
+    """The `obs` group that gives the observation `key` names ('state', 'pixels+temperatures', ...)."""
+    if key not in OBS_KEYS:
+        raise ConfigError(f"obs_mode = {key!r} is unknown; choose one of {OBS_KEYS}.")
+    mode, _, extra = key.partition("+")
+    return {"mode": mode, "temperatures": extra == "temperatures"}
 VECTOR_FIELDS = ("theta_error", "vx", "vy", "omega", "omega_target", "speed_target", "alpha_target")
 STATE_EXTRA_FIELDS = ("psi1", "psi1_dot", "psi2", "psi2_dot")
 TEMPERATURE_FIELDS = ("dT1", "dT2", "dT3", "dT4")
@@ -454,6 +464,11 @@ class ObsConfig:
         if self.mode not in OBS_MODES:
             raise ConfigError(f"obs.mode = {self.mode!r} is unknown; choose one of {OBS_MODES} (obs=pixels|state).")
         self.render  # noqa: B018 - validates size, rho and filler now, not when the renderer is built
+
+    @property
+    def key(self) -> str:
+        """The observation's name in a checkpoint and in evaluation (`OBS_KEYS`)."""
+        return self.mode + ("+temperatures" if self.temperatures else "")
 
     @property
     def render(self) -> RenderConfig:
@@ -979,7 +994,8 @@ class EvalConfig:
     """'baseline' or a policy.pt / training run directory."""
     label: str | None = None
     obs_mode: str | None = None
-    """pixels | state for the baseline (default: state); a checkpoint brings its own."""
+    """pixels | state (| pixels+temperatures | state+temperatures) for the baseline (default: state);
+    a checkpoint brings its own."""
     torch_threads: int = 1
     skip_completed: bool = True
     render: bool = False
@@ -988,8 +1004,8 @@ class EvalConfig:
     def __post_init__(self) -> None:
         if not isinstance(self.eval, SuiteConfig):
             raise ConfigError(f"eval = {self.eval!r} must be a suite; choose eval={'|'.join(EVAL_SUITES)}.")
-        if self.obs_mode is not None and self.obs_mode not in OBS_MODES:
-            raise ConfigError(f"obs_mode = {self.obs_mode!r} is unknown; choose pixels or state.")
+        if self.obs_mode is not None and self.obs_mode not in OBS_KEYS:
+            raise ConfigError(f"obs_mode = {self.obs_mode!r} is unknown; choose one of {OBS_KEYS}.")
         if self.torch_threads < 1:
             raise ConfigError(f"torch_threads = {self.torch_threads!r} must be an integer >= 1.")
 

@@ -22,7 +22,7 @@ from tensordict import TensorDict
 from torchrl.envs.utils import step_mdp
 
 from fishrl.agents.checkpoint import check_policy_fits
-from fishrl.configs import STATE_EXTRA_FIELDS, VECTOR_FIELDS, StrokeControllerConfig, TrainConfig
+from fishrl.configs import STATE_EXTRA_FIELDS, VECTOR_FIELDS, StrokeControllerConfig, TrainConfig, obs_of
 from fishrl.errors import ConfigError
 from fishrl.tasks import task_config
 
@@ -117,7 +117,7 @@ def _suite_rollout(policy: Policy, obs_mode: str, fish, sim, task: dict, n: int,
     """An `n`-fish env for `task`, the policy checked against its specs, rolled for `duration_s`."""
     from fishrl.envs.factory import make_env
 
-    env = make_env(fish=fish, sim=sim, obs={"mode": obs_mode}, task=task, env={"num_envs": n, "t_total": duration_s})
+    env = make_env(fish=fish, sim=sim, obs=obs_of(obs_mode), task=task, env={"num_envs": n, "t_total": duration_s})
     if getattr(policy, "spec", None) is not None:
         check_policy_fits(policy.spec, env, getattr(policy, "path", ""))
     return run_policy(env, policy, int(round(duration_s / env.t_a)))

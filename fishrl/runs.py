@@ -301,7 +301,7 @@ def write_card(run_dir: Path, cfg, final: dict) -> dict:
     card = {
         "experiment": choices.get("experiment") or cfg.name,
         "name": cfg.name,
-        "obs": cfg.obs.mode,
+        "obs": cfg.obs.key,
         "algorithm": cfg.agent.algorithm,
         "reward": choices.get("reward"),
         "reward_Q": list(cfg.reward.Q),

@@ -200,4 +200,6 @@ def policy_spec_for(env, cfg: ActorConfig, head: str = "deterministic") -> Polic
     obs = env.observation_spec
     image = obs["pixels"].shape[-1] if "pixels" in obs.keys() else None
     v_max = float(env.action_spec.space.high.min())
-    return PolicySpec(obs["observation"].shape[-1], image, v_max, "pixels" if image else "state", cfg, head)
+    core = getattr(getattr(env, "base_env", env), "core", None)  # FishEnv, bare or transformed
+    key = core.obs_cfg.key if core is not None else ("pixels" if image else "state")
+    return PolicySpec(obs["observation"].shape[-1], image, v_max, key, cfg, head)
