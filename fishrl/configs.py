@@ -437,6 +437,8 @@ def obs_of(key: str) -> dict:
         raise ConfigError(f"obs_mode = {key!r} is unknown; choose one of {OBS_KEYS}.")
     mode, _, extra = key.partition("+")
     return {"mode": mode, "temperatures": extra == "temperatures"}
+
+
 VECTOR_FIELDS = ("theta_error", "vx", "vy", "omega", "omega_target", "speed_target", "alpha_target")
 STATE_EXTRA_FIELDS = ("psi1", "psi1_dot", "psi2", "psi2_dot")
 TEMPERATURE_FIELDS = ("dT1", "dT2", "dT3", "dT4")

@@ -5,7 +5,10 @@
 #   bash sweeps/reproduce.sh smoke [DIR]   # 2 configurations x 2 seeds on debug settings (~2 min; CI)
 #   bash sweeps/reproduce.sh full  [DIR]   # reward=paper,paper_text,no_alpha,hold x early termination
 #                                          # on/off x 5 seeds: 40 jobs of ~12 min, ~4 h on 2 cores
-# Extra arguments after DIR go to fishrl-train, e.g. hydra/launcher=submitit_slurm on a cluster.
+# Extra arguments after DIR go to fishrl-train. LAUNCHER picks where the jobs run (default: joblib,
+# two at a time), e.g. on a cluster:
+#   LAUNCHER="hydra/launcher=submitit_slurm hydra.launcher.partition=cpu" bash sweeps/reproduce.sh full
+#   LAUNCHER="hydra/launcher=ray hydra.launcher.ray.init.address=auto" bash sweeps/reproduce.sh full  # [ray] extra
 set -euo pipefail
 mode=${1:-smoke}; root=${2:-multirun/reproduce_$mode}; shift $(( $# > 2 ? 2 : $# ))
 case "$mode" in
@@ -16,7 +19,8 @@ case "$mode" in
          suite=() ;;
   *) echo "usage: reproduce.sh smoke|full [DIR] [fishrl-train overrides]" >&2; exit 2 ;;
 esac
-fishrl-train -m "${train[@]}" hydra/launcher=joblib hydra.launcher.n_jobs=2 progress_bar=false \
+read -r -a launcher <<< "${LAUNCHER:-hydra/launcher=joblib hydra.launcher.n_jobs=2}"
+fishrl-train -m "${train[@]}" "${launcher[@]}" progress_bar=false \
   hydra.sweep.dir="$root/train" "$@"
 for job in "$root"/train/*/; do
   [ -f "$job/card.json" ] || continue

@@ -192,8 +192,20 @@ def _run(cmd: list[str], cwd: Path, timeout: int = 600) -> subprocess.CompletedP
     return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
 
 
+def _installed(module: str) -> bool:
+    import importlib.util
+
+    return importlib.util.find_spec(module) is not None
+
+
+RAY = pytest.param(
+    "ray",
+    marks=pytest.mark.skipif(not _installed("hydra_plugins.hydra_ray_launcher"), reason="the optional [ray] extra"),
+)
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("launcher", ["joblib", "submitit_local"])
+@pytest.mark.parametrize("launcher", ["joblib", "submitit_local", RAY])
 def test_sweep_over_two_seeds_runs_and_is_reported(tmp_path, launcher):
     sweep = tmp_path / "sweep"
     cmd = [
@@ -207,6 +219,8 @@ def test_sweep_over_two_seeds_runs_and_is_reported(tmp_path, launcher):
     ]
     if launcher == "joblib":
         cmd.append("hydra.launcher.n_jobs=2")
+    if launcher == "ray":  # a local Ray instance of two CPUs, started and stopped by the launcher
+        cmd.append("+hydra.launcher.ray.init.num_cpus=2")
     result = _run(cmd, tmp_path)
     assert result.returncode == 0, result.stderr[-3000:]
     jobs, summary = report(sweep)
@@ -214,6 +228,45 @@ def test_sweep_over_two_seeds_runs_and_is_reported(tmp_path, launcher):
     assert sorted(jobs.seed.tolist()) == ["0", "1"]
     assert int(summary["frames:count"].iloc[0]) == 2 and summary["frames:mean"].iloc[0] == 32
     assert (sweep / "report.csv").exists() and (sweep / "report.png").exists()
+
+
+def test_the_optuna_presets_knobs_are_keys_of_the_hold_preset_inside_their_ranges():
+    """conf/tune/*.yaml names its knobs as Optuna's strings; each must be a key the hold preset
+    accepts at both ends of its range (checked without the optional plugin installed)."""
+    import re
+
+    import yaml
+
+    from fishrl.cli import load_config
+
+    for preset in sorted((CONF / "tune").glob("*.yaml")):
+        params = yaml.safe_load(preset.read_text())["hydra"]["sweeper"]["params"]
+        assert len(params) >= 2, preset
+        for key, space in params.items():
+            low, high = map(float, re.search(r"interval\(([^,]+),([^)]+)\)", space).groups())
+            for value in (low, high):
+                _, cfg = load_config("train", ["experiment=yaw_hold", f"{key}={value}"])
+                node = cfg
+                for part in key.split("."):
+                    node = node[int(part)] if part.isdigit() else getattr(node, part)
+                assert node == pytest.approx(value), (preset.name, key)
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not _installed("hydra_plugins.hydra_optuna_sweeper"), reason="the optional [optuna] extra")
+def test_optuna_preset_minimizes_what_the_training_jobs_return(tmp_path):
+    import yaml
+
+    sweep = tmp_path / "tune"
+    cmd = [str(BIN / "fishrl-train"), "-m", "experiment=debug", "+tune=yaw_hold", "hydra.sweeper.n_trials=2"]
+    cmd += ["validation.interval_frames=48", "validation.duration_s=10", f"hydra.sweep.dir={sweep}"]
+    result = _run(cmd, tmp_path)
+    assert result.returncode == 0, result.stderr[-3000:]
+    trials = [json.loads(f.read_text())["validation_best"] for f in sorted(sweep.glob("*/final_metrics.json"))]
+    assert len(trials) == 2
+    best = yaml.safe_load((sweep / "optimization_results.yaml").read_text())
+    assert best["best_value"] == pytest.approx(min(t["mean_abs_error_deg"] for t in trials))
+    assert set(best["best_params"]) == {"agent.exploration.eps_end", "agent.lr_actor", "reward.Q.1"}
 
 
 @pytest.mark.slow
