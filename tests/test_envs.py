@@ -234,7 +234,17 @@ def test_physics_fault_fails_the_episode_not_the_learner():
             td["_reset"] = nxt["done"].clone()
             td = env.reset(td)
     assert torch.stack(faults).any()
-    assert env.core.faults > 0
+    assert env.core.faults == int(torch.stack(faults).sum())  # counted from 0, one per faulted fish-step
+
+
+def test_the_sim_config_and_episode_length_are_the_ones_given():
+    task = {"name": "yaw", "terminate_on_target": False}
+    core = make_core(sim={"t_a": 0.25, "t_s": 0.005}, task=task, env={"num_envs": 1, "t_total": 0.25})
+    assert (core.sim.sim.t_a, core.sim.sim.t_s) == (0.25, 0.005)  # not the defaults (0.5, 0.01)
+    assert core.max_steps == 1  # an episode as short as one action step is one step, not two
+    core.step(torch.zeros(1, 2))
+    assert core.truncated.all()
+    assert make_core(env={"num_envs": 1, "t_total": 0.1}).max_steps == 1  # shorter than a step: still one
 
 
 def test_waypoints_env_reports_progress():
