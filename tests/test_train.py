@@ -95,6 +95,26 @@ def test_debug_run_writes_its_artefacts(tmp_path):
 
 
 @pytest.mark.slow
+def test_a_policy_trained_with_the_temperatures_is_evaluated_with_them_and_refused_without(tmp_path):
+    from fishrl.configs import ConfigError
+    from fishrl.eval_cli import run_eval
+
+    cfg = train_cfg("experiment=debug", "obs=state", "obs.temperatures=true", "collector.total_frames=32")
+    train(cfg, tmp_path)
+    _, spec, _ = load_policy(tmp_path / "checkpoints" / "policy.pt")
+    assert (spec.obs_mode, spec.vector_dim) == ("state+temperatures", 15)
+    assert json.loads((tmp_path / "card.json").read_text())["obs"] == "state+temperatures"
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        over = [f"policy={tmp_path}", "eval=yaw_grid", "eval.step_deg=90", "eval.duration_s=5"]
+        ok, wrong = compose("evaluate", overrides=over), compose("evaluate", overrides=[*over, "obs_mode=state"])
+    run_eval(ok, tmp_path / "eval")  # builds the env with the temperatures: the vector fits the actor
+    assert len(pd.read_csv(tmp_path / "eval" / "yaw_grid.csv")) == 4
+    with pytest.raises(ConfigError, match="trained with obs=state\\+temperatures"):
+        run_eval(wrong, tmp_path / "wrong")
+
+
+@pytest.mark.slow
 def test_validation_logs_eval_metrics_and_keeps_the_best_policy(tmp_path):
     """validation.interval_frames: eval/* metrics, policy_best.pt = the best-scoring validation
     (re-validating the saved weights gives the same numbers), remembered across a resume."""
