@@ -237,6 +237,31 @@ def test_physics_fault_fails_the_episode_not_the_learner():
     assert env.core.faults == int(torch.stack(faults).sum())  # counted from 0, one per faulted fish-step
 
 
+def test_the_reward_gets_target_minus_actual_for_every_output():
+    """Eq 22's errors are y* - y; with non-zero targets a flipped sign shows (squared, a zero target hides it)."""
+    from fishrl.physics.muscle import inputs_from_voltages, muscle_voltages
+    from fishrl.physics.state import IDX
+
+    targets = {"omega": 0.3, "alpha": 0.2, "speed": 2.0}
+    task = {"name": "yaw", "terminate_on_target": False, "terminate_on_speed": False, "targets": targets}
+    core = make_core(task=task, reward={"Q": [2.0, 50.0, 200.0, 10.0]}, obs={"mode": "state"}, env={"num_envs": 2})
+    action = torch.tensor([[25.0, -10.0], [-20.0, 25.0]])
+    for _ in range(6):
+        info = core.step(action)["info"]
+    volts = muscle_voltages(action.double(), core.sim.p.V_max.double())
+    _, terms = core.reward(
+        core.heading_error(),
+        0.3 - core.state[:, IDX["omega"]].double(),
+        0.2 - core.out.alpha.double(),
+        2.0 - core.out.speed.double(),
+        volts,
+        inputs_from_voltages(volts),
+    )
+    for name in ("yaw_rate", "angle_of_attack", "speed", "heading"):
+        assert (terms[name] != 0).all(), name
+        torch.testing.assert_close(info[f"reward_{name}"], terms[name].float(), rtol=1e-6, atol=0), name
+
+
 def test_the_sim_config_and_episode_length_are_the_ones_given():
     task = {"name": "yaw", "terminate_on_target": False}
     core = make_core(sim={"t_a": 0.25, "t_s": 0.005}, task=task, env={"num_envs": 1, "t_total": 0.25})
