@@ -242,14 +242,15 @@ def test_the_optuna_presets_knobs_are_keys_of_the_hold_preset_inside_their_range
     for preset in sorted((CONF / "tune").glob("*.yaml")):
         params = yaml.safe_load(preset.read_text())["hydra"]["sweeper"]["params"]
         assert len(params) >= 2, preset
-        for key, space in params.items():
-            low, high = map(float, re.search(r"interval\(([^,]+),([^)]+)\)", space).groups())
-            for value in (low, high):
-                _, cfg = load_config("train", ["experiment=yaw_hold", f"{key}={value}"])
+        interval = re.compile(r"interval\(([^,]+),([^)]+)\)")
+        ranges = {k: tuple(map(float, interval.search(v).groups())) for k, v in params.items()}
+        for end in (0, 1):  # every knob at its low end, then at its high end
+            _, cfg = load_config("train", ["experiment=yaw_hold", *(f"{k}={r[end]}" for k, r in ranges.items())])
+            for key, r in ranges.items():
                 node = cfg
                 for part in key.split("."):
                     node = node[int(part)] if part.isdigit() else getattr(node, part)
-                assert node == pytest.approx(value), (preset.name, key)
+                assert node == pytest.approx(r[end]), (preset.name, key)
 
 
 @pytest.mark.slow
