@@ -4,7 +4,10 @@ Each job folder contributes one row: its overrides (one column per key), its sta
 failed with the error, running/killed) and its results (`final_metrics.json` of a training job, or
 the summary of an evaluation job). Rows that differ only in `seed` are aggregated to mean +- std.
 
-    fishrl-report multirun/train/2026-12-13_10-00-00 [--metric train/episode_reward]
+    fishrl-report multirun/train/2026-12-13_10-00-00 [--metric train/episode_reward] [--wide]
+
+Prints a compact table by default (configuration, n, the yaw-grid numbers as mean +- std over
+seeds); `--wide` prints every job and every aggregated column. Both are in report*.csv.
 """
 
 from __future__ import annotations
@@ -18,6 +21,16 @@ import pandas as pd
 from fishrl.runs import read_status
 
 SEED_KEYS = ("seed",)
+COMPACT = {  # column of the aggregated table -> its name in the compact one
+    "validation_best/mean_abs_error_deg": "val avg |theta_e| (deg)",
+    "validation_best/settled": "val settled",
+    "validation_best/held_5deg_last": "val held 5 deg",
+    "validation_best/median_swing_deg": "val swing (deg)",
+    "eval/settled": "settled",
+    "eval/settling_time_median_s": "median settling (s)",
+    "eval/sse_abs_mean_deg": "avg |SSE| (deg)",
+    "wall_s": "wall (s)",
+}
 
 
 def _overrides(job: Path) -> dict[str, str]:
@@ -103,6 +116,26 @@ def aggregate(jobs: pd.DataFrame) -> pd.DataFrame:
     return out.reset_index()
 
 
+def compact(summary: pd.DataFrame) -> pd.DataFrame:
+    """One row per configuration: its settings in one string, n (seeds), then "mean +- std" of the
+    yaw-grid numbers (`COMPACT`) that the sweep has."""
+    if summary.empty:
+        return summary
+    settings = [c for c in summary.columns if ":" not in c]
+    counts = summary[[c for c in summary.columns if c.endswith(":count")]]
+    out = pd.DataFrame(
+        {
+            "configuration": summary[settings].astype(str).agg(" ".join, axis=1),
+            "n": counts.max(axis=1).astype(int),
+        }
+    )
+    for column, name in COMPACT.items():
+        if f"{column}:mean" in summary:
+            mean, std = summary[f"{column}:mean"], summary[f"{column}:std"].fillna(0.0)
+            out[name] = [f"{m:.1f} +- {s:.1f}" for m, s in zip(mean, std)]
+    return out
+
+
 def plot(summary: pd.DataFrame, metric: str, path: Path) -> Path | None:
     import matplotlib
 
@@ -144,12 +177,16 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("sweep_dir")
     parser.add_argument("--metric", default=None, help="column to plot (default: eval/settled or train/episode_reward)")
+    parser.add_argument("--wide", action="store_true", help="every job and every aggregated column")
     args = parser.parse_args(argv)
     jobs, summary = report(args.sweep_dir, args.metric)
     with pd.option_context("display.width", 200, "display.max_columns", 30):
-        print(jobs[[c for c in jobs.columns if c != "error" or jobs[c].astype(bool).any()]].to_string(index=False))
-        print()
-        print(summary.to_string(index=False) if not summary.empty else "no complete jobs")
+        if args.wide:
+            print(jobs[[c for c in jobs.columns if c != "error" or jobs[c].astype(bool).any()]].to_string(index=False))
+            print()
+            print(summary.to_string(index=False) if not summary.empty else "no complete jobs")
+        else:
+            print(compact(summary).to_string(index=False) if not summary.empty else "no complete jobs")
     failed = int((jobs.status == "failed").sum())
     print(
         f"\n{len(jobs)} jobs: {int((jobs.status == 'complete').sum())} complete, {failed} failed; "

@@ -311,12 +311,23 @@ def test_report_cli(tmp_path):
     (tmp_path / "job0" / "final_metrics.json").write_text(
         '{"frames": 10, "train/episode_reward": -1.5, "validation_best": {"mean_abs_error_deg": 9.5, "frames": 8}}'
     )
+    (tmp_path / "job1" / ".hydra").mkdir(parents=True)
+    (tmp_path / "job1" / ".hydra" / "overrides.yaml").write_text("- seed=1\n")
+    (tmp_path / "job1" / "status.json").write_text('{"status": "complete"}')
+    (tmp_path / "job1" / "final_metrics.json").write_text(
+        '{"frames": 10, "train/episode_reward": -2.5, "validation_best": {"mean_abs_error_deg": 11.5, "frames": 8}}'
+    )
     out = _run([str(BIN / "fishrl-report"), str(tmp_path)], tmp_path)
     assert out.returncode == 0, out.stderr
-    assert "1 jobs: 1 complete, 0 failed" in out.stdout
+    assert "2 jobs: 2 complete, 0 failed" in out.stdout
+    header, row = out.stdout.splitlines()[:2]  # compact: configuration, n, the validation's numbers over seeds
+    assert header.split()[:2] == ["configuration", "n"] and "job0" not in out.stdout
+    assert row.split()[1:] == ["2", "10.5", "+-", "1.4"], row  # mean and std of 9.5 and 11.5
+    wide = _run([str(BIN / "fishrl-report"), str(tmp_path), "--wide"], tmp_path)
+    assert "job0" in wide.stdout and "train/episode_reward:mean" in wide.stdout
     summary = pd.read_csv(tmp_path / "report.csv")
-    assert math.isclose(summary["train/episode_reward:mean"].iloc[0], -1.5)
-    assert math.isclose(summary["validation_best/mean_abs_error_deg:mean"].iloc[0], 9.5)  # nested dicts flattened
+    assert math.isclose(summary["train/episode_reward:mean"].iloc[0], -2.0)
+    assert math.isclose(summary["validation_best/mean_abs_error_deg:mean"].iloc[0], 10.5)  # nested dicts flattened
 
 
 def test_seeds_of_one_configuration_are_pooled_with_a_confidence_interval(tmp_path):
