@@ -152,6 +152,18 @@ def test_inputs_clip_at_v_max(backend):
     assert torch.equal(c, d)
 
 
+def test_muscle_voltages_split_each_input_into_its_pair_and_back():
+    """u1 = -V1 + V2, u2 = -V3 + V4 with one muscle of each pair at 0 (SPEC); the inverse gives the
+    clipped, signed input (what fishrl-simulate writes as u1, u2 and the effort term reads)."""
+    from fishrl.physics.muscle import inputs_from_voltages, muscle_voltages
+
+    u = torch.tensor([[-30.0, 10.0], [5.0, -25.0], [0.0, 30.0], [-7.5, -0.5]], dtype=torch.float64)
+    volts = muscle_voltages(u, torch.full((4,), 25.0, dtype=torch.float64))
+    expect = torch.tensor([[25, 0, 0, 10], [0, 5, 25, 0], [0, 0, 0, 25], [7.5, 0, 0.5, 0]], dtype=torch.float64)
+    assert torch.equal(volts, expect)
+    assert torch.equal(inputs_from_voltages(volts), u.clamp(-25.0, 25.0))
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_batch_equals_fish_one_by_one(backend):
