@@ -298,6 +298,18 @@ def test_exploding_physics_raises_and_keeps_the_trajectory(backend):
         run(sim, actions)
     kept = info.value.trajectory
     assert kept.shape[0] > 1 and torch.isfinite(kept[0]).all()
+    assert f"by t = {(kept.shape[0] - 1) * sim.sim.t_s:.2f} s" in str(info.value)  # when, counted from t0 = 0
+
+
+def test_a_rollout_may_end_inside_an_action_step():
+    sim = make(batch_size=2)
+    actions = random_actions(3, batch_size=2).to(sim.dtype)
+    per_action = sim.sim.steps_per_action
+    traj = sim.rollout(rest_state(2, sim.dtype), actions, n_steps=2 * per_action + 3)
+    assert traj.shape == (2 * per_action + 4, 2, 14)
+    state = traj[2 * per_action]
+    last, _ = sim.advance(state, actions[2], 3)  # the third action held for 3 physics steps only
+    torch.testing.assert_close(traj[-1], last, rtol=0, atol=0)
 
 
 def test_theta_is_not_wrapped():

@@ -43,10 +43,14 @@ MODULES: dict[str, list[list[str]]] = {
     "fishrl/reward.py": [["tests/test_tasks.py", "tests/test_envs.py"]],
     "fishrl/tasks": [["tests/test_tasks.py", "tests/test_envs.py"]],
     "fishrl/envs/core.py": [["tests/test_envs.py"]],
-    "fishrl/physics": [["tests/test_physics.py"]],
+    "fishrl/physics": [["tests/test_physics.py"], ["tests/test_envs.py"]],  # the env reads physics' layout
     "fishrl/resume.py": [
-        ["tests/test_train.py", "tests/test_reliability.py", "-k",
-         "(resume or corrupt or generation or disk) and not sigkill and not joblib"],
+        [
+            "tests/test_train.py",
+            "tests/test_reliability.py",
+            "-k",
+            "(resume or corrupt or generation or disk) and not sigkill and not joblib",
+        ],
         ["tests/test_reliability.py", "-k", "sigkill or joblib"],
     ],
     "fishrl/evaluate.py": [["tests/test_eval.py", "-m", "not slow"], ["tests/test_eval.py", "-m", "slow"]],
