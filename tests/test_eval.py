@@ -77,8 +77,10 @@ def test_fishrl_eval_baseline_writes_tables(tmp_path, suite):
     assert json.loads((tmp_path / "eval_meta.json").read_text())["suite"] == suite
     if suite == "yaw_manoeuvre":
         assert table.settled.iloc[0] and table.settling_time_s.iloc[0] < 20
-    if suite == "waypoints":
-        assert len(table) >= 1 and table.waypoint.iloc[0] == 1
+    if suite == "waypoints":  # visits counted from 1, cycling over the route, in time order
+        assert len(table) >= 2 and table.visit.tolist() == list(range(1, len(table) + 1))
+        assert table.waypoint.tolist() == [(k % 4) + 1 for k in range(len(table))]
+        assert table.time_s.is_monotonic_increasing
     if suite == "line":
         assert (table.final_abs_cte_cm < table.initial_abs_cte_cm).all()
 
