@@ -175,6 +175,19 @@ def test_figures_from_a_small_results_folder(tmp_path):
     pd.testing.assert_frame_equal(pd.read_csv(tmp_path / "figs" / "tables" / "baseline_yaw_grid.csv"), grid)
 
 
+def test_the_hold_window_is_the_last_hold_window_s_of_the_run():
+    """last_abs_max_deg: the largest error in [t_end - hold_window_s, t_end], edges included."""
+    from fishrl.evaluate import Rollout, _grid_rows
+
+    t = np.arange(0.0, 60.5, 0.5)
+    err = np.zeros((len(t), 2))
+    err[t == 29.5, 0] = np.radians(20.0)  # just before the window: not counted
+    err[t == 30.0, 1] = np.radians(7.0)  # its first instant: counted
+    rows = _grid_rows(Rollout(t, {"theta_error": err}), [0.0, 0.0], threshold_deg=10.0, hold_window_s=30.0)
+    assert rows[0]["last_abs_max_deg"] == 0.0
+    assert rows[1]["last_abs_max_deg"] == pytest.approx(7.0)
+
+
 def test_world_videos_draw_the_route_and_line_of_the_suite(tmp_path, monkeypatch):
     """The waypoints / line the world view draws are the task's: the defaults, or the ones given."""
     import fishrl.render.animation as animation
