@@ -360,6 +360,10 @@ def test_resume_reads_tensors_only_and_a_buffer_only_from_its_own_timeline(tmp_p
     torch.testing.assert_close(buffer.storage[:48]["action"], saved["data"]["action"])
     assert buffer.writer.state_dict() == saved["writer"]
     assert not load_buffer(ckpt, make_replay_buffer(cfg.buffer, tmp_path), 32, buffer_file(48))  # another timeline
+    (ckpt / buffer_file(48)).rename(ckpt / "buffer.pt")  # a checkpoint from before generations: no name
+    legacy = make_replay_buffer(cfg.buffer, tmp_path)
+    assert load_buffer(ckpt, legacy, frames=48)
+    torch.testing.assert_close(legacy.storage[:48]["action"], saved["data"]["action"])
 
     marker = tmp_path / "pwned"
 
