@@ -493,6 +493,29 @@ def test_path_validation_runs_every_start_and_the_line():
     assert summary["line_mean_final_cte_cm"] == pytest.approx(4.5, abs=0.05)
 
 
+def test_path_validation_counts_the_waypoints_reached_by_the_end(monkeypatch):
+    """A fish that swims (the classical controller, fast strokes) is scored by the visits it has made
+    when the validation ends: the count fishrl-eval's waypoints suite gives for the same route."""
+    import fishrl.evaluate as evaluate
+    from fishrl.configs import StrokeControllerConfig, TrainConfig, ValidationConfig, YawConfig
+
+    route = [[16.0, 16.0], [-16.0, 16.0], [-16.0, -16.0], [16.0, -16.0]]  # fishrl-eval's square
+    fast = evaluate.baseline_policy(StrokeControllerConfig(amplitude=25.0))  # controller=stroke_fast
+    monkeypatch.setattr(evaluate, "actor_policy", lambda actor: fast)  # the baseline in the actor's place
+    val = ValidationConfig(
+        suite="paths",
+        waypoints=route,
+        waypoint_starts=[[0.0, 0.0, 0.0]],
+        waypoints_duration_s=200.0,
+        line_poses=[[0.0, 1.0, 0.0]],
+        line_duration_s=2.0,
+    )
+    summary = evaluate.validate_policy(None, "state", TrainConfig(task=YawConfig(), validation=val))
+    table, _ = evaluate.waypoints(fast, task={"waypoints": route, "init_pose": [0.0, 0.0, 0.0]}, duration_s=200.0)
+    assert len(table) >= 2  # it does swim from one waypoint to the next
+    assert summary["waypoints_visited"] == min(len(table), len(route))
+
+
 @pytest.mark.slow
 def test_path_only_results_give_a_fig_10_table_without_the_yaw_rows(tmp_path):
     """paper_comparison.md from waypoint and line results alone (sweeps/path_figures.sh): only the
