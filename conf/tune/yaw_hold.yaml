@@ -5,7 +5,8 @@
 # Each trial is one training run; its objective is what fishrl-train returns: minus the best
 # validation's score (on the yaw grid, its average abs(theta_e) in deg: lower is better).
 # Optuna's TPE sampler, seeded; trials in multirun/<date>/<time>/<n>_*/ as usual, and the best in
-# optimization_results.yaml beside them. A trial that is rerun resumes (resume=auto in a multirun).
+# optimization_results.yaml beside them. The study lives in memory (storage: null): a stopped study
+# starts again; give hydra.sweeper.storage=sqlite:///tune.db to keep one across runs.
 defaults:
   - override /hydra/sweeper: optuna
   - override /hydra/sweeper/sampler: tpe
