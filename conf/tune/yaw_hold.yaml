@@ -6,7 +6,7 @@
 # validation's score (on the yaw grid, its average abs(theta_e) in deg: lower is better).
 # Optuna's TPE sampler, seeded; trials in multirun/<date>/<time>/<n>_*/ as usual, and the best in
 # optimization_results.yaml beside them. The study lives in memory (storage: null): a stopped study
-# starts again; give hydra.sweeper.storage=sqlite:///tune.db to keep one across runs.
+# starts again from its first trial.
 defaults:
   - override /hydra/sweeper: optuna
   - override /hydra/sweeper/sampler: tpe
