@@ -429,12 +429,13 @@ class RenderConfig:
 OBS_MODES = ("pixels", "state")
 OBS_KEYS = OBS_MODES + tuple(f"{m}+temperatures" for m in OBS_MODES)
 """What a checkpoint records of its observation: the mode, and whether the temperatures were in it."""
+OBS_KEYS_HINT = "choose pixels or state (or pixels+temperatures, state+temperatures)"
 
 
 def obs_of(key: str) -> dict:
     """The `obs` group that gives the observation `key` names ('state', 'pixels+temperatures', ...)."""
     if key not in OBS_KEYS:
-        raise ConfigError(f"obs_mode = {key!r} is unknown; choose one of {OBS_KEYS}.")
+        raise ConfigError(f"obs_mode = {key!r} is unknown; {OBS_KEYS_HINT}.")
     mode, _, extra = key.partition("+")
     return {"mode": mode, "temperatures": extra == "temperatures"}
 
@@ -1007,7 +1008,7 @@ class EvalConfig:
         if not isinstance(self.eval, SuiteConfig):
             raise ConfigError(f"eval = {self.eval!r} must be a suite; choose eval={'|'.join(EVAL_SUITES)}.")
         if self.obs_mode is not None and self.obs_mode not in OBS_KEYS:
-            raise ConfigError(f"obs_mode = {self.obs_mode!r} is unknown; choose one of {OBS_KEYS}.")
+            raise ConfigError(f"obs_mode = {self.obs_mode!r} is unknown; {OBS_KEYS_HINT}.")
         if self.torch_threads < 1:
             raise ConfigError(f"torch_threads = {self.torch_threads!r} must be an integer >= 1.")
 
