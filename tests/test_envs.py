@@ -189,7 +189,7 @@ def test_obs_temperatures_appends_the_four_muscle_temperatures_in_units_of_50_de
     kw = dict(obs={"mode": mode}, env={"num_envs": 3})
     plain, hot = make_core(**kw), make_core(**{**kw, "obs": {"mode": mode, "temperatures": True}})
     for core in (plain, hot):
-        for _ in range(4):  # heat the muscles: m1 and m3 driven, m2 and m4 not
+        for _ in range(4):  # heat the muscles (each input drives one muscle of its pair)
             obs = core.step(torch.tensor([[25.0, 25.0], [-25.0, 10.0], [5.0, -25.0]]))
     assert hot.vector_dim == plain.vector_dim + 4 and hot.obs_cfg.vector_fields[-4:] == ("dT1", "dT2", "dT3", "dT4")
     vector = obs["observation"]
@@ -259,7 +259,7 @@ def test_the_reward_gets_target_minus_actual_for_every_output():
     )
     for name in ("yaw_rate", "angle_of_attack", "speed", "heading"):
         assert (terms[name] != 0).all(), name
-        torch.testing.assert_close(info[f"reward_{name}"], terms[name].float(), rtol=1e-6, atol=0), name
+        torch.testing.assert_close(info[f"reward_{name}"], terms[name].float(), rtol=1e-6, atol=0, msg=name)
 
 
 def test_the_sim_config_and_episode_length_are_the_ones_given():
