@@ -215,7 +215,7 @@ def main() -> None:
     work = Path(tempfile.mkdtemp(prefix="fishrl-mutants-"))  # mutants are written here, never into the tree
     for name in COPIED:
         (shutil.copytree if (ROOT / name).is_dir() else shutil.copy)(ROOT / name, work / name)
-    rows, survivors = [], []
+    rows, survivors, lines = [], [], []
     for module in args.modules:
         stages = MODULES[module]
         base_s = []
@@ -247,9 +247,9 @@ def main() -> None:
         wall = time.perf_counter() - t0
         rate = 100.0 * killed / len(mutants) if mutants else float("nan")
         rows.append((module, total, len(mutants), killed, len(mutants) - killed, rate, wall))
-        _write_report(out, rows, survivors)  # after every module, so a stopped run keeps what it measured
+        lines = _write_report(out, rows, survivors)  # after every module: a stopped run keeps what it measured
     shutil.rmtree(work, ignore_errors=True)
-    print("\n".join(_write_report(out, rows, survivors)[: len(rows) + 2]))
+    print("\n".join(lines[: len(rows) + 2]))
     print(f"wrote {out / 'mutants.md'}")
 
 
