@@ -9,6 +9,7 @@ survivor so a person can say which.
     python tools/mutants.py                                  # every module in MODULES (hours here)
     python tools/mutants.py fishrl/reward.py fishrl/tasks    # some of them
     python tools/mutants.py fishrl/evaluate.py --max 30 --seed 1   # a reproducible sample
+    python tools/mutants.py fishrl/resume.py --jobs 2        # two mutants at a time (one core each)
     make mutants                                             # the same as the first line
 
 Writes `<out>/mutants.md` (per module: mutants, killed, survived, kill rate, wall time; then every
@@ -31,7 +32,9 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import threading
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -157,11 +160,14 @@ def _slot(parent: ast.AST | None, node: ast.AST):
 COPIED = ("fishrl", "tests", "conf", "sweeps", "pyproject.toml")
 
 
-def run_tests(work: Path, args: list[str], timeout: float) -> tuple[bool, float]:
+def run_tests(work: Path, args: list[str], timeout: float, threads: int = 0) -> tuple[bool, float]:
     """True when the tests pass in the copy `work` (first on the path, for the CLIs' subprocesses
-    too); a fresh bytecode and numba cache for each run."""
+    too); a fresh bytecode and numba cache for each run; `threads` > 0 caps OpenMP/numba threads
+    (parallel jobs would otherwise oversubscribe the cores)."""
     with tempfile.TemporaryDirectory() as cache:
         env = {**os.environ, "PYTHONPYCACHEPREFIX": cache, "NUMBA_CACHE_DIR": cache, "PYTHONWARNINGS": "ignore"}
+        if threads:
+            env |= {"OMP_NUM_THREADS": str(threads), "MKL_NUM_THREADS": str(threads), "NUMBA_NUM_THREADS": str(threads)}
         env["PYTHONPATH"] = os.pathsep.join([str(work), env.get("PYTHONPATH", "")])
         t = time.perf_counter()
         try:
@@ -199,56 +205,87 @@ def _write_report(out: Path, rows: list[tuple], survivors: list[tuple]) -> list[
     return lines
 
 
+class _Pool:
+    """Tests one module's mutants, each in whichever copy of the package is free (one per job)."""
+
+    def __init__(self, works, stages, base_s, timeout, threads, module, n):
+        self.root, self.free, self.lock = works[0], list(works), threading.Lock()
+        self.stages, self.base_s, self.timeout, self.threads = stages, base_s, timeout, threads
+        self.module, self.n, self.done, self.killed, self.survivors = module, n, 0, 0, []
+
+    def test(self, m: Mutant) -> None:
+        with self.lock:
+            work = self.free.pop()
+        file = work / m.file.relative_to(self.root)
+        original = file.read_text()
+        try:
+            file.write_text(m.source)
+            passed = all(
+                run_tests(work, tests, max(self.timeout, 5 * base), self.threads)[0]
+                for tests, base in zip(self.stages, self.base_s)
+            )
+        finally:
+            file.write_text(original)
+            with self.lock:
+                self.free.append(work)
+        where = f"{m.file.relative_to(self.root)}:{m.line}"
+        with self.lock:
+            self.done += 1
+            self.killed += not passed
+            if passed:
+                self.survivors.append((self.module, where, m.before, m.after))
+            verdict = "SURVIVED" if passed else "killed  "
+            print(f"[{self.module} {self.done}/{self.n}] {verdict} {where}  {m.before} -> {m.after}", flush=True)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("modules", nargs="*", default=list(MODULES), help="keys of MODULES (default: all)")
     parser.add_argument("--max", type=int, default=0, help="at most this many mutants per module (0: all)")
     parser.add_argument("--seed", type=int, default=0, help="which sample --max draws")
     parser.add_argument("--timeout", type=float, default=600.0, help="seconds per test run")
+    parser.add_argument("--jobs", type=int, default=1, help="mutants tested at a time, each in its own copy")
     parser.add_argument("--out", default="outputs/mutants")
     args = parser.parse_args()
+    if args.jobs < 1:
+        parser.error(f"--jobs must be >= 1, got {args.jobs}")
     unknown = [m for m in args.modules if m not in MODULES]
     if unknown:
         parser.error(f"unknown module(s) {unknown}; choose from {list(MODULES)}")
     out = ROOT / args.out
     out.mkdir(parents=True, exist_ok=True)
-    work = Path(tempfile.mkdtemp(prefix="fishrl-mutants-"))  # mutants are written here, never into the tree
-    for name in COPIED:
-        (shutil.copytree if (ROOT / name).is_dir() else shutil.copy)(ROOT / name, work / name)
+    threads = max(1, (os.cpu_count() or 1) // args.jobs) if args.jobs > 1 else 0
+    works = []  # one copy of the package and tests per job: mutants are written there, never into the tree
+    for _ in range(args.jobs):
+        works.append(Path(tempfile.mkdtemp(prefix="fishrl-mutants-")))
+        for name in COPIED:
+            (shutil.copytree if (ROOT / name).is_dir() else shutil.copy)(ROOT / name, works[-1] / name)
     rows, survivors, lines = [], [], []
     for module in args.modules:
         stages = MODULES[module]
         base_s = []
         for tests in stages:
-            ok, seconds = run_tests(work, tests, args.timeout)
+            ok, seconds = run_tests(works[0], tests, args.timeout, threads)
             if not ok:
                 sys.exit(f"{module}: its tests fail on the unmutated code ({' '.join(tests)}); fix that first")
             base_s.append(seconds)
-        mutants = [m for f in files_of(work, module) for m in mutants_of(f)]
+        print(f"{module}: unmutated test stages pass in " + ", ".join(f"{s:.0f} s" for s in base_s), flush=True)
+        mutants = [m for f in files_of(works[0], module) for m in mutants_of(f)]
         total = len(mutants)
         if args.max and total > args.max:
             mutants = random.Random(args.seed).sample(mutants, args.max)
-        killed, t0 = 0, time.perf_counter()
-        for i, m in enumerate(mutants, 1):
-            original = m.file.read_text()
-            try:
-                m.file.write_text(m.source)
-                passed = all(
-                    run_tests(work, tests, max(args.timeout, 5 * base))[0] for tests, base in zip(stages, base_s)
-                )
-            finally:
-                m.file.write_text(original)
-            killed += not passed
-            where = f"{m.file.relative_to(work)}:{m.line}"
-            if passed:
-                survivors.append((module, where, m.before, m.after))
-            verdict = "SURVIVED" if passed else "killed  "
-            print(f"[{module} {i}/{len(mutants)}] {verdict} {where}  {m.before} -> {m.after}", flush=True)
+        pool = _Pool(works, stages, base_s, args.timeout, threads, module, len(mutants))
+        t0 = time.perf_counter()
+        with ThreadPoolExecutor(args.jobs) as executor:
+            list(executor.map(pool.test, mutants))  # list(): re-raises a worker's exception here
         wall = time.perf_counter() - t0
+        killed = pool.killed
+        survivors += pool.survivors
         rate = 100.0 * killed / len(mutants) if mutants else float("nan")
         rows.append((module, total, len(mutants), killed, len(mutants) - killed, rate, wall))
         lines = _write_report(out, rows, survivors)  # after every module: a stopped run keeps what it measured
-    shutil.rmtree(work, ignore_errors=True)
+    for work in works:
+        shutil.rmtree(work, ignore_errors=True)
     print("\n".join(lines[: len(rows) + 2]))
     print(f"wrote {out / 'mutants.md'}")
 
