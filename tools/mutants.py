@@ -110,6 +110,19 @@ def _variants(node: ast.AST) -> list[ast.AST]:
     return out
 
 
+def _in_annotation(node: ast.AST) -> bool:
+    """True inside a type annotation (never run under `from __future__ import annotations`)."""
+    while (parent := getattr(node, "parent", None)) is not None:
+        if (
+            isinstance(parent, ast.arg)
+            or node is getattr(parent, "annotation", None)
+            or node is getattr(parent, "returns", None)
+        ):
+            return True
+        node = parent
+    return False
+
+
 def mutants_of(file: Path) -> list[Mutant]:
     source = file.read_text()
     tree = ast.parse(source)
@@ -122,9 +135,7 @@ def mutants_of(file: Path) -> list[Mutant]:
         if id(node) in skip or not hasattr(node, "lineno"):
             continue
         parent = getattr(node, "parent", None)
-        if isinstance(parent, (ast.JoinedStr, ast.FormattedValue, ast.arg)) or (
-            isinstance(parent, (ast.AnnAssign, ast.FunctionDef)) and node is getattr(parent, "annotation", None)
-        ):
+        if isinstance(parent, (ast.JoinedStr, ast.FormattedValue)) or _in_annotation(node):
             continue
         for variant in _variants(node):
             before = ast.get_source_segment(source, node) or ast.unparse(node)
