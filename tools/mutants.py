@@ -6,6 +6,12 @@ module run against it and the mutant is *killed* when they fail (or time out). A
 a missing test or an equivalent mutant (one that changes nothing observable); the report lists each
 survivor so a person can say which.
 
+Guided by coverage (as mutmut is): each test of a module's stages first runs once, unmutated, under
+coverage.py (subprocesses included), and each mutant then runs only the tests that execute its
+statement, since no other test can see it. A mutant no test executes survives without a run and is
+marked so. The physics kernels are compiled by numba, invisible to coverage, so physics mutants
+run every test of their stages (`UNGUIDED`; `--unguided` does the same for any module).
+
     python tools/mutants.py                                  # every module in MODULES (hours here)
     python tools/mutants.py fishrl/reward.py fishrl/tasks    # some of them
     python tools/mutants.py fishrl/evaluate.py --max 30 --seed 1   # a reproducible sample
@@ -15,7 +21,7 @@ survivor so a person can say which.
 Writes `<out>/mutants.md` (per module: mutants, killed, survived, kill rate, wall time; then every
 survivor as "file:line `before` -> `after`") and `<out>/mutants.csv`, and prints the table.
 
-Our own ~200 lines rather than mutmut or cosmic-ray: no new dependency, each mutant is a source
+Our own ~350 lines rather than mutmut or cosmic-ray: no new dependency but coverage.py, each mutant is a source
 edit anyone can redo by hand from its line in the report, the module -> tests map below keeps each
 run to the tests that exercise the module, and each test run gets a fresh bytecode and numba cache
 so no stale compiled code hides a mutant.
@@ -34,6 +40,7 @@ import sys
 import tempfile
 import threading
 import time
+import warnings
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
@@ -59,6 +66,10 @@ MODULES: dict[str, list[list[str]]] = {
     "fishrl/evaluate.py": [["tests/test_eval.py", "-m", "not slow"], ["tests/test_eval.py", "-m", "slow"]],
 }
 
+# modules whose mutants run every test of each stage: numba compiles the physics kernels, so
+# coverage.py never sees their lines run; the others run only the tests that execute the mutant
+UNGUIDED = {"fishrl/physics"}
+
 SWAP_CMP = {ast.Lt: ast.LtE, ast.LtE: ast.Lt, ast.Gt: ast.GtE, ast.GtE: ast.Gt, ast.Eq: ast.NotEq, ast.NotEq: ast.Eq}
 SWAP_CMP |= {ast.Is: ast.IsNot, ast.IsNot: ast.Is, ast.In: ast.NotIn, ast.NotIn: ast.In}
 SWAP_BIN = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult, ast.Pow: ast.Mult}
@@ -72,6 +83,7 @@ class Mutant:
     before: str
     after: str
     source: str  # the whole mutated module
+    lines: range = range(0)  # its statement's lines: a test that runs none of them cannot kill it
 
 
 def _docstring_nodes(tree: ast.AST) -> set[int]:
@@ -152,8 +164,18 @@ def mutants_of(file: Path) -> list[Mutant]:
                 setattr(holder, field, original)
             else:
                 original[index] = node
-            found.append(Mutant(file, node.lineno, before.splitlines()[0][:90], ast.unparse(variant)[:90], mutated))
+            stmt = _statement_of(node)
+            lines = range(min(stmt.lineno, node.lineno), max(stmt.lineno, node.end_lineno or node.lineno) + 1)
+            found.append(
+                Mutant(file, node.lineno, before.splitlines()[0][:90], ast.unparse(variant)[:90], mutated, lines)
+            )
     return found
+
+
+def _statement_of(node: ast.AST) -> ast.AST:
+    while not isinstance(node, ast.stmt) and getattr(node, "parent", None) is not None:
+        node = node.parent
+    return node
 
 
 def _slot(parent: ast.AST | None, node: ast.AST):
@@ -195,6 +217,55 @@ def run_tests(work: Path, args: list[str], timeout: float, threads: int = 0) -> 
         return passed, time.perf_counter() - t
 
 
+def test_ids(work: Path, args: list[str]) -> list[str]:
+    """The test ids one stage selects (pytest's collection, with its -k/-m filters applied)."""
+    out = subprocess.run(
+        [sys.executable, "-m", "pytest", "--co", "-q", "-p", "no:cacheprovider", *args],
+        cwd=work,
+        env={**os.environ, "PYTHONPATH": str(work), "PYTHONWARNINGS": "ignore"},
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    return [line for line in out.stdout.splitlines() if "::" in line]
+
+
+def covered_lines(work: Path, test: str, files: list[Path], timeout: float, threads: int) -> dict[Path, set[int]]:
+    """The lines of `files` that one test runs, its subprocesses included (coverage.py's
+    `patch = subprocess`); raises when the test fails on the unmutated code."""
+    import coverage  # the dev extra; only the guided modules need it
+
+    with tempfile.TemporaryDirectory() as tmp:
+        rc = Path(tmp) / "coveragerc"
+        rc.write_text(
+            f"[run]\nparallel = true\npatch = subprocess\ndata_file = {tmp}/.coverage\nsource = {work / 'fishrl'}\n"
+        )
+        env = {**os.environ, "PYTHONPATH": str(work), "PYTHONWARNINGS": "ignore", "NUMBA_CACHE_DIR": tmp}
+        if threads:
+            env |= {"OMP_NUM_THREADS": str(threads), "MKL_NUM_THREADS": str(threads), "NUMBA_NUM_THREADS": str(threads)}
+        cmd = [
+            sys.executable,
+            "-m",
+            "coverage",
+            "run",
+            f"--rcfile={rc}",
+            "-m",
+            "pytest",
+            "-q",
+            "-p",
+            "no:cacheprovider",
+        ]
+        result = subprocess.run([*cmd, test], cwd=work, env=env, capture_output=True, text=True, timeout=timeout)
+        if result.returncode != 0:
+            raise RuntimeError(f"{test} fails on the unmutated code under coverage:\n{result.stdout[-2000:]}")
+        cov = coverage.Coverage(data_file=f"{tmp}/.coverage", config_file=str(rc))
+        with warnings.catch_warnings():  # a SIGKILLed subprocess leaves an empty data file behind
+            warnings.simplefilter("ignore")
+            cov.combine()
+        data = cov.get_data()
+        return {f: set(data.lines(str(f)) or ()) for f in files}
+
+
 def files_of(work: Path, module: str) -> list[Path]:
     path = work / module
     return sorted(path.rglob("*.py")) if path.is_dir() else [path]
@@ -202,29 +273,40 @@ def files_of(work: Path, module: str) -> list[Path]:
 
 def _write_report(out: Path, rows: list[tuple], survivors: list[tuple]) -> list[str]:
     lines = [
-        "| module | mutants | run (sample) | killed | survived | kill rate | wall |",
-        "|---|---:|---:|---:|---:|---:|---:|",
+        "| module | mutants | run (sample) | killed | survived | of them run by no test | kill rate | wall |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|",
     ]
-    lines += [f"| `{m}` | {t} | {n} | {k} | {s} | {r:.0f} % | {w / 60:.1f} min |" for m, t, n, k, s, r, w in rows]
+    lines += [
+        f"| `{m}` | {t} | {n} | {k} | {s} | {u} | {r:.0f} % | {w / 60:.1f} min |" for m, t, n, k, s, u, r, w in rows
+    ]
     lines += ["", "Survivors (a missing test, or an equivalent mutant: say which):", ""]
     lines += [f"- `{w}` `{b}` -> `{a}`" for _, w, b, a in survivors]
     (out / "mutants.md").write_text("\n".join(lines) + "\n")
     (out / "mutants.csv").write_text(
-        "module,mutants,run,killed,survived,kill_rate,wall_s\n"
-        + "".join(f"{m},{t},{n},{k},{s},{r:.1f},{w:.0f}\n" for m, t, n, k, s, r, w in rows)
+        "module,mutants,run,killed,survived,run_by_no_test,kill_rate,wall_s\n"
+        + "".join(f"{m},{t},{n},{k},{s},{u},{r:.1f},{w:.0f}\n" for m, t, n, k, s, u, r, w in rows)
     )
     return lines
 
 
 class _Pool:
-    """Tests one module's mutants, each in whichever copy of the package is free (one per job)."""
+    """Tests one module's mutants, each in whichever copy of the package is free (one per job).
+    With a coverage map, each stage runs only its tests that execute the mutant's statement."""
 
-    def __init__(self, works, stages, base_s, timeout, threads, module, n):
+    def __init__(self, works, stages, base_s, timeout, threads, module, n, stage_ids=None, coverage_map=None):
         self.root, self.free, self.lock = works[0], list(works), threading.Lock()
         self.stages, self.base_s, self.timeout, self.threads = stages, base_s, timeout, threads
-        self.module, self.n, self.done, self.killed, self.survivors = module, n, 0, 0, []
+        self.stage_ids, self.coverage_map = stage_ids, coverage_map
+        self.module, self.n, self.done, self.killed, self.survivors, self.unrun = module, n, 0, 0, [], 0
+
+    def stages_for(self, m: Mutant) -> list[list[str]]:
+        if self.coverage_map is None:
+            return self.stages
+        runs = lambda test: any(line in self.coverage_map[test][m.file] for line in m.lines)  # noqa: E731
+        return [chosen for ids in self.stage_ids if (chosen := [t for t in ids if runs(t)])]
 
     def test(self, m: Mutant) -> None:
+        stages = self.stages_for(m)
         with self.lock:
             work = self.free.pop()
         file = work / m.file.relative_to(self.root)
@@ -232,8 +314,7 @@ class _Pool:
         try:
             file.write_text(m.source)
             passed = all(
-                run_tests(work, tests, max(self.timeout, 5 * base), self.threads)[0]
-                for tests, base in zip(self.stages, self.base_s)
+                run_tests(work, tests, max(self.timeout, 5 * sum(self.base_s)), self.threads)[0] for tests in stages
             )
         finally:
             file.write_text(original)
@@ -243,10 +324,28 @@ class _Pool:
         with self.lock:
             self.done += 1
             self.killed += not passed
+            self.unrun += not stages
+            note = " (no test runs this line)" if not stages else ""
             if passed:
-                self.survivors.append((self.module, where, m.before, m.after))
+                self.survivors.append((self.module, where, m.before, m.after + note))
             verdict = "SURVIVED" if passed else "killed  "
-            print(f"[{self.module} {self.done}/{self.n}] {verdict} {where}  {m.before} -> {m.after}", flush=True)
+            n_tests = sum(map(len, stages)) if self.coverage_map is not None else "all"
+            print(
+                f"[{self.module} {self.done}/{self.n}] {verdict} {where}  {m.before} -> {m.after}{note}"
+                f"  [{n_tests} tests]",
+                flush=True,
+            )
+
+
+def coverage_map(works, module, stages, files, timeout, threads, jobs) -> tuple[list[list[str]], dict]:
+    """Each stage's test ids, and for each test the lines of the module's files it runs."""
+    stage_ids = [test_ids(works[0], tests) for tests in stages]
+    every = [t for ids in stage_ids for t in ids]
+    t0 = time.perf_counter()
+    with ThreadPoolExecutor(jobs) as executor:
+        maps = list(executor.map(lambda t: covered_lines(works[0], t, files, timeout, threads), every))
+    print(f"{module}: coverage of its {len(every)} tests mapped in {time.perf_counter() - t0:.0f} s", flush=True)
+    return stage_ids, dict(zip(every, maps))
 
 
 def main() -> None:
@@ -255,6 +354,7 @@ def main() -> None:
     parser.add_argument("--max", type=int, default=0, help="at most this many mutants per module (0: all)")
     parser.add_argument("--seed", type=int, default=0, help="which sample --max draws")
     parser.add_argument("--timeout", type=float, default=600.0, help="seconds per test run")
+    parser.add_argument("--unguided", action="store_true", help="run every stage's tests on every mutant")
     parser.add_argument("--jobs", type=int, default=1, help="mutants tested at a time, each in its own copy")
     parser.add_argument("--out", default="outputs/mutants")
     args = parser.parse_args()
@@ -274,18 +374,22 @@ def main() -> None:
     rows, survivors, lines = [], [], []
     for module in args.modules:
         stages = MODULES[module]
-        base_s = []
-        for tests in stages:
-            ok, seconds = run_tests(works[0], tests, args.timeout, threads)
-            if not ok:
-                sys.exit(f"{module}: its tests fail on the unmutated code ({' '.join(tests)}); fix that first")
-            base_s.append(seconds)
-        print(f"{module}: unmutated test stages pass in " + ", ".join(f"{s:.0f} s" for s in base_s), flush=True)
-        mutants = [m for f in files_of(works[0], module) for m in mutants_of(f)]
+        files = files_of(works[0], module)
+        mutants = [m for f in files for m in mutants_of(f)]
         total = len(mutants)
         if args.max and total > args.max:
             mutants = random.Random(args.seed).sample(mutants, args.max)
-        pool = _Pool(works, stages, base_s, args.timeout, threads, module, len(mutants))
+        guided, base_s = module not in UNGUIDED and not args.unguided, []
+        if guided:  # mapping runs every test once, unmutated, and fails when one does
+            guided = coverage_map(works, module, stages, files, args.timeout, threads, args.jobs)
+        else:
+            for tests in stages:
+                ok, seconds = run_tests(works[0], tests, args.timeout, threads)
+                if not ok:
+                    sys.exit(f"{module}: its tests fail on the unmutated code ({' '.join(tests)}); fix that first")
+                base_s.append(seconds)
+            print(f"{module}: unmutated test stages pass in " + ", ".join(f"{s:.0f} s" for s in base_s), flush=True)
+        pool = _Pool(works, stages, base_s, args.timeout, threads, module, len(mutants), *(guided or ()))
         t0 = time.perf_counter()
         with ThreadPoolExecutor(args.jobs) as executor:
             list(executor.map(pool.test, mutants))  # list(): re-raises a worker's exception here
@@ -293,7 +397,7 @@ def main() -> None:
         killed = pool.killed
         survivors += pool.survivors
         rate = 100.0 * killed / len(mutants) if mutants else float("nan")
-        rows.append((module, total, len(mutants), killed, len(mutants) - killed, rate, wall))
+        rows.append((module, total, len(mutants), killed, len(mutants) - killed, pool.unrun, rate, wall))
         lines = _write_report(out, rows, survivors)  # after every module: a stopped run keeps what it measured
     for work in works:
         shutil.rmtree(work, ignore_errors=True)
