@@ -169,6 +169,19 @@ def test_resume_refuses_another_model_config(tmp_path):
         train(train_cfg("experiment=debug", f"resume={tmp_path / 'nowhere'}"), tmp_path / "x")
 
 
+def test_resume_signature_names_td3_and_sac_but_not_ddpg():
+    """A checkpoint resumes only into the algorithm that wrote it; DDPG's signature is the one
+    written before TD3 and SAC existed (obs, actor, critic), so those checkpoints stay resumable."""
+    from fishrl.resume import model_signature
+
+    sig = {
+        a: model_signature(typed(train_cfg("experiment=debug", f"agent={a}"), "train")) for a in ("ddpg", "td3", "sac")
+    }
+    assert set(sig["ddpg"]) == {"obs", "actor", "critic"}
+    assert sig["td3"]["algorithm"] == "td3" and sig["sac"]["algorithm"] == "sac"
+    assert sig["td3"] != sig["sac"] != sig["ddpg"]
+
+
 @pytest.mark.slow
 def test_final_metrics_json(tmp_path):
     train(train_cfg("experiment=debug", "collector.total_frames=32", "logger=none"), tmp_path)
