@@ -235,7 +235,8 @@ def covered_lines(work: Path, test: str, files: list[Path], timeout: float, thre
     `patch = subprocess`); raises when the test fails on the unmutated code."""
     import coverage  # the dev extra; only the guided modules need it
 
-    with tempfile.TemporaryDirectory() as tmp:
+    # ignore_cleanup_errors: a killed test's orphaned workers may still write their data as it goes
+    with tempfile.TemporaryDirectory(ignore_cleanup_errors=True) as tmp:
         rc = Path(tmp) / "coveragerc"
         rc.write_text(
             f"[run]\nparallel = true\npatch = subprocess\ndata_file = {tmp}/.coverage\nsource = {work / 'fishrl'}\n"
