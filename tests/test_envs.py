@@ -35,6 +35,21 @@ def test_gymnasium_check_env(env_id, obs):
     assert env.spec.max_episode_steps is None  # the env truncates at its own t_total
 
 
+def test_gymnasium_obs_may_carry_the_muscle_temperatures_and_unknown_obs_is_refused():
+    env, plain = (gym.make("fishrl/FishYaw-v0", obs=o) for o in ("state+temperatures", "state"))
+    check_env(env.unwrapped)
+    (obs, _), (state, _) = env.reset(seed=0), plain.reset(seed=0)
+    assert obs.shape == (15,) and np.all(obs[-4:] == 0.0)  # at ambient temperature
+    for _ in range(4):  # u1 < 0 heats m1, u2 > 0 heats m4: only their temperatures rise
+        (obs, *_), (state, *_) = (e.step(np.array([-20.0, 20.0], dtype=np.float32)) for e in (env, plain))
+    np.testing.assert_array_equal(obs[:11], state)  # obs=state's vector, then the temperatures
+    assert obs[11] > 0.5 and obs[14] > 0.5 and obs[12] == obs[13] == 0.0
+    pixels = gym.make("fishrl/FishYaw-v0", obs="pixels+temperatures")
+    assert pixels.observation_space["vector"].shape == (11,)
+    with pytest.raises(ValueError, match="obs = 'temps' is unknown; choose pixels or state"):
+        gym.make("fishrl/FishYaw-v0", obs="temps")
+
+
 @pytest.mark.parametrize("t_total", [20.0, 400.0])
 def test_gymnasium_episode_length_follows_t_total(t_total):
     env = gym.make("fishrl/FishYaw-v0", obs="state", t_total=t_total, task={"terminate_on_target": False})

@@ -15,6 +15,7 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
+from fishrl.configs import OBS_KEYS, OBS_KEYS_HINT, obs_of
 from fishrl.envs.core import FishCore
 from fishrl.envs.factory import make_core
 from fishrl.tasks import make_task, task_config
@@ -39,6 +40,8 @@ class FishGymEnv(gym.Env):
     ## Observation space
     `obs="pixels"` (default): `Dict(image=Box(0, 255, (1, 128, 128), uint8), vector=Box(7,))`;
     `obs="state"`: `Box(11,)` (the vector, then psi1, psi1_dot, psi2, psi2_dot).
+    `obs="pixels+temperatures"` or `"state+temperatures"` append the four muscle temperatures
+    above ambient, dT1..dT4 / 50 degC, to the vector (`Box(11,)` and `Box(15,)`).
 
     The image is the body mask in the body frame (5 px/cm, head to the right) overlaid with the
     previous step's: 255 on the current body, 128 where only the previous body was, 0 elsewhere
@@ -52,6 +55,7 @@ class FishGymEnv(gym.Env):
     | 3 | yaw rate omega | rad/s |
     | 4-6 | targets omega* = 0, v* = 2, alpha* = 0 | rad/s, cm/s, rad |
     | 7-10 | (obs="state") psi1, psi1_dot, psi2, psi2_dot | rad, rad/s |
+    | last 4 | (obs="...+temperatures") dT1..dT4 / 50 | 50 degC |
 
     ## Rewards
     Eq 22: r = -eta (y_e^T Q y_e + v^T R v) with y = [theta, omega, alpha, v_total], eta =
@@ -68,7 +72,7 @@ class FishGymEnv(gym.Env):
     non-finite / exploding physics state (`info["physics_fault"]`). Truncation: 300 s (600 steps).
 
     ## Arguments
-    `gym.make("fishrl/FishYaw-v0", obs="pixels"|"state", fish={...}, sim={...}, task={...},
+    `gym.make("fishrl/FishYaw-v0", obs="pixels"|"state"[+"+temperatures"], fish={...}, sim={...}, task={...},
     reward={...}, t_total=300.0)`: each mapping overrides that config group's keys (conf/fish/,
     conf/task/<task>.yaml, ...), checked as the command line is; the episode is truncated after
     `t_total` seconds (`t_total / 0.5` steps).
@@ -100,6 +104,8 @@ class FishGymEnv(gym.Env):
         render_mode: str | None = None,
         num_envs: int = 1,
     ) -> None:
+        if obs not in OBS_KEYS:
+            raise ValueError(f"obs = {obs!r} is unknown; {OBS_KEYS_HINT}.")
         if isinstance(task, str):
             task = {"name": task}
         self.task_cfg = task_config({"name": self.task_name, **dict(task or {})})
@@ -108,7 +114,7 @@ class FishGymEnv(gym.Env):
             sim=sim,
             task=self.task_cfg,
             reward=reward,
-            obs={"mode": obs},
+            obs=obs_of(obs),
             env={"num_envs": num_envs, "t_total": t_total},
         )
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -117,7 +123,7 @@ class FishGymEnv(gym.Env):
         v_max = float(self.core.sim.p.V_max[0])
         self.action_space = spaces.Box(-v_max, v_max, shape=(2,), dtype=np.float32)
         vector = spaces.Box(-np.inf, np.inf, shape=(self.core.vector_dim,), dtype=np.float32)
-        if obs == "pixels":
+        if self.core.obs_cfg.mode == "pixels":
             size = self.core.obs_cfg.size
             image = spaces.Box(0, 255, shape=(1, size, size), dtype=np.uint8)
             self.observation_space = spaces.Dict({"image": image, "vector": vector})
