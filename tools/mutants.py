@@ -40,7 +40,6 @@ import sys
 import tempfile
 import threading
 import time
-import warnings
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
@@ -259,12 +258,16 @@ def covered_lines(work: Path, test: str, files: list[Path], timeout: float, thre
         result = subprocess.run([*cmd, test], cwd=work, env=env, capture_output=True, text=True, timeout=timeout)
         if result.returncode != 0:
             raise RuntimeError(f"{test} fails on the unmutated code under coverage:\n{result.stdout[-2000:]}")
-        cov = coverage.Coverage(data_file=f"{tmp}/.coverage", config_file=str(rc))
-        with warnings.catch_warnings():  # a SIGKILLed subprocess leaves an empty data file behind
-            warnings.simplefilter("ignore")
-            cov.combine()
-        data = cov.get_data()
-        return {f: set(data.lines(str(f)) or ()) for f in files}
+        lines: dict[Path, set[int]] = {f: set() for f in files}
+        for path in Path(tmp).glob(".coverage*"):  # one data file per process
+            data = coverage.CoverageData(basename=str(path))
+            try:
+                data.read()
+                for f in files:
+                    lines[f] |= set(data.lines(str(f)) or ())
+            except coverage.exceptions.DataError:  # a killed process's partial file: nothing to read
+                continue
+        return lines
 
 
 def files_of(work: Path, module: str) -> list[Path]:
