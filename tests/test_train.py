@@ -183,6 +183,20 @@ def test_resume_signature_names_td3_and_sac_but_not_ddpg():
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize(
+    ("overrides", "saved"), [((), True), (("buffer.checkpoint=false",), False), (("buffer=memmap",), False)]
+)
+def test_resume_checkpoints_hold_the_buffer_only_when_asked_and_in_memory(tmp_path, overrides, saved):
+    """buffer.checkpoint=false saves none, and a memmap buffer is on disk already: no copy of it."""
+    from fishrl.resume import STATE_FILE, STATE_FORMAT, buffer_file, safe_load
+
+    train(train_cfg("experiment=debug", "collector.total_frames=32", "logger=none", *overrides), tmp_path)
+    files = sorted(p.name for p in (tmp_path / "checkpoints").glob("buffer-*.pt"))
+    named = safe_load(tmp_path / "checkpoints" / STATE_FILE, STATE_FORMAT)["buffer_file"]
+    assert (files, named) == (([buffer_file(32)], buffer_file(32)) if saved else ([], ""))
+
+
+@pytest.mark.slow
 def test_final_metrics_json(tmp_path):
     train(train_cfg("experiment=debug", "collector.total_frames=32", "logger=none"), tmp_path)
     final = json.loads((tmp_path / "final_metrics.json").read_text())
