@@ -3,6 +3,8 @@ PY      ?= python3.11
 VENV    ?= .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
+# mutants tested at a time (make mutants JOBS=8 on a bigger machine)
+JOBS    ?= 2
 DEMO_POLICY ?= docs/runs/yaw_hold_seed0/checkpoints/policy_best.pt
 
 .PHONY: help venv demo test test-fast lint format bench figures reproduce reproduce-smoke mutants clean
@@ -59,7 +61,7 @@ reproduce-smoke: $(STAMP)  ## the same pipeline on debug settings, 2 configurati
 	. $(BIN)/activate && bash sweeps/reproduce.sh smoke multirun/reproduce_smoke
 
 mutants: $(STAMP)  ## mutation testing of physics, reward, tasks, env core, resume, evaluate (hours; docs/testing.md)
-	$(BIN)/python tools/mutants.py $(MODULES)
+	$(BIN)/python tools/mutants.py $(MODULES) --jobs $(JOBS)
 
 clean:  ## remove the venv and outputs
 	rm -rf $(VENV) outputs multirun
