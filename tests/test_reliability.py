@@ -340,7 +340,7 @@ def test_physics_fault_in_training_is_contained(tmp_path):
 
 
 @pytest.mark.slow
-def test_resume_reads_tensors_only_and_a_buffer_only_from_its_own_timeline(tmp_path):
+def test_resume_reads_tensors_only_and_a_buffer_only_from_its_own_timeline(tmp_path, caplog):
     """Everything resume reads is loaded without unpickling code (a crafted pickle in any of them
     runs nothing), and the replay buffer comes back exactly, but only with the training state it
     was saved with."""
@@ -380,6 +380,9 @@ def test_resume_reads_tensors_only_and_a_buffer_only_from_its_own_timeline(tmp_p
         "training_state.pt",
     ):
         torch.save({"format": "fishrl-training-state-v1", "payload": Evil()}, ckpt / name)
+    crafted = make_replay_buffer(cfg.buffer, tmp_path)
+    assert not load_buffer(ckpt, crafted, frames=48, name=buffer_file(48))  # refused, said, left empty
+    assert "replay buffer not restored" in caplog.text and len(crafted) == 0 and not marker.exists()
     with pytest.raises(CheckpointError, match="no good checkpoint|corrupt or partial"):
         train(compose_cfg("train", *over, f"resume={run}"), tmp_path / "other")
     final = train(compose_cfg("train", *over, "resume=auto"), run)  # nothing good: a fresh start
