@@ -651,6 +651,36 @@ def test_the_disk_check_counts_every_tensor_of_a_stored_transition():
     assert transition_bytes(buffer) == 11 * 4 + 2 * 8 + (11 * 4 + 4 + 1) + 8
 
 
+def test_the_disk_check_of_a_memmap_buffer_counts_what_its_files_hold_and_exact_space_suffices(tmp_path, monkeypatch):
+    """A resumed memmap buffer rewrites its own files: only the rest of its size must be free. And
+    a write that needs exactly the free bytes goes ahead."""
+    import fishrl.resume
+    from fishrl.configs import BufferConfig
+    from fishrl.resume import DiskFullError, require_memmap_space, require_space
+
+    free = {"bytes": 500_000}
+    monkeypatch.setattr(fishrl.resume, "free_bytes", lambda folder: (folder, free["bytes"]))
+    cfg = BufferConfig(size=1000, storage="memmap", scratch_dir=str(tmp_path / "buffer"))
+    with pytest.raises(DiskFullError, match="needs ~1.0 MB .* 0.5 MB free"):
+        require_memmap_space(cfg, tmp_path, per_transition=1000)  # 1 MB into 0.5 MB
+    (tmp_path / "buffer").mkdir()
+    (tmp_path / "buffer" / "observation.memmap").write_bytes(os.urandom(600_000))  # allocated, not sparse
+    require_memmap_space(cfg, tmp_path, per_transition=1000)  # 0.4 MB more: fits
+    require_space(tmp_path, 500_000, "exactly the free space")
+    with pytest.raises(DiskFullError):
+        require_space(tmp_path, 500_001, "one byte more")
+
+
+def test_a_buffer_file_the_training_state_names_but_the_disk_lacks_is_said_and_skipped(tmp_path, caplog):
+    from fishrl.collect import make_replay_buffer
+    from fishrl.configs import BufferConfig
+    from fishrl.resume import load_buffer
+
+    buffer = make_replay_buffer(BufferConfig(size=10), tmp_path)
+    assert not load_buffer(tmp_path, buffer, frames=48, name="buffer-000000000048.pt")
+    assert "buffer-000000000048.pt is missing" in caplog.text and len(buffer) == 0
+
+
 def test_the_counts_reliability_md_cites_are_the_counts_the_tests_hold():
     """docs/reliability.md says how many bad inputs are tried; those numbers must be the tests' own."""
     import re
