@@ -196,6 +196,23 @@ def test_resume_checkpoints_hold_the_buffer_only_when_asked_and_in_memory(tmp_pa
     assert (files, named) == (([buffer_file(32)], buffer_file(32)) if saved else ([], ""))
 
 
+def test_resume_seed_everything_seeds_python_numpy_and_torch_from_the_seed():
+    """Each seed its own streams in all three generators; numpy takes the seed mod 2**32 (its limit)."""
+    import random
+
+    import numpy as np
+
+    from fishrl.resume import seed_everything
+
+    def draws(seed):
+        seed_everything(seed)
+        return random.random(), float(np.random.random()), float(torch.rand(()))
+
+    one, two = draws(1), draws(2)
+    assert all(a != b for a, b in zip(one, two))
+    assert draws(1) == one and draws(2**32 + 1)[1] == one[1]
+
+
 @pytest.mark.slow
 def test_final_metrics_json(tmp_path):
     train(train_cfg("experiment=debug", "collector.total_frames=32", "logger=none"), tmp_path)
