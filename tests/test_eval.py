@@ -40,6 +40,30 @@ def test_grid_targets():
     assert not set(shifted) & set(t) and np.all(np.diff(shifted) == 10)
 
 
+def test_the_yaw_grid_summary_counts_targets_held_within_5_deg_over_the_last_window():
+    from fishrl.evaluate import yaw_grid_summary
+
+    table = pd.DataFrame(
+        {
+            "mean_abs_error_deg": [2.0, 4.0, 9.0],
+            "settled": [True, True, False],
+            "settling_time_s": [3.0, 5.0, math.nan],
+            "sse_abs_max_deg": [6.0, 8.0, math.nan],
+            "sse_mean_deg": [1.0, -6.0, math.nan],
+            "last_abs_max_deg": [5.0, 7.0, 40.0],
+        }
+    )
+    assert yaw_grid_summary(table) == {
+        "mean_abs_error_deg": 5.0,
+        "settled": 2.0,
+        "median_settling_s": 4.0,
+        "median_swing_deg": 7.0,
+        "sse_within_5deg": 1.0,
+        "held_5deg_last": 1.0,  # 5.0 counts, 7.0 does not
+        "median_last_abs_max_deg": 7.0,
+    }
+
+
 def test_settling_metrics():
     t = np.arange(6) * 0.5
     m = settling_metrics(t, np.array([50.0, 20.0, 9.0, -4.0, 6.0, 2.0]))
@@ -83,6 +107,11 @@ def test_fishrl_eval_baseline_writes_tables(tmp_path, suite):
         assert table.time_s.is_monotonic_increasing
     if suite == "line":
         assert (table.final_abs_cte_cm < table.initial_abs_cte_cm).all()
+        # the line is the x axis: |CTE| is |y| of the trajectories, at the end and over the second half
+        runs = [r for _, r in pd.read_csv(tmp_path / "line_trajectories.csv").groupby("case", sort=False)]
+        np.testing.assert_allclose(table.final_abs_cte_cm, [r.y.abs().iloc[-1] for r in runs], atol=1e-4)
+        half = [r.y.abs().iloc[len(r) // 2 :].mean() for r in runs]
+        np.testing.assert_allclose(table.mean_abs_cte_cm, half, atol=1e-4)
 
 
 @pytest.mark.slow
