@@ -98,6 +98,7 @@ def test_fishrl_eval_baseline_writes_tables(tmp_path, suite):
         overrides += ["controller=stroke_fast", "eval.duration_s=100"]
     table = run_eval(eval_cfg(*overrides), tmp_path)
     assert (tmp_path / f"{suite}.csv").exists() and (tmp_path / f"{suite}_trajectories.csv").exists()
+    pd.testing.assert_frame_equal(pd.read_csv(tmp_path / f"{suite}.csv"), table, check_dtype=False)  # no index column
     assert json.loads((tmp_path / "eval_meta.json").read_text())["suite"] == suite
     if suite == "yaw_manoeuvre":
         assert table.settled.iloc[0] and table.settling_time_s.iloc[0] < 20
