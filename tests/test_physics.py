@@ -164,6 +164,15 @@ def test_muscle_voltages_split_each_input_into_its_pair_and_back():
     assert torch.equal(inputs_from_voltages(volts), u.clamp(-25.0, 25.0))
 
 
+def test_a_parameter_table_of_one_row_serves_the_whole_batch():
+    from fishrl.physics.params import param_table
+
+    row = stack_params([FishParams(J_z=0.01)], torch.float64)
+    table = param_table(row, batch_size=3, dtype=torch.float64)
+    assert table.shape == (3, row.shape[1]) and torch.equal(table, row.repeat(3, 1))
+    assert torch.equal(param_table([FishParams(J_z=0.01)], 3, torch.float64), table)
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_batch_equals_fish_one_by_one(backend):
