@@ -297,6 +297,10 @@ def test_wrong_shapes_are_refused():
         sim.advance(rest_state(2, sim.dtype), torch.zeros(3, 2))
     with pytest.raises(ConfigError, match="one row per fish"):
         make(batch_size=3, params=stack_params([FishParams(), FishParams()]))
+    table = stack_params([FishParams(), FishParams()])
+    for wrong in (table[:, :-1], table[0]):  # a column short (2-D), a bare row (1-D)
+        with pytest.raises(ConfigError, match=r"parameter table has shape .* expected \(B, "):
+            make(batch_size=2, params=wrong)
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
