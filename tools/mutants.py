@@ -16,6 +16,7 @@ run every test of their stages (`UNGUIDED`; `--unguided` does the same for any m
     python tools/mutants.py fishrl/reward.py fishrl/tasks    # some of them
     python tools/mutants.py fishrl/evaluate.py --max 30 --seed 1   # a reproducible sample
     python tools/mutants.py fishrl/resume.py --jobs 2        # two mutants at a time (one core each)
+    python tools/mutants.py fishrl/evaluate.py --max 48 --seed 1 --start 30   # grow the sample above
     make mutants                                             # the same as the first line
 
 Writes `<out>/mutants.md` (per module: mutants, killed, survived, kill rate, wall time; then every
@@ -357,6 +358,7 @@ def main() -> None:
     parser.add_argument("modules", nargs="*", default=list(MODULES), help="keys of MODULES (default: all)")
     parser.add_argument("--max", type=int, default=0, help="at most this many mutants per module (0: all)")
     parser.add_argument("--seed", type=int, default=0, help="which sample --max draws")
+    parser.add_argument("--start", type=int, default=0, help="skip the sample's first START mutants (run before)")
     parser.add_argument("--timeout", type=float, default=600.0, help="seconds per test run")
     parser.add_argument("--unguided", action="store_true", help="run every stage's tests on every mutant")
     parser.add_argument("--jobs", type=int, default=1, help="mutants tested at a time, each in its own copy")
@@ -383,6 +385,7 @@ def main() -> None:
         total = len(mutants)
         if args.max and total > args.max:
             mutants = random.Random(args.seed).sample(mutants, args.max)
+        mutants = mutants[args.start :]  # a larger sample's new part (a seed's samples share their prefix)
         guided, base_s = module not in UNGUIDED and not args.unguided, []
         if guided:  # mapping runs every test once, unmutated, and fails when one does
             guided = coverage_map(works, module, stages, files, args.timeout, threads, args.jobs)
