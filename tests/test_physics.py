@@ -292,6 +292,9 @@ def test_bad_parameters_name_the_key_and_the_fix(build, words):
 
 
 def test_wrong_shapes_are_refused():
+    for batch_size in (0, -1, 2.0):  # each fails either half of "an integer >= 1"
+        with pytest.raises(ConfigError, match="must be an integer >= 1"):
+            FishSimulator(batch_size=batch_size)
     sim = make(batch_size=2)
     with pytest.raises(ConfigError, match=r"expected \(2, 2\)"):
         sim.advance(rest_state(2, sim.dtype), torch.zeros(3, 2))
