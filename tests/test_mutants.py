@@ -40,3 +40,17 @@ def test_every_operator_makes_one_mutant_and_annotations_make_none(tmp_path):
     for m in mutants:  # each mutant is the whole module with exactly that one change
         compile(m.source, "m.py", "exec")
         assert m.source != source
+
+
+def test_a_guided_mutant_runs_only_the_tests_that_execute_its_statement(tmp_path):
+    tool = _tool()
+    file = tmp_path / "m.py"
+    m = tool.Mutant(file, 5, "a < b", "a <= b", "", range(4, 6))  # a statement on lines 4-5
+    stages = [["fast.py"], ["slow.py"]]
+    ids = [["fast.py::runs_line_5", "fast.py::runs_line_9"], ["slow.py::runs_line_4"]]
+    cover = {"fast.py::runs_line_5": {5}, "fast.py::runs_line_9": {9}, "slow.py::runs_line_4": {4}}
+    pool = tool._Pool([tmp_path], stages, [], 60.0, 0, "m", 1, ids, {t: {file: c} for t, c in cover.items()})
+    assert pool.stages_for(m) == [["fast.py::runs_line_5"], ["slow.py::runs_line_4"]]
+    unrun = tool.Mutant(file, 7, "x", "y", "", range(7, 8))
+    assert pool.stages_for(unrun) == []  # no test runs line 7: it survives without a run
+    assert tool._Pool([tmp_path], stages, [], 60.0, 0, "m", 1).stages_for(unrun) == stages  # unguided: all

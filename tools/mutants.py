@@ -22,8 +22,8 @@ run every test of their stages (`UNGUIDED`; `--unguided` does the same for any m
 Writes `<out>/mutants.md` (per module: mutants, killed, survived, kill rate, wall time; then every
 survivor as "file:line `before` -> `after`") and `<out>/mutants.csv`, and prints the table.
 
-Our own ~350 lines rather than mutmut or cosmic-ray: no new dependency but coverage.py, each mutant is a source
-edit anyone can redo by hand from its line in the report, the module -> tests map below keeps each
+Our own ~400 lines rather than mutmut or cosmic-ray: no dependency but coverage.py, each mutant is a
+source edit anyone can redo by hand from its line in the report, the module -> tests map below keeps each
 run to the tests that exercise the module, and each test run gets a fresh bytecode and numba cache
 so no stale compiled code hides a mutant.
 """
@@ -307,7 +307,10 @@ class _Pool:
     def stages_for(self, m: Mutant) -> list[list[str]]:
         if self.coverage_map is None:
             return self.stages
-        runs = lambda test: any(line in self.coverage_map[test][m.file] for line in m.lines)  # noqa: E731
+
+        def runs(test: str) -> bool:
+            return any(line in self.coverage_map[test][m.file] for line in m.lines)
+
         return [chosen for ids in self.stage_ids if (chosen := [t for t in ids if runs(t)])]
 
     def test(self, m: Mutant) -> None:
