@@ -64,6 +64,15 @@ def test_the_yaw_grid_summary_counts_targets_held_within_5_deg_over_the_last_win
     }
 
 
+def test_the_manoeuvre_lasts_60_s_and_records_the_inputs_the_policy_gave():
+    """Fig 7's default length, and u1 / u2 in the trajectories are the policy's own two inputs."""
+    from fishrl.evaluate import yaw_manoeuvre
+
+    table, roll = yaw_manoeuvre(lambda td: torch.tensor([[-7.0, 3.0]]))
+    assert roll.t[-1] == 60.0 and len(roll.t) == 121 and len(table) == 1
+    assert np.all(roll.frames["u1"] == -7.0) and np.all(roll.frames["u2"] == 3.0)
+
+
 def test_settling_metrics():
     t = np.arange(6) * 0.5
     m = settling_metrics(t, np.array([50.0, 20.0, 9.0, -4.0, 6.0, 2.0]))
