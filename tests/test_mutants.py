@@ -23,7 +23,8 @@ def test_every_operator_makes_one_mutant_and_annotations_make_none(tmp_path):
 '''
     file = tmp_path / "m.py"
     file.write_text(source)
-    found = {(m.line, m.before, m.after) for m in _tool().mutants_of(file)}
+    mutants = _tool().mutants_of(file)
+    found = {(m.line, m.before, m.after) for m in mutants}
     assert found == {
         (1, "3", "4"),  # the default, but not the annotation
         (1, "True", "False"),
@@ -36,7 +37,6 @@ def test_every_operator_makes_one_mutant_and_annotations_make_none(tmp_path):
         (3, "a ** 2", "a * 2"),
     }
     assert file.read_text() == source  # the mutants live in memory; the file is untouched
-    mutants = _tool().mutants_of(file)
     for m in mutants:  # each mutant is the whole module with exactly that one change
         compile(m.source, "m.py", "exec")
         assert m.source != source

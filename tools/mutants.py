@@ -193,15 +193,23 @@ def _slot(parent: ast.AST | None, node: ast.AST):
 COPIED = ("fishrl", "tests", "conf", "sweeps", "pyproject.toml")
 
 
+def _test_env(work: Path, cache: str | None = None, threads: int = 0) -> dict[str, str]:
+    """The environment of a pytest run in the copy `work` (first on the path, for the CLIs'
+    subprocesses too): `cache` a fresh bytecode and numba cache; `threads` > 0 caps OpenMP/numba
+    threads (parallel jobs would otherwise oversubscribe the cores)."""
+    env = {**os.environ, "PYTHONWARNINGS": "ignore"}
+    env["PYTHONPATH"] = os.pathsep.join([str(work), env.get("PYTHONPATH", "")])
+    if cache:
+        env |= {"PYTHONPYCACHEPREFIX": cache, "NUMBA_CACHE_DIR": cache}
+    if threads:
+        env |= {"OMP_NUM_THREADS": str(threads), "MKL_NUM_THREADS": str(threads), "NUMBA_NUM_THREADS": str(threads)}
+    return env
+
+
 def run_tests(work: Path, args: list[str], timeout: float, threads: int = 0) -> tuple[bool, float]:
-    """True when the tests pass in the copy `work` (first on the path, for the CLIs' subprocesses
-    too); a fresh bytecode and numba cache for each run; `threads` > 0 caps OpenMP/numba threads
-    (parallel jobs would otherwise oversubscribe the cores)."""
+    """True when the tests pass in the copy `work` (`_test_env`, a fresh cache for each run)."""
     with tempfile.TemporaryDirectory() as cache:
-        env = {**os.environ, "PYTHONPYCACHEPREFIX": cache, "NUMBA_CACHE_DIR": cache, "PYTHONWARNINGS": "ignore"}
-        if threads:
-            env |= {"OMP_NUM_THREADS": str(threads), "MKL_NUM_THREADS": str(threads), "NUMBA_NUM_THREADS": str(threads)}
-        env["PYTHONPATH"] = os.pathsep.join([str(work), env.get("PYTHONPATH", "")])
+        env = _test_env(work, cache, threads)
         t = time.perf_counter()
         try:
             result = subprocess.run(
@@ -222,7 +230,7 @@ def test_ids(work: Path, args: list[str]) -> list[str]:
     out = subprocess.run(
         [sys.executable, "-m", "pytest", "--co", "-q", "-p", "no:cacheprovider", *args],
         cwd=work,
-        env={**os.environ, "PYTHONPATH": str(work), "PYTHONWARNINGS": "ignore"},
+        env=_test_env(work),
         capture_output=True,
         text=True,
         check=True,
@@ -241,9 +249,6 @@ def covered_lines(work: Path, test: str, files: list[Path], timeout: float, thre
         rc.write_text(
             f"[run]\nparallel = true\npatch = subprocess\ndata_file = {tmp}/.coverage\nsource = {work / 'fishrl'}\n"
         )
-        env = {**os.environ, "PYTHONPATH": str(work), "PYTHONWARNINGS": "ignore", "NUMBA_CACHE_DIR": tmp}
-        if threads:
-            env |= {"OMP_NUM_THREADS": str(threads), "MKL_NUM_THREADS": str(threads), "NUMBA_NUM_THREADS": str(threads)}
         cmd = [
             sys.executable,
             "-m",
@@ -256,6 +261,7 @@ def covered_lines(work: Path, test: str, files: list[Path], timeout: float, thre
             "-p",
             "no:cacheprovider",
         ]
+        env = _test_env(work, tmp, threads)
         result = subprocess.run([*cmd, test], cwd=work, env=env, capture_output=True, text=True, timeout=timeout)
         if result.returncode != 0:
             raise RuntimeError(f"{test} fails on the unmutated code under coverage:\n{result.stdout[-2000:]}")
@@ -389,9 +395,9 @@ def main() -> None:
         if args.max and total > args.max:
             mutants = random.Random(args.seed).sample(mutants, args.max)
         mutants = mutants[args.start :]  # a larger sample's new part (a seed's samples share their prefix)
-        guided, base_s = module not in UNGUIDED and not args.unguided, []
-        if guided:  # mapping runs every test once, unmutated, and fails when one does
-            guided = coverage_map(works, module, stages, files, args.timeout, threads, args.jobs)
+        guidance, base_s = (), []  # guided: (stage test ids, coverage map); unguided: the stages' times
+        if module not in UNGUIDED and not args.unguided:  # maps every test once, unmutated; fails if one does
+            guidance = coverage_map(works, module, stages, files, args.timeout, threads, args.jobs)
         else:
             for tests in stages:
                 ok, seconds = run_tests(works[0], tests, args.timeout, threads)
@@ -399,7 +405,7 @@ def main() -> None:
                     sys.exit(f"{module}: its tests fail on the unmutated code ({' '.join(tests)}); fix that first")
                 base_s.append(seconds)
             print(f"{module}: unmutated test stages pass in " + ", ".join(f"{s:.0f} s" for s in base_s), flush=True)
-        pool = _Pool(works, stages, base_s, args.timeout, threads, module, len(mutants), *(guided or ()))
+        pool = _Pool(works, stages, base_s, args.timeout, threads, module, len(mutants), *guidance)
         t0 = time.perf_counter()
         with ThreadPoolExecutor(args.jobs) as executor:
             list(executor.map(pool.test, mutants))  # list(): re-raises a worker's exception here
