@@ -432,10 +432,11 @@ OBS_KEYS = OBS_MODES + tuple(f"{m}+temperatures" for m in OBS_MODES)
 OBS_KEYS_HINT = "choose pixels or state (or pixels+temperatures, state+temperatures)"
 
 
-def obs_of(key: str) -> dict:
-    """The `obs` group that gives the observation `key` names ('state', 'pixels+temperatures', ...)."""
+def obs_of(key: str, name: str = "obs_mode") -> dict:
+    """The `obs` group that gives the observation `key` names ('state', 'pixels+temperatures', ...);
+    an unknown key is refused under the `name` the user gave it."""
     if key not in OBS_KEYS:
-        raise ConfigError(f"obs_mode = {key!r} is unknown; {OBS_KEYS_HINT}.")
+        raise ConfigError(f"{name} = {key!r} is unknown; {OBS_KEYS_HINT}.")
     mode, _, extra = key.partition("+")
     return {"mode": mode, "temperatures": extra == "temperatures"}
 
@@ -1007,8 +1008,8 @@ class EvalConfig:
     def __post_init__(self) -> None:
         if not isinstance(self.eval, SuiteConfig):
             raise ConfigError(f"eval = {self.eval!r} must be a suite; choose eval={'|'.join(EVAL_SUITES)}.")
-        if self.obs_mode is not None and self.obs_mode not in OBS_KEYS:
-            raise ConfigError(f"obs_mode = {self.obs_mode!r} is unknown; {OBS_KEYS_HINT}.")
+        if self.obs_mode is not None:
+            obs_of(self.obs_mode)  # refuses an unknown key
         if self.torch_threads < 1:
             raise ConfigError(f"torch_threads = {self.torch_threads!r} must be an integer >= 1.")
 

@@ -15,7 +15,7 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
-from fishrl.configs import OBS_KEYS, OBS_KEYS_HINT, obs_of
+from fishrl.configs import obs_of
 from fishrl.envs.core import FishCore
 from fishrl.envs.factory import make_core
 from fishrl.tasks import make_task, task_config
@@ -104,8 +104,7 @@ class FishGymEnv(gym.Env):
         render_mode: str | None = None,
         num_envs: int = 1,
     ) -> None:
-        if obs not in OBS_KEYS:
-            raise ValueError(f"obs = {obs!r} is unknown; {OBS_KEYS_HINT}.")
+        obs_cfg = obs_of(obs, name="obs")  # before any work: an unknown obs is refused (a ValueError)
         if isinstance(task, str):
             task = {"name": task}
         self.task_cfg = task_config({"name": self.task_name, **dict(task or {})})
@@ -114,7 +113,7 @@ class FishGymEnv(gym.Env):
             sim=sim,
             task=self.task_cfg,
             reward=reward,
-            obs=obs_of(obs),
+            obs=obs_cfg,
             env={"num_envs": num_envs, "t_total": t_total},
         )
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
