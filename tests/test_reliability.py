@@ -658,8 +658,7 @@ def test_the_disk_check_of_a_memmap_buffer_counts_what_its_files_hold_and_exact_
     from fishrl.configs import BufferConfig
     from fishrl.resume import DiskFullError, require_memmap_space, require_space
 
-    free = {"bytes": 500_000}
-    monkeypatch.setattr(fishrl.resume, "free_bytes", lambda folder: (folder, free["bytes"]))
+    monkeypatch.setattr(fishrl.resume, "free_bytes", lambda folder: (folder, 500_000))
     cfg = BufferConfig(size=1000, storage="memmap", scratch_dir=str(tmp_path / "buffer"))
     with pytest.raises(DiskFullError, match="needs ~1.0 MB .* 0.5 MB free"):
         require_memmap_space(cfg, tmp_path, per_transition=1000)  # 1 MB into 0.5 MB
