@@ -3,8 +3,10 @@
 # the yaw manoeuvre of every policy (its validated policy_best.pt), then Figs 7-9 and
 # paper_comparison.md with the seeds of each configuration pooled (mean +- 95 % CI).
 #   bash sweeps/reproduce.sh smoke [DIR]   # 2 configurations x 2 seeds on debug settings (~2 min; CI)
-#   bash sweeps/reproduce.sh full  [DIR]   # reward=paper,paper_text,no_alpha,hold x early termination
-#                                          # on/off x 5 seeds: 40 jobs of ~12 min, ~4 h on 2 cores
+#   bash sweeps/reproduce.sh full  [DIR]   # reward=paper,paper_text,no_alpha x early termination
+#                                          # on/off x 5 seeds: 30 jobs of ~7 min two at a time, ~2 h
+#                                          # on 2 cores; seed is the outer loop, so a sweep cut short
+#                                          # holds whole seeds, and re-running it resumes (resume=auto)
 # Extra arguments after DIR go to fishrl-train. LAUNCHER picks where the jobs run (default: joblib,
 # two at a time), e.g. on a cluster:
 #   LAUNCHER="hydra/launcher=submitit_slurm hydra.launcher.partition=cpu" bash sweeps/reproduce.sh full
@@ -15,7 +17,7 @@ case "$mode" in
   smoke) train=(experiment=debug obs=state collector.total_frames=64 validation.interval_frames=32
                 validation.duration_s=10 'reward=paper,hold' 'seed=0,1')
          suite=(eval.duration_s=10) ;;
-  full)  train=('experiment=fast_yaw,fast_yaw_hold' 'reward=paper,paper_text,no_alpha,hold' 'seed=0,1,2,3,4')
+  full)  train=('seed=0,1,2,3,4' 'experiment=fast_yaw,fast_yaw_hold' 'reward=paper,paper_text,no_alpha')
          suite=() ;;
   *) echo "usage: reproduce.sh smoke|full [DIR] [fishrl-train overrides]" >&2; exit 2 ;;
 esac
