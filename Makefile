@@ -7,7 +7,7 @@ STAMP   := $(VENV)/.installed
 JOBS    ?= 2
 DEMO_POLICY ?= docs/runs/yaw_hold_seed0/checkpoints/policy_best.pt
 
-.PHONY: help venv demo test test-fast lint format bench figures reproduce reproduce-smoke mutants clean
+.PHONY: help venv demo test test-fast lint format bench figures grid-figures reproduce reproduce-smoke mutants clean
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-8s %s\n", $$1, $$2}'
@@ -54,7 +54,10 @@ bench: $(STAMP)  ## throughput tables (docs/performance.md)
 figures: $(STAMP)  ## Figs 7-10, paper_comparison.md and tables/ from the runs in docs/runs beside the baseline
 	. $(BIN)/activate && bash sweeps/figures.sh docs/figures
 
-reproduce: $(STAMP)  ## the readings x termination grid over 5 seeds, evaluated and drawn (~4 h here)
+grid-figures: $(STAMP)  ## docs/figures/grid/ from the 30 shipped policies of the readings grid (~6 min)
+	. $(BIN)/activate && bash sweeps/figures.sh docs/figures/grid docs/runs/grid yaw_grid,yaw_manoeuvre
+
+reproduce: $(STAMP)  ## the readings x termination grid over 5 seeds, evaluated and drawn (~2 h here)
 	. $(BIN)/activate && bash sweeps/reproduce.sh full multirun/reproduce_full
 
 reproduce-smoke: $(STAMP)  ## the same pipeline on debug settings, 2 configurations x 2 seeds (~2 min)

@@ -739,6 +739,7 @@ class CheckpointConfig:
 
 
 VALIDATION_SUITES = ("yaw_grid", "paths")
+VALIDATION_SCORES = ("mean_abs_error", "hold")
 
 
 @dataclass
@@ -756,6 +757,11 @@ class ValidationConfig:
     """Shift of the grid. 5 puts its targets (-175, ..., 175) between the test grid's (-170, ...,
     180; fishrl-eval eval=yaw_grid), so choosing the best policy never looks at the test targets."""
     duration_s: float = 60.0
+    score: str = "mean_abs_error"
+    """How the yaw grid ranks policies (`validation_score`): `mean_abs_error`, abs(theta_e) averaged
+    over targets and the whole run (reach and hold in one number, dominated by the turn), or
+    `hold`, the largest abs(theta_e) in each target's last 30 s averaged over targets (what the
+    paper's "within +-5 deg" asks of a held heading)."""
     suite: str = "yaw_grid"
     """What "best" means: `yaw_grid` (the grid above: reach and hold) or `paths` (a waypoint square
     and line starts that differ from fishrl-eval's, `validation_score`: waypoints visited in
@@ -781,6 +787,8 @@ class ValidationConfig:
             )
         if self.suite not in VALIDATION_SUITES:
             raise ConfigError(f"validation.suite = {self.suite!r}; choose one of {list(VALIDATION_SUITES)}.")
+        if self.score not in VALIDATION_SCORES:
+            raise ConfigError(f"validation.score = {self.score!r}; choose one of {list(VALIDATION_SCORES)}.")
         if not (self.waypoints_duration_s > 0 and self.line_duration_s > 0):
             raise ConfigError("validation.waypoints_duration_s and validation.line_duration_s must be > 0 s.")
 

@@ -297,6 +297,7 @@ def yaw_grid_summary(table: pd.DataFrame) -> dict[str, float]:
     if "last_abs_max_deg" in table:
         extra["held_5deg_last"] = float((table.last_abs_max_deg <= 5.0).sum())
         extra["median_last_abs_max_deg"] = float(table.last_abs_max_deg.median())
+        extra["mean_last_abs_max_deg"] = float(table.last_abs_max_deg.mean())
     return {
         "mean_abs_error_deg": float(table.mean_abs_error_deg.mean()),
         "settled": float(len(settled)),
@@ -347,13 +348,15 @@ def paths_summary(visits, lines: pd.DataFrame, n_points: int) -> dict[str, float
     }
 
 
-def validation_score(summary: dict[str, float]) -> float:
+def validation_score(summary: dict[str, float], score: str = "mean_abs_error") -> float:
     """Higher is better.
 
-    Yaw grid: minus abs(theta_e) averaged over the grid's targets and time, one number for reaching
-    and holding. Counting targets settled would not do: a fish that just keeps turning crosses
-    every target's band within 60 s, and its mean steady-state error averages out near 0; its
-    average abs(theta_e) (~90 deg) gives it away.
+    Yaw grid, `score="mean_abs_error"`: minus abs(theta_e) averaged over the grid's targets and
+    time, one number for reaching and holding. Counting targets settled would not do: a fish that
+    just keeps turning crosses every target's band within 60 s, and its mean steady-state error
+    averages out near 0; its average abs(theta_e) (~90 deg) gives it away. `score="hold"`: minus
+    the largest abs(theta_e) of each target's last 30 s, averaged over targets: a fish that has
+    not reached a target by then, or swings about it, scores its worst error there.
 
     Paths: the waypoints visited in order up to one lap, averaged over the starts (so one more
     waypoint from every start beats any line result, and 4 is the target), plus 1 - worst final
@@ -362,6 +365,8 @@ def validation_score(summary: dict[str, float]) -> float:
     if "waypoints_visited" in summary:
         line_part = 1.0 - min(summary["line_worst_final_cte_cm"], 10.0) / 10.0
         return summary["waypoints_visited"] + line_part
+    if score == "hold":
+        return -summary.get("mean_last_abs_max_deg", math.inf)  # a summary from before the key: the worst
     return -summary["mean_abs_error_deg"]
 
 

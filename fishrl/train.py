@@ -146,7 +146,8 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 timers["eval"] += time.perf_counter() - t2
                 for k, v in summary.items():
                     pending.setdefault(f"eval/{k}", []).append(v)
-                if not best or validation_score(summary) > validation_score(best):
+                score = cfg.validation.score
+                if not best or validation_score(summary, score) > validation_score(best, score):
                     best = {**summary, "frames": float(counters["frames"])}
                     save_policy(ckpt_dir / "policy_best.pt", agent.actor, agent.spec, {**meta(), "validation": best})
                 last["val"] = counters["frames"]
@@ -201,11 +202,11 @@ def log_row(pending: dict[str, list[float]], counters: dict, timers: dict, fps: 
 @hydra_job
 def train_job(cfg: DictConfig, job_dir: Path) -> float:
     """One Hydra job; returns what a sweeper minimizes: minus the best validation's score (the yaw
-    grid's: its average abs(theta_e) in deg), or NaN when the run validated nothing
-    (`validation.interval_frames=0`)."""
+    grid's: its average abs(theta_e) in deg, with `validation.score=hold` its last 30 s' worst),
+    or NaN when the run validated nothing (`validation.interval_frames=0`)."""
     final = train(cfg, job_dir)
     log.info("final metrics: %s", json.dumps(final, default=float))
     if final.get("stopped_early"):
         raise JobStopped(f"a signal at {final['frames']} frames, checkpointed")
     best = final.get("validation_best")
-    return -validation_score(best) if best else float("nan")
+    return -validation_score(best, cfg.validation.score) if best else float("nan")

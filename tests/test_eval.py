@@ -17,7 +17,7 @@ from hydra.core.global_hydra import GlobalHydra
 
 from fishrl.agents import CheckpointError
 from fishrl.eval_cli import run_eval
-from fishrl.evaluate import baseline_policy, grid_targets_deg, settling_metrics, yaw_grid
+from fishrl.evaluate import baseline_policy, grid_targets_deg, settling_metrics, yaw_grid, yaw_grid_summary
 from fishrl.figures import make_figures
 from fishrl.report import report
 
@@ -481,6 +481,27 @@ def test_reproduce_smoke_goes_from_training_to_figures_with_seeds_pooled(tmp_pat
     for stem in ("fig7_yaw_manoeuvre", "fig8_settling_time", "fig9_steady_state_error"):
         assert (tmp_path / "r" / "figures" / f"{stem}.png").exists()
     assert len(list((tmp_path / "r" / "figures" / "tables").glob("debug_*_seed*_yaw_grid.csv"))) == 4
+
+
+def test_hold_validation_ranks_by_the_last_window_not_the_whole_run():
+    """validation.score=hold: the policy whose worst error over each target's last 30 s is lower
+    on average wins, though its average over the whole run is worse; the default ranks the other way."""
+    from fishrl.evaluate import validation_score
+
+    def summary(whole: list[float], last: list[float]) -> dict[str, float]:
+        table = pd.DataFrame(
+            {"mean_abs_error_deg": whole, "last_abs_max_deg": last, "settled": True, "settling_time_s": 3.0}
+            | {"sse_abs_max_deg": 9.0, "sse_mean_deg": 1.0}
+        )
+        out = yaw_grid_summary(table)
+        assert out["mean_last_abs_max_deg"] == pytest.approx(np.mean(last))
+        return out
+
+    fast_swinging, slow_holding = summary([5.0, 6.0], [12.0, 2.0]), summary([8.0, 9.0], [3.0, 4.0])
+    assert validation_score(slow_holding, "hold") > validation_score(fast_swinging, "hold")
+    assert validation_score(fast_swinging) > validation_score(slow_holding)
+    assert validation_score(slow_holding, "hold") == pytest.approx(-3.5)
+    assert validation_score({"mean_abs_error_deg": 1.0}, "hold") == -math.inf  # a summary from before the key
 
 
 def test_path_validation_ranks_waypoints_first_then_the_line():

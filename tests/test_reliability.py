@@ -90,6 +90,7 @@ BAD_TRAIN = [
     # path following (issue 12 item 3)
     ("task.retarget_prob=1.5", ["task.retarget_prob = 1.5", "probability in [0, 1]"]),
     ("validation.suite=maze", ["validation.suite = 'maze'", "paths"]),
+    ("validation.score=last", ["validation.score = 'last'", "hold"]),
 ]
 
 BAD_EVAL = [

@@ -115,6 +115,33 @@ def test_a_policy_trained_with_the_temperatures_is_evaluated_with_them_and_refus
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize(("score", "kept"), [("mean_abs_error", 0), ("hold", 1)])
+def test_policy_best_is_chosen_by_the_configured_score(tmp_path, monkeypatch, score, kept):
+    """Three validations, the first best over the whole run and the second over the last 30 s:
+    `validation.score` decides which one becomes policy_best.pt."""
+    import fishrl.train as train_module
+
+    summaries = iter(
+        [
+            {"mean_abs_error_deg": 5.0, "mean_last_abs_max_deg": 12.0},
+            {"mean_abs_error_deg": 8.0, "mean_last_abs_max_deg": 3.0},
+            {"mean_abs_error_deg": 9.0, "mean_last_abs_max_deg": 20.0},
+        ]
+    )
+    seen: list[dict] = []
+
+    def validate(*_) -> dict:
+        seen.append(next(summaries))
+        return seen[-1]
+
+    monkeypatch.setattr(train_module, "validate_policy", validate)
+    over = ("experiment=debug", "obs=state", "collector.total_frames=48", "validation.interval_frames=16")
+    final = train(train_cfg(*over, f"validation.score={score}"), tmp_path)
+    assert len(seen) == 3
+    assert {k: v for k, v in final["validation_best"].items() if k != "frames"} == seen[kept]
+
+
+@pytest.mark.slow
 def test_validation_logs_eval_metrics_and_keeps_the_best_policy(tmp_path):
     """validation.interval_frames: eval/* metrics, policy_best.pt = the best-scoring validation
     (re-validating the saved weights gives the same numbers), remembered across a resume."""
