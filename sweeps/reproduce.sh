@@ -26,9 +26,7 @@ fishrl-train -m "${train[@]}" "${launcher[@]}" progress_bar=false \
   hydra.sweep.dir="$root/train" "$@"
 for job in "$root"/train/*/; do
   [ -f "$job/card.json" ] || continue
-  label=$(python -c "import json, sys; c = json.load(open(sys.argv[1]))
-term = 'term' if c['terminate_on_target'] else 'hold'
-print(f\"{c['experiment']}_{c['reward']}_{term}_seed{c['seed']}\")" "$job/card.json")
+  label=$(python "$(dirname "$0")/run_label.py" "$job/card.json")
   policy="${job}checkpoints/policy_best.pt"; [ -f "$policy" ] || policy="${job}checkpoints/policy.pt"
   fishrl-eval -m "policy=\"$policy\"" label="$label" eval=yaw_grid,yaw_manoeuvre "${suite[@]}" \
     hydra.sweep.dir="$root/eval/$label" hydra/job_logging=disabled

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Ship every finished training job of a reproduce.sh sweep into docs/runs/<DEST>/<label> (the
+# label reproduce.sh evaluates it under), so make grid-figures redraws its figures on a fresh clone.
+#   bash sweeps/ship_grid.sh multirun/reproduce_full [DEST=grid]
+set -euo pipefail
+root="${1:?usage: ship_grid.sh SWEEP_ROOT [DEST]}"; dest=${2:-grid}
+here=$(dirname "$0")
+for job in "$root"/train/*/; do
+  [ -f "$job/card.json" ] || { echo "skipped $job: no card.json (not finished)" >&2; continue; }
+  bash "$here/ship_run.sh" "$job" "$dest/$(python "$here/run_label.py" "$job/card.json")"
+done
