@@ -53,15 +53,18 @@ def test_the_yaw_grid_summary_counts_targets_held_within_5_deg_over_the_last_win
             "last_abs_max_deg": [5.0, 7.0, 40.0],
         }
     )
-    assert yaw_grid_summary(table) == {
-        "mean_abs_error_deg": 5.0,
-        "settled": 2.0,
-        "median_settling_s": 4.0,
-        "median_swing_deg": 7.0,
-        "sse_within_5deg": 1.0,
-        "held_5deg_last": 1.0,  # 5.0 counts, 7.0 does not
-        "median_last_abs_max_deg": 7.0,
-    }
+    assert yaw_grid_summary(table) == pytest.approx(
+        {
+            "mean_abs_error_deg": 5.0,
+            "settled": 2.0,
+            "median_settling_s": 4.0,
+            "median_swing_deg": 7.0,
+            "sse_within_5deg": 1.0,
+            "held_5deg_last": 1.0,  # 5.0 counts, 7.0 does not
+            "median_last_abs_max_deg": 7.0,
+            "mean_last_abs_max_deg": 52.0 / 3,
+        }
+    )
 
 
 def test_the_manoeuvre_lasts_60_s_and_records_the_inputs_the_policy_gave():
