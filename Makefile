@@ -54,10 +54,10 @@ bench: $(STAMP)  ## throughput tables (docs/performance.md)
 figures: $(STAMP)  ## Figs 7-10, paper_comparison.md and tables/ from the runs in docs/runs beside the baseline
 	. $(BIN)/activate && bash sweeps/figures.sh docs/figures
 
-grid-figures: $(STAMP)  ## docs/figures/grid/ from the 30 shipped policies of the readings grid (~6 min)
+grid-figures: $(STAMP)  ## docs/figures/grid/ from the shipped policies of the readings grid (~3 min)
 	. $(BIN)/activate && bash sweeps/figures.sh docs/figures/grid docs/runs/grid yaw_grid,yaw_manoeuvre
 
-reproduce: $(STAMP)  ## the readings x termination grid over 5 seeds, evaluated and drawn (~2 h here)
+reproduce: $(STAMP)  ## the readings x termination grid over 5 seeds, evaluated and drawn (~2 h 45 min here)
 	. $(BIN)/activate && bash sweeps/reproduce.sh full multirun/reproduce_full
 
 reproduce-smoke: $(STAMP)  ## the same pipeline on debug settings, 2 configurations x 2 seeds (~2 min)

@@ -3,7 +3,7 @@
 # (its validated policy_best.pt, else policy.pt) beside the classical baseline. No training; the
 # tables come out byte for byte the same on every machine with the same torch build.
 #   bash sweeps/figures.sh [OUT_DIR=docs/figures] [RUNS_DIR=docs/runs] [SUITES=yaw_grid,yaw_manoeuvre,waypoints,line]
-# e.g. the readings x termination grid (30 policies, ~6 min): make grid-figures, i.e.
+# e.g. the readings x termination grid (~3 min): make grid-figures, i.e.
 #   bash sweeps/figures.sh docs/figures/grid docs/runs/grid yaw_grid,yaw_manoeuvre
 set -euo pipefail
 out=${1:-docs/figures}; runs=${2:-docs/runs}; suites=${3:-yaw_grid,yaw_manoeuvre,waypoints,line}

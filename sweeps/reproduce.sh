@@ -4,7 +4,7 @@
 # paper_comparison.md with the seeds of each configuration pooled (mean +- 95 % CI).
 #   bash sweeps/reproduce.sh smoke [DIR]   # 2 configurations x 2 seeds on debug settings (~2 min; CI)
 #   bash sweeps/reproduce.sh full  [DIR]   # reward=paper,paper_text,no_alpha x early termination
-#                                          # on/off x 5 seeds: 30 jobs of ~7 min two at a time, ~2 h
+#                                          # on/off x 5 seeds: 30 jobs of 7.5-17 min two at a time, ~2 h 45 min
 #                                          # on 2 cores; seed is the outer loop, so a sweep cut short
 #                                          # holds whole seeds, and re-running it resumes (resume=auto)
 # Extra arguments after DIR go to fishrl-train. LAUNCHER picks where the jobs run (default: joblib,
