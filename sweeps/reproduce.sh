@@ -25,8 +25,7 @@ read -r -a launcher <<< "${LAUNCHER:-hydra/launcher=joblib hydra.launcher.n_jobs
 fishrl-train -m "${train[@]}" "${launcher[@]}" progress_bar=false \
   hydra.sweep.dir="$root/train" "$@"
 for job in "$root"/train/*/; do
-  grep -q '"status": "complete"' "$job/status.json" 2>/dev/null || continue  # a stopped job has a card too
-  label=$(python "$(dirname "$0")/run_label.py" "$job/card.json")
+  label=$(python "$(dirname "$0")/run_label.py" "$job") || continue  # complete jobs only
   policy="${job}checkpoints/policy_best.pt"; [ -f "$policy" ] || policy="${job}checkpoints/policy.pt"
   fishrl-eval -m "policy=\"$policy\"" label="$label" eval=yaw_grid,yaw_manoeuvre "${suite[@]}" \
     hydra.sweep.dir="$root/eval/$label" hydra/job_logging=disabled

@@ -6,6 +6,6 @@ set -euo pipefail
 root="${1:?usage: ship_grid.sh SWEEP_ROOT [DEST]}"; dest=${2:-grid}
 here=$(dirname "$0")
 for job in "$root"/train/*/; do
-  grep -q '"status": "complete"' "$job/status.json" 2>/dev/null || { echo "skipped $job: not complete" >&2; continue; }
-  bash "$here/ship_run.sh" "$job" "$dest/$(python "$here/run_label.py" "$job/card.json")"
+  label=$(python "$here/run_label.py" "$job") || { echo "skipped $job: not complete" >&2; continue; }
+  bash "$here/ship_run.sh" "$job" "$dest/$label"
 done
