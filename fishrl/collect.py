@@ -6,7 +6,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
-from tensordict import TensorDict
+import torch
+from tensordict import TensorDict, is_tensor_collection
 from torchrl.collectors import Collector
 from torchrl.data import LazyMemmapStorage, LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.data.replay_buffers.samplers import RandomSampler
@@ -23,14 +24,41 @@ def make_train_env(cfg: TrainConfig) -> TransformedEnv:
     return TransformedEnv(env, Compose(InitTracker(), StepCounter(), RewardSum()))
 
 
+class _RowGather:
+    """Draws a batch with `index_select` on each stored tensor instead of advanced indexing: the
+    same values, but torch's advanced indexing copies a batch of uint8 images element by element
+    (~3 ms for 128 images of 128 x 128 here) where `index_select` copies whole rows (~0.3 ms)."""
+
+    def get(self, index):
+        storage = self._storage
+        if not (isinstance(index, torch.Tensor) and index.ndim == 1 and not index.is_floating_point()):
+            return super().get(index)
+        if index.dtype == torch.bool or self.ndim != 1 or not is_tensor_collection(storage):
+            return super().get(index)
+        if not self._is_full:
+            storage = storage[: self._len_along_dim0]
+        index = index.to(storage.device)
+        return storage.apply(lambda x: torch.index_select(x, 0, index), batch_size=index.shape)
+
+
+class RowGatherTensorStorage(_RowGather, LazyTensorStorage):
+    """TorchRL's in-memory storage, drawing batches by rows (`_RowGather`)."""
+
+
+class RowGatherMemmapStorage(_RowGather, LazyMemmapStorage):
+    """TorchRL's on-disk storage, drawing batches by rows (`_RowGather`)."""
+
+
 def make_replay_buffer(cfg: BufferConfig, run_dir: Path, device: str = "cpu") -> TensorDictReplayBuffer:
     """Replay in RAM (on `device`) or on disk (memmap; batches are moved to `device` when drawn).
     No batch size of its own: every draw says how many transitions it takes."""
     if cfg.storage == "memmap":
-        storage = LazyMemmapStorage(cfg.size, scratch_dir=cfg.scratch_dir or str(run_dir / "buffer"), existsok=True)
+        storage = RowGatherMemmapStorage(
+            cfg.size, scratch_dir=cfg.scratch_dir or str(run_dir / "buffer"), existsok=True
+        )
         transform = None if device == "cpu" else (lambda td: td.to(device))
         return TensorDictReplayBuffer(storage=storage, sampler=RandomSampler(), transform=transform)
-    storage = LazyTensorStorage(cfg.size, device=device)
+    storage = RowGatherTensorStorage(cfg.size, device=device)
     return TensorDictReplayBuffer(storage=storage, sampler=RandomSampler())
 
 

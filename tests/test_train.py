@@ -17,7 +17,7 @@ from omegaconf import open_dict
 from fishrl.agents import CheckpointError, load_policy, make_agent
 from fishrl.agents.ddpg import make_ddpg_agent
 from fishrl.agents.networks import ActorNet
-from fishrl.collect import make_collector, make_train_env, policy_weight_sync, transition_keys
+from fishrl.collect import make_collector, make_replay_buffer, make_train_env, policy_weight_sync, transition_keys
 from fishrl.configs import ActorConfig, TrainConfig, typed
 from fishrl.evaluate import actor_policy, validation_score, yaw_grid, yaw_grid_summary
 from fishrl.train import train
@@ -305,6 +305,43 @@ def test_the_collector_acts_with_the_updated_weights_with_or_without_a_copy():
     for sync in syncs:
         sync()
     assert acts_alike(shared) and acts_alike(copied)
+
+
+@pytest.mark.parametrize("storage", ["memory", "memmap"])
+def test_the_buffer_draws_what_torchrls_storage_draws(tmp_path, storage):
+    """Drawing by rows (`index_select`) gives TorchRL's own draw of the same indices, key for key,
+    while the buffer fills and after it wraps; other indices still go through TorchRL's own path."""
+    from torchrl.data import LazyMemmapStorage, LazyTensorStorage
+
+    cfg = typed(
+        train_cfg(
+            "experiment=debug",
+            "obs=pixels",
+            "obs.size=16",
+            f"buffer={storage}",
+            "buffer.size=12",
+            "agent.batch_size=4",
+            "env.num_envs=1",
+        ),
+        "train",
+    )
+    ours = make_replay_buffer(cfg.buffer, tmp_path)._storage
+    theirs = LazyMemmapStorage(12, scratch_dir=tmp_path / "theirs") if storage == "memmap" else LazyTensorStorage(12)
+    assert type(ours) is not type(theirs)
+    env = make_train_env(cfg)
+    written = 0
+    for fill in (7, 9):  # 7 of 12, then 16: wrapped
+        data = env.rollout(fill, break_when_any_done=False).reshape(-1)
+        for s in (ours, theirs):
+            s.set(torch.arange(written, written + fill) % 12, data)
+        written += fill
+        idx = torch.randint(0, len(ours), (10,))
+        drawn, expected = ours.get(idx), theirs.get(idx)
+        assert drawn.batch_size == expected.batch_size == torch.Size([10])
+        assert set(drawn.keys(True, True)) == set(expected.keys(True, True))
+        for key, value in expected.items(True, True):
+            assert torch.equal(drawn.get(key), value), key
+    assert torch.equal(ours.get(3).get("pixels"), theirs.get(3).get("pixels"))  # an int: TorchRL's path
 
 
 @pytest.mark.slow
