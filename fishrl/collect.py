@@ -63,7 +63,11 @@ def make_replay_buffer(cfg: BufferConfig, run_dir: Path, device: str = "cpu") ->
 
 
 def make_collector(cfg: CollectorConfig, env, policy, frames_done: int, device: str = "cpu") -> Collector:
-    """TorchRL's collector: the env on the CPU, the policy (and the batches it stores) on `device`."""
+    """TorchRL's collector: the env on the CPU, the policy (and the batches it stores) on `device`.
+
+    It yields the same tensordict each time, refilled (`return_same_td`; ~3 % more paper_yaw
+    updates/s, where a frame is collected per update): the training loop copies each batch into
+    the replay buffer and keeps nothing of it past the iteration."""
     cfg.check_fits(env.batch_size.numel())
     fpb = cfg.frames_per_batch
     # random frames come in whole batches: round up as the collector would, without its warning
@@ -77,6 +81,7 @@ def make_collector(cfg: CollectorConfig, env, policy, frames_done: int, device: 
         frames_per_batch=cfg.frames_per_batch,
         total_frames=max(cfg.frames_per_batch, cfg.total_frames - frames_done),
         init_random_frames=random_frames,
+        return_same_td=True,
     )
 
 

@@ -175,6 +175,24 @@ def test_killed_and_resumed_run_ends_like_a_straight_one(tmp_path):
 
 
 @pytest.mark.slow
+def test_a_resumed_runs_wall_time_counts_every_sitting(tmp_path):
+    """card.json's wall_s is the training time of all sittings: the checkpoint carries the time so
+    far (here set to 1000 s by hand), and the resumed sitting adds its own."""
+    import time
+
+    first = train(train_cfg("experiment=debug", "collector.total_frames=48"), tmp_path)
+    path = tmp_path / "checkpoints" / "training_state.pt"
+    state = torch.load(path, weights_only=False)
+    assert 0 < state["loop"]["wall_s"] <= first["wall_s"]
+    state["loop"]["wall_s"] = 1000.0
+    torch.save(state, path)
+    t = time.perf_counter()
+    resumed = train(train_cfg("experiment=debug", "resume=auto"), tmp_path)
+    assert 1000.0 < resumed["wall_s"] < 1000.0 + (time.perf_counter() - t)
+    assert json.loads((tmp_path / "card.json").read_text())["wall_s"] == round(resumed["wall_s"], 1)
+
+
+@pytest.mark.slow
 def test_same_seed_same_first_losses(tmp_path):
     a = train(train_cfg("experiment=debug", "collector.total_frames=48"), tmp_path / "a")
     b = train(train_cfg("experiment=debug", "collector.total_frames=48"), tmp_path / "b")
