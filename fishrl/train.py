@@ -78,7 +78,13 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     signature = model_signature(cfg)
     counters = {"frames": 0, "updates": 0, "episodes": 0, "iteration": 0}
     best: dict[str, float] = {}  # the validation summary of policy_best.pt, and its frames
-    loop = {"pending": {}, "last": {}, "timers": {"collect": 0.0, "update": 0.0, "eval": 0.0}, "update_debt": 0.0}
+    loop = {
+        "pending": {},
+        "last": {},
+        "timers": {"collect": 0.0, "update": 0.0, "eval": 0.0},
+        "update_debt": 0.0,
+        "wall_s": 0.0,  # of the sittings before this one (a resumed run's card counts them all)
+    }
     metrics_log = MetricsLog(run_dir, None)
     loaded = load_resume_state(cfg.resume, run_dir) if cfg.resume else None
     if loaded is not None:
@@ -101,7 +107,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     def checkpoint() -> None:
         reserve = (cfg.buffer.size - len(buffer)) * per_transition if memmap else 0  # the memmap still growing
         save_policy(ckpt_dir / "policy.pt", agent.actor, agent.spec, meta())
-        loop.update(pending=pending, last=last, timers=timers, update_debt=update_debt)
+        loop.update(pending=pending, last=last, timers=timers, update_debt=update_debt, wall_s=wall_s())
         state = {"counters": counters, "best": best, "signature": signature, "loop": loop}
         save_checkpoint(ckpt_dir, agent, env, buffer, cfg.buffer, state, reserve)
 
@@ -115,6 +121,11 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     timers, update_debt, latest_reward = dict(loop["timers"]), float(loop["update_debt"]), float("nan")
     bar = tqdm(total=cfg.collector.total_frames, initial=start_frames, unit="frames", disable=not cfg.progress_bar)
     t_start = t0 = time.perf_counter()
+    before = float(loop["wall_s"])
+
+    def wall_s() -> float:
+        return before + time.perf_counter() - t_start
+
     with StopOnSignal() as stop:
         for data in collector:
             timers["collect"] += time.perf_counter() - t0
@@ -170,7 +181,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             t0 = time.perf_counter()
     bar.close()
     collector.shutdown()
-    final = {**counters, "wall_s": time.perf_counter() - t_start, "stopped_early": stop.requested}
+    final = {**counters, "wall_s": wall_s(), "stopped_early": stop.requested}
     final.pop("iteration")
     if metrics_log.rows:
         final.update({k: v for k, v in metrics_log.rows[-1].items() if isinstance(v, float)})
