@@ -22,7 +22,7 @@ from tensordict import TensorDict
 from torchrl.envs.utils import step_mdp
 
 from fishrl.agents.checkpoint import check_policy_fits
-from fishrl.configs import STATE_EXTRA_FIELDS, VECTOR_FIELDS, StrokeControllerConfig, TrainConfig, obs_of
+from fishrl.configs import STATE_EXTRA_FIELDS, VECTOR_FIELDS, ObsConfig, StrokeControllerConfig, TrainConfig, obs_of
 from fishrl.errors import ConfigError
 from fishrl.tasks import task_config
 
@@ -113,11 +113,27 @@ def grid_targets_deg(step: float = 10.0, offset: float = 0.0) -> np.ndarray:
     return np.sort(180.0 - np.mod(180.0 - grid, 360.0))
 
 
-def _suite_rollout(policy: Policy, obs_mode: str, fish, sim, task: dict, n: int, duration_s: float) -> Rollout:
+def _observation(policy: Policy, obs: str | ObsConfig) -> ObsConfig | dict:
+    """The env's `obs` group for `policy`: a training run's own `ObsConfig` as it is (validation sees
+    the very images training does), or an obs key ('pixels', 'state+temperatures') with the image
+    size a checkpoint records (a policy trained at obs.size=64 is shown 64-pixel images)."""
+    if isinstance(obs, ObsConfig):
+        return obs
+    group = obs_of(obs)
+    spec = getattr(policy, "spec", None)
+    if spec is not None and spec.image_size is not None:
+        group["size"] = spec.image_size
+    return group
+
+
+def _suite_rollout(
+    policy: Policy, obs_mode: str | ObsConfig, fish, sim, task: dict, n: int, duration_s: float
+) -> Rollout:
     """An `n`-fish env for `task`, the policy checked against its specs, rolled for `duration_s`."""
     from fishrl.envs.factory import make_env
 
-    env = make_env(fish=fish, sim=sim, obs=obs_of(obs_mode), task=task, env={"num_envs": n, "t_total": duration_s})
+    obs = _observation(policy, obs_mode)
+    env = make_env(fish=fish, sim=sim, obs=obs, task=task, env={"num_envs": n, "t_total": duration_s})
     if getattr(policy, "spec", None) is not None:
         check_policy_fits(policy.spec, env, getattr(policy, "path", ""))
     return run_policy(env, policy, int(round(duration_s / env.t_a)))
@@ -308,11 +324,11 @@ def yaw_grid_summary(table: pd.DataFrame) -> dict[str, float]:
     }
 
 
-def validate_policy(actor, obs_mode: str, cfg: TrainConfig) -> dict[str, float]:
-    """Training's validation with the actor (no exploration noise): the yaw grid
-    (`yaw_grid_summary`), or with `validation.suite=paths` the validation square and line starts
-    (`paths_summary`)."""
-    val = cfg.validation
+def validate_policy(actor, cfg: TrainConfig) -> dict[str, float]:
+    """Training's validation with the actor (no exploration noise), on the run's own observation
+    (`cfg.obs`: its image size, scale and outline): the yaw grid (`yaw_grid_summary`), or with
+    `validation.suite=paths` the validation square and line starts (`paths_summary`)."""
+    val, obs_mode = cfg.validation, cfg.obs
     policy = actor_policy(actor)
     if val.suite == "paths":
         task = {"name": "waypoints", "waypoints": val.waypoints, "init_poses": val.waypoint_starts}

@@ -153,7 +153,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             interval = cfg.validation.interval_frames
             if interval and counters["updates"] and counters["frames"] - last["val"] >= interval:
                 t2 = time.perf_counter()
-                summary = validate_policy(agent.actor, agent.spec.obs_mode, cfg)
+                summary = validate_policy(agent.actor, cfg)
                 timers["eval"] += time.perf_counter() - t2
                 for k, v in summary.items():
                     pending.setdefault(f"eval/{k}", []).append(v)

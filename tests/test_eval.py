@@ -464,8 +464,9 @@ def test_a_rerun_sweep_job_resumes_from_its_checkpoint_and_returns_the_sweep_obj
 
 @pytest.mark.slow
 def test_reproduce_smoke_goes_from_training_to_figures_with_seeds_pooled(tmp_path):
-    """make reproduce-smoke's pipeline: 2 configurations x 2 seeds trained, every policy evaluated,
-    Figs 7-9 and paper_comparison.md with one column per configuration (n = 2) beside the baseline."""
+    """make reproduce-smoke's pipeline: 2 configurations x 2 seeds trained and the pixel stage's one
+    job, every policy evaluated, Figs 7-9 and paper_comparison.md with one column per configuration
+    (n = 2, the pixel one n = 1) beside the baseline."""
     import os
 
     env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}"}
@@ -479,11 +480,12 @@ def test_reproduce_smoke_goes_from_training_to_figures_with_seeds_pooled(tmp_pat
     )
     assert result.returncode == 0, result.stderr[-3000:]
     md = (tmp_path / "r" / "figures" / "paper_comparison.md").read_text()
-    assert "| quantity | paper | baseline | debug_hold_term | debug_paper_term |" in md
+    assert "| quantity | paper | baseline | debug_hold_term | debug_paper_term | debug_pixels_paper_term |" in md
     assert md.count("(n = 2)") >= 10  # two columns pooled over 2 seeds (rows with no settled case show none)
     for stem in ("fig7_yaw_manoeuvre", "fig8_settling_time", "fig9_steady_state_error"):
         assert (tmp_path / "r" / "figures" / f"{stem}.png").exists()
-    assert len(list((tmp_path / "r" / "figures" / "tables").glob("debug_*_seed*_yaw_grid.csv"))) == 4
+    tables = sorted(p.name for p in (tmp_path / "r" / "figures" / "tables").glob("debug_*_seed*_yaw_grid.csv"))
+    assert len(tables) == 5 and "debug_pixels_paper_term_seed0_yaw_grid.csv" in tables
 
 
 def test_hold_validation_ranks_by_the_last_window_not_the_whole_run():
@@ -530,13 +532,14 @@ def test_path_validation_runs_every_start_and_the_line():
     starts, and the summary from those rollouts (a still fish visits nothing and stays off the line)."""
     from tensordict.nn import TensorDictModule
 
-    from fishrl.configs import TrainConfig, ValidationConfig, YawConfig
+    from fishrl.configs import ObsConfig, TrainConfig, ValidationConfig, YawConfig
     from fishrl.envs.factory import make_core
     from fishrl.evaluate import validate_policy
 
     starts = [[22.0, 0.0, 0.0], [0.0, 0.0, 0.0], [-5.0, 5.0, 180.0]]
     cfg = TrainConfig(
         task=YawConfig(),
+        obs=ObsConfig(mode="state"),
         validation=ValidationConfig(
             suite="paths",
             waypoint_starts=starts,
@@ -549,7 +552,7 @@ def test_path_validation_runs_every_start_and_the_line():
     linear = torch.nn.Linear(n_obs, 2)
     torch.nn.init.zeros_(linear.weight), torch.nn.init.zeros_(linear.bias)
     still = TensorDictModule(linear, in_keys=["observation"], out_keys=["action"])
-    summary = validate_policy(still, "state", cfg)
+    summary = validate_policy(still, cfg)
     # the first start lies within 1 cm of the first waypoint (22.6, 0): one visit, the others none
     assert summary["waypoints_visited"] == pytest.approx(1 / 3) and summary["waypoints_fewest"] == 0
     assert summary["line_worst_final_cte_cm"] == pytest.approx(6.0, abs=0.05)
@@ -560,7 +563,7 @@ def test_path_validation_counts_the_waypoints_reached_by_the_end(monkeypatch):
     """A fish that swims (the classical controller, fast strokes) is scored by the visits it has made
     when the validation ends: the count fishrl-eval's waypoints suite gives for the same route."""
     import fishrl.evaluate as evaluate
-    from fishrl.configs import StrokeControllerConfig, TrainConfig, ValidationConfig, YawConfig
+    from fishrl.configs import ObsConfig, StrokeControllerConfig, TrainConfig, ValidationConfig, YawConfig
 
     route = [[16.0, 16.0], [-16.0, 16.0], [-16.0, -16.0], [16.0, -16.0]]  # fishrl-eval's square
     fast = evaluate.baseline_policy(StrokeControllerConfig(amplitude=25.0))  # controller=stroke_fast
@@ -573,7 +576,7 @@ def test_path_validation_counts_the_waypoints_reached_by_the_end(monkeypatch):
         line_poses=[[0.0, 1.0, 0.0]],
         line_duration_s=2.0,
     )
-    summary = evaluate.validate_policy(None, "state", TrainConfig(task=YawConfig(), validation=val))
+    summary = evaluate.validate_policy(None, TrainConfig(task=YawConfig(), obs=ObsConfig(mode="state"), validation=val))
     table, _ = evaluate.waypoints(fast, task={"waypoints": route, "init_pose": [0.0, 0.0, 0.0]}, duration_s=200.0)
     assert len(table) >= 2  # it does swim from one waypoint to the next
     assert summary["waypoints_visited"] == min(len(table), len(route))
@@ -599,3 +602,41 @@ def test_path_only_results_give_a_fig_10_table_without_the_yaw_rows(tmp_path):
     make_figures([tmp_path / "p0", tmp_path / "p1"], tmp_path / "pooled")
     md = (tmp_path / "pooled" / "paper_comparison.md").read_text()
     assert f"| {visits.time_s.iloc[3]:.1f} (1 of 2 seeds) |" in md, md
+
+
+def test_a_pixel_policy_is_validated_and_evaluated_on_the_images_it_was_trained_on(tmp_path):
+    """Trained at obs.size=64: validation renders the run's own observation and fishrl-eval the
+    image size the checkpoint records (both rendered 128-pixel images before: validation fed them
+    to the actor, which cropped their corner, and evaluation refused the policy)."""
+    from tensordict.nn import TensorDictModule
+
+    from fishrl.agents.checkpoint import CheckpointError, check_policy_fits, save_policy
+    from fishrl.agents.networks import make_actor, policy_spec_for
+    from fishrl.configs import ActorConfig, ObsConfig, TrainConfig, ValidationConfig, YawConfig
+    from fishrl.envs.factory import make_env
+    from fishrl.evaluate import evaluate, policy_from_checkpoint, validate_policy
+
+    obs = ObsConfig(mode="pixels", size=64)
+    spec = policy_spec_for(make_env(obs=obs), ActorConfig())
+    actor = make_actor(spec)
+    sizes: set[tuple[int, int]] = set()
+
+    class Watched(torch.nn.Module):  # the actor, noting the image sizes it is shown
+        def __init__(self) -> None:
+            super().__init__()
+            self.net = actor.module
+
+        def forward(self, pixels: torch.Tensor, vector: torch.Tensor) -> torch.Tensor:
+            sizes.add(tuple(pixels.shape[-2:]))
+            return self.net(pixels, vector)
+
+    watched = TensorDictModule(Watched(), in_keys=actor.in_keys, out_keys=["action"])
+    cfg = TrainConfig(task=YawConfig(), obs=obs, validation=ValidationConfig(duration_s=1.0, step_deg=90.0))
+    validate_policy(watched, cfg)
+    assert sizes == {(64, 64)}
+    path = save_policy(tmp_path / "policy.pt", actor, spec)
+    policy, obs_mode = policy_from_checkpoint(path)
+    table = evaluate("yaw_grid", policy, obs_mode, tmp_path / "eval", "p64", duration_s=1.0, step_deg=90.0)
+    assert len(table) == 4
+    with pytest.raises(CheckpointError, match=r"image 64\) but this env gives vector 7, image 128; .* obs.size=64"):
+        check_policy_fits(spec, make_env(obs=ObsConfig(mode="pixels")))  # anyone else's env: the fix named

@@ -95,8 +95,10 @@ def check_policy_fits(spec: PolicySpec, env, path: str | Path = "") -> None:
     vector_dim = obs["observation"].shape[-1]
     image_size = obs["pixels"].shape[-1] if "pixels" in obs.keys() else None
     if spec.vector_dim != vector_dim or spec.image_size != image_size:
+        same_kind = (spec.image_size is None) == (image_size is None) and spec.vector_dim == vector_dim
+        fix = f"obs.size={spec.image_size}" if same_kind else f"obs={spec.obs_mode}"
         raise CheckpointError(
             f"policy {path} was trained with obs={spec.obs_mode} (vector {spec.vector_dim}, image "
             f"{spec.image_size}) but this env gives vector {vector_dim}, image {image_size}; "
-            f"evaluate it with obs={spec.obs_mode}."
+            f"evaluate it with {fix}."
         )
