@@ -57,10 +57,10 @@ figures: $(STAMP)  ## Figs 7-10, paper_comparison.md and tables/ from the runs i
 grid-figures: $(STAMP)  ## docs/figures/grid/ from the shipped policies of the readings grid (~3 min)
 	. $(BIN)/activate && bash sweeps/figures.sh docs/figures/grid docs/runs/grid yaw_grid,yaw_manoeuvre
 
-reproduce: $(STAMP)  ## the readings x termination grid over 5 seeds, evaluated and drawn (~2 h 45 min here)
+reproduce: $(STAMP)  ## the readings x termination grid over 5 seeds and the pixel preset over 3, evaluated and drawn (~4 h 25 min here)
 	. $(BIN)/activate && bash sweeps/reproduce.sh full multirun/reproduce_full
 
-reproduce-smoke: $(STAMP)  ## the same pipeline on debug settings, 2 configurations x 2 seeds (~2 min)
+reproduce-smoke: $(STAMP)  ## the same pipeline on debug settings, 2 configurations x 2 seeds and one pixel job (~2 min)
 	. $(BIN)/activate && bash sweeps/reproduce.sh smoke multirun/reproduce_smoke
 
 mutants: $(STAMP)  ## mutation testing of physics, reward, tasks, env core, resume, evaluate (hours; docs/testing.md)

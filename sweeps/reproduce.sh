@@ -2,29 +2,38 @@
 # One command from training to figures: a multirun over configurations x seeds, the yaw grid and
 # the yaw manoeuvre of every policy (its validated policy_best.pt), then Figs 7-9 and
 # paper_comparison.md with the seeds of each configuration pooled (mean +- 95 % CI).
-#   bash sweeps/reproduce.sh smoke [DIR]   # 2 configurations x 2 seeds on debug settings (~2 min; CI)
-#   bash sweeps/reproduce.sh full  [DIR]   # reward=paper,paper_text,no_alpha x early termination
+#   bash sweeps/reproduce.sh smoke [DIR]   # 2 configurations x 2 seeds on debug settings, and one
+#                                          # debug pixel job (~2 min; CI)
+#   bash sweeps/reproduce.sh full  [DIR]   # obs=state: reward=paper,paper_text,no_alpha x early termination
 #                                          # on/off x 5 seeds: 30 jobs of 7.5-17 min two at a time, ~2 h 45 min
 #                                          # on 2 cores; seed is the outer loop, so a sweep cut short
-#                                          # holds whole seeds, and re-running it resumes (resume=auto)
-# Extra arguments after DIR go to fishrl-train. LAUNCHER picks where the jobs run (default: joblib,
+#                                          # holds whole seeds, and re-running it resumes (resume=auto).
+#                                          # Then the pixel preset, fast_yaw_pixels x 3 seeds, two at a
+#                                          # time on one thread each (~49 min a job here: ~1 h 40 min more)
+# Extra arguments after DIR go to both fishrl-train multiruns. LAUNCHER picks where the jobs run (default: joblib,
 # two at a time), e.g. on a cluster:
 #   LAUNCHER="hydra/launcher=submitit_slurm hydra.launcher.partition=cpu" bash sweeps/reproduce.sh full
 #   LAUNCHER="hydra/launcher=ray hydra.launcher.ray.init.address=auto" bash sweeps/reproduce.sh full  # [ray] extra
 set -euo pipefail
+shopt -s nullglob   # a sweep without its pixel stage has no train_pixels/
 mode=${1:-smoke}; root=${2:-multirun/reproduce_$mode}; shift $(( $# > 2 ? 2 : $# ))
 case "$mode" in
   smoke) train=(experiment=debug obs=state collector.total_frames=64 validation.interval_frames=32
                 validation.duration_s=10 'reward=paper,hold' 'seed=0,1')
+         pixels=(experiment=debug obs=pixels obs.size=64 collector.total_frames=64 validation.interval_frames=0
+                 seed=0)
          suite=(eval.duration_s=10) ;;
   full)  train=('seed=0,1,2,3,4' 'experiment=fast_yaw,fast_yaw_hold' 'reward=paper,paper_text,no_alpha')
+         pixels=(experiment=fast_yaw_pixels 'seed=0,1,2' torch_threads=1)
          suite=() ;;
   *) echo "usage: reproduce.sh smoke|full [DIR] [fishrl-train overrides]" >&2; exit 2 ;;
 esac
 read -r -a launcher <<< "${LAUNCHER:-hydra/launcher=joblib hydra.launcher.n_jobs=2}"
 fishrl-train -m "${train[@]}" "${launcher[@]}" progress_bar=false \
   hydra.sweep.dir="$root/train" "$@"
-for job in "$root"/train/*/; do
+fishrl-train -m "${pixels[@]}" "${launcher[@]}" progress_bar=false \
+  hydra.sweep.dir="$root/train_pixels" "$@"
+for job in "$root"/train/*/ "$root"/train_pixels/*/; do
   label=$(python "$(dirname "$0")/run_label.py" "$job") || continue  # complete jobs only
   policy="${job}checkpoints/policy_best.pt"; [ -f "$policy" ] || policy="${job}checkpoints/policy.pt"
   fishrl-eval -m "policy=\"$policy\"" label="$label" eval=yaw_grid,yaw_manoeuvre "${suite[@]}" \

@@ -1,6 +1,7 @@
 """The label reproduce.sh gives a complete training run, from its card.json:
-<experiment>_<reward>_<term|hold>_seed<N> (term: early termination on reaching the target);
-fishrl-figures pools labels that differ only in _seed<N>. Exits 1, printing nothing, for a job
+<experiment>[_<obs>]_<reward>_<term|hold>_seed<N> (term: early termination on reaching the target;
+the observation only where the experiment's name does not say it, e.g. debug_pixels, never for
+obs=state); fishrl-figures pools labels that differ only in _seed<N>. Exits 1, printing nothing, for a job
 whose status.json does not say complete (a job stopped by a signal writes a card too).
     python sweeps/run_label.py RUN_DIR
 """
@@ -16,4 +17,7 @@ if read_status(run).get("status") != "complete":
     sys.exit(1)
 card = json.loads((run / "card.json").read_text())
 term = "term" if card["terminate_on_target"] else "hold"
-print(f"{card['experiment']}_{card['reward']}_{term}_seed{card['seed']}")
+experiment = card["experiment"]
+if card["obs"] != "state" and card["obs"] not in experiment:
+    experiment += f"_{card['obs']}"
+print(f"{experiment}_{card['reward']}_{term}_seed{card['seed']}")
