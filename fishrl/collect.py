@@ -31,9 +31,8 @@ class _RowGather:
 
     def get(self, index):
         storage = self._storage
-        if not (isinstance(index, torch.Tensor) and index.ndim == 1 and not index.is_floating_point()):
-            return super().get(index)
-        if index.dtype == torch.bool or self.ndim != 1 or not is_tensor_collection(storage):
+        rows = isinstance(index, torch.Tensor) and index.ndim == 1 and index.dtype in (torch.int64, torch.int32)
+        if not rows or self.ndim != 1 or not is_tensor_collection(storage):  # anything else: TorchRL's own way
             return super().get(index)
         if not self._is_full:
             storage = storage[: self._len_along_dim0]

@@ -328,17 +328,17 @@ def validate_policy(actor, cfg: TrainConfig) -> dict[str, float]:
     """Training's validation with the actor (no exploration noise), on the run's own observation
     (`cfg.obs`: its image size, scale and outline): the yaw grid (`yaw_grid_summary`), or with
     `validation.suite=paths` the validation square and line starts (`paths_summary`)."""
-    val, obs_mode = cfg.validation, cfg.obs
+    val, obs = cfg.validation, cfg.obs
     policy = actor_policy(actor)
     if val.suite == "paths":
         task = {"name": "waypoints", "waypoints": val.waypoints, "init_poses": val.waypoint_starts}
         n = len(val.waypoint_starts)
-        route = _suite_rollout(policy, obs_mode, cfg.fish, cfg.sim, task, n, val.waypoints_duration_s)
-        lines, _ = line(policy, obs_mode, cfg.fish, cfg.sim, val.line_duration_s, task={"init_poses": val.line_poses})
+        route = _suite_rollout(policy, obs, cfg.fish, cfg.sim, task, n, val.waypoints_duration_s)
+        lines, _ = line(policy, obs, cfg.fish, cfg.sim, val.line_duration_s, task={"init_poses": val.line_poses})
         return paths_summary(route.frames["waypoints_reached"][-1], lines, len(val.waypoints))
     table, _ = yaw_grid(
         policy,
-        obs_mode=obs_mode,
+        obs_mode=obs,
         fish=cfg.fish,
         sim=cfg.sim,
         duration_s=val.duration_s,

@@ -326,10 +326,15 @@ def test_the_collector_acts_with_the_updated_weights_with_or_without_a_copy():
 
 
 @pytest.mark.parametrize("storage", ["memory", "memmap"])
-def test_the_buffer_draws_what_torchrls_storage_draws(tmp_path, storage):
-    """Drawing by rows (`index_select`) gives TorchRL's own draw of the same indices, key for key,
-    while the buffer fills and after it wraps; other indices still go through TorchRL's own path."""
+def test_the_buffer_draws_what_torchrls_storage_draws(tmp_path, storage, monkeypatch):
+    """Drawing by rows (`index_select`, which a sampled batch does take) gives TorchRL's own draw of
+    the same indices, key for key, while the buffer fills and after it wraps; other indices still
+    go through TorchRL's own path."""
     from torchrl.data import LazyMemmapStorage, LazyTensorStorage
+
+    rows_copied = []
+    index_select = torch.index_select
+    monkeypatch.setattr(torch, "index_select", lambda *a: rows_copied.append(1) or index_select(*a))
 
     cfg = typed(
         train_cfg(
@@ -355,6 +360,8 @@ def test_the_buffer_draws_what_torchrls_storage_draws(tmp_path, storage):
         written += fill
         idx = torch.randint(0, len(ours), (10,))
         drawn, expected = ours.get(idx), theirs.get(idx)
+        assert rows_copied, "a sampled batch should be gathered by index_select"
+        rows_copied.clear()
         assert drawn.batch_size == expected.batch_size == torch.Size([10])
         assert set(drawn.keys(True, True)) == set(expected.keys(True, True))
         for key, value in expected.items(True, True):
