@@ -63,8 +63,9 @@ def main() -> None:
         frames = iter(make_collector(cfg.collector, env, agent.exploration_policy, 0))
         for _ in range(args.fill):
             data = next(frames)
-            buffer.extend(data.reshape(-1).select(*keys))
-            torchrls.extend(data.reshape(-1).select(*keys))
+            transitions = data.reshape(-1).select(*keys)
+            buffer.extend(transitions)
+            torchrls.extend(transitions)
         td, action = env.reset(), env.action_spec.rand()
         with torch.no_grad():
             pieces = {

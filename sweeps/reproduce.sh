@@ -15,7 +15,6 @@
 #   LAUNCHER="hydra/launcher=submitit_slurm hydra.launcher.partition=cpu" bash sweeps/reproduce.sh full
 #   LAUNCHER="hydra/launcher=ray hydra.launcher.ray.init.address=auto" bash sweeps/reproduce.sh full  # [ray] extra
 set -euo pipefail
-shopt -s nullglob   # a sweep without its pixel stage has no train_pixels/
 mode=${1:-smoke}; root=${2:-multirun/reproduce_$mode}; shift $(( $# > 2 ? 2 : $# ))
 case "$mode" in
   smoke) train=(experiment=debug obs=state collector.total_frames=64 validation.interval_frames=32
@@ -33,7 +32,7 @@ fishrl-train -m "${train[@]}" "${launcher[@]}" progress_bar=false \
   hydra.sweep.dir="$root/train" "$@"
 fishrl-train -m "${pixels[@]}" "${launcher[@]}" progress_bar=false \
   hydra.sweep.dir="$root/train_pixels" "$@"
-for job in "$root"/train/*/ "$root"/train_pixels/*/; do
+for job in "$root"/train*/*/; do  # every training stage: train/, train_pixels/
   label=$(python "$(dirname "$0")/run_label.py" "$job") || continue  # complete jobs only
   policy="${job}checkpoints/policy_best.pt"; [ -f "$policy" ] || policy="${job}checkpoints/policy.pt"
   fishrl-eval -m "policy=\"$policy\"" label="$label" eval=yaw_grid,yaw_manoeuvre "${suite[@]}" \
