@@ -29,6 +29,7 @@ from fishrl.agents import make_agent
 from fishrl.agents.ddpg import make_ddpg_agent
 from fishrl.collect import make_replay_buffer, make_train_env, transition_keys
 from fishrl.configs import typed
+from fishrl.train import keep_freed_memory
 from fishrl.update import make_update
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
@@ -68,6 +69,7 @@ def main() -> None:
     parser.add_argument("overrides", nargs="*")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
+    keep_freed_memory()  # as fishrl-train does
     if args.algorithms:
         return per_algorithm(args)
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):

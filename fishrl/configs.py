@@ -599,6 +599,10 @@ class AgentConfig:
     """Target smoothing factor zeta (SoftUpdate tau)."""
     lr_actor: float = 1.0e-4
     lr_critic: float = 1.0e-3
+    lr_end: float = 1.0
+    """The actor's and critic's learning rates at the end of `lr_annealing_frames`, as a share of
+    lr_actor and lr_critic: they fall linearly from 1 to it (1.0: constant, the paper's)."""
+    lr_annealing_frames: int = 1_000_000
     batch_size: int = 128
     utd_ratio: float = 1.0
     """Gradient updates per collected env step (the paper: one per action step)."""
@@ -626,6 +630,10 @@ class AgentConfig:
             raise ConfigError(f"agent.tau = {self.tau} must be in (0, 1] (the share of the online network per update).")
         if not 0 < self.gamma <= 1:
             raise ConfigError(f"agent.gamma = {self.gamma} must be in (0, 1].")
+        if not (_finite(self.lr_end) and 0 <= self.lr_end <= 1):
+            raise ConfigError(f"agent.lr_end = {self.lr_end!r} must be in [0, 1] (the learning rates' final share).")
+        if self.lr_annealing_frames < 1:
+            raise ConfigError(f"agent.lr_annealing_frames = {self.lr_annealing_frames} must be >= 1.")
         if not (_finite(self.weight_decay) and self.weight_decay >= 0):
             raise ConfigError(f"agent.weight_decay = {self.weight_decay!r} must be a finite number >= 0.")
         if self.loss_function not in LOSS_FUNCTIONS:

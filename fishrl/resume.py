@@ -252,6 +252,8 @@ def apply_settings(agent: Agent, cfg: AgentConfig) -> list[str]:
         for group in optim.param_groups:
             for key, value in settings[name].items():
                 group_key = "weight_decay" if key == "weight_decay" else "lr"
+                if group_key == "lr" and "initial_lr" in group:  # annealed (update.lr_annealer): its start
+                    group_key = "initial_lr"
                 if group[group_key] != value:
                     changed.append(f"agent.{key} = {value} (the checkpoint had {group[group_key]})")
                     group[group_key] = value

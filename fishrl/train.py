@@ -14,6 +14,8 @@ their own modules: `collect` (env, collector, buffer), `update` (the DDPG step),
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
 import dataclasses
 import json
 import logging
@@ -50,7 +52,7 @@ from fishrl.resume import (
 )
 from fishrl.runs import JobStopped, RunLock, StopOnSignal, hydra_job, sweep_dir, write_card
 from fishrl.tracking import MetricsLog, close_tracker, make_tracker, plot_learning_curve
-from fishrl.update import make_update, update
+from fishrl.update import lr_annealer, make_update, update
 
 log = logging.getLogger(__name__)
 
@@ -62,10 +64,29 @@ def train(cfg: TrainConfig | DictConfig, run_dir: str | Path) -> dict[str, Any]:
         return _train(cfg, Path(run_dir))
 
 
+def keep_freed_memory() -> bool:
+    """Have glibc's malloc keep freed memory for reuse instead of handing it back to the OS.
+
+    Each pixel update allocates and frees ~15 MB tensors (the convolution's output and its
+    gradient); by default glibc returns such blocks to the OS, so the next update page-faults them
+    in again (~1,200 faults per paper_yaw update, docs/performance.md). The same effect as the
+    tcmalloc / jemalloc that PyTorch's CPU tuning guide recommends, without a preload. A no-op
+    (False) where the C library is not glibc.
+    """
+    name = ctypes.util.find_library("c")
+    try:
+        mallopt = ctypes.CDLL(name).mallopt
+    except (OSError, AttributeError, TypeError):
+        return False
+    m_trim_threshold, m_mmap_threshold = -1, -3
+    return bool(mallopt(m_mmap_threshold, 1 << 30) and mallopt(m_trim_threshold, 1 << 30))
+
+
 def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     """The loop itself: build, restore, then collect -> extend -> update -> validate/log/checkpoint."""
     ckpt_dir = run_dir / "checkpoints"
     torch.set_num_threads(cfg.torch_threads)
+    keep_freed_memory()
     (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.structured(cfg)))
     (run_dir / "command.txt").write_text(" ".join(sys.argv) + "\n")
 
@@ -114,6 +135,8 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     collector = make_collector(cfg.collector, env, agent.exploration_policy, counters["frames"], device)
     sync_weights = policy_weight_sync(collector, agent.exploration_policy)
     keys = transition_keys(agent)
+    anneal_lr = lr_annealer(agent, cfg.agent)
+    anneal_lr(counters["frames"])
     step_fn = make_update(agent, cfg.agent.reward_scale, cfg.agent.compile, counters["updates"])
     start_frames = counters["frames"]
     last = {**dict.fromkeys(("log", "val"), start_frames), **loop["last"], "ckpt": start_frames}
@@ -148,6 +171,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                         counters["updates"] += 1
                 if agent.noise is not None:
                     agent.noise.step(data.numel())
+                anneal_lr(counters["frames"])
             sync_weights()
             timers["update"] += time.perf_counter() - t1
             interval = cfg.validation.interval_frames

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import types
 import warnings
+from collections.abc import Callable
 
 import numpy as np
 import torch
@@ -13,6 +14,7 @@ from tensordict import TensorDict
 from torch.optim.adam import adam as adam_update
 
 from fishrl.agents.base import Agent
+from fishrl.configs import AgentConfig
 
 
 def _adam_state(optim: torch.optim.Adam) -> None:
@@ -171,6 +173,34 @@ def make_update(agent: Agent, reward_scale: float, compile: bool = False, update
         return out
 
     return delayed_step
+
+
+def lr_annealer(agent: Agent, cfg: AgentConfig) -> Callable[[int], None]:
+    """`anneal(frames)`: set the actor's and critic's learning rates for `frames` collected, falling
+    linearly from lr_actor and lr_critic to `lr_end` times them over `lr_annealing_frames`
+    (SAC's alpha keeps its own). With lr_end = 1 (the default) nothing changes: a no-op.
+
+    Our own rather than a `torch.optim.lr_scheduler`: those count `optimizer.step()` calls, which
+    the update (Adam applied inside one graph) never makes. The rates become 0-dim tensors that
+    are filled in place, so the compiled update, which guards on tensors only, reads each new value
+    instead of the float it was traced with. `initial_lr` keeps the configured rate (what a resume
+    compares, `resume.apply_settings`).
+    """
+    if cfg.lr_end == 1.0:
+        return lambda frames: None
+    base = {"actor": cfg.lr_actor, "critic": cfg.lr_critic}
+    groups = [(g, base[name]) for name, optim in agent.optimizers.items() if name in base for g in optim.param_groups]
+    for group, lr in groups:
+        group["initial_lr"] = lr
+        if not isinstance(group["lr"], torch.Tensor):
+            group["lr"] = torch.tensor(float(group["lr"]), device=group["params"][0].device)
+
+    def anneal(frames: int) -> None:
+        share = 1.0 - (1.0 - cfg.lr_end) * min(1.0, frames / cfg.lr_annealing_frames)
+        for group, lr in groups:
+            group["lr"].fill_(lr * share)
+
+    return anneal
 
 
 def update(step_fn, batch: TensorDict) -> dict[str, float]:

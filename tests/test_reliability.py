@@ -71,6 +71,8 @@ BAD_TRAIN = [
     ("agent.exploration.variance=nan", ["agent.exploration.variance = nan", "finite"]),
     ("agent.lr_actor=inf", ["agent.lr_actor = inf", "finite number > 0"]),
     ("agent.tau=5", ["agent.tau = 5.0 must be in (0, 1]"]),
+    ("agent.lr_end=2", ["agent.lr_end = 2.0 must be in [0, 1]"]),
+    ("agent.lr_annealing_frames=0", ["agent.lr_annealing_frames = 0 must be >= 1"]),
     ("agent.utd_ratio=0", ["agent.utd_ratio = 0.0", "> 0"]),
     ("agent.utd_ratio=nan", ["agent.utd_ratio = nan", "> 0"]),
     ("agent.loss_function=l3", ["agent.loss_function = 'l3' is unknown", "smooth_l1"]),
@@ -460,6 +462,39 @@ def test_resume_applies_the_command_lines_learning_rates_and_says_so(tmp_path, c
     assert {g["lr"] for g in agent.optim_critic.param_groups} == {cfg.agent.lr_critic}
     assert "resume takes agent.lr_actor = 0.05 (the checkpoint had 0.0001) from the command line" in caplog.text
     assert int(agent.optim_actor.state_dict()["state"][0]["step"]) > 0  # Adam's moments were restored
+
+
+@pytest.mark.slow
+def test_resume_continues_the_learning_rate_annealing_where_it_stopped(tmp_path, caplog):
+    """agent.lr_end: a resumed run's rates are those of its frames so far, read from the config,
+    and the resume reports no setting as changed (it compares the configured start, not the
+    annealed value)."""
+    over = ("experiment=debug", "obs=state", "agent.lr_end=0.1", "agent.lr_annealing_frames=64")
+    train(compose_cfg("train", *over, "collector.total_frames=32"), tmp_path)
+    from fishrl.agents.ddpg import make_ddpg_agent as make_agent
+    from fishrl.collect import make_replay_buffer
+    from fishrl.resume import load_resume_state, model_signature, restore_training_state
+    from fishrl.update import lr_annealer
+
+    cfg = typed(compose_cfg("train", *over), "train")
+    env = make_train_env(cfg)
+    agent = make_agent(env, cfg.agent)
+    with caplog.at_level("WARNING"):
+        counters, _, _ = restore_training_state(
+            load_resume_state(str(tmp_path), tmp_path),
+            agent,
+            env,
+            make_replay_buffer(cfg.buffer, tmp_path),
+            cfg.buffer,
+            model_signature(cfg),
+            cfg.agent,
+        )
+    assert "resume takes" not in caplog.text
+    share = 1 - 0.9 * counters["frames"] / 64
+    assert counters["frames"] == 32 and float(agent.optim_actor.param_groups[0]["lr"]) == pytest.approx(1e-4 * share)
+    lr_annealer(agent, cfg.agent)(64)
+    assert float(agent.optim_actor.param_groups[0]["lr"]) == pytest.approx(1e-5)
+    assert float(agent.optim_critic.param_groups[0]["lr"]) == pytest.approx(cfg.agent.lr_critic * 0.1)
 
 
 @pytest.mark.slow

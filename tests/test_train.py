@@ -21,7 +21,7 @@ from fishrl.collect import make_collector, make_replay_buffer, make_train_env, p
 from fishrl.configs import ActorConfig, TrainConfig, typed
 from fishrl.evaluate import actor_policy, validation_score, yaw_grid, yaw_grid_summary
 from fishrl.train import train
-from fishrl.update import make_update
+from fishrl.update import lr_annealer, make_update
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 GROUPS = ["fish", "sim", "task", "reward", "obs", "env", "agent", "collector", "buffer", "logger"]
@@ -281,7 +281,7 @@ def test_tracking_backends(tmp_path, backend, package, monkeypatch):
 
 def _textbook_cnn(net, pixels):
     """The actor's CNN as first written: nn.Conv2d -> nn.ReLU -> nn.MaxPool2d -> nn.Flatten on the
-    whole image (ActorNet.features crops, pools before the ReLU and has its own pooling backward)."""
+    whole image (ActorNet.features crops, pools before the ReLU, and pools through a custom op)."""
     return net.cnn((pixels.float() / 255.0).contiguous(memory_format=torch.channels_last))
 
 
@@ -418,6 +418,45 @@ def test_update_moves_everything_as_the_textbook_step_eager_and_compiled(experim
             torch.testing.assert_close(losses, ref_losses, rtol=1e-4, atol=1e-6)
             assert _moved_alike(agent, ref) < 1e-5, (scale, compile)
         assert _moved_alike(agent, fresh_agent()) > 1e-4  # it did move
+
+
+@pytest.mark.slow
+def test_annealed_learning_rates_reach_the_compiled_update():
+    """agent.lr_end: each update, eager or compiled, steps with the rate for the frames so far (as
+    if that rate were set as a float before the step), not the rate its graph was traced with."""
+    cfg = typed(
+        train_cfg("experiment=debug", "obs=state", "agent.lr_end=0.1", "agent.lr_annealing_frames=100"), "train"
+    )
+    env = make_train_env(cfg)
+    frames = [0, 50, 100, 200]  # shares 1, 0.55, 0.1, 0.1
+
+    def fresh_agent():
+        torch.manual_seed(0)
+        return make_ddpg_agent(env, cfg.agent)
+
+    batch = env.rollout(32, break_when_any_done=False).reshape(-1).select(*transition_keys(fresh_agent()))
+
+    def annealed(compile):
+        agent = fresh_agent()
+        anneal, step = lr_annealer(agent, cfg.agent), make_update(agent, 1.0, compile)
+        for f in frames:
+            anneal(f)
+            step(batch)
+        return agent
+
+    def set_by_hand(shares):
+        agent = fresh_agent()
+        step = make_update(agent, 1.0, False)
+        for share in shares:
+            agent.optim_actor.param_groups[0]["lr"] = cfg.agent.lr_actor * share
+            agent.optim_critic.param_groups[0]["lr"] = cfg.agent.lr_critic * share
+            step(batch)
+        return agent
+
+    ref = set_by_hand([1.0, 0.55, 0.1, 0.1])
+    for compile in (False, True):
+        assert _moved_alike(annealed(compile), ref) < 1e-6, compile
+    assert _moved_alike(set_by_hand([1.0] * 4), ref) > 1e-5  # the rates matter at this size
 
 
 def _moved_alike(a, b) -> float:

@@ -22,6 +22,8 @@ gamma: 0.99
 tau: 0.001               # target smoothing (zeta)
 lr_actor: 1.0e-4
 lr_critic: 1.0e-3
+lr_end: 1.0              # the learning rates' share at lr_annealing_frames (linear from 1; 1.0: constant)
+lr_annealing_frames: 1000000
 batch_size: 128
 utd_ratio: 1.0           # gradient updates per env step (one per action step)
 loss_function: l2

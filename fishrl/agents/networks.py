@@ -26,42 +26,53 @@ from fishrl.configs import ActorConfig, CriticConfig
 HEADS = ("deterministic", "tanh_normal")
 
 
-class _MaxPool(torch.autograd.Function):
-    """`max_pool2d` (window = stride = k) whose backward is one elementwise select on its indices.
+@torch.library.custom_op("fishrl::max_pool", mutates_args=())
+def _max_pool(x: torch.Tensor, k: int) -> tuple[torch.Tensor, torch.Tensor]:
+    """ATen's `max_pool2d_with_indices` (window = stride = k), opaque to inductor.
 
-    The same values and gradients as `nn.MaxPool2d(k)`; inside the compiled update inductor turns
-    max_pool2d's own backward into a scatter that took 7 of the 47 ms of a paper_yaw update, this
-    `where` takes ~3 (`benchmarks/update.py`, docs/performance.md).
+    Inside the compiled update inductor would lower max-pool and its backward into its own
+    kernels, scalar for 8 channels_last channels: 4.4 and 5.0 ms of a paper_yaw update where
+    ATen's kernels take 1.1 and 0.7 (`benchmarks/update.py`, docs/performance.md). As a custom op
+    the graph calls ATen's; the values and gradients are `nn.MaxPool2d(k)`'s.
     """
+    values, indices = F.max_pool2d_with_indices(x, k)
+    return values, indices
 
-    @staticmethod
-    def forward(x: torch.Tensor, k: int) -> tuple[torch.Tensor, torch.Tensor]:
-        return F.max_pool2d_with_indices(x, k)
 
-    @staticmethod
-    def setup_context(ctx, inputs, output) -> None:
-        x, k = inputs
-        ctx.save_for_backward(output[1])
-        ctx.mark_non_differentiable(output[1])
-        ctx.k, ctx.hw = k, x.shape[-2:]
+@_max_pool.register_fake
+def _(x: torch.Tensor, k: int) -> tuple[torch.Tensor, torch.Tensor]:
+    return F.max_pool2d_with_indices(x, k)  # on fake tensors: the shapes and strides ATen gives
 
-    @staticmethod
-    def backward(ctx, grad: torch.Tensor, _: torch.Tensor) -> tuple[torch.Tensor, None]:
-        (idx,) = ctx.saved_tensors
-        k, (h, w) = ctx.k, ctx.hw
-        b, c, ho, wo = idx.shape
 
-        def up(t: torch.Tensor) -> torch.Tensor:  # each window's value over its k x k inputs
-            return t[:, :, :, None, :, None].expand(b, c, ho, k, wo, k).reshape(b, c, ho * k, wo * k)
+@torch.library.custom_op("fishrl::max_pool_backward", mutates_args=())
+def _max_pool_backward(grad: torch.Tensor, x: torch.Tensor, indices: torch.Tensor, k: int) -> torch.Tensor:
+    """ATen's max-pool backward: each window's gradient to the input its index names."""
+    return torch.ops.aten.max_pool2d_with_indices_backward(grad, x, [k, k], [k, k], [0, 0], [1, 1], False, indices)
 
-        where = torch.arange(ho * k, device=grad.device)[:, None] * w + torch.arange(wo * k, device=grad.device)
-        out = torch.where(up(idx) == where, up(grad), torch.zeros((), dtype=grad.dtype, device=grad.device))
-        return F.pad(out, (0, w - wo * k, 0, h - ho * k)), None
+
+@_max_pool_backward.register_fake
+def _(grad: torch.Tensor, x: torch.Tensor, indices: torch.Tensor, k: int) -> torch.Tensor:
+    return torch.empty_like(x)
+
+
+def _setup_context(ctx, inputs, output) -> None:
+    x, k = inputs
+    ctx.save_for_backward(x, output[1])
+    ctx.mark_non_differentiable(output[1])
+    ctx.k = k
+
+
+def _backward(ctx, grad: torch.Tensor, _: torch.Tensor) -> tuple[torch.Tensor, None]:
+    x, indices = ctx.saved_tensors
+    return _max_pool_backward(grad.contiguous(memory_format=torch.channels_last), x, indices, ctx.k), None
+
+
+_max_pool.register_autograd(_backward, setup_context=_setup_context)
 
 
 def max_pool(x: torch.Tensor, k: int) -> torch.Tensor:
-    """`nn.MaxPool2d(k)(x)`, values and gradients alike, with the cheaper backward of `_MaxPool`."""
-    return _MaxPool.apply(x, k)[0]
+    """`nn.MaxPool2d(k)(x)`, values and gradients alike, through ATen's kernels (`_max_pool`)."""
+    return _max_pool(x, k)[0]
 
 
 class ActorNet(nn.Module):
