@@ -186,10 +186,13 @@ def lr_annealer(agent: Agent, cfg: AgentConfig) -> Callable[[int], None]:
     instead of the float it was traced with. `initial_lr` keeps the configured rate (what a resume
     compares, `resume.apply_settings`).
     """
-    if cfg.lr_end == 1.0:
-        return lambda frames: None
     base = {"actor": cfg.lr_actor, "critic": cfg.lr_critic}
     groups = [(g, base[name]) for name, optim in agent.optimizers.items() if name in base for g in optim.param_groups]
+    if cfg.lr_end == 1.0:
+        for group, lr in groups:  # resumed from an annealed run: back to the constant rate
+            if group.pop("initial_lr", None) is not None:
+                group["lr"] = lr
+        return lambda frames: None
     for group, lr in groups:
         group["initial_lr"] = lr
         if not isinstance(group["lr"], torch.Tensor):

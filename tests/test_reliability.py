@@ -495,6 +495,9 @@ def test_resume_continues_the_learning_rate_annealing_where_it_stopped(tmp_path,
     lr_annealer(agent, cfg.agent)(64)
     assert float(agent.optim_actor.param_groups[0]["lr"]) == pytest.approx(1e-5)
     assert float(agent.optim_critic.param_groups[0]["lr"]) == pytest.approx(cfg.agent.lr_critic * 0.1)
+    constant = typed(compose_cfg("train", "experiment=debug", "obs=state"), "train").agent
+    lr_annealer(agent, constant)  # resumed with lr_end=1: back to the configured constant rates
+    assert [g["lr"] for g in agent.optim_actor.param_groups] == [1e-4]
 
 
 @pytest.mark.slow

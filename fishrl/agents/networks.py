@@ -32,7 +32,7 @@ def _max_pool(x: torch.Tensor, k: int) -> tuple[torch.Tensor, torch.Tensor]:
 
     Inside the compiled update inductor would lower max-pool and its backward into its own
     kernels, scalar for 8 channels_last channels: 4.4 and 5.0 ms of a paper_yaw update where
-    ATen's kernels take 1.1 and 0.7 (`benchmarks/update.py`, docs/performance.md). As a custom op
+    ATen's kernels take 1.1 and 0.7 (docs/performance.md, "The loop profiled"). As a custom op
     the graph calls ATen's; the values and gradients are `nn.MaxPool2d(k)`'s.
     """
     values, indices = F.max_pool2d_with_indices(x, k)
