@@ -151,7 +151,7 @@ def _yaw_task(threshold_deg: float, **extra) -> dict:
 
 def yaw_grid(
     policy: Policy,
-    obs_mode: str = "state",
+    obs_mode: str | ObsConfig = "state",
     fish=None,
     sim=None,
     duration_s: float = 60.0,
@@ -190,7 +190,7 @@ def _grid_rows(roll: Rollout, targets, threshold_deg: float, hold_window_s: floa
 
 def robustness(
     policy: Policy,
-    obs_mode: str = "state",
+    obs_mode: str | ObsConfig = "state",
     fish=None,
     sim=None,
     duration_s: float = 60.0,
@@ -232,7 +232,7 @@ def robustness_summary(table: pd.DataFrame) -> pd.DataFrame:
 
 def yaw_manoeuvre(
     policy: Policy,
-    obs_mode: str = "state",
+    obs_mode: str | ObsConfig = "state",
     fish=None,
     sim=None,
     duration_s: float = 60.0,
@@ -249,7 +249,12 @@ def yaw_manoeuvre(
 
 
 def waypoints(
-    policy: Policy, obs_mode: str = "state", fish=None, sim=None, duration_s: float = 600.0, task: dict | None = None
+    policy: Policy,
+    obs_mode: str | ObsConfig = "state",
+    fish=None,
+    sim=None,
+    duration_s: float = 600.0,
+    task: dict | None = None,
 ) -> tuple[pd.DataFrame, Rollout]:
     """Fig 10A: time to each waypoint (visited cyclically) from the origin."""
     task_cfg = task_config({"name": "waypoints", **(task or {})})
@@ -272,7 +277,12 @@ def waypoints(
 
 
 def line(
-    policy: Policy, obs_mode: str = "state", fish=None, sim=None, duration_s: float = 300.0, task: dict | None = None
+    policy: Policy,
+    obs_mode: str | ObsConfig = "state",
+    fish=None,
+    sim=None,
+    duration_s: float = 300.0,
+    task: dict | None = None,
 ) -> tuple[pd.DataFrame, Rollout]:
     """Fig 10B: several initial poses; final and mean |CTE| (the mean over the second half)."""
     task_cfg = task_config({"name": "line", **(task or {})})
@@ -429,7 +439,15 @@ def policy_from_checkpoint(path) -> tuple[Policy, str]:
 
 
 def evaluate(
-    suite: str, policy: Policy, obs_mode: str, out_dir, label: str, fish=None, sim=None, render: bool = False, **kwargs
+    suite: str,
+    policy: Policy,
+    obs_mode: str | ObsConfig,
+    out_dir,
+    label: str,
+    fish=None,
+    sim=None,
+    render: bool = False,
+    **kwargs,
 ) -> pd.DataFrame:
     """Run one suite and write `<suite>.csv`, its trajectories and `eval_meta.json` into `out_dir`;
     with `render`, also `<suite>.gif` and `<suite>.mp4`: world views of its first four cases."""
