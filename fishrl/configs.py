@@ -344,6 +344,10 @@ class RewardConfig:
     R: list[float] = field(default_factory=lambda: [0.001, 0.0, 0.001, 0.0])
     """diag(R) over the voltages [V1..V4] (4 entries) or the inputs [u1, u2] (2 entries)."""
     effort_on: str = "voltages"
+    heading_abs: float = 0.0
+    """Weight of an added -eta * heading_abs * abs(theta_e) (rad) in the heading term; 0: Eq 22 as
+    printed. Beyond the paper: near the target theta_e^2 vanishes (3 deg: 0.003 rad^2), so the
+    quadratic term barely pays for the last degrees; abs(theta_e) pays for them at a constant rate."""
 
     def __post_init__(self) -> None:
         if self.effort_on not in EFFORT_ON:
@@ -358,6 +362,8 @@ class RewardConfig:
                 f"reward.R has {len(self.R)} entries {list(self.R)} but reward.effort_on = {self.effort_on!r} "
                 f"needs {want} ([V1, V2, V3, V4] or [u1, u2]); e.g. reward=paper_inputs."
             )
+        if not (_finite(self.heading_abs) and self.heading_abs >= 0):
+            raise ConfigError(f"reward.heading_abs = {self.heading_abs!r} must be a finite number >= 0 (0: Eq 22).")
         if not all(_finite(v) for v in [self.eta, *self.Q, *self.R]):
             raise ConfigError(
                 f"reward: eta = {self.eta}, Q = {list(self.Q)} and R = {list(self.R)} must be finite numbers."

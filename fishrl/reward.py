@@ -2,7 +2,8 @@
 
 y = [theta, omega, alpha, v_total], y_e = y* - y with the heading error wrapped to (-pi, pi].
 R weighs the four muscle voltages [V1, V2, V3, V4] (SPEC default, `effort_on: voltages`) or the two
-inputs [u1, u2] (`effort_on: inputs`, then R has two entries).
+inputs [u1, u2] (`effort_on: inputs`, then R has two entries). `heading_abs` > 0 adds
+-eta * heading_abs * abs(theta_e) to the heading term (beyond the paper; 0 by default).
 """
 
 from __future__ import annotations
@@ -35,7 +36,8 @@ class LQRReward:
         eta = self.cfg.eta
         effort_vec = volts if self.cfg.effort_on == "voltages" else inputs
         terms = {
-            "heading": -eta * self.q[0] * heading_error.double() ** 2,
+            "heading": -eta
+            * (self.q[0] * heading_error.double() ** 2 + self.cfg.heading_abs * heading_error.double().abs()),
             "yaw_rate": -eta * self.q[1] * omega_error.double() ** 2,
             "angle_of_attack": -eta * self.q[2] * alpha_error.double() ** 2,
             "speed": -eta * self.q[3] * speed_error.double() ** 2,

@@ -131,6 +131,13 @@ def test_reward_terms_and_eq_22():
     on_inputs = LQRReward(RewardConfig(R=[0.001, 0.001], effort_on="inputs"))
     _, t2 = on_inputs(err, omega_e, alpha_e, speed_e, volts, u)
     assert t2["effort"][0].item() == pytest.approx(-cfg.eta * 0.001 * (100 + 625))
+    # heading_abs adds -eta * k * abs(theta_e) to the heading term, and nothing else
+    _, t3 = LQRReward(RewardConfig(heading_abs=0.5))(err, omega_e, alpha_e, speed_e, volts, u)
+    torch.testing.assert_close(
+        t3["heading"], torch.tensor(by_hand["heading"], dtype=torch.float64) - eta * 0.5 * err.abs(), rtol=1e-12, atol=0
+    )
+    for name in ("yaw_rate", "angle_of_attack", "speed", "effort"):
+        assert torch.equal(t3[name], terms[name])
 
 
 @pytest.mark.parametrize(
@@ -141,6 +148,7 @@ def test_reward_terms_and_eq_22():
         ({"effort_on": "inputs"}, "needs 2"),
         ({"effort_on": "power"}, "reward.effort_on"),
         ({"eta": 0.0}, "eta = 0.0 must be > 0"),
+        ({"heading_abs": -1.0}, "reward.heading_abs = -1.0 must be a finite number >= 0"),
     ],
 )
 def test_bad_reward_config(kwargs, message):
