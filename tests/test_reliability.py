@@ -435,29 +435,34 @@ def test_a_second_process_on_a_run_folder_is_refused_and_a_killed_ones_lock_dies
     assert final["frames"] >= 480  # the lock died with the killed process: the resume ran
 
 
+def _restore_into_fresh_agent(run_dir, cfg):
+    """A new DDPG agent for `cfg`, restored from `run_dir`'s checkpoint as a resume does -> (agent, counters)."""
+    from fishrl.agents.ddpg import make_ddpg_agent
+    from fishrl.collect import make_replay_buffer
+    from fishrl.resume import load_resume_state, model_signature, restore_training_state
+
+    env = make_train_env(cfg)
+    agent = make_ddpg_agent(env, cfg.agent)
+    counters, _, _ = restore_training_state(
+        load_resume_state(str(run_dir), run_dir),
+        agent,
+        env,
+        make_replay_buffer(cfg.buffer, run_dir),
+        cfg.buffer,
+        model_signature(cfg),
+        cfg.agent,
+    )
+    return agent, counters
+
+
 @pytest.mark.slow
 def test_resume_applies_the_command_lines_learning_rates_and_says_so(tmp_path, caplog):
     """resume=... agent.lr_actor=0.05: the restored optimizer uses 0.05, not the checkpoint's 1e-4,
     and the log says which setting came from where; a different network is still refused."""
     train(compose_cfg("train", "experiment=debug", "obs=state", "collector.total_frames=32"), tmp_path)
-    from fishrl.agents.ddpg import make_ddpg_agent as make_agent
-    from fishrl.resume import load_resume_state, model_signature, restore_training_state
-
     cfg = typed(compose_cfg("train", "experiment=debug", "obs=state", "agent.lr_actor=0.05"), "train")
-    env = make_train_env(cfg)
-    agent = make_agent(env, cfg.agent)
-    from fishrl.collect import make_replay_buffer
-
     with caplog.at_level("WARNING"):
-        restore_training_state(
-            load_resume_state(str(tmp_path), tmp_path),
-            agent,
-            env,
-            make_replay_buffer(cfg.buffer, tmp_path),
-            cfg.buffer,
-            model_signature(cfg),
-            cfg.agent,
-        )
+        agent, _ = _restore_into_fresh_agent(tmp_path, cfg)
     assert {g["lr"] for g in agent.optim_actor.param_groups} == {0.05}
     assert {g["lr"] for g in agent.optim_critic.param_groups} == {cfg.agent.lr_critic}
     assert "resume takes agent.lr_actor = 0.05 (the checkpoint had 0.0001) from the command line" in caplog.text
@@ -471,24 +476,11 @@ def test_resume_continues_the_learning_rate_annealing_where_it_stopped(tmp_path,
     annealed value)."""
     over = ("experiment=debug", "obs=state", "agent.lr_end=0.1", "agent.lr_annealing_frames=64")
     train(compose_cfg("train", *over, "collector.total_frames=32"), tmp_path)
-    from fishrl.agents.ddpg import make_ddpg_agent as make_agent
-    from fishrl.collect import make_replay_buffer
-    from fishrl.resume import load_resume_state, model_signature, restore_training_state
     from fishrl.update import lr_annealer
 
     cfg = typed(compose_cfg("train", *over), "train")
-    env = make_train_env(cfg)
-    agent = make_agent(env, cfg.agent)
     with caplog.at_level("WARNING"):
-        counters, _, _ = restore_training_state(
-            load_resume_state(str(tmp_path), tmp_path),
-            agent,
-            env,
-            make_replay_buffer(cfg.buffer, tmp_path),
-            cfg.buffer,
-            model_signature(cfg),
-            cfg.agent,
-        )
+        agent, counters = _restore_into_fresh_agent(tmp_path, cfg)
     assert "resume takes" not in caplog.text
     share = 1 - 0.9 * counters["frames"] / 64
     assert counters["frames"] == 32 and float(agent.optim_actor.param_groups[0]["lr"]) == pytest.approx(1e-4 * share)

@@ -35,8 +35,7 @@ def _max_pool(x: torch.Tensor, k: int) -> tuple[torch.Tensor, torch.Tensor]:
     ATen's kernels take 1.1 and 0.7 (docs/performance.md, "The loop profiled"). As a custom op
     the graph calls ATen's; the values and gradients are `nn.MaxPool2d(k)`'s.
     """
-    values, indices = F.max_pool2d_with_indices(x, k)
-    return values, indices
+    return F.max_pool2d_with_indices(x, k)
 
 
 @_max_pool.register_fake
