@@ -116,13 +116,15 @@ def grid_targets_deg(step: float = 10.0, offset: float = 0.0) -> np.ndarray:
 def _observation(policy: Policy, obs: str | ObsConfig) -> ObsConfig | dict:
     """The env's `obs` group for `policy`: a training run's own `ObsConfig` as it is (validation sees
     the very images training does), or an obs key ('pixels', 'state+temperatures') with the image
-    size a checkpoint records (a policy trained at obs.size=64 is shown 64-pixel images)."""
+    size, rho, filler and outline a checkpoint records (a policy trained at obs.size=64 obs.rho=2.5
+    is shown such images)."""
     if isinstance(obs, ObsConfig):
         return obs
     group = obs_of(obs)
     spec = getattr(policy, "spec", None)
     if spec is not None and spec.image_size is not None:
         group["size"] = spec.image_size
+        group.update(spec.render or {})
     return group
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import subprocess
@@ -640,3 +641,34 @@ def test_a_pixel_policy_is_validated_and_evaluated_on_the_images_it_was_trained_
     assert len(table) == 4
     with pytest.raises(CheckpointError, match=r"image 64\) but this env gives vector 7, image 128; .* obs.size=64"):
         check_policy_fits(spec, make_env(obs=ObsConfig(mode="pixels")))  # anyone else's env: the fix named
+
+
+def test_a_pixel_checkpoint_records_how_its_images_were_drawn_and_evaluation_draws_them_so(tmp_path):
+    """Trained at obs.rho=2.5 with a longer nose: the checkpoint records rho, the filler and the
+    outline, fishrl-eval's env draws the images training saw, and an env that draws others is
+    refused with the key to set. A checkpoint from before they were recorded keeps the defaults."""
+    from fishrl.agents.checkpoint import CheckpointError, check_policy_fits, save_policy
+    from fishrl.agents.networks import make_actor, policy_spec_for
+    from fishrl.configs import ActorConfig, BodyShape, ObsConfig
+    from fishrl.envs.factory import make_env
+    from fishrl.evaluate import _observation, policy_from_checkpoint
+
+    trained = ObsConfig(mode="pixels", size=64, rho=2.5, filler="opencv", shape=BodyShape(nose=1.5))
+    train_env = make_env(obs=trained)
+    spec = policy_spec_for(train_env, ActorConfig())
+    path = save_policy(tmp_path / "policy.pt", make_actor(spec), spec)
+    policy, obs_mode = policy_from_checkpoint(path)
+    assert policy.spec.render == {"rho": 2.5, "filler": "opencv", "shape": dataclasses.asdict(BodyShape(nose=1.5))}
+    eval_env = make_env(obs=_observation(policy, obs_mode))
+    assert torch.equal(eval_env.reset()["pixels"], train_env.reset()["pixels"])  # the same fish, the same image
+    check_policy_fits(policy.spec, eval_env)
+    check_policy_fits(policy.spec, make_env(obs=dataclasses.replace(trained, filler="numba")))  # same outline
+    with pytest.raises(CheckpointError, match=r"obs.rho=2.5 but this env draws obs.rho=5.0"):
+        check_policy_fits(policy.spec, make_env(obs=ObsConfig(mode="pixels", size=64, shape=BodyShape(nose=1.5))))
+    with pytest.raises(CheckpointError, match=r"obs.shape=.*'nose': 1.5.* but this env draws obs.shape=.*'nose': 0.9"):
+        check_policy_fits(policy.spec, make_env(obs=ObsConfig(mode="pixels", size=64, rho=2.5)))
+
+    old = dataclasses.replace(spec, render=None)  # saved before renders were recorded: the defaults
+    old_policy = type("OldPolicy", (), {"spec": old})()
+    assert _observation(old_policy, "pixels") == {"mode": "pixels", "temperatures": False, "size": 64}
+    check_policy_fits(old, make_env(obs=ObsConfig(mode="pixels", size=64)))

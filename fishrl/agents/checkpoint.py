@@ -15,7 +15,7 @@ from typing import Any
 import torch
 from tensordict.nn import TensorDictModule
 
-from fishrl.agents.networks import PolicySpec, make_actor
+from fishrl.agents.networks import PolicySpec, make_actor, render_settings
 
 POLICY_FORMAT = "fishrl-policy-v1"
 STATE_FORMAT = "fishrl-training-state-v1"
@@ -102,3 +102,13 @@ def check_policy_fits(spec: PolicySpec, env, path: str | Path = "") -> None:
             f"{spec.image_size}) but this env gives vector {vector_dim}, image {image_size}; "
             f"evaluate it with {fix}."
         )
+    core = getattr(getattr(env, "base_env", env), "core", None)
+    if spec.render is None or core is None:  # obs=state, or a checkpoint from before renders were recorded
+        return
+    drawn = render_settings(core.obs_cfg)
+    for key in ("rho", "shape"):  # the filler may differ: both fill the same outline
+        if drawn[key] != spec.render[key]:
+            raise CheckpointError(
+                f"policy {path} was trained on images with obs.{key}={spec.render[key]} but this env draws "
+                f"obs.{key}={drawn[key]}; evaluate it with the checkpoint's obs.{key} (fishrl-eval does so by itself)."
+            )

@@ -13,7 +13,7 @@ cost of each update.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 
 import torch
 from tensordict.nn import TensorDictModule
@@ -21,7 +21,7 @@ from torch import nn
 from torch.nn import functional as F
 from torchrl.modules import MLP, NormalParamExtractor
 
-from fishrl.configs import ActorConfig, CriticConfig
+from fishrl.configs import ActorConfig, CriticConfig, ObsConfig
 
 HEADS = ("deterministic", "tanh_normal")
 
@@ -178,6 +178,10 @@ class PolicySpec:
     actor: ActorConfig
     head: str = "deterministic"
     """'deterministic' (DDPG, TD3) or 'tanh_normal' (SAC): the actor's output layer."""
+    render: dict | None = None
+    """The images' `rho`, `filler` and outline `shape` (obs=pixels), so evaluation draws the images
+    training saw; None for obs=state, and in pixel checkpoints saved before they were recorded
+    (those were all trained with the defaults)."""
 
     def to_dict(self) -> dict:
         return {
@@ -187,12 +191,14 @@ class PolicySpec:
             "obs_mode": self.obs_mode,
             "actor": dict(vars(self.actor)),
             "head": self.head,
+            "render": self.render,
         }
 
     @classmethod
     def from_dict(cls, d: dict) -> PolicySpec:
         head = d.get("head", "deterministic")  # policies saved before SAC existed
-        return cls(d["vector_dim"], d["image_size"], d["v_max"], d["obs_mode"], ActorConfig(**d["actor"]), head)
+        actor = ActorConfig(**d["actor"])
+        return cls(d["vector_dim"], d["image_size"], d["v_max"], d["obs_mode"], actor, head, d.get("render"))
 
 
 def actor_in_keys(spec: PolicySpec) -> list[str]:
@@ -212,4 +218,10 @@ def policy_spec_for(env, cfg: ActorConfig, head: str = "deterministic") -> Polic
     v_max = float(env.action_spec.space.high.min())
     core = getattr(getattr(env, "base_env", env), "core", None)  # FishEnv, bare or transformed
     key = core.obs_cfg.key if core is not None else ("pixels" if image else "state")
-    return PolicySpec(obs["observation"].shape[-1], image, v_max, key, cfg, head)
+    render = render_settings(core.obs_cfg) if core is not None and image else None
+    return PolicySpec(obs["observation"].shape[-1], image, v_max, key, cfg, head, render)
+
+
+def render_settings(obs: ObsConfig) -> dict:
+    """What a pixel policy's checkpoint records of how its images were drawn (besides their size)."""
+    return {"rho": obs.rho, "filler": obs.filler, "shape": asdict(obs.shape)}
