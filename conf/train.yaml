@@ -43,9 +43,9 @@ hydra:
         fast_yaw_pixels   ~25 min here: the paper's observation (image + vector) and CNN actor
         yaw_hold          recommended: reach and hold (~15 min here, obs=state)
           yaw_hold_quiet, yaw_hold_slow_actor, yaw_hold_lr_anneal, yaw_hold_short_horizon,
-            yaw_hold_l1, yaw_hold_l1_strong, yaw_hold_l1_stronger: its ablations (end noise / 5,
-            actor lr / 2, both lr falling to / 10, gamma 0.95, an abs(theta_e) reward term of
-            weight 2, 4 or 8)
+            yaw_hold_l1, yaw_hold_l1_strong, yaw_hold_l1_stronger, yaw_hold_l1_strongest: its
+            ablations (end noise / 5, actor lr / 2, both lr falling to / 10, gamma 0.95, an
+            abs(theta_e) reward term of weight 2, 4, 8 or 16)
         paper_yaw         Table 1 as printed (pixels, 300 s episodes, 5000 episodes; ~1.5 h here)
         path_follow       a yaw policy for waypoints and lines: moving targets, pays for speed (~15 min)
 
