@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 # mutants tested at a time (make mutants JOBS=8 on a bigger machine)
 JOBS    ?= 2
-DEMO_POLICY ?= docs/runs/yaw_hold_seed0/checkpoints/policy_best.pt
+DEMO_POLICY ?= docs/runs/yaw_hold_l1_stronger_seed0/checkpoints/policy_best.pt
 
 .PHONY: help venv demo test test-fast lint format bench figures grid-figures reproduce reproduce-smoke mutants clean
 

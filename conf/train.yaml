@@ -41,11 +41,14 @@ hydra:
         fast_yaw          ~11 min here: the yaw task from the joint angles (obs=state), 16 fish
         fast_yaw_hold     fast_yaw without the paper's early termination
         fast_yaw_pixels   ~25 min here: the paper's observation (image + vector) and CNN actor
-        yaw_hold          recommended: reach and hold (~15 min here, obs=state)
+        yaw_hold          reach and hold (~15 min here, obs=state): the hold preset's base
           yaw_hold_quiet, yaw_hold_slow_actor, yaw_hold_lr_anneal, yaw_hold_short_horizon,
             yaw_hold_l1, yaw_hold_l1_strong, yaw_hold_l1_stronger, yaw_hold_l1_strongest: its
             ablations (end noise / 5, actor lr / 2, both lr falling to / 10, gamma 0.95, an
             abs(theta_e) reward term of weight 2, 4, 8 or 16)
+        yaw_hold_l1_stronger
+                          recommended: yaw_hold + an abs(theta_e) reward term of weight 8,
+                          the one that holds (~15 min here, obs=state)
         paper_yaw         Table 1 as printed (pixels, 300 s episodes, 5000 episodes; ~1.5 h here)
         path_follow       a yaw policy for waypoints and lines: moving targets, pays for speed (~15 min)
 

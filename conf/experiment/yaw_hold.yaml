@@ -1,5 +1,6 @@
 # @package _global_
-# The recommended yaw preset: reach the target and hold it (beyond the paper's Fig 9).
+# The hold preset: reach the target and hold it (beyond the paper's Fig 9). The ablations start
+# from it; the recommended preset is yaw_hold_l1_stronger (this + an abs(theta_e) reward term).
 #   fishrl-train experiment=yaw_hold            (~15 min on a 2-core CPU, obs=state)
 # fast_yaw_hold (no early termination, 60 s episodes) with, found by the sweep in
 # docs/reproduction.md ("A policy that holds"):

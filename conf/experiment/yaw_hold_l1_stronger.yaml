@@ -1,10 +1,14 @@
 # @package _global_
-# Ablation of yaw_hold_l1 (docs/reproduction.md, "A policy that holds"): four times its
-# abs(theta_e) weight (reward.heading_abs = 8), the next step of the dose-response after
-# yaw_hold_l1_strong (4); at 180 deg the added term is 1.3x the quadratic one. Beyond Eq 22.
+# The recommended hold preset (docs/reproduction.md, "A policy that holds"): yaw_hold with an
+# abs(theta_e) reward term of weight 8 (reward.heading_abs = 8, four times yaw_hold_l1's; at 180 deg
+# the added term is 1.3x the quadratic one), so the last degrees of a hold are worth resolving.
+# Keeps the validation that holds best (validation.score = hold). Beyond Eq 22.
+# Over 5 seeds: 36/36 settled, abs(mean SSE) <= 5 deg at 36/36, swing 8.8 deg, 35.6/36 held.
 #   fishrl-train experiment=yaw_hold_l1_stronger
 defaults:
   - yaw_hold_l1
 name: yaw_hold_l1_stronger
 reward:
   heading_abs: 8.0
+validation:
+  score: hold
