@@ -122,34 +122,35 @@ def fig8(results: dict[str, dict], out: Path) -> list[Path]:
 
 def fig9(results: dict[str, dict], out: Path) -> list[Path]:
     """Mean steady-state error per target. One policy: bars min/max of its error after settling;
-    seeds: their mean, bars min-max of the seeds' means. Shaded: max abs error in the last 30 s."""
+    seeds: their mean, bars min-max of the seeds' means. Shaded: max abs error in the last 30 s.
+    The lower panel is the same plot at +-15 deg, where the paper's +-5 deg band can be read."""
     groups = _by_configuration(results)
-    fig, ax = plt.subplots(figsize=(9, 4.5))
+    fig, (ax, zoom) = plt.subplots(2, 1, figsize=(9, 7.5), sharex=True, height_ratios=(3, 2))
     width = 10.0 / (len(groups) + 1)
-    for i, (name, tables) in enumerate(groups.items()):
-        means = pd.concat([t.sse_mean_deg for t in tables], axis=1)
-        targets = means.index.to_numpy()
-        x = targets + (i - (len(groups) - 1) / 2) * width
-        centre = means.mean(axis=1)
-        if len(tables) == 1:
-            t = tables[0]
-            lower, upper, label = centre - t.sse_min_deg, t.sse_max_deg - centre, name
-        else:
-            lower, upper = centre - means.min(axis=1), means.max(axis=1) - centre
-            label = f"{name} (mean of {len(tables)} seeds, bars: min-max over seeds)"
-        bars = ax.errorbar(x, centre, yerr=[lower, upper], fmt="s", ms=4, capsize=2, label=label)
-        if all("last_abs_max_deg" in t for t in tables):  # the band the heading stayed in over the last 30 s
-            last = pd.concat([t.last_abs_max_deg for t in tables], axis=1).mean(axis=1)
-            ax.vlines(x, -last, last, colors=bars[0].get_color(), lw=4, alpha=0.25)
     bound = PAPER["fig9_sse_bound_deg"]
-    ax.axhspan(-bound, bound, color="g", alpha=0.12, label="paper: |SSE| <= 5 deg")
-    ax.set(
-        xlabel="target angle (deg)",
-        ylabel="steady-state error (deg)",
-        title="Fig 9: error after settling (shaded: max abs error in the last 30 s)",
-    )
-    ax.grid(alpha=0.3)
+    for panel in (ax, zoom):
+        for i, (name, tables) in enumerate(groups.items()):
+            means = pd.concat([t.sse_mean_deg for t in tables], axis=1)
+            targets = means.index.to_numpy()
+            x = targets + (i - (len(groups) - 1) / 2) * width
+            centre = means.mean(axis=1)
+            if len(tables) == 1:
+                t = tables[0]
+                lower, upper, label = centre - t.sse_min_deg, t.sse_max_deg - centre, name
+            else:
+                lower, upper = centre - means.min(axis=1), means.max(axis=1) - centre
+                label = f"{name} (mean of {len(tables)} seeds, bars: min-max over seeds)"
+            bars = panel.errorbar(x, centre, yerr=[lower, upper], fmt="s", ms=4, capsize=2, label=label)
+            if all("last_abs_max_deg" in t for t in tables):  # the band the heading stayed in over the last 30 s
+                last = pd.concat([t.last_abs_max_deg for t in tables], axis=1).mean(axis=1)
+                panel.vlines(x, -last, last, colors=bars[0].get_color(), lw=4, alpha=0.25)
+        panel.axhspan(-bound, bound, color="g", alpha=0.12, label="paper: |SSE| <= 5 deg")
+        panel.set(ylabel="steady-state error (deg)")
+        panel.grid(alpha=0.3)
+    ax.set(title="Fig 9: error after settling (shaded: max abs error in the last 30 s)")
     ax.legend(fontsize=8)
+    zoom.set(xlabel="target angle (deg)", ylim=(-3 * bound, 3 * bound))
+    zoom.set_title("the same, within +-15 deg", fontsize=9)
     return _save(fig, out, "fig9_steady_state_error")
 
 
