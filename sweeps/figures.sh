@@ -9,16 +9,24 @@ set -euo pipefail
 out=${1:-docs/figures}; runs=${2:-docs/runs}; suites=${3:-yaw_grid,yaw_manoeuvre,waypoints,line}
 root=outputs/figures_eval; [ "$runs" = docs/runs ] || root=outputs/figures_eval_$(basename "$runs")
 rm -rf "$root"
+# one fishrl-eval per core (FIGURE_JOBS): each runs on 1 torch thread, so the tables are the same bytes
+jobs_max=${FIGURE_JOBS:-$(nproc)}; pids=()
+start() {
+  "$@" & pids+=($!)
+  while (( $(jobs -rp | wc -l) >= jobs_max )); do sleep 0.2; done
+}
 for run in "$runs"/*/; do
   [ -f "$run/card.json" ] || continue   # docs/runs/ablations/ holds runs cited by docs, not drawn
   name=$(basename "$run")
   policy="$run/checkpoints/policy_best.pt"; [ -f "$policy" ] || policy="$run/checkpoints/policy.pt"
-  fishrl-eval -m policy="$policy" label="$name" eval="$suites" \
+  start fishrl-eval -m policy="$policy" label="$name" eval="$suites" \
     hydra.sweep.dir="$root/$name" hydra/job_logging=disabled
 done
-fishrl-eval -m policy=baseline eval=yaw_grid,yaw_manoeuvre hydra.sweep.dir="$root/baseline_yaw" hydra/job_logging=disabled
+start fishrl-eval -m policy=baseline eval=yaw_grid,yaw_manoeuvre hydra.sweep.dir="$root/baseline_yaw" \
+  hydra/job_logging=disabled
 if [[ $suites == *waypoints* || $suites == *line* ]]; then
-  fishrl-eval -m policy=baseline controller=stroke_fast eval=waypoints,line hydra.sweep.dir="$root/baseline_path" \
+  start fishrl-eval -m policy=baseline controller=stroke_fast eval=waypoints,line hydra.sweep.dir="$root/baseline_path" \
     hydra/job_logging=disabled
 fi
+for pid in "${pids[@]}"; do wait "$pid"; done   # set -e: a failed evaluation stops the script here
 fishrl-figures "results=[$(find "$root" -name eval_meta.json -exec dirname {} \; | sort | paste -sd, -)]" out="$out"
