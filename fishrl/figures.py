@@ -128,21 +128,25 @@ def fig9(results: dict[str, dict], out: Path) -> list[Path]:
     fig, (ax, zoom) = plt.subplots(2, 1, figsize=(9, 7.5), sharex=True, height_ratios=(3, 2))
     width = 10.0 / (len(groups) + 1)
     bound = PAPER["fig9_sse_bound_deg"]
+    series = []  # per configuration: x, centre, (lower, upper), label, the last-30-s band (or None)
+    for i, (name, tables) in enumerate(groups.items()):
+        means = pd.concat([t.sse_mean_deg for t in tables], axis=1)
+        x = means.index.to_numpy() + (i - (len(groups) - 1) / 2) * width
+        centre = means.mean(axis=1)
+        if len(tables) == 1:
+            t = tables[0]
+            lower, upper, label = centre - t.sse_min_deg, t.sse_max_deg - centre, name
+        else:
+            lower, upper = centre - means.min(axis=1), means.max(axis=1) - centre
+            label = f"{name} (mean of {len(tables)} seeds, bars: min-max over seeds)"
+        last = None
+        if all("last_abs_max_deg" in t for t in tables):  # the band the heading stayed in over the last 30 s
+            last = pd.concat([t.last_abs_max_deg for t in tables], axis=1).mean(axis=1)
+        series.append((x, centre, (lower, upper), label, last))
     for panel in (ax, zoom):
-        for i, (name, tables) in enumerate(groups.items()):
-            means = pd.concat([t.sse_mean_deg for t in tables], axis=1)
-            targets = means.index.to_numpy()
-            x = targets + (i - (len(groups) - 1) / 2) * width
-            centre = means.mean(axis=1)
-            if len(tables) == 1:
-                t = tables[0]
-                lower, upper, label = centre - t.sse_min_deg, t.sse_max_deg - centre, name
-            else:
-                lower, upper = centre - means.min(axis=1), means.max(axis=1) - centre
-                label = f"{name} (mean of {len(tables)} seeds, bars: min-max over seeds)"
-            bars = panel.errorbar(x, centre, yerr=[lower, upper], fmt="s", ms=4, capsize=2, label=label)
-            if all("last_abs_max_deg" in t for t in tables):  # the band the heading stayed in over the last 30 s
-                last = pd.concat([t.last_abs_max_deg for t in tables], axis=1).mean(axis=1)
+        for x, centre, yerr, label, last in series:
+            bars = panel.errorbar(x, centre, yerr=yerr, fmt="s", ms=4, capsize=2, label=label)
+            if last is not None:
                 panel.vlines(x, -last, last, colors=bars[0].get_color(), lw=4, alpha=0.25)
         panel.axhspan(-bound, bound, color="g", alpha=0.12, label="paper: |SSE| <= 5 deg")
         panel.set(ylabel="steady-state error (deg)")

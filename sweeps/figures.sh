@@ -28,5 +28,7 @@ if [[ $suites == *waypoints* || $suites == *line* ]]; then
   start fishrl-eval -m policy=baseline controller=stroke_fast eval=waypoints,line hydra.sweep.dir="$root/baseline_path" \
     hydra/job_logging=disabled
 fi
-for pid in "${pids[@]}"; do wait "$pid"; done   # set -e: a failed evaluation stops the script here
+# set -e: a fishrl-eval that exits non-zero stops the script here (a failed job inside its
+# multirun does not: that run is drawn without the suite, as before)
+for pid in "${pids[@]}"; do wait "$pid"; done
 fishrl-figures "results=[$(find "$root" -name eval_meta.json -exec dirname {} \; | sort | paste -sd, -)]" out="$out"

@@ -15,7 +15,7 @@ from typing import Any
 import torch
 from tensordict.nn import TensorDictModule
 
-from fishrl.agents.networks import PolicySpec, make_actor, render_settings
+from fishrl.agents.networks import PolicySpec, fish_core, make_actor, render_settings
 
 POLICY_FORMAT = "fishrl-policy-v1"
 STATE_FORMAT = "fishrl-training-state-v1"
@@ -102,7 +102,7 @@ def check_policy_fits(spec: PolicySpec, env, path: str | Path = "") -> None:
             f"{spec.image_size}) but this env gives vector {vector_dim}, image {image_size}; "
             f"evaluate it with {fix}."
         )
-    core = getattr(getattr(env, "base_env", env), "core", None)
+    core = fish_core(env)
     if spec.render is None or core is None:  # obs=state, or a checkpoint from before renders were recorded
         return
     drawn = render_settings(core.obs_cfg)

@@ -216,10 +216,15 @@ def policy_spec_for(env, cfg: ActorConfig, head: str = "deterministic") -> Polic
     obs = env.observation_spec
     image = obs["pixels"].shape[-1] if "pixels" in obs.keys() else None
     v_max = float(env.action_spec.space.high.min())
-    core = getattr(getattr(env, "base_env", env), "core", None)  # FishEnv, bare or transformed
+    core = fish_core(env)
     key = core.obs_cfg.key if core is not None else ("pixels" if image else "state")
     render = render_settings(core.obs_cfg) if core is not None and image else None
     return PolicySpec(obs["observation"].shape[-1], image, v_max, key, cfg, head, render)
+
+
+def fish_core(env):
+    """The `FishCore` behind a FishEnv, bare or transformed; None for any other env."""
+    return getattr(getattr(env, "base_env", env), "core", None)
 
 
 def render_settings(obs: ObsConfig) -> dict:
