@@ -1,0 +1,18 @@
+# @package _global_
+# The recommended hold preset (yaw_hold_l1_stronger) with the paper's observation: the 128x128
+# body-curvature image + vector, read by the CNN actor (issue 10's "a pixel variant that holds").
+#   fishrl-train experiment=yaw_hold_pixels     (~95 min on a 2-core CPU)
+# What differs from yaw_hold_l1_stronger and why (as fast_yaw_pixels differs from fast_yaw):
+#   obs=pixels          the paper's observation
+#   utd_ratio 0.25      one update per 4 env steps: the pixel update is ~20x dearer than the state one
+#   torch_threads 2     one process; both cores speed up the convolution
+#   buffer 400k         ~13 GB of uint8 images; 500k (every transition) would need ~16.5 GB of 24
+defaults:
+  - yaw_hold_l1_stronger
+  - override /obs: pixels
+name: yaw_hold_pixels
+torch_threads: 2
+buffer:
+  size: 400000
+agent:
+  utd_ratio: 0.25
