@@ -148,7 +148,7 @@ def fig9(results: dict[str, dict], out: Path) -> list[Path]:
             bars = panel.errorbar(x, centre, yerr=yerr, fmt="s", ms=4, capsize=2, label=label)
             if last is not None:
                 panel.vlines(x, -last, last, colors=bars[0].get_color(), lw=4, alpha=0.25)
-        panel.axhspan(-bound, bound, color="g", alpha=0.12, label="paper: |SSE| <= 5 deg")
+        panel.axhspan(-bound, bound, color="k", alpha=0.08, label="paper: |SSE| <= 5 deg")  # grey: no policy's colour
         panel.set(ylabel="steady-state error (deg)")
         panel.grid(alpha=0.3)
     ax.set(title="Fig 9: error after settling (shaded: max abs error in the last 30 s)")

@@ -28,7 +28,15 @@ if [[ $suites == *waypoints* || $suites == *line* ]]; then
   start fishrl-eval -m policy=baseline controller=stroke_fast eval=waypoints,line hydra.sweep.dir="$root/baseline_path" \
     hydra/job_logging=disabled
 fi
-# set -e: a fishrl-eval that exits non-zero stops the script here (a failed job inside its
-# multirun does not: that run is drawn without the suite, as before)
+# set -e: a fishrl-eval that exits non-zero stops the script here. A failed job inside its
+# multirun does not make it exit non-zero (the sweep goes on; the job leaves error.txt), so look:
+# the committed figures are not redrawn without a run; the evaluations that worked stay in $root.
 for pid in "${pids[@]}"; do wait "$pid"; done
+failed=$(find "$root" -name error.txt | sort)
+if [ -n "$failed" ]; then
+  echo "figures.sh: $(echo "$failed" | wc -l) evaluation(s) failed, so $out was not redrawn:" >&2
+  for f in $failed; do echo "  $(dirname "$f"): $(tail -n 1 "$f")" >&2; done
+  echo "fix the run named above (or move it out of $runs) and rerun make figures" >&2
+  exit 1
+fi
 fishrl-figures "results=[$(find "$root" -name eval_meta.json -exec dirname {} \; | sort | paste -sd, -)]" out="$out"

@@ -489,6 +489,34 @@ def test_reproduce_smoke_goes_from_training_to_figures_with_seeds_pooled(tmp_pat
     assert len(tables) == 5 and "debug_pixels_paper_term_seed0_yaw_grid.csv" in tables
 
 
+@pytest.mark.slow
+def test_make_figures_stops_and_names_a_run_whose_evaluation_failed(tmp_path):
+    """sweeps/figures.sh: a shipped run whose policy cannot be evaluated fails `make figures` with
+    its name and the error, and the figures are not redrawn without it (fishrl-eval's multirun
+    itself goes on past a failed job and exits 0)."""
+    import os
+
+    broken = tmp_path / "runs" / "broken_run"
+    (broken / "checkpoints").mkdir(parents=True)
+    (broken / "card.json").write_text("{}")
+    (broken / "checkpoints" / "policy_best.pt").write_bytes(b"not a checkpoint")
+    out = tmp_path / "figures"
+    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}", "FIGURE_JOBS": "2"}
+    result = subprocess.run(
+        ["bash", str(ROOT / "sweeps" / "figures.sh"), str(out), str(tmp_path / "runs"), "yaw_manoeuvre"],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert result.returncode == 1, result.stderr[-3000:]
+    assert "1 evaluation(s) failed" in result.stderr and "broken_run" in result.stderr
+    assert "CheckpointError" in result.stderr  # the error itself, not only where to look
+    assert not out.exists()  # nothing drawn from the evaluations that worked (the baseline's)
+    assert list((tmp_path / "outputs" / "figures_eval_runs" / "baseline_yaw").glob("*/eval_meta.json"))
+
+
 def test_hold_validation_ranks_by_the_last_window_not_the_whole_run():
     """validation.score=hold: the policy whose worst error over each target's last 30 s is lower
     on average wins, though its average over the whole run is worse; the default ranks the other way."""
