@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # make figures: Figs 7-10, paper_comparison.md and tables/ from every shipped run in docs/runs/
 # (its validated policy_best.pt, else policy.pt) beside the classical baseline. No training; the
-# tables come out byte for byte the same on every machine with the same torch build.
+# tables come out byte for byte the same on every machine with the same torch build and CPU type
+# (on another CPU type the networks round differently: docs/reproduction.md, "On another CPU").
 #   bash sweeps/figures.sh [OUT_DIR=docs/figures] [RUNS_DIR=docs/runs] [SUITES=yaw_grid,yaw_manoeuvre,waypoints,line]
 # e.g. the readings x termination grid (~3 min): make grid-figures, i.e.
 #   bash sweeps/figures.sh docs/figures/grid docs/runs/grid yaw_grid,yaw_manoeuvre
@@ -35,7 +36,7 @@ for pid in "${pids[@]}"; do wait "$pid"; done
 failed=$(find "$root" -name error.txt | sort)
 if [ -n "$failed" ]; then
   echo "figures.sh: $(echo "$failed" | wc -l) evaluation(s) failed, so $out was not redrawn:" >&2
-  for f in $failed; do echo "  $(dirname "$f"): $(tail -n 1 "$f")" >&2; done
+  while IFS= read -r f; do echo "  $(dirname "$f"): $(tail -n 1 "$f")" >&2; done <<< "$failed"
   echo "fix the run named above (or move it out of $runs) and rerun make figures" >&2
   exit 1
 fi
