@@ -49,7 +49,7 @@ hydra:
         yaw_hold_l1_stronger
                           recommended: yaw_hold + an abs(theta_e) reward term of weight 8,
                           the one that holds (~15 min here, obs=state)
-        yaw_hold_pixels   yaw_hold_l1_stronger from the image (obs=pixels, CNN actor; ~1.8 h here)
+        yaw_hold_pixels   yaw_hold_l1_stronger from the image (obs=pixels, CNN actor; ~2 h here)
         paper_yaw         Table 1 as printed (pixels, 300 s episodes, 5000 episodes; ~1.5 h here)
         path_follow       a yaw policy for waypoints and lines: moving targets, pays for speed (~15 min)
 
