@@ -266,6 +266,15 @@ def _run(cmd: list[str], cwd: Path, timeout: int = 600) -> subprocess.CompletedP
     return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
 
 
+def _run_sweep_script(script: str, *args: str, cwd: Path, timeout: int = 600, **env: str):
+    """`bash sweeps/<script> args...` with this venv's commands first on PATH (and `env` added)."""
+    import os
+
+    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}", **env}
+    cmd = ["bash", str(ROOT / "sweeps" / script), *args]
+    return subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
+
+
 def _installed(module: str) -> bool:
     import importlib.util
 
@@ -468,17 +477,7 @@ def test_reproduce_smoke_goes_from_training_to_figures_with_seeds_pooled(tmp_pat
     """make reproduce-smoke's pipeline: 2 configurations x 2 seeds trained and the pixel stage's one
     job, every policy evaluated, Figs 7-9 and paper_comparison.md with one column per configuration
     (n = 2, the pixel one n = 1) beside the baseline."""
-    import os
-
-    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}"}
-    result = subprocess.run(
-        ["bash", str(ROOT / "sweeps" / "reproduce.sh"), "smoke", str(tmp_path / "r")],
-        cwd=tmp_path,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=900,
-    )
+    result = _run_sweep_script("reproduce.sh", "smoke", str(tmp_path / "r"), cwd=tmp_path, timeout=900)
     assert result.returncode == 0, result.stderr[-3000:]
     md = (tmp_path / "r" / "figures" / "paper_comparison.md").read_text()
     assert "| quantity | paper | baseline | debug_hold_term | debug_paper_term | debug_pixels_paper_term |" in md
@@ -494,21 +493,13 @@ def test_make_figures_stops_and_names_a_run_whose_evaluation_failed(tmp_path):
     """sweeps/figures.sh: a shipped run whose policy cannot be evaluated fails `make figures` with
     its name and the error, and the figures are not redrawn without it (fishrl-eval's multirun
     itself goes on past a failed job and exits 0)."""
-    import os
-
     broken = tmp_path / "runs" / "broken_run"
     (broken / "checkpoints").mkdir(parents=True)
     (broken / "card.json").write_text("{}")
     (broken / "checkpoints" / "policy_best.pt").write_bytes(b"not a checkpoint")
     out = tmp_path / "figures"
-    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}", "FIGURE_JOBS": "2"}
-    result = subprocess.run(
-        ["bash", str(ROOT / "sweeps" / "figures.sh"), str(out), str(tmp_path / "runs"), "yaw_manoeuvre"],
-        cwd=tmp_path,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=600,
+    result = _run_sweep_script(
+        "figures.sh", str(out), str(tmp_path / "runs"), "yaw_manoeuvre", cwd=tmp_path, FIGURE_JOBS="2"
     )
     assert result.returncode == 1, result.stderr[-3000:]
     assert "1 evaluation(s) failed" in result.stderr and "broken_run" in result.stderr
