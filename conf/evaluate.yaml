@@ -18,6 +18,7 @@ render: false            # true: also <suite>.gif and <suite>.mp4, world views o
 skip_completed: true   # a multirun job whose status.json says complete is not run again
 
 hydra:
+  output_subdir: null   # .hydra/ is written by the job once it holds the folder's lock (fishrl/runs.py)
   job:
     name: eval_cli          # the log file's name (<name>.log)
   help:

@@ -31,6 +31,7 @@ validation:               # a deterministic yaw grid (suite=paths: square + line
   duration_s: 60.0
 
 hydra:
+  output_subdir: null   # .hydra/ is written by the job once it holds the folder's lock (fishrl/runs.py)
   help:
     app_name: fishrl-train
     template: |-

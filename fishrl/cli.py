@@ -87,8 +87,28 @@ def _simulate(cfg: DictConfig) -> None:
     simulate_job(cfg)
 
 
+def resume_in_place(argv: list[str]) -> list[str]:
+    """`resume=<run dir>` (or its `checkpoints/training_state*.pt`) continues in that run's own folder:
+    `hydra.run.dir=<run> resume=auto`, so its history, learning curve and status stay one. Where
+    the command line names another `hydra.run.dir` too, that is kept (a deliberate copy), and said."""
+    resumes = [a for a in argv if a.startswith("resume=")]
+    if not resumes or "-m" in argv or "--multirun" in argv:
+        return argv
+    target = Path(resumes[-1].split("=", 1)[1])
+    if target.is_file() and target.parent.name == "checkpoints":
+        target = target.parent.parent
+    if not (target / "checkpoints").is_dir():
+        return argv  # auto, or a path the job will refuse with its own message
+    if any(a.startswith("hydra.run.dir=") for a in argv):
+        print(f"resume: continuing {target} into the hydra.run.dir given, a separate folder", file=sys.stderr)
+        return argv
+    print(f"resume: continuing {target} in place", file=sys.stderr)
+    return [a for a in argv if not a.startswith("resume=")] + ["resume=auto", f"hydra.run.dir={target}"]
+
+
 def train() -> None:
     """`fishrl-train`: DDPG on the batched fish env (fishrl/train.py)."""
+    sys.argv[1:] = resume_in_place(sys.argv[1:])
     check_before_run("train")
     _train()
 

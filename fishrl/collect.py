@@ -118,6 +118,8 @@ def batch_stats(data: TensorDict) -> dict[str, float]:
     if done.any():
         stats["train/episode_reward"] = nxt.get("episode_reward")[done].mean().item()
         stats["train/episode_length"] = nxt.get("step_count")[done].float().mean().item()
-        stats["train/success"] = nxt.get("terminated").squeeze(-1)[done].float().mean().item()
+        # a physics fault terminates its episode too, but as a failure
+        success = nxt.get("terminated").squeeze(-1) & ~nxt.get(("info", "physics_fault")).reshape(done.shape)
+        stats["train/success"] = success[done].float().mean().item()
         stats["train/episodes"] = float(done.sum().item())
     return stats

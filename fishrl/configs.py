@@ -752,7 +752,7 @@ class CheckpointConfig:
             raise ConfigError(f"checkpoint.interval_frames = {self.interval_frames} must be >= 1 env frames.")
 
 
-VALIDATION_SUITES = ("yaw_grid", "paths")
+VALIDATION_SUITES = ("yaw_grid", "paths", "agent")
 VALIDATION_SCORES = ("mean_abs_error", "hold")
 
 
@@ -779,7 +779,9 @@ class ValidationConfig:
     suite: str = "yaw_grid"
     """What "best" means: `yaw_grid` (the grid above: reach and hold) or `paths` (a waypoint square
     and line starts that differ from fishrl-eval's, `validation_score`: waypoints visited in
-    order plus line convergence), for policies trained to follow paths."""
+    order plus line convergence), for policies trained to follow paths, or `agent` (both: the
+    grid's hold and the paths' visits and line, each scored in [0, 1] and summed), for one policy
+    that turns, holds and follows paths (experiment=agent)."""
     waypoints: list[list[float]] = field(default_factory=lambda: [[22.6, 0.0], [0.0, 22.6], [-22.6, 0.0], [0.0, -22.6]])
     """`paths`: the validation square (the test's, turned 45 deg)."""
     waypoint_starts: list[list[float]] = field(

@@ -10,6 +10,11 @@ class ConfigError(ValueError):
     """A configuration value is wrong; the message says which key, the value, and what is allowed."""
 
 
+class RunFileError(ValueError):
+    """A file in a run folder is not what this tool wrote (crafted, torn, or a link out of the
+    folder); the message names the file and what to do with it. Nothing is overwritten."""
+
+
 class PhysicsError(FloatingPointError):
     """The simulation produced a non-finite or exploding state."""
 

@@ -36,6 +36,18 @@ class Rollout:
     t: np.ndarray
     frames: dict[str, np.ndarray]
 
+    @property
+    def faulted(self) -> np.ndarray:
+        """`(B,)`: whether each fish's physics failed (non-finite or exploding state) at any step.
+        The env puts such a fish back at rest at heading 0, which is the default target, so
+        what follows the fault is not the policy's doing: a faulted case is scored as failed."""
+        return self.frames["physics_fault"].astype(bool).any(axis=0)
+
+    def first_fault(self) -> np.ndarray:
+        """`(B,)`: the row of each fish's first physics fault (T + 1 where it has none)."""
+        fault = self.frames["physics_fault"].astype(bool)
+        return np.where(fault.any(axis=0), fault.argmax(axis=0), len(self.t))
+
     def table(self, case_names: list[str]) -> pd.DataFrame:
         """Long format: one row per (case, time)."""
         parts = []
@@ -58,7 +70,7 @@ def run_policy(env, policy: Policy, n_steps: int) -> Rollout:
         policy.reset()
     keys = ["x", "y", "theta", "theta_error", "theta_target"]
     keys += [k for k in ("cte", "waypoint", "waypoints_reached") if ("info", k) in td.keys(True)]
-    frames: dict[str, list] = {k: [] for k in [*keys, "psi1", "psi2", "reward"]}
+    frames: dict[str, list] = {k: [] for k in [*keys, "psi1", "psi2", "reward", "physics_fault"]}
     actions = []
     psi1, psi2 = ((VECTOR_FIELDS + STATE_EXTRA_FIELDS).index(k) for k in ("psi1", "psi2"))  # in `state`
 
@@ -68,6 +80,7 @@ def run_policy(env, policy: Policy, n_steps: int) -> Rollout:
         frames["psi1"].append(td["state"][:, psi1].double().numpy())
         frames["psi2"].append(td["state"][:, psi2].double().numpy())
         frames["reward"].append(reward)
+        frames["physics_fault"].append(td["info", "physics_fault"].numpy().astype(np.float64))
 
     record(td, np.zeros(env.batch_size.numel()))
     for _ in range(n_steps):
@@ -179,15 +192,28 @@ def _grid_rows(roll: Rollout, targets, threshold_deg: float, hold_window_s: floa
     """One yaw-grid row per fish of `roll` (fish b turned to targets[b])."""
     err = np.degrees(roll.frames["theta_error"])
     last = roll.t >= roll.t[-1] - hold_window_s - 1e-9
-    return [
-        {
-            "target_deg": float(target),
-            **settling_metrics(roll.t, err[:, b], threshold_deg),
-            "mean_abs_error_deg": float(np.abs(err[:, b]).mean()),
-            "last_abs_max_deg": float(np.abs(err[last, b]).max()),
-        }
-        for b, target in enumerate(targets)
-    ]
+    faulted = roll.faulted
+    rows = []
+    for b, target in enumerate(targets):
+        if faulted[b]:  # failed, whatever the heading after the reset: no settling, errors unbounded
+            nan = np.full_like(err[:, b], np.nan)
+            rows.append({"target_deg": float(target), **settling_metrics(roll.t, nan, threshold_deg), **FAILED_GRID})
+            continue
+        rows.append(
+            {
+                "target_deg": float(target),
+                **settling_metrics(roll.t, err[:, b], threshold_deg),
+                "mean_abs_error_deg": float(np.abs(err[:, b]).mean()),
+                "last_abs_max_deg": float(np.abs(err[last, b]).max()),
+                "faulted": False,
+            }
+        )
+    return rows
+
+
+# A faulted case's errors: infinite, so every mean, maximum and count over a table reads it as failed
+# (NaN would be skipped by pandas' mean and max and hide it).
+FAILED_GRID = {"mean_abs_error_deg": math.inf, "last_abs_max_deg": math.inf, "faulted": True}
 
 
 def robustness(
@@ -246,8 +272,11 @@ def yaw_manoeuvre(
     task = _yaw_task(threshold_deg, init_theta_deg=[start_deg], target_deg=target_deg)
     roll = _suite_rollout(policy, obs_mode, fish, sim, task, 1, duration_s)
     err = np.degrees(roll.frames["theta_error"][:, 0])
+    faulted = bool(roll.faulted[0])
+    if faulted:
+        err = np.full_like(err, np.nan)
     row = {"start_deg": start_deg, "target_deg": target_deg, **settling_metrics(roll.t, err, threshold_deg)}
-    return pd.DataFrame([row]), roll
+    return pd.DataFrame([{**row, "faulted": faulted}]), roll
 
 
 def waypoints(
@@ -261,7 +290,8 @@ def waypoints(
     """Fig 10A: time to each waypoint (visited cyclically) from the origin."""
     task_cfg = task_config({"name": "waypoints", **(task or {})})
     roll = _suite_rollout(policy, obs_mode, fish, sim, task_cfg, 1, duration_s)
-    reached = roll.frames["waypoints_reached"][:, 0]
+    reached = roll.frames["waypoints_reached"][: roll.first_fault()[0], 0]  # a fault ends the route
+    reached = reached if len(reached) else np.zeros(1)
     points = np.asarray(task_cfg.waypoints, dtype=float)
     rows = []
     for k in range(int(reached.max())):
@@ -292,14 +322,16 @@ def line(
     roll = _suite_rollout(policy, obs_mode, fish, sim, task_cfg, len(poses), duration_s)
     cte = roll.frames["cte"]
     half = len(roll.t) // 2
+    faulted = roll.faulted
     rows = [
         {
             "x0": p[0],
             "y0": p[1],
             "theta0_deg": p[2],
             "initial_abs_cte_cm": float(abs(cte[0, b])),
-            "final_abs_cte_cm": float(abs(cte[-1, b])),
-            "mean_abs_cte_cm": float(np.abs(cte[half:, b]).mean()),
+            "final_abs_cte_cm": math.inf if faulted[b] else float(abs(cte[-1, b])),
+            "mean_abs_cte_cm": math.inf if faulted[b] else float(np.abs(cte[half:, b]).mean()),
+            "faulted": bool(faulted[b]),
         }
         for b, p in enumerate(poses)
     ]
@@ -333,6 +365,7 @@ def yaw_grid_summary(table: pd.DataFrame) -> dict[str, float]:
         "median_swing_deg": float(settled.sse_abs_max_deg.median()) if len(settled) else math.nan,
         "sse_within_5deg": float((settled.sse_mean_deg.abs() <= 5.0).sum()),
         **extra,
+        **({"faulted": float(table.faulted.astype(bool).sum())} if "faulted" in table else {}),
     }
 
 
@@ -342,12 +375,17 @@ def validate_policy(actor, cfg: TrainConfig) -> dict[str, float]:
     `validation.suite=paths` the validation square and line starts (`paths_summary`)."""
     val, obs = cfg.validation, cfg.obs
     policy = actor_policy(actor)
-    if val.suite == "paths":
+    summary: dict[str, float] = {}
+    if val.suite in ("paths", "agent"):
         task = {"name": "waypoints", "waypoints": val.waypoints, "init_poses": val.waypoint_starts}
         n = len(val.waypoint_starts)
         route = _suite_rollout(policy, obs, cfg.fish, cfg.sim, task, n, val.waypoints_duration_s)
         lines, _ = line(policy, obs, cfg.fish, cfg.sim, val.line_duration_s, task={"init_poses": val.line_poses})
-        return paths_summary(route.frames["waypoints_reached"][-1], lines, len(val.waypoints))
+        last_sound = np.maximum(route.first_fault() - 1, 0)  # a fault ends that start's route
+        visits = route.frames["waypoints_reached"][last_sound, np.arange(n)]
+        summary = paths_summary(visits, lines, len(val.waypoints))
+        if val.suite == "paths":
+            return summary
     table, _ = yaw_grid(
         policy,
         obs_mode=obs,
@@ -358,7 +396,7 @@ def validate_policy(actor, cfg: TrainConfig) -> dict[str, float]:
         threshold_deg=cfg.task.threshold_deg,
         offset_deg=val.offset_deg,
     )
-    return yaw_grid_summary(table)
+    return {**yaw_grid_summary(table), **summary}
 
 
 def paths_summary(visits, lines: pd.DataFrame, n_points: int) -> dict[str, float]:
@@ -366,7 +404,7 @@ def paths_summary(visits, lines: pd.DataFrame, n_points: int) -> dict[str, float
     table in a few numbers: visits up to one lap averaged over the starts, the fewest, and the
     line's final |CTE| at its worst start and on average."""
     visits = np.asarray(visits, dtype=float)
-    final = lines["final_abs_cte_cm"]
+    final = lines["final_abs_cte_cm"]  # inf where a fault ended the start
     return {
         "waypoints_visited": float(np.minimum(visits, n_points).mean()),
         "waypoints_fewest": float(visits.min()),
@@ -389,7 +427,17 @@ def validation_score(summary: dict[str, float], score: str = "mean_abs_error") -
     Paths: the waypoints visited in order up to one lap, averaged over the starts (so one more
     waypoint from every start beats any line result, and 4 is the target), plus 1 - worst final
     |CTE| / 10 cm (0 at 10 cm or worse).
+
+    Agent (a summary with both the grid's and the paths' keys): three parts in [0, 1], summed: the
+    hold, 1 - the grid's `mean_last_abs_max_deg` / 20 deg (0 at 20 deg or worse); the waypoints
+    visited in order over their number; and the line part above. Each part counts alike, so a
+    policy that holds but does not swim to the waypoints loses as much as one that swims but swings.
     """
+    if "waypoints_visited" in summary and "mean_last_abs_max_deg" in summary:
+        hold = 1.0 - min(summary["mean_last_abs_max_deg"], 20.0) / 20.0
+        visits = summary["waypoints_visited"] / summary["waypoints_total"]
+        line_part = 1.0 - min(summary["line_worst_final_cte_cm"], 10.0) / 10.0
+        return hold + visits + line_part
     if "waypoints_visited" in summary:
         line_part = 1.0 - min(summary["line_worst_final_cte_cm"], 10.0) / 10.0
         return summary["waypoints_visited"] + line_part

@@ -298,6 +298,12 @@ def restore_training_state(
     env.set_rng_state(state["env_rng"])
     counters = dict(state["counters"])
     if buffer_cfg.storage == "memory":
-        load_buffer(path.parent, buffer, counters["frames"], state.get("buffer_file") or None)
+        restored = load_buffer(path.parent, buffer, counters["frames"], state.get("buffer_file") or None)
+        if not restored and not state.get("buffer_file"):  # buffer.checkpoint=false: said, not silent
+            log.warning(
+                "resume: NOT RESTORED: the replay buffer (not checkpointed: buffer.checkpoint=false). It starts "
+                "empty and refills from the environment, so this run will not match a straight one; set "
+                "buffer.checkpoint=true for an exact resume"
+            )
     log.info("resumed from %s at %d frames (%d updates)", path, counters["frames"], counters["updates"])
     return counters, dict(state.get("validation_best", {})), dict(state.get("loop", {}))

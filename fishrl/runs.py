@@ -76,10 +76,53 @@ def hydra_job(fn: Callable[[DictConfig, Path], Any]) -> Callable[[DictConfig], A
         job_dir = Path(hc.runtime.output_dir)
         multirun = hc.mode == RunMode.MULTIRUN
         in_worker = multirun and "joblib" in str(hc.launcher.get("_target_", ""))
+        refuse_links(job_dir)
         with RunLock(job_dir), EndWithParent(enabled=in_worker):
+            save_hydra_files(cfg, hc, job_dir)  # only once the folder is this process's
             return _run_job(fn, cfg, job_dir, hc, multirun)
 
     return wrapper
+
+
+def refuse_links(job_dir: Path) -> None:
+    """Refuse a run folder that holds a symbolic link anywhere inside: every file this tool writes
+    there (the lock, configs, metrics, checkpoints, the buffer files the cleanup deletes) would
+    land, or be deleted, wherever the link points. Hydra has already opened the job's log file:
+    a log that is itself a link is closed first, so not even the refusal is written through it."""
+    import os
+
+    links = []
+    for root, dirs, files in os.walk(job_dir):  # os.walk does not descend into linked folders
+        links += [Path(root) / n for n in dirs + files if (Path(root) / n).is_symlink()]
+    if not links:
+        return
+    root_logger = logging.getLogger()
+    for handler in list(root_logger.handlers):
+        name = getattr(handler, "baseFilename", None)
+        if name and Path(name).is_symlink():
+            root_logger.removeHandler(handler)
+            handler.close()
+    from fishrl.errors import RunFileError
+
+    shown = ", ".join(str(p) for p in links[:3]) + (f" and {len(links) - 3} more" if len(links) > 3 else "")
+    raise RunFileError(
+        f"{job_dir} holds symbolic links ({shown}); this tool writes and deletes files in a run folder, "
+        "and would do so wherever they point. Remove the links, or run in another folder (hydra.run.dir=...)."
+    )
+
+
+def save_hydra_files(cfg: DictConfig, hc, job_dir: Path) -> None:
+    """`.hydra/config.yaml`, `hydra.yaml` and `overrides.yaml`, as Hydra writes them. The conf files
+    set `hydra.output_subdir: null`, so that Hydra does not write them before the job holds the
+    folder's lock: a second, refused process would otherwise describe the live run with its own
+    overrides (fishrl-report reads them)."""
+    from omegaconf import OmegaConf
+
+    out = job_dir / ".hydra"
+    out.mkdir(parents=True, exist_ok=True)
+    OmegaConf.save(cfg, out / "config.yaml")
+    OmegaConf.save(OmegaConf.create({"hydra": hc}), out / "hydra.yaml")
+    OmegaConf.save(OmegaConf.create(list(hc.overrides.task)), out / "overrides.yaml")
 
 
 def _run_job(fn, cfg: DictConfig, job_dir: Path, hc, multirun: bool) -> Any:
@@ -97,10 +140,25 @@ def _run_job(fn, cfg: DictConfig, job_dir: Path, hc, multirun: bool) -> Any:
             overrides,
         )
     same_job = not done or done.get("overrides") == overrides
-    if multirun and same_job and "resume" in cfg and cfg.resume is None:
+    if "resume" in cfg and cfg.resume is None and has_training_state(job_dir):
+        if not same_job:  # never start over on top of another run's checkpoint
+            from fishrl.errors import RunFileError
+
+            refusal = RunFileError(
+                f"{job_dir} holds the checkpoint of another run (overrides {done.get('overrides')}, not {overrides}). "
+                "Continue that run with resume=auto, or train into another folder (hydra.run.dir=...)."
+            )
+            if not multirun:
+                raise refusal
+            log.error("job not run, its folder left as it was: %s", refusal)  # the sweep goes on
+            return None
+        if not multirun and done.get("status") == "complete" and cfg.get("skip_completed", True):
+            log.info("%s is complete with the same overrides: nothing to train (skip_completed=false trains on)", job_dir)
+            return done.get("result")
         from omegaconf import open_dict
 
-        with open_dict(cfg):  # a requeued or re-run job of a sweep goes on from its checkpoint
+        log.warning("%s holds this run's checkpoint: resuming it (as resume=auto)", job_dir)
+        with open_dict(cfg):  # the same command again goes on from its checkpoint, never over it
             cfg.resume = "auto"
     write_status(job_dir, "running", overrides=overrides)
     try:
@@ -126,6 +184,12 @@ def _run_job(fn, cfg: DictConfig, job_dir: Path, hc, multirun: bool) -> Any:
         result=result if isinstance(result, (int, float, str, dict)) else None,
     )
     return result
+
+
+def has_training_state(job_dir: Path) -> bool:
+    """Whether a training checkpoint (the state file or its previous generation) is in `job_dir`."""
+    ckpt = job_dir / "checkpoints"
+    return any((ckpt / name).exists() for name in ("training_state.pt", "training_state.prev.pt"))
 
 
 class JobStopped(Exception):
@@ -213,7 +277,7 @@ class RunLock:
     _held: set[Path] = set()  # folders this process holds already: the job wrapper, then train()
 
     def __init__(self, run_dir: Path) -> None:
-        self.path = (Path(run_dir) / ".lock").resolve()
+        self.path = Path(run_dir).resolve() / ".lock"  # the folder resolved, never the lock file
         self._fd: int | None = None
 
     def __enter__(self) -> RunLock:
@@ -223,7 +287,12 @@ class RunLock:
         if self.path in RunLock._held:
             return self
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:  # never through a link: the lock file would be written wherever it points
+            fd = os.open(self.path, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW, 0o644)
+        except OSError as err:
+            from fishrl.errors import RunFileError
+
+            raise RunFileError(f"{self.path} is a symbolic link ({err.strerror}); remove it.") from None
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:

@@ -10,6 +10,7 @@ from pathlib import Path
 import pandas as pd
 
 from fishrl.configs import LoggerConfig
+from fishrl.errors import RunFileError
 
 log = logging.getLogger(__name__)
 
@@ -93,12 +94,17 @@ class MetricsLog:
     def __init__(self, run_dir: Path, logger=None) -> None:
         self.path = run_dir / "metrics.csv"
         self.logger = logger
-        self.rows: list[dict] = pd.read_csv(self.path).to_dict("records") if self.path.exists() else []
+        self.rows: list[dict] = read_metrics(self.path).to_dict("records") if self.path.exists() else []
+
+    def _write(self) -> None:
+        """The whole table to a temporary file, then renamed over `metrics.csv`: a kill at any
+        instant leaves the old table or the new one, never an empty or half-written file."""
+        atomic_write_text(self.path, pd.DataFrame(self.rows).to_csv(index=False))
 
     def log(self, metrics: dict, step: int) -> None:
         row = {"frames": step, **{k: float(v) for k, v in metrics.items()}}
         self.rows.append(row)
-        pd.DataFrame(self.rows).to_csv(self.path, index=False)
+        self._write()
         if self.logger is not None:
             for key, value in metrics.items():
                 if value is not None and math.isfinite(float(value)):
@@ -107,7 +113,40 @@ class MetricsLog:
     def truncate(self, frames: int) -> None:
         """Drop rows past `frames` (a resumed run repeats nothing it already logged)."""
         self.rows = [r for r in self.rows if r["frames"] <= frames]
-        pd.DataFrame(self.rows).to_csv(self.path, index=False)
+        self._write()
+
+
+def read_metrics(path: Path) -> pd.DataFrame:
+    """A run's `metrics.csv`: an empty file is an empty table (written before its first row); a file
+    that is not a metrics table (no numeric `frames` column) is refused naming it, never overwritten."""
+    try:
+        df = pd.read_csv(path)
+    except pd.errors.EmptyDataError:
+        log.warning("%s is empty: no metrics rows to keep", path)
+        return pd.DataFrame(columns=["frames"])
+    except (pd.errors.ParserError, UnicodeDecodeError) as err:
+        raise RunFileError(f"{path} is not a metrics table ({err}); move it aside to train in this folder.") from None
+    if "frames" not in df or not pd.api.types.is_numeric_dtype(df["frames"]) or df["frames"].isna().any():
+        raise RunFileError(
+            f"{path} has no numeric 'frames' column in every row, so it is not this tool's metrics table; "
+            "move it aside to train in this folder."
+        )
+    return df
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    """`text` to `path` by a temporary file in the same folder and a rename (POSIX-atomic)."""
+    import os
+    import tempfile
+
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
 
 
 def plot_learning_curve(metrics_csv: Path, out_png: Path) -> Path | None:

@@ -149,8 +149,11 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     def wall_s() -> float:
         return before + time.perf_counter() - t_start
 
+    done_already = counters["frames"] >= cfg.collector.total_frames  # resuming a finished run: nothing to add
+    if done_already:
+        log.info("the checkpoint is at %d of %d frames: nothing to train", counters["frames"], cfg.collector.total_frames)
     with StopOnSignal() as stop:
-        for data in collector:
+        for data in () if done_already else collector:
             timers["collect"] += time.perf_counter() - t0
             buffer.extend(data.reshape(-1).select(*keys))
             counters["frames"] += data.numel()
