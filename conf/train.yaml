@@ -53,6 +53,8 @@ hydra:
         yaw_hold_pixels   yaw_hold_l1_stronger from the image (obs=pixels, CNN actor; ~2 h here)
         paper_yaw         Table 1 as printed (pixels, 300 s episodes, 5000 episodes; ~1.5 h here)
         path_follow       a yaw policy for waypoints and lines: moving targets, pays for speed (~15 min)
+        agent             the paper's one agent for Figs 7-10: the recommended hold preset + path_follow's
+                          speed term and moving targets, validated on hold + waypoints + line together
 
       Groups, group=option
         fish: paper | twitchy_damped     sim: default          task: yaw | waypoints | line

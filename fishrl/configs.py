@@ -26,6 +26,39 @@ _POSITIVE = "must be > 0"
 _NON_NEGATIVE = "must be >= 0"
 
 
+def _require_numbers(key: str, values: Any, length: int | None = None, nonempty: bool = False) -> None:
+    """Refuse `key` unless `values` (a number or nested lists of them) are finite numbers, with
+    `length` entries where given, and at least one where `nonempty`."""
+    flat = list(_flatten(values))
+    if not all(_finite(v) for v in flat):
+        raise ConfigError(f"{key} = {values!r} must hold finite numbers only.")
+    if nonempty and not flat:
+        raise ConfigError(f"{key} is empty; give at least one entry.")
+    if length is not None and len(flat) != length:
+        raise ConfigError(f"{key} = {list(values)} must have {length} entries.")
+
+
+def _flatten(values: Any):
+    if isinstance(values, (list, tuple)) or (hasattr(values, "__iter__") and not isinstance(values, (str, dict))):
+        for v in values:
+            yield from _flatten(v)
+    else:
+        yield values
+
+
+def _require_poses(key: str, poses: Any) -> None:
+    """A non-empty list of [x (cm), y (cm), theta (deg)] start poses, all finite."""
+    if not poses:
+        raise ConfigError(f"{key} is empty; give at least one start pose [x (cm), y (cm), theta (deg)].")
+    for i, pose in enumerate(poses):
+        _require_numbers(f"{key}[{i}]", pose, length=3)
+
+
+MAX_STEPS_PER_ACTION = 100_000  # t_a / t_s beyond this is a hang, not a simulation (1e-9 s: 5e8 steps)
+MAX_TORCH_THREADS = 1024  # libgomp aborts the process (not an error) far below 100,000 threads
+MAX_SEED = 2**63 - 1  # torch's generator takes an int64
+
+
 def _finite(value: float) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
@@ -168,9 +201,14 @@ class SimConfig:
     def __post_init__(self) -> None:
         for key in ("t_s", "t_a"):
             value = getattr(self, key)
-            if not isinstance(value, (int, float)) or isinstance(value, bool) or not value > 0:
-                raise ConfigError(f"sim.{key} = {value!r} must be a positive number of seconds.")
+            if not _finite(value) or not value > 0:
+                raise ConfigError(f"sim.{key} = {value!r} must be a positive, finite number of seconds.")
         ratio = self.t_a / self.t_s
+        if ratio > MAX_STEPS_PER_ACTION:
+            raise ConfigError(
+                f"sim.t_s = {self.t_s:g} gives {ratio:.3g} physics steps per action (sim.t_a = {self.t_a:g}); "
+                f"at most {MAX_STEPS_PER_ACTION:,}: choose a larger sim.t_s (the model is stable at 0.01)."
+            )
         if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio):
             raise ConfigError(
                 f"sim.t_s = {self.t_s} does not divide sim.t_a = {self.t_a} "
@@ -240,6 +278,8 @@ class TaskConfig:
             )
         if not (_finite(self.threshold_deg) and self.threshold_deg >= 0):
             raise ConfigError(f"task.threshold_deg = {self.threshold_deg!r} must be >= 0 deg.")
+        for name in ("omega", "alpha", "speed"):
+            _require_numbers(f"task.targets.{name}", getattr(self.targets, name))
 
 
 @dataclass
@@ -268,6 +308,15 @@ class YawConfig(TaskConfig):
             )
         if self.retarget_prob and self.targets_deg:
             raise ConfigError("task.retarget_prob > 0 draws its own targets; leave task.targets_deg unset (null).")
+        _require_numbers("task.target_deg", self.target_deg)
+        for key in ("targets_deg", "init_theta_deg"):
+            if getattr(self, key) is not None:
+                _require_numbers(f"task.{key}", getattr(self, key), nonempty=True)
+        _require_numbers("task.init_range_deg", self.init_range_deg, length=2)
+        if self.init_range_deg[0] > self.init_range_deg[1]:
+            raise ConfigError(
+                f"task.init_range_deg = {list(self.init_range_deg)} must be [low, high] with low <= high."
+            )
 
 
 @dataclass
@@ -299,6 +348,12 @@ class WaypointsConfig(TaskConfig):
         for pose in [self.init_pose, *(self.init_poses or [])]:
             if len(pose) != 3:
                 raise ConfigError(f"task start pose {list(pose)} must be [x (cm), y (cm), theta (deg)].")
+        _require_numbers("task.waypoints", self.waypoints)
+        _require_numbers("task.init_pose", self.init_pose, length=3)
+        if self.init_poses is not None:
+            _require_poses("task.init_poses", self.init_poses)
+        if not _finite(self.radius):
+            raise ConfigError(f"task.radius = {self.radius} must be a finite number of cm.")
 
 
 @dataclass
@@ -322,8 +377,12 @@ class LineConfig(TaskConfig):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        if len(self.g) != 3 or math.hypot(self.g[0], self.g[1]) == 0:
+        _require_numbers("task.g", self.g, length=3)
+        if math.hypot(self.g[0], self.g[1]) == 0:
             raise ConfigError(f"task.g = {self.g} must be [g1, g2, g3] with (g1, g2) != (0, 0).")
+        _require_poses("task.init_poses", self.init_poses)
+        for key in ("gain_deg_per_cm", "cte_clip", "correction_sign"):
+            _require_numbers(f"task.{key}", getattr(self, key))
 
 
 TASK_SCHEMAS: dict[str, type[TaskConfig]] = {"yaw": YawConfig, "waypoints": WaypointsConfig, "line": LineConfig}
@@ -426,8 +485,15 @@ class RenderConfig:
     def __post_init__(self) -> None:
         if not isinstance(self.size, int) or self.size < 16:
             raise ConfigError(f"render.size = {self.size!r} must be an integer >= 16 pixels.")
-        if not self.rho > 0:
-            raise ConfigError(f"render.rho = {self.rho!r} must be > 0 pixels per cm.")
+        if not (_finite(self.rho) and self.rho > 0):
+            raise ConfigError(f"obs.rho = {self.rho!r} must be a finite number > 0 pixels per cm.")
+        for f in fields(self.shape):
+            value = getattr(self.shape, f.name)
+            if f.name == "points":
+                if not isinstance(value, int) or value < 8:
+                    raise ConfigError(f"obs.shape.points = {value!r} must be an integer >= 8 outline points.")
+            elif not (_finite(value) and value >= 0):
+                raise ConfigError(f"obs.shape.{f.name} = {value!r} must be a finite number >= 0 cm.")
         if self.filler not in FILLERS:
             raise ConfigError(f"render.filler = {self.filler!r} is unknown; choose one of {FILLERS}.")
 
@@ -632,6 +698,19 @@ class AgentConfig:
             value = getattr(self, key)
             if not (_finite(value) and value > 0):
                 raise ConfigError(f"agent.{key} = {value!r} must be a finite number > 0.")
+        for key in ("lr_actor", "lr_critic"):
+            if getattr(self, key) > 1:
+                raise ConfigError(
+                    f"agent.{key} = {getattr(self, key)!r} must be <= 1 (Adam's step size; the paper's is 1e-4)."
+                )
+        for net in ("actor", "critic"):
+            hidden = getattr(self, net).hidden
+            if not all(isinstance(h, int) and h >= 1 for h in hidden):
+                raise ConfigError(f"agent.{net}.hidden = {list(hidden)} must be layer sizes, integers >= 1.")
+        for key in ("conv_channels", "kernel", "stride", "pool"):
+            value = getattr(self.actor, key)
+            if not isinstance(value, int) or value < 1:
+                raise ConfigError(f"agent.actor.{key} = {value!r} must be an integer >= 1.")
         if not self.tau <= 1:
             raise ConfigError(f"agent.tau = {self.tau} must be in (0, 1] (the share of the online network per update).")
         if not 0 < self.gamma <= 1:
@@ -677,6 +756,7 @@ class AgentConfig:
 # ============================================================================ training loop
 STORAGES = ("memory", "memmap")
 LOGGER_BACKENDS = ("csv", "tensorboard", "mlflow", "wandb", "none")
+WANDB_MODES = ("offline", "online", "disabled")
 
 
 @dataclass
@@ -740,6 +820,8 @@ class LoggerConfig:
             raise ConfigError(f"logger.interval_frames = {self.interval_frames} must be >= 1 env frames.")
         if self.backend not in LOGGER_BACKENDS:
             raise ConfigError(f"logger.backend = {self.backend!r} is unknown; choose one of {LOGGER_BACKENDS}.")
+        if self.wandb_mode not in WANDB_MODES:
+            raise ConfigError(f"logger.wandb_mode = {self.wandb_mode!r} is unknown; choose one of {WANDB_MODES}.")
 
 
 @dataclass
@@ -807,6 +889,14 @@ class ValidationConfig:
             raise ConfigError(f"validation.score = {self.score!r}; choose one of {list(VALIDATION_SCORES)}.")
         if not (self.waypoints_duration_s > 0 and self.line_duration_s > 0):
             raise ConfigError("validation.waypoints_duration_s and validation.line_duration_s must be > 0 s.")
+        for key in ("offset_deg", "step_deg", "duration_s", "waypoints_duration_s", "line_duration_s"):
+            _require_numbers(f"validation.{key}", getattr(self, key))
+        if self.suite in ("paths", "agent"):
+            if not self.waypoints or any(len(w) != 2 for w in self.waypoints):
+                raise ConfigError(f"validation.waypoints = {self.waypoints} must be a non-empty list of [x, y] in cm.")
+            _require_numbers("validation.waypoints", self.waypoints)
+            _require_poses("validation.waypoint_starts", self.waypoint_starts)
+            _require_poses("validation.line_poses", self.line_poses)
 
 
 DEVICES = ("cpu", "cuda", "auto")
@@ -861,10 +951,12 @@ class TrainConfig:
             resolve_device(self.device)  # refused now, not after the run folder exists
         if not isinstance(self.task, TaskConfig):
             raise ConfigError(f"task = {self.task!r} must be a task config; choose task=yaw|waypoints|line.")
-        if self.torch_threads < 1:
-            raise ConfigError(f"torch_threads = {self.torch_threads!r} must be an integer >= 1.")
+        if not 1 <= self.torch_threads <= MAX_TORCH_THREADS:
+            raise ConfigError(f"torch_threads = {self.torch_threads!r} must be an integer in [1, {MAX_TORCH_THREADS}].")
         if self.seed < 0:
             raise ConfigError(f"seed = {self.seed} must be >= 0 (torch and numpy seeds are unsigned).")
+        if self.seed > MAX_SEED:
+            raise ConfigError(f"seed = {self.seed} must be <= {MAX_SEED} (torch's generator takes an int64).")
         if self.buffer.size < self.agent.batch_size:
             raise ConfigError(
                 f"buffer.size = {self.buffer.size} is smaller than agent.batch_size = {self.agent.batch_size}: "
@@ -944,6 +1036,10 @@ class WaypointsSuite(SuiteConfig):
     """Overrides of the waypoints task (task/waypoints.yaml's keys)."""
     kind = "waypoints"
 
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        from_mapping(WaypointsConfig, self.task, "eval.task")  # unknown keys and bad values, now
+
 
 @dataclass
 class LineSuite(SuiteConfig):
@@ -954,6 +1050,10 @@ class LineSuite(SuiteConfig):
     task: dict[str, Any] = field(default_factory=dict)
     """Overrides of the line task (task/line.yaml's keys)."""
     kind = "line"
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        from_mapping(LineConfig, self.task, "eval.task")  # unknown keys and bad values, now
 
 
 @dataclass
@@ -1008,6 +1108,18 @@ class StrokeControllerConfig:
     theta_error_index: int = 0
     omega_index: int = 3
 
+    def __post_init__(self) -> None:
+        for key in ("amplitude", "kp", "kd", "v_max"):
+            _require_numbers(f"controller.{key}", getattr(self, key))
+        if not self.v_max > 0 or self.period_steps < 1:
+            raise ConfigError(f"controller.v_max = {self.v_max} must be > 0 V and controller.period_steps >= 1.")
+        for key in ("theta_error_index", "omega_index"):
+            if not 0 <= getattr(self, key) < len(VECTOR_FIELDS):
+                raise ConfigError(
+                    f"controller.{key} = {getattr(self, key)} is not a column of the observation vector "
+                    f"{list(VECTOR_FIELDS)}; choose 0..{len(VECTOR_FIELDS) - 1}."
+                )
+
 
 @dataclass
 class EvalConfig:
@@ -1034,8 +1146,8 @@ class EvalConfig:
             raise ConfigError(f"eval = {self.eval!r} must be a suite; choose eval={'|'.join(EVAL_SUITES)}.")
         if self.obs_mode is not None:
             obs_of(self.obs_mode)  # refuses an unknown key
-        if self.torch_threads < 1:
-            raise ConfigError(f"torch_threads = {self.torch_threads!r} must be an integer >= 1.")
+        if not 1 <= self.torch_threads <= MAX_TORCH_THREADS:
+            raise ConfigError(f"torch_threads = {self.torch_threads!r} must be an integer in [1, {MAX_TORCH_THREADS}].")
 
 
 # ============================================================================ simulation CLI

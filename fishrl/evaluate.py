@@ -205,6 +205,7 @@ def _grid_rows(roll: Rollout, targets, threshold_deg: float, hold_window_s: floa
                 **settling_metrics(roll.t, err[:, b], threshold_deg),
                 "mean_abs_error_deg": float(np.abs(err[:, b]).mean()),
                 "last_abs_max_deg": float(np.abs(err[last, b]).max()),
+                "held_5deg_last": bool(np.abs(err[last, b]).max() <= 5.0),  # settled is not held
                 "faulted": False,
             }
         )
@@ -213,7 +214,7 @@ def _grid_rows(roll: Rollout, targets, threshold_deg: float, hold_window_s: floa
 
 # A faulted case's errors: infinite, so every mean, maximum and count over a table reads it as failed
 # (NaN would be skipped by pandas' mean and max and hide it).
-FAILED_GRID = {"mean_abs_error_deg": math.inf, "last_abs_max_deg": math.inf, "faulted": True}
+FAILED_GRID = {"mean_abs_error_deg": math.inf, "last_abs_max_deg": math.inf, "held_5deg_last": False, "faulted": True}
 
 
 def robustness(
@@ -501,8 +502,9 @@ def evaluate(
 ) -> pd.DataFrame:
     """Run one suite and write `<suite>.csv`, its trajectories and `eval_meta.json` into `out_dir`;
     with `render`, also `<suite>.gif` and `<suite>.mp4`: world views of its first four cases."""
-    import json
     from pathlib import Path
+
+    from fishrl.runs import to_json
 
     if suite not in SUITES:
         raise ConfigError(f"eval.suite = {suite!r} is unknown; choose one of {sorted(SUITES)}.")
@@ -520,7 +522,7 @@ def evaluate(
     if suite == "robustness":
         robustness_summary(table).to_csv(out_dir / "robustness_summary.csv", index=False)
     meta = {"suite": suite, "policy": label, "obs_mode": obs_mode, "kwargs": kwargs}
-    (out_dir / "eval_meta.json").write_text(json.dumps(meta, indent=2, default=str))
+    (out_dir / "eval_meta.json").write_text(to_json(meta, indent=2))
     return table
 
 

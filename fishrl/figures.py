@@ -471,9 +471,34 @@ def make_figures(result_dirs: list[str | Path], out: str | Path, run_dirs: list[
 
 
 @hydra.main(version_base="1.3", config_path="conf", config_name="figures")
-def main(cfg: DictConfig) -> None:
-    for p in make_figures(list(cfg.results), cfg.out, list(cfg.get("runs", []))):
+def _main(cfg: DictConfig) -> None:
+    from hydra.core.hydra_config import HydraConfig
+
+    out = cfg.out if cfg.out is not None else HydraConfig.get().runtime.output_dir
+    for p in make_figures(list(cfg.results), out, list(cfg.get("runs", []))):
         log.info("wrote %s", p)
+    log.info("figures in %s", Path(out).resolve())
+
+
+def main() -> None:
+    """`fishrl-figures`: its own `--help`; nothing to draw is an error (exit 2), not a silent success."""
+    import sys
+
+    from fishrl.cli import print_help
+
+    args = sys.argv[1:]
+    if args in (["--help"], ["-h"]):
+        print_help("figures")
+        raise SystemExit(0)
+    given = {a.split("=", 1)[0].lstrip("+") for a in args if "=" in a}
+    if not args or not given & {"results", "runs"}:
+        print(
+            "Error: nothing to draw: give results=[<fishrl-eval folders>] or runs=[<training runs>] "
+            "(fishrl-figures --help).",
+            file=sys.stderr,
+        )
+        raise SystemExit(2)
+    _main()
 
 
 if __name__ == "__main__":

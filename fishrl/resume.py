@@ -279,8 +279,35 @@ def restore_training_state(
 ) -> tuple[dict, dict, dict]:
     """Put a loaded training state back into the agent, RNGs, env and buffer -> (counters, best,
     the loop's bookkeeping); with `agent_cfg`, the command line's optimizer and noise settings are
-    applied on top (`apply_settings`)."""
+    applied on top (`apply_settings`). A file with the right format tag but torn or crafted
+    contents (a missing field, a counter that is not a count) is a `CheckpointError` naming it."""
     state, path = loaded
+    try:
+        return _restore(state, path, agent, env, buffer, buffer_cfg, signature, agent_cfg)
+    except CheckpointError:
+        raise
+    except (KeyError, TypeError, AttributeError, ValueError, IndexError, RuntimeError) as err:
+        raise CheckpointError(
+            f"{path} has the training-state format tag but not its contents ({type(err).__name__}: {err}); "
+            "delete it: resume=auto falls back to the previous training state."
+        ) from err
+
+
+MAX_COUNT = 2**53  # counters beyond this are not counts a run reaches (and lose precision as floats)
+
+
+def check_counters(counters: dict, path: Path) -> dict:
+    """The training state's counters: non-negative whole numbers, or a `CheckpointError` naming the file
+    (frames = -100 would truncate every metrics row on resume)."""
+    counters["frames"]  # noqa: B018 - a state without it is refused (KeyError, named by the caller)
+    for key, value in counters.items():
+        if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value < MAX_COUNT:
+            raise CheckpointError(f"{path}: counters.{key} = {value!r} is not a count (a whole number >= 0).")
+    return dict(counters)
+
+
+def _restore(state, path, agent, env, buffer, buffer_cfg, signature, agent_cfg) -> tuple[dict, dict, dict]:
+    counters = check_counters(dict(state["counters"]), path)
     if state["signature"] != signature:
         raise CheckpointError(
             f"{path} was trained with another model/obs config:\n  saved: {state['signature']}\n"
@@ -296,7 +323,6 @@ def restore_training_state(
         apply_settings(agent, agent_cfg)
     set_rng_state(state["rng"])
     env.set_rng_state(state["env_rng"])
-    counters = dict(state["counters"])
     if buffer_cfg.storage == "memory":
         restored = load_buffer(path.parent, buffer, counters["frames"], state.get("buffer_file") or None)
         if not restored and not state.get("buffer_file"):  # buffer.checkpoint=false: said, not silent

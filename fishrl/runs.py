@@ -26,6 +26,27 @@ log = logging.getLogger(__name__)
 STATUS = "status.json"
 
 
+def to_json(obj: Any, **kwargs) -> str:
+    """JSON that every reader parses: NaN and infinities (Python's json writes bare `NaN`, which is
+    not JSON) become null; anything else that json cannot write becomes its float, or its string."""
+    import math
+
+    def clean(x):
+        if isinstance(x, dict):
+            return {str(k): clean(v) for k, v in x.items()}
+        if isinstance(x, (list, tuple)):
+            return [clean(v) for v in x]
+        if isinstance(x, bool) or x is None or isinstance(x, (int, str)):
+            return x
+        try:
+            x = float(x)
+        except (TypeError, ValueError):
+            return str(x)
+        return x if math.isfinite(x) else None
+
+    return json.dumps(clean(obj), allow_nan=False, **kwargs)
+
+
 def read_status(job_dir: Path) -> dict:
     try:
         return json.loads((job_dir / STATUS).read_text())
@@ -40,7 +61,7 @@ def write_status(job_dir: Path, status: str, **extra: Any) -> None:
     record = {"status": status, "time": time.strftime("%Y-%m-%d %H:%M:%S"), **extra}
     tmp = job_dir / (STATUS + ".tmp")
     try:
-        tmp.write_text(json.dumps(record, indent=2, default=str))
+        tmp.write_text(to_json(record, indent=2))
         tmp.replace(job_dir / STATUS)
     except OSError:
         tmp.unlink(missing_ok=True)
@@ -130,7 +151,7 @@ def _run_job(fn, cfg: DictConfig, job_dir: Path, hc, multirun: bool) -> Any:
     overrides = list(hc.overrides.task)
     done = read_status(job_dir)
     if multirun and cfg.get("skip_completed", True) and done.get("status") == "complete":
-        if done.get("overrides") == overrides:
+        if same_overrides(done.get("overrides"), overrides):
             log.info("skipping %s: already complete with the same overrides", job_dir)
             return done.get("result")
         log.warning(
@@ -139,7 +160,7 @@ def _run_job(fn, cfg: DictConfig, job_dir: Path, hc, multirun: bool) -> Any:
             done.get("overrides"),
             overrides,
         )
-    same_job = not done or done.get("overrides") == overrides
+    same_job = not done or same_overrides(done.get("overrides"), overrides)
     if "resume" in cfg and cfg.resume is None and has_training_state(job_dir):
         if not same_job:  # never start over on top of another run's checkpoint
             from fishrl.errors import RunFileError
@@ -153,7 +174,9 @@ def _run_job(fn, cfg: DictConfig, job_dir: Path, hc, multirun: bool) -> Any:
             log.error("job not run, its folder left as it was: %s", refusal)  # the sweep goes on
             return None
         if not multirun and done.get("status") == "complete" and cfg.get("skip_completed", True):
-            log.info("%s is complete with the same overrides: nothing to train (skip_completed=false trains on)", job_dir)
+            log.info(
+                "%s is complete with the same overrides: nothing to train (skip_completed=false trains on)", job_dir
+            )
             return done.get("result")
         from omegaconf import open_dict
 
@@ -184,6 +207,16 @@ def _run_job(fn, cfg: DictConfig, job_dir: Path, hc, multirun: bool) -> Any:
         result=result if isinstance(result, (int, float, str, dict)) else None,
     )
     return result
+
+
+def same_overrides(a: list[str] | None, b: list[str]) -> bool:
+    """Whether two command lines describe one run: the same overrides, `resume=` aside (resuming a
+    run does not make it another)."""
+
+    def strip(overrides):
+        return sorted(o for o in overrides or [] if not o.startswith("resume="))
+
+    return a is not None and strip(a) == strip(b)
 
 
 def has_training_state(job_dir: Path) -> bool:
@@ -386,5 +419,5 @@ def write_card(run_dir: Path, cfg, final: dict) -> dict:
         "validation_best": final.get("validation_best"),
         "finished": time.strftime("%Y-%m-%d %H:%M:%S"),
     }
-    (run_dir / CARD).write_text(json.dumps(card, indent=2, default=float) + "\n")
+    (run_dir / CARD).write_text(to_json(card, indent=2) + "\n")
     return card

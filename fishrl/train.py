@@ -50,7 +50,7 @@ from fishrl.resume import (
     seed_everything,
     tensor_bytes,
 )
-from fishrl.runs import JobStopped, RunLock, StopOnSignal, hydra_job, sweep_dir, write_card
+from fishrl.runs import JobStopped, RunLock, StopOnSignal, hydra_job, sweep_dir, to_json, write_card
 from fishrl.tracking import MetricsLog, close_tracker, make_tracker, plot_learning_curve
 from fishrl.update import lr_annealer, make_update, update
 
@@ -151,7 +151,9 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
 
     done_already = counters["frames"] >= cfg.collector.total_frames  # resuming a finished run: nothing to add
     if done_already:
-        log.info("the checkpoint is at %d of %d frames: nothing to train", counters["frames"], cfg.collector.total_frames)
+        log.info(
+            "the checkpoint is at %d of %d frames: nothing to train", counters["frames"], cfg.collector.total_frames
+        )
     with StopOnSignal() as stop:
         for data in () if done_already else collector:
             timers["collect"] += time.perf_counter() - t0
@@ -214,7 +216,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
         final.update({k: v for k, v in metrics_log.rows[-1].items() if isinstance(v, float)})
     if best:
         final["validation_best"] = best
-    (run_dir / "final_metrics.json").write_text(json.dumps(final, indent=2, default=float))
+    (run_dir / "final_metrics.json").write_text(to_json(final, indent=2))
     write_card(run_dir, cfg, final)
     close_tracker(metrics_log.logger, cfg.logger)
     return final

@@ -278,7 +278,10 @@ def _run_sweep_script(script: str, *args: str, cwd: Path, timeout: int = 600, **
 def _installed(module: str) -> bool:
     import importlib.util
 
-    return importlib.util.find_spec(module) is not None
+    try:  # find_spec of a submodule imports its parent, which may itself be absent (no hydra_plugins)
+        return importlib.util.find_spec(module) is not None
+    except ModuleNotFoundError:
+        return False
 
 
 RAY = pytest.param(

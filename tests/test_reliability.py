@@ -61,7 +61,7 @@ BAD_TRAIN = [
     ("collector.frames_per_batch=7", ["collector.frames_per_batch = 7 is not a multiple of env.num_envs = 2"]),
     ("buffer.storage=disk", ["buffer.storage = 'disk'", "memmap"]),
     ("logger.backend=neptune", ["logger.backend = 'neptune'", "tensorboard"]),
-    ("torch_threads=0", ["torch_threads = 0", ">= 1"]),
+    ("torch_threads=0", ["torch_threads = 0", "[1, 1024]"]),
     ("validation.interval_frames=-5", ["validation.interval_frames must be >= 0"]),
     ("+validation.every=5", ["unknown key 'validation.every'", "interval_frames"]),
     ("+lr=0.1", ["unknown key 'train.lr'"]),
@@ -93,6 +93,29 @@ BAD_TRAIN = [
     ("task.retarget_prob=1.5", ["task.retarget_prob = 1.5", "probability in [0, 1]"]),
     ("validation.suite=maze", ["validation.suite = 'maze'", "paths"]),
     ("validation.score=last", ["validation.score = 'last'", "hold"]),
+    # accepted before issue 32 item 8, then failing or silently wrong after the run folder existed
+    ("agent.actor.kernel=0", ["agent.actor.kernel = 0 must be an integer >= 1"]),
+    ("agent.actor.stride=0", ["agent.actor.stride = 0 must be an integer >= 1"]),
+    ("agent.actor.conv_channels=-8", ["agent.actor.conv_channels = -8"]),
+    ("agent.critic.hidden=[64,-1]", ["agent.critic.hidden = [64, -1]", "integers >= 1"]),
+    ("obs.shape.points=0", ["obs.shape.points = 0", ">= 8"]),
+    ("seed=99999999999999999999", ["seed = 99999999999999999999 must be <="]),
+    ("task.init_range_deg=[5]", ["task.init_range_deg = [5.0] must have 2 entries"]),
+    ("task=line task.init_poses=[]", ["task.init_poses is empty"]),
+    ("agent.lr_actor=1e300", ["agent.lr_actor = 1e+300 must be <= 1"]),
+    ("task.target_deg=nan", ["task.target_deg = nan must hold finite numbers"]),
+    ("task.targets.speed=nan", ["task.targets.speed = nan"]),
+    ("task=line task.g=[0,1,nan]", ["task.g = [0.0, 1.0, nan]"]),
+    ("task=waypoints task.init_pose=[nan,0,0]", ["task.init_pose = [nan, 0.0, 0.0]"]),
+    ("validation.suite=paths validation.line_poses=[]", ["validation.line_poses is empty"]),
+    ("validation.suite=paths validation.waypoints=[]", ["validation.waypoints = []"]),
+    ("torch_threads=100000", ["torch_threads = 100000 must be an integer in [1, 1024]"]),
+    ("logger.wandb_mode=bogus", ["logger.wandb_mode = 'bogus' is unknown", "offline"]),
+    ("obs.rho=inf", ["obs.rho = inf must be a finite number > 0"]),
+    ("obs.shape.body_mid=nan", ["obs.shape.body_mid = nan"]),
+    ("sim.t_s=1e-9", ["sim.t_s = 1e-09 gives 5e+08 physics steps per action"]),
+    ("validation.offset_deg=nan", ["validation.offset_deg = nan"]),
+    ("sim.t_a=inf", ["sim.t_a = inf must be a positive, finite number"]),
 ]
 
 BAD_EVAL = [
@@ -109,6 +132,11 @@ BAD_EVAL = [
     ("eval.threshold_deg=-1", ["eval.threshold_deg = -1.0 >= 0"]),
     ("eval=robustness eval.factors=[]", ["eval.factors = []", "numbers > 0"]),
     ("eval=robustness eval.groups=[[J_z],[V_max]]", ["eval.groups[1] = ['V_max']", "choose from"]),
+    ("controller.theta_error_index=99", ["controller.theta_error_index = 99 is not a column"]),
+    ("eval=waypoints +eval.task.bogus=1", ["unknown key 'eval.task.bogus'"]),
+    ("eval=line eval.task.init_poses=[]", ["task.init_poses is empty"]),
+    ("controller.v_max=nan", ["controller.v_max = nan"]),
+    ("torch_threads=100000", ["torch_threads = 100000 must be an integer in [1, 1024]"]),
 ]
 
 

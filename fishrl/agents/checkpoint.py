@@ -78,10 +78,24 @@ def save_policy(path: str | Path, actor: TensorDictModule, spec: PolicySpec, met
 def load_policy(path: str | Path) -> tuple[TensorDictModule, PolicySpec, dict]:
     """Rebuild the actor from a policy checkpoint: `(actor, spec, meta)`."""
     data = safe_load(path, POLICY_FORMAT)
-    spec = PolicySpec.from_dict(data["spec"])
+    try:
+        spec = PolicySpec.from_dict(data["spec"])
+        weights = dict(data["state_dict"])
+        with torch.device("meta"):  # the architecture the spec declares, sized without allocating it
+            declared = sum(p.numel() for p in make_actor(spec).parameters())
+    except (KeyError, TypeError, AttributeError, ValueError, IndexError, RuntimeError) as err:
+        raise CheckpointError(
+            f"{path} has the policy format tag but not a policy's contents ({type(err).__name__}: {err})."
+        ) from err
+    stored = sum(v.numel() for v in weights.values() if isinstance(v, torch.Tensor))
+    if declared > stored:  # e.g. a 9.5 KB file declaring hidden=[70000, 70000]: refused before 19.6 GB
+        raise CheckpointError(
+            f"{path}: its spec declares {declared:,} parameters but the file holds {stored:,} weights; "
+            "the spec does not describe these weights."
+        )
     actor = make_actor(spec)
     try:
-        actor.module.load_state_dict(data["state_dict"])
+        actor.module.load_state_dict(weights)
     except RuntimeError as err:
         raise CheckpointError(f"{path}: weights do not fit the saved architecture ({err}).") from err
     actor.eval()

@@ -70,10 +70,16 @@ class ParamView:
         self._columns = dict(zip(PARAM_NAMES, table.unbind(-1)))
 
     def __getattr__(self, name: str) -> torch.Tensor:
+        if name.startswith("_"):  # before __init__ (copy, unpickle): no columns to look in yet
+            raise AttributeError(name)
         try:
             return self._columns[name]
         except KeyError:
             raise AttributeError(name) from None
+
+    def __reduce__(self):
+        """Pickled and copied as its table; the columns are rebuilt as views of the copy."""
+        return ParamView, (self.table,)
 
 
 __all__ = [

@@ -1,0 +1,359 @@
+"""Reliability, round 3 (issue 32 items 1-4, issue 31 items 1-2): a physics fault is never a
+success, a kill never empties the log, a run folder is its own, and resume keeps its word."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import torch
+from tensordict import TensorDict
+
+from fishrl import evaluate
+from fishrl.errors import RunFileError
+from fishrl.runs import RunLock, refuse_links
+from fishrl.tracking import MetricsLog
+
+BIN = Path(sys.executable).parent
+
+
+# ------------------------------------------------------------------ item 1: a fault is a failure
+def _nan_policy(td: TensorDict) -> torch.Tensor:
+    """What a policy with NaN weights (or the baseline with v_max = nan) emits."""
+    return torch.full((td.batch_size[0], 2), float("nan"))
+
+
+def test_a_physics_fault_is_never_scored_as_a_settled_manoeuvre():
+    table, roll = evaluate.yaw_manoeuvre(evaluate.baseline_policy(v_max=float("nan")), duration_s=5.0)
+    assert roll.faulted.all()
+    row = table.iloc[0]
+    assert row.faulted and not row.settled and math.isnan(row.settling_time_s) and math.isnan(row.sse_mean_deg)
+
+
+def test_a_faulted_grid_target_reads_as_failed_in_the_table_the_summary_and_the_validation_score():
+    table, _ = evaluate.yaw_grid(_nan_policy, duration_s=5.0, step_deg=90.0, hold_window_s=2.0)
+    assert table.faulted.all() and not table.settled.any()
+    assert np.isinf(table.mean_abs_error_deg).all() and np.isinf(table.last_abs_max_deg).all()
+    summary = evaluate.yaw_grid_summary(table)
+    assert summary["faulted"] == len(table) and summary["settled"] == 0 and summary["held_5deg_last"] == 0
+    assert evaluate.validation_score(summary) == -math.inf
+    assert evaluate.validation_score(summary, "hold") == -math.inf
+
+
+def test_a_faulted_line_start_is_the_worst_and_a_faulted_route_stops_counting_at_the_fault():
+    lines, _ = evaluate.line(_nan_policy, duration_s=5.0)
+    assert lines.faulted.all() and np.isinf(lines.final_abs_cte_cm).all()
+    route, roll = evaluate.waypoints(_nan_policy, duration_s=5.0)
+    assert roll.faulted.all() and route.empty
+
+
+def test_train_success_does_not_count_episodes_a_fault_ended():
+    from fishrl.collect import batch_stats
+    from fishrl.reward import TERMS
+
+    n = 4
+    fault = torch.tensor([True, True, False, False])
+    info = {f"reward_{t}": torch.zeros(n) for t in TERMS} | {"physics_fault": fault}
+    nxt = {
+        "done": torch.ones(n, 1, dtype=torch.bool),
+        "terminated": torch.tensor([[True], [True], [True], [False]]),
+        "reward": torch.zeros(n, 1),
+        "episode_reward": torch.zeros(n, 1),
+        "step_count": torch.ones(n, 1),
+        "info": info,
+    }
+    stats = batch_stats(TensorDict({"next": nxt}, batch_size=[n]))
+    assert stats["train/success"] == 0.25  # the one episode that ended on its target, not the two faults
+    assert stats["train/physics_faults"] == 2
+
+
+# ------------------------------------------------------------------ item 2: the metrics log
+def test_the_metrics_log_never_leaves_an_empty_or_partial_file_when_its_write_fails(tmp_path, monkeypatch):
+    log = MetricsLog(tmp_path)
+    log.log({"a": 1.0}, 8)
+    before = (tmp_path / "metrics.csv").read_text()
+
+    def killed(*args, **kwargs):  # the process dies between writing the new table and the rename
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(os, "replace", killed)
+    with pytest.raises(KeyboardInterrupt):
+        log.log({"a": 2.0}, 16)
+    assert (tmp_path / "metrics.csv").read_text() == before
+    assert [p.name for p in tmp_path.iterdir()] == ["metrics.csv"]  # no temporary file left behind
+
+
+def test_an_empty_metrics_file_is_an_empty_log_and_a_foreign_one_is_refused_naming_it(tmp_path):
+    (tmp_path / "metrics.csv").write_text("")
+    assert MetricsLog(tmp_path).rows == []
+    for text in ("a,b\n1,2\n", "frames,x\nabc,1\n"):
+        (tmp_path / "metrics.csv").write_text(text)
+        with pytest.raises(RunFileError, match=r"metrics.csv has no numeric 'frames' column.*move it aside"):
+            MetricsLog(tmp_path)
+        assert (tmp_path / "metrics.csv").read_text() == text  # refused, not overwritten
+
+
+def _debug_cmd(run_dir: Path, *extra: str) -> list[str]:
+    return [
+        str(BIN / "fishrl-train"),
+        "experiment=debug",
+        "obs=state",
+        "collector.total_frames=320",
+        "checkpoint.interval_frames=16",
+        "logger.interval_frames=8",
+        "progress_bar=false",
+        f"hydra.run.dir={run_dir}",
+        *extra,
+    ]
+
+
+def _state_frames(run_dir: Path) -> int:
+    try:
+        return int(torch.load(run_dir / "checkpoints" / "training_state.pt", weights_only=True)["counters"]["frames"])
+    except Exception:  # noqa: BLE001 - mid-write or absent
+        return 0
+
+
+@pytest.mark.slow
+def test_sigkill_loop_during_metrics_writes_then_the_same_command_finishes_with_every_row_once(tmp_path):
+    """Kill the run at random instants (with a row every 8 frames, many land in a metrics write),
+    each time running the same command again; the last run finishes with every row exactly once."""
+    run_dir = tmp_path / "run"
+    cmd = _debug_cmd(run_dir)
+    rng = random.Random(0)
+    kills = 0
+    for _ in range(3):
+        before = _state_frames(run_dir)
+        proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        deadline = time.time() + 300
+        while _state_frames(run_dir) <= before and proc.poll() is None and time.time() < deadline:
+            time.sleep(0.01)
+        time.sleep(rng.uniform(0.0, 0.5))
+        if proc.poll() is not None:
+            break
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait()
+        kills += 1
+        assert pd.read_csv(run_dir / "metrics.csv").frames.is_monotonic_increasing  # readable after every kill
+    assert kills >= 2
+    result = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert "holds this run's checkpoint: resuming it" in result.stdout + result.stderr
+    assert pd.read_csv(run_dir / "metrics.csv").frames.tolist() == list(range(8, 321, 8))
+    assert _state_frames(run_dir) == 320
+
+
+# ------------------------------------------------------------------ item 3: symlinks
+@pytest.mark.parametrize("name", [".lock", "config.yaml", "metrics.csv", "checkpoints", "checkpoints/policy.pt"])
+def test_a_run_folder_with_a_symlink_inside_is_refused_naming_it_and_nothing_outside_is_touched(tmp_path, name):
+    outside = tmp_path / "outside"
+    outside.mkdir()
+    (outside / "precious.txt").write_text("keep")
+    run = tmp_path / "run"
+    (run / "checkpoints").mkdir(parents=True)
+    link = run / name
+    if link.exists():
+        link.rmdir()
+    link.symlink_to(outside if name == "checkpoints" else outside / "precious.txt")
+    with pytest.raises(RunFileError, match=rf"holds symbolic links \({link}\).*Remove the links"):
+        refuse_links(run)
+    assert (outside / "precious.txt").read_text() == "keep"
+
+
+def test_the_run_lock_never_opens_a_linked_lock_file(tmp_path):
+    (tmp_path / "victim").write_text("keep")
+    (tmp_path / "run").mkdir()
+    (tmp_path / "run" / ".lock").symlink_to(tmp_path / "victim")
+    with pytest.raises(RunFileError, match=r"\.lock is a symbolic link"):
+        with RunLock(tmp_path / "run"):
+            pass
+    assert (tmp_path / "victim").read_text() == "keep"
+
+
+@pytest.mark.slow
+def test_fishrl_train_refuses_a_planted_link_and_writes_nothing_through_it(tmp_path):
+    victim = tmp_path / "victim.yaml"
+    victim.write_text("keep\n")
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "config.yaml").symlink_to(victim)
+    result = subprocess.run(_debug_cmd(run), cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert result.returncode != 0 and "holds symbolic links" in result.stdout + result.stderr
+    assert victim.read_text() == "keep\n"
+    assert not (run / "checkpoints").exists() and not (run / "status.json").exists()
+
+
+# ------------------------------------------------------------------ item 4: lock first, then write
+@pytest.mark.slow
+def test_a_refused_second_trainer_leaves_the_live_runs_hydra_files_alone(tmp_path):
+    run = tmp_path / "run"
+    (run / ".hydra").mkdir(parents=True)
+    (run / ".hydra" / "overrides.yaml").write_text("- the=live_run\n")
+    (run / ".hydra" / "config.yaml").write_text("live: true\n")
+    with RunLock(run):  # this process is the live trainer
+        result = subprocess.run(
+            _debug_cmd(run, "seed=7", "agent.lr_actor=0.5"), cwd=tmp_path, capture_output=True, text=True, timeout=300
+        )
+    assert result.returncode != 0 and "is in use by another training process" in result.stdout + result.stderr
+    assert (run / ".hydra" / "overrides.yaml").read_text() == "- the=live_run\n"
+    assert (run / ".hydra" / "config.yaml").read_text() == "live: true\n"
+
+
+# ------------------------------------------------------------------ issue 31 items 1-2: resume keeps its word
+def _stop_with_sigterm(cmd: list[str], cwd: Path, run: Path, at_frames: int = 48) -> int:
+    proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 300
+    while _state_frames(run) < at_frames and proc.poll() is None and time.time() < deadline:
+        time.sleep(0.02)
+    assert proc.poll() is None, "the run ended before the signal; make it longer"
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(timeout=120)
+    assert json.loads((run / "status.json").read_text())["status"] == "stopped"
+    return _state_frames(run)
+
+
+@pytest.mark.slow
+def test_sigterm_then_the_same_command_resumes_and_another_command_cannot_replace_the_checkpoint(tmp_path):
+    run = tmp_path / "run"
+    cmd = _debug_cmd(run)
+    stopped_at = _stop_with_sigterm(cmd, tmp_path, run)
+    assert 48 <= stopped_at < 320
+    other = subprocess.run(_debug_cmd(run, "seed=3"), cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert other.returncode != 0 and "holds the checkpoint of another run" in other.stdout + other.stderr
+    assert _state_frames(run) == stopped_at  # refused: the checkpoint is the stopped run's
+    same = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    assert same.returncode == 0, same.stderr[-2000:]
+    assert "holds this run's checkpoint: resuming it" in same.stdout + same.stderr
+    assert pd.read_csv(run / "metrics.csv").frames.tolist() == list(range(8, 321, 8))  # none lost, none twice
+    assert json.loads((run / "status.json").read_text())["status"] == "complete"
+    again = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=300)  # complete: no more
+    assert again.returncode == 0 and "nothing to train" in again.stdout + again.stderr
+    assert pd.read_csv(run / "metrics.csv").frames.tolist() == list(range(8, 321, 8))
+
+
+@pytest.mark.slow
+def test_resume_of_a_run_folder_continues_in_that_folder(tmp_path):
+    run = tmp_path / "run"
+    cmd = _debug_cmd(run)
+    _stop_with_sigterm(cmd, tmp_path, run)
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    resumed = subprocess.run([*cmd[:-1], f"resume={run}"], cwd=elsewhere, capture_output=True, text=True, timeout=600)
+    assert resumed.returncode == 0, resumed.stderr[-2000:]
+    assert f"resume: continuing {run} in place" in resumed.stdout + resumed.stderr
+    assert not (elsewhere / "outputs").exists()  # no second folder with half the history
+    assert pd.read_csv(run / "metrics.csv").frames.tolist() == list(range(8, 321, 8))
+    assert json.loads((run / "status.json").read_text())["status"] == "complete"
+    assert _state_frames(run) == 320
+
+
+# ------------------------------------------------------------------ issue 31 items 6 and 11
+def test_the_gym_env_survives_pickle_and_deepcopy_and_the_copy_steps_as_the_original():
+    import copy
+    import pickle
+
+    import gymnasium as gym
+
+    import fishrl.envs  # noqa: F401 - registers the ids
+
+    env = gym.make("fishrl/FishYaw-v0", obs="state")
+    env.reset(seed=3)
+    action = np.array([10.0, -5.0], dtype=np.float32)
+    for clone in (copy.deepcopy(env), pickle.loads(pickle.dumps(env))):
+        mine, theirs = copy.deepcopy(env).step(action)[0], clone.step(action)[0]
+        np.testing.assert_array_equal(mine, theirs)
+
+
+def test_an_optional_plugin_whose_namespace_is_absent_counts_as_not_installed(monkeypatch):
+    import importlib.util
+
+    import test_eval
+
+    def absent(name, *args):
+        raise ModuleNotFoundError(f"No module named {name.split('.')[0]!r}")
+
+    monkeypatch.setattr(importlib.util, "find_spec", absent)
+    assert test_eval._installed("hydra_plugins.hydra_ray_launcher") is False
+
+
+# ------------------------------------------------------------------ issue 31 item 4
+def test_fishrl_figures_with_nothing_to_draw_exits_2_and_has_its_own_help(monkeypatch, capsys):
+    from fishrl import figures
+
+    for argv in ([], ["out=somewhere"]):
+        monkeypatch.setattr(sys, "argv", ["fishrl-figures", *argv])
+        with pytest.raises(SystemExit) as info:
+            figures.main()
+        assert info.value.code == 2 and "nothing to draw" in capsys.readouterr().err
+    monkeypatch.setattr(sys, "argv", ["fishrl-figures", "--help"])
+    with pytest.raises(SystemExit) as info:
+        figures.main()
+    page = capsys.readouterr().out
+    assert (
+        info.value.code == 0
+        and "results" in page
+        and "never docs/" not in page
+        and "default: this command's own" in page
+    )
+
+
+def test_fishrl_figures_default_output_is_not_the_committed_docs_folder():
+    from omegaconf import OmegaConf
+
+    assert OmegaConf.load(Path(__file__).resolve().parents[1] / "conf" / "figures.yaml").out is None
+
+
+# ------------------------------------------------------------------ issue 32 item 6: crafted files
+def _policy_file(tmp_path: Path) -> Path:
+    from fishrl.agents.checkpoint import save_policy
+    from fishrl.agents.networks import PolicySpec, make_actor
+    from fishrl.configs import ActorConfig
+
+    spec = PolicySpec(vector_dim=11, image_size=None, v_max=25.0, obs_mode="state", actor=ActorConfig(hidden=[8, 8]))
+    path = tmp_path / "policy.pt"
+    save_policy(path, make_actor(spec), spec)
+    return path
+
+
+@pytest.mark.parametrize("craft", ["spec_missing_a_key", "spec_not_a_dict", "huge_hidden", "no_state_dict"])
+def test_a_policy_file_with_the_right_tag_but_crafted_contents_is_a_checkpoint_error_naming_it(tmp_path, craft):
+    from fishrl.agents import CheckpointError, load_policy
+
+    path = _policy_file(tmp_path)
+    data = torch.load(path, weights_only=True)
+    if craft == "spec_missing_a_key":
+        del data["spec"]["vector_dim"]
+    elif craft == "spec_not_a_dict":
+        data["spec"] = [1, 2]
+    elif craft == "huge_hidden":
+        data["spec"]["actor"]["hidden"] = [70000, 70000]
+    else:
+        del data["state_dict"]
+    torch.save(data, path)
+    with pytest.raises(CheckpointError, match=str(path)):
+        load_policy(path)
+
+
+@pytest.mark.parametrize(
+    ("counter", "value"), [("frames", -100), ("frames", 10**18), ("updates", 1.5), ("frames", None)]
+)
+def test_a_training_state_with_counters_that_are_not_counts_is_refused_naming_it(tmp_path, counter, value):
+    from fishrl.agents import CheckpointError
+    from fishrl.resume import check_counters
+
+    with pytest.raises(CheckpointError, match=rf"{tmp_path}.*counters.{counter} = "):
+        check_counters({"frames": 48, "updates": 40, counter: value}, tmp_path)
+    with pytest.raises(CheckpointError, match=rf"{tmp_path}.*not its contents \(KeyError"):
+        from fishrl.resume import restore_training_state
+
+        restore_training_state(({"format": "x"}, tmp_path), None, None, None, None, {})
