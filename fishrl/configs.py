@@ -963,6 +963,51 @@ class TrainConfig:
                 "no update could ever run. Make the buffer larger."
             )
         self.collector.check_fits(self.env.num_envs)
+        if not self.validation.step_deg >= MIN_GRID_STEP_DEG:
+            raise ConfigError(
+                f"validation.step_deg = {self.validation.step_deg:g} gives {360 / self.validation.step_deg:.3g} "
+                f"targets, one fish each; at least {MIN_GRID_STEP_DEG} deg (3,600 targets)."
+            )
+        check_memory(train_memory_bytes(self), "fishrl-train")
+
+
+MAX_EVAL_S = 86_400.0  # an evaluation is recorded step by step in RAM: a day of swimming is plenty
+MIN_GRID_STEP_DEG = 0.1  # a grid finer than this (3,600 fish) is a typo: 1e-7 deg asked for 26.8 GiB
+
+
+def train_memory_bytes(cfg: TrainConfig) -> dict[str, int]:
+    """What a run holds in RAM at most, by its largest parts (bytes): the replay buffer (memory storage,
+    filled to min(size, total_frames) transitions; a pixel transition holds its image and the next),
+    one collected batch, and the env's images (the frame, the previous mask and the overlay per fish)."""
+    pixels = cfg.obs.mode == "pixels"
+    image = cfg.obs.size**2 if pixels else 0
+    transition = 2 * image + 2 * 4 * 32  # uint8 images, float32 vectors and the privileged state
+    frame = transition + 4 * 32  # a collected frame also carries its info entries
+    held = min(cfg.buffer.size, cfg.collector.total_frames)
+    return {
+        "replay buffer (buffer.size)": held * transition if cfg.buffer.storage == "memory" else 0,
+        "collected batch (collector.frames_per_batch)": cfg.collector.frames_per_batch * frame,
+        "env images (env.num_envs x obs.size^2)": cfg.env.num_envs * 4 * image,
+    }
+
+
+def check_memory(parts: dict[str, int], command: str) -> None:
+    """Refuse a run whose estimate exceeds this machine's physical memory, with the figures (as the
+    disk is checked before a write), instead of failing in the allocator after the run folder exists."""
+    import os
+
+    try:
+        ram = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):  # not a POSIX system: nothing to compare with
+        return
+    total = sum(parts.values())
+    if total > ram:
+        largest = max(parts, key=parts.get)
+        raise ConfigError(
+            f"{command} would need ~{total / 2**30:.1f} GiB of RAM, more than this machine's {ram / 2**30:.1f} GiB "
+            f"(the largest part: {largest}, ~{parts[largest] / 2**30:.1f} GiB). Make {largest.split('(')[-1][:-1]} "
+            "smaller" + (" or use buffer=memmap (on disk)." if largest.startswith("replay") else ".")
+        )
 
 
 # ============================================================================ evaluation
@@ -989,6 +1034,8 @@ class SuiteConfig:
             )
         if not self.duration_s > 0:
             raise ConfigError(f"eval.duration_s = {self.duration_s:g} must be > 0 seconds.")
+        if not self.duration_s <= MAX_EVAL_S:
+            raise ConfigError(f"eval.duration_s = {self.duration_s:g} must be <= {MAX_EVAL_S:g} s (a day of swimming).")
 
     def kwargs(self) -> dict:
         """The suite function's keyword arguments."""
@@ -1013,6 +1060,8 @@ class YawGridSuite(SuiteConfig):
                 f"eval.step_deg = {self.step_deg} must be > 0, eval.threshold_deg = {self.threshold_deg} >= 0 and "
                 f"eval.hold_window_s = {self.hold_window_s} > 0 (a window longer than the run is the whole run)."
             )
+        if not self.step_deg >= MIN_GRID_STEP_DEG:
+            raise ConfigError(f"eval.step_deg = {self.step_deg:g} must be >= {MIN_GRID_STEP_DEG} deg (3,600 targets).")
 
 
 @dataclass

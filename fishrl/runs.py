@@ -275,14 +275,15 @@ class EndWithParent:
 
 
 class StopOnSignal:
-    """SIGTERM/SIGINT: finish the current iteration, checkpoint, and exit cleanly."""
+    """SIGTERM/SIGINT/SIGHUP (a closed terminal or ssh session): finish the current iteration,
+    checkpoint, and exit cleanly, status "stopped"."""
 
     def __init__(self) -> None:
         self.requested = False
         self._old = {}
 
     def __enter__(self):
-        for sig in (signal.SIGTERM, signal.SIGINT):
+        for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
             try:
                 self._old[sig] = signal.signal(sig, self._handler)
             except ValueError:  # not the main thread

@@ -116,6 +116,11 @@ BAD_TRAIN = [
     ("sim.t_s=1e-9", ["sim.t_s = 1e-09 gives 5e+08 physics steps per action"]),
     ("validation.offset_deg=nan", ["validation.offset_deg = nan"]),
     ("sim.t_a=inf", ["sim.t_a = inf must be a positive, finite number"]),
+    # issue 32 item 9: memory estimated before work, refused with the figure
+    ("validation.step_deg=1e-7", ["validation.step_deg = 1e-07 gives 3.6e+09 targets"]),
+    ("obs.size=100000", ["would need ~", "GiB of RAM"]),
+    ("collector.frames_per_batch=100000000", ["would need ~", "collected batch (collector.frames_per_batch)"]),
+    ("buffer.size=1000000000000 collector.total_frames=1000000000000", ["would need ~", "use buffer=memmap"]),
 ]
 
 BAD_EVAL = [
@@ -137,6 +142,8 @@ BAD_EVAL = [
     ("eval=line eval.task.init_poses=[]", ["task.init_poses is empty"]),
     ("controller.v_max=nan", ["controller.v_max = nan"]),
     ("torch_threads=100000", ["torch_threads = 100000 must be an integer in [1, 1024]"]),
+    ("eval.duration_s=1e12", ["eval.duration_s = 1e+12 must be <= 86400 s"]),
+    ("eval.step_deg=1e-7", ["eval.step_deg = 1e-07 must be >= 0.1"]),
 ]
 
 

@@ -330,6 +330,7 @@ def test_a_policy_file_with_the_right_tag_but_crafted_contents_is_a_checkpoint_e
     from fishrl.agents import CheckpointError, load_policy
 
     path = _policy_file(tmp_path)
+    load_policy(path)  # the file as written loads
     data = torch.load(path, weights_only=True)
     if craft == "spec_missing_a_key":
         del data["spec"]["vector_dim"]
@@ -340,7 +341,8 @@ def test_a_policy_file_with_the_right_tag_but_crafted_contents_is_a_checkpoint_e
     else:
         del data["state_dict"]
     torch.save(data, path)
-    with pytest.raises(CheckpointError, match=str(path)):
+    said = "declares a layer of width 70,000" if craft == "huge_hidden" else "not a policy's contents"
+    with pytest.raises(CheckpointError, match=rf"{path}.*{said}"):  # refused before allocating, not after
         load_policy(path)
 
 
@@ -357,3 +359,29 @@ def test_a_training_state_with_counters_that_are_not_counts_is_refused_naming_it
         from fishrl.resume import restore_training_state
 
         restore_training_state(({"format": "x"}, tmp_path), None, None, None, None, {})
+
+
+# ------------------------------------------------------------------ issue 32 item 10
+def test_sighup_asks_the_loop_to_checkpoint_and_stop_like_sigterm():
+    from fishrl.runs import StopOnSignal
+
+    with StopOnSignal() as stop:
+        os.kill(os.getpid(), signal.SIGHUP)
+        time.sleep(0.05)
+        assert stop.requested
+
+
+def test_the_gym_env_refuses_non_finite_targets_and_poses_instead_of_returning_nan_observations():
+    import gymnasium as gym
+
+    import fishrl.envs  # noqa: F401 - registers the ids
+    from fishrl.errors import ConfigError
+
+    with pytest.raises(ConfigError, match=r"task.target_deg = nan"):
+        gym.make("fishrl/FishYaw-v0", obs="state", task={"target_deg": float("nan")})
+    env = gym.make("fishrl/FishYaw-v0", obs="state")
+    with pytest.raises(ConfigError, match=r"task.target_deg = inf"):
+        env.reset(options={"theta_star": float("inf")})
+    way = gym.make("fishrl/FishWaypoints-v0", obs="state")
+    with pytest.raises(ConfigError, match=r"task.init_pose = \[nan"):
+        way.reset(options={"pose": [float("nan"), 0.0, 0.0]})

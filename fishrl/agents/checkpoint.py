@@ -81,17 +81,16 @@ def load_policy(path: str | Path) -> tuple[TensorDictModule, PolicySpec, dict]:
     try:
         spec = PolicySpec.from_dict(data["spec"])
         weights = dict(data["state_dict"])
-        with torch.device("meta"):  # the architecture the spec declares, sized without allocating it
-            declared = sum(p.numel() for p in make_actor(spec).parameters())
-    except (KeyError, TypeError, AttributeError, ValueError, IndexError, RuntimeError) as err:
+        widest = max((max(v.shape, default=1) for v in weights.values() if isinstance(v, torch.Tensor)), default=0)
+        declared = max([*spec.actor.hidden, spec.actor.conv_channels])
+    except (KeyError, TypeError, AttributeError, ValueError, IndexError) as err:
         raise CheckpointError(
             f"{path} has the policy format tag but not a policy's contents ({type(err).__name__}: {err})."
         ) from err
-    stored = sum(v.numel() for v in weights.values() if isinstance(v, torch.Tensor))
-    if declared > stored:  # e.g. a 9.5 KB file declaring hidden=[70000, 70000]: refused before 19.6 GB
-        raise CheckpointError(
-            f"{path}: its spec declares {declared:,} parameters but the file holds {stored:,} weights; "
-            "the spec does not describe these weights."
+    if declared > widest:  # a layer of width h has an (h, .) weight: e.g. a 9.5 KB file declaring
+        raise CheckpointError(  # hidden=[70000, 70000] is refused before it allocates 19.6 GB
+            f"{path}: its spec declares a layer of width {declared:,} but its widest weight has {widest:,} "
+            "rows; the spec does not describe these weights."
         )
     actor = make_actor(spec)
     try:
