@@ -58,4 +58,5 @@ def run_eval(cfg: EvalConfig | DictConfig, out_dir: str | Path) -> pd.DataFrame:
 @hydra_job
 def eval_job(cfg: DictConfig, job_dir: Path) -> dict:
     table = run_eval(cfg, job_dir)
+    log.info("results in %s", job_dir.resolve())
     return {"rows": len(table)}

@@ -244,8 +244,10 @@ def train_job(cfg: DictConfig, job_dir: Path) -> float:
     """One Hydra job; returns what a sweeper minimizes: minus the best validation's score (the yaw
     grid's: its average abs(theta_e) in deg, with `validation.score=hold` its last 30 s' worst),
     or NaN when the run validated nothing (`validation.interval_frames=0`)."""
+    log.info("run folder: %s", job_dir.resolve())
     final = train(cfg, job_dir)
     log.info("final metrics: %s", json.dumps(final, default=float))
+    log.info("run folder: %s (policy: checkpoints/policy_best.pt, or policy.pt)", job_dir.resolve())
     if final.get("stopped_early"):
         raise JobStopped(f"a signal at {final['frames']} frames, checkpointed")
     best = final.get("validation_best")

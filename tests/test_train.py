@@ -613,7 +613,7 @@ def test_an_mlflow_sweep_lands_in_one_store_with_flat_params_and_the_logged_scal
     assert result.returncode == 0, result.stderr[-3000:]
     assert (sweep / "mlflow.db").exists() and not list(sweep.glob("*/mlflow.db"))
     mlflow.set_tracking_uri(f"sqlite:///{sweep / 'mlflow.db'}")
-    runs = mlflow.search_runs(experiment_names=["yaw_pixels"])
+    runs = mlflow.search_runs(experiment_names=["debug"])
     assert len(runs) == 2
     assert sorted(runs["params.seed"]) == ["0", "1"] and set(runs["params.agent.lr_actor"]) == {"0.0001"}
     assert "params.agent" not in runs  # no stringified groups

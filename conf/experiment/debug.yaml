@@ -3,6 +3,7 @@
 # Feeds no figure; it exercises the pixel CNN, the collector, the buffer, checkpoints and logging.
 defaults:
   - override /obs: pixels
+name: debug   # the run folder (outputs/train/debug/<time>) and the trackers' experiment
 env:
   num_envs: 2
   t_total: 10.0

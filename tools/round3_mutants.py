@@ -1,0 +1,96 @@
+"""Issue 32 / 31 round-3 mutants: apply one edit that restores the old behaviour, run the test that
+holds it (tests/test_run_folders.py), restore the file; prints RED (the test caught it) or GREEN.
+    python tools/round3_mutants.py [INDEX ...]
+"""
+
+import pathlib
+import subprocess
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+MUTANTS = [
+    (
+        "fishrl/physics/params.py",
+        "        return ParamView, (self.table,)\n",
+        "        return object.__reduce__(self)\n",
+        "gym_env_survives",
+    ),
+    (
+        "fishrl/evaluate.py",
+        "    faulted = bool(roll.faulted[0])\n",
+        "    faulted = False\n",
+        "never_scored_as_a_settled",
+    ),
+    (
+        "fishrl/evaluate.py",
+        "    faulted = roll.faulted\n    rows = []\n",
+        "    faulted = roll.faulted * False\n    rows = []\n",
+        "faulted_grid_target",
+    ),
+    (
+        "fishrl/evaluate.py",
+        '"final_abs_cte_cm": math.inf if faulted[b] else',
+        '"final_abs_cte_cm":',
+        "faulted_line_start",
+    ),
+    ("fishrl/collect.py", '& ~nxt.get(("info", "physics_fault")).reshape(done.shape)', "", "train_success"),
+    (
+        "fishrl/tracking.py",
+        "        atomic_write_text(self.path, pd.DataFrame(self.rows).to_csv(index=False))",
+        "        pd.DataFrame(self.rows).to_csv(self.path, index=False)",
+        "never_leaves_an_empty",
+    ),
+    (
+        "fishrl/tracking.py",
+        "    except pd.errors.EmptyDataError:\n",
+        "    except ZeroDivisionError:\n",
+        "empty_metrics_file",
+    ),
+    ("fishrl/runs.py", "    if not links:\n        return\n", "    return\n", "symlink_inside"),
+    ("fishrl/runs.py", " | os.O_NOFOLLOW", "", "never_opens_a_linked"),
+    # (9) the unguarded load allocates the declared 19.6 GB before failing: minutes, and most of the RAM
+    ("fishrl/agents/checkpoint.py", "    if declared > widest:", "    if False:", "crafted_contents"),
+    (
+        "fishrl/resume.py",
+        '    counters["frames"]  # noqa',
+        '    return dict(counters)\n    counters["frames"]  # noqa',
+        "not_counts",
+    ),
+    ("fishrl/figures.py", '    if not args or not given & {"results", "runs"}:', "    if False:", "nothing_to_draw"),
+    (
+        "tests/test_eval.py",
+        "    except ModuleNotFoundError:\n        return False\n",
+        "    except ZeroDivisionError:\n        return False\n",
+        "namespace_is_absent",
+    ),
+]
+only = sys.argv[1:]
+for i, (f, old, new, k) in enumerate(MUTANTS):
+    if only and str(i) not in only:
+        continue
+    p = ROOT / f
+    text = p.read_text()
+    assert text.count(old) >= 1, (f, old)
+    p.write_text(text.replace(old, new, 1))
+    try:
+        r = subprocess.run(
+            [
+                str(ROOT / ".venv/bin/python"),
+                "-m",
+                "pytest",
+                "-q",
+                "-x",
+                "tests/test_run_folders.py",
+                "-k",
+                k,
+                "-p",
+                "no:cacheprovider",
+            ],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+        )
+        last = r.stdout.strip().splitlines()[-1]
+        print(f"{i} {k}: {'RED' if r.returncode else 'GREEN (mutant survived!)'} | {last}", flush=True)
+    finally:
+        p.write_text(text)
