@@ -1,9 +1,29 @@
-"""Shared test set-up: one torch thread (fast on small CPUs) and the tests folder on sys.path."""
+"""Shared test set-up: one torch thread (fast on small CPUs), the tests folder on sys.path, and the
+one way tests compose a command's config (`compose_config`, also the `compose` fixture)."""
 
 import sys
 from pathlib import Path
 
+import pytest
 import torch
+from hydra import compose as hydra_compose
+from hydra import initialize_config_dir
+from hydra.core.global_hydra import GlobalHydra
 
 sys.path.insert(0, str(Path(__file__).parent))
 torch.set_num_threads(1)
+
+CONF = Path(__file__).resolve().parents[1] / "conf"
+
+
+def compose_config(name: str, *overrides: str):
+    """conf/<name>.yaml composed with `overrides`: a DictConfig, as Hydra hands it to the job."""
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        return hydra_compose(name, overrides=list(overrides))
+
+
+@pytest.fixture
+def compose():
+    """`compose("train", "experiment=debug", ...)`: `compose_config` as a fixture."""
+    return compose_config

@@ -13,8 +13,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import torch
-from hydra import compose, initialize_config_dir
-from hydra.core.global_hydra import GlobalHydra
+from conftest import compose_config
 
 from fishrl.agents import CheckpointError
 from fishrl.eval_cli import run_eval
@@ -28,9 +27,7 @@ BIN = Path(sys.executable).parent
 
 
 def eval_cfg(*overrides: str):
-    GlobalHydra.instance().clear()
-    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        return compose("evaluate", overrides=list(overrides))
+    return compose_config("evaluate", *overrides)
 
 
 def test_grid_targets():

@@ -13,8 +13,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import torch
-from hydra import compose, initialize_config_dir
-from hydra.core.global_hydra import GlobalHydra
+from conftest import compose_config
 
 from fishrl.agents import CheckpointError, load_policy
 from fishrl.agents.ddpg import make_ddpg_agent
@@ -32,9 +31,7 @@ BIN = Path(sys.executable).parent
 
 
 def compose_cfg(name: str, *overrides: str):
-    GlobalHydra.instance().clear()
-    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        return compose(name, overrides=list(overrides))
+    return compose_config(name, *overrides)
 
 
 BAD_TRAIN = [

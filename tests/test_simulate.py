@@ -11,8 +11,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from hydra import compose, initialize_config_dir
-from hydra.core.global_hydra import GlobalHydra
+from conftest import compose_config
 
 import fishrl.simulate as simulate_module
 from fishrl.errors import ConfigError, PhysicsError
@@ -27,9 +26,7 @@ EXPECTED_COLUMNS = (
 
 
 def simulate_cfg(*overrides: str):
-    GlobalHydra.instance().clear()
-    with initialize_config_dir(config_dir=CONF, version_base="1.3"):
-        return compose("simulate", overrides=list(overrides))
+    return compose_config("simulate", *overrides)
 
 
 def test_csv_columns_are_the_contract():

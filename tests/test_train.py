@@ -10,6 +10,7 @@ import pandas as pd
 import pytest
 import torch
 import torch._inductor.config  # noqa: F401 - the fallback_random patch below
+from conftest import compose_config
 from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
 from omegaconf import open_dict
@@ -29,10 +30,7 @@ EXPERIMENTS = sorted(p.stem for p in (CONF / "experiment").glob("*.yaml"))
 
 
 def train_cfg(*overrides: str):
-    """conf/train.yaml composed with `overrides` (a DictConfig, as Hydra hands it to the job)."""
-    GlobalHydra.instance().clear()
-    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        return compose("train", overrides=list(overrides))
+    return compose_config("train", *overrides)
 
 
 def options(group: str) -> list[str]:

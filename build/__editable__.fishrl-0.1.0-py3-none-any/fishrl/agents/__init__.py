@@ -1,1 +1,0 @@
-/work/main/fishrl/agents/__init__.py

@@ -1,1 +1,0 @@
-/work/main/conf/__init__.py

@@ -1,1 +1,0 @@
-/work/main/conf/controller/stroke_fast.yaml

@@ -1,1 +1,0 @@
-/work/main/conf/debug/default.yaml

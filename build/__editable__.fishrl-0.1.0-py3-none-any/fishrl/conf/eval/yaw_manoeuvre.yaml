@@ -1,1 +1,0 @@
-/work/main/conf/eval/yaw_manoeuvre.yaml

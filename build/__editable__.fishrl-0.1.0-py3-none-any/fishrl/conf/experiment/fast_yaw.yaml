@@ -1,1 +1,0 @@
-/work/main/conf/experiment/fast_yaw.yaml

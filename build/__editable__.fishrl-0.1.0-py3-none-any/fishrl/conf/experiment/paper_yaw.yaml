@@ -1,1 +1,0 @@
-/work/main/conf/experiment/paper_yaw.yaml

@@ -1,1 +1,0 @@
-/work/main/conf/experiment/yaw_hold.yaml

@@ -1,1 +1,0 @@
-/work/main/conf/fish/twitchy_damped.yaml

@@ -1,1 +1,0 @@
-/work/main/conf/input/sine.yaml

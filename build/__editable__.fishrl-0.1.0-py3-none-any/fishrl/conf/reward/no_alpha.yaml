@@ -1,1 +1,0 @@
-/work/main/conf/reward/no_alpha.yaml

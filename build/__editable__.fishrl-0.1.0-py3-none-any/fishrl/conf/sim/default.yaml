@@ -1,1 +1,0 @@
-/work/main/conf/sim/default.yaml

@@ -1,1 +1,0 @@
-/work/main/fishrl/envs/core.py

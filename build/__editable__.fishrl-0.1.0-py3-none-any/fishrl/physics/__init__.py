@@ -1,1 +1,0 @@
-/work/main/fishrl/physics/__init__.py

@@ -1,1 +1,0 @@
-/work/main/fishrl/physics/rigid_body.py

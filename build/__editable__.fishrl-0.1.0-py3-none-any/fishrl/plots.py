@@ -1,1 +1,0 @@
-/work/main/fishrl/plots.py

@@ -1,1 +1,0 @@
-/work/main/fishrl/render/__init__.py

@@ -1,1 +1,0 @@
-/work/main/fishrl/tasks/__init__.py
