@@ -83,8 +83,13 @@ def collect(sweep_dir: str | Path) -> pd.DataFrame:
             "error": status.get("error", ""),
         }
         final = job / "final_metrics.json"
-        if final.exists():
-            for k, v in json.loads(final.read_text()).items():
+        try:
+            results = json.loads(final.read_text()) if final.exists() else {}
+            results = results if isinstance(results, dict) else {}
+        except (OSError, ValueError, UnicodeDecodeError) as err:  # torn or crafted: this row says so
+            results, row["error"] = {}, row["error"] or f"unreadable final_metrics.json ({type(err).__name__})"
+        if results:
+            for k, v in results.items():
                 if isinstance(v, dict):  # validation_best -> validation_best/mean_abs_error_deg, ...
                     row.update({f"{k}/{kk}": vv for kk, vv in v.items() if isinstance(vv, (int, float))})
                 elif isinstance(v, (int, float)):

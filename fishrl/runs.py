@@ -48,10 +48,12 @@ def to_json(obj: Any, **kwargs) -> str:
 
 
 def read_status(job_dir: Path) -> dict:
+    """`status.json` as a dict; a missing, torn or crafted one (not a JSON object) reads as no status."""
     try:
-        return json.loads((job_dir / STATUS).read_text())
+        status = json.loads((job_dir / STATUS).read_text())
     except (OSError, ValueError):
         return {}
+    return status if isinstance(status, dict) else {}
 
 
 def write_status(job_dir: Path, status: str, **extra: Any) -> None:

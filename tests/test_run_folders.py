@@ -385,3 +385,20 @@ def test_the_gym_env_refuses_non_finite_targets_and_poses_instead_of_returning_n
     way = gym.make("fishrl/FishWaypoints-v0", obs="state")
     with pytest.raises(ConfigError, match=r"task.init_pose = \[nan"):
         way.reset(options={"pose": [float("nan"), 0.0, 0.0]})
+
+
+# ------------------------------------------------------------------ issue 32 item 7
+def test_a_crafted_status_file_reads_as_no_status_and_a_torn_final_metrics_marks_its_report_row(tmp_path):
+    from fishrl.report import collect
+    from fishrl.runs import read_status
+
+    for n, final in enumerate(['{"frames": 32, "train/updates": 24}', '{"frames": 3']):
+        job = tmp_path / str(n)
+        (job / ".hydra").mkdir(parents=True)
+        (job / ".hydra" / "overrides.yaml").write_text(f"- seed={n}\n")
+        (job / "status.json").write_text("[1, 2]" if n else '{"status": "complete"}')
+        (job / "final_metrics.json").write_text(final)
+    assert read_status(tmp_path / "1") == {}
+    jobs = collect(tmp_path).set_index("job")
+    assert jobs.loc["0", "frames"] == 32 and jobs.loc["0", "error"] == ""
+    assert jobs.loc["1", "status"] == "unknown" and "unreadable final_metrics.json" in jobs.loc["1", "error"]
