@@ -1221,6 +1221,12 @@ class SimulateConfig:
     def __post_init__(self) -> None:
         if len(self.pose) != 3:
             raise ConfigError(f"pose = {list(self.pose)} must be [x (cm), y (cm), theta (rad)].")
+        _require_numbers("pose", self.pose, length=3)
+        if self.out is not None and str(self.out).lower().endswith(".png"):  # the plot goes to <out>.png
+            raise ConfigError(
+                f"out = {self.out!r} is the CSV's path (its plot is written beside it as .png); "
+                "give a .csv name, e.g. out=T.csv."
+            )
         if not (_finite(self.duration) and self.duration > 0):
             raise ConfigError(f"duration = {self.duration!r} must be a positive number of seconds.")
         if self.precision not in PRECISIONS:

@@ -14,6 +14,7 @@ import pytest
 from conftest import compose_config
 
 import fishrl.simulate as simulate_module
+from fishrl.configs import typed
 from fishrl.errors import ConfigError, PhysicsError
 from fishrl.simulate import CSV_COLUMNS, run
 
@@ -234,3 +235,15 @@ def test_a_table_that_cannot_fit_in_memory_is_refused():
 
     with pytest.raises(ConfigError, match="GiB in memory, more than the .* GiB free; give out="):
         simulate_module.simulate(FishParams(), SimConfig(), StepInput(), 1e9, out=None)
+
+
+@pytest.mark.parametrize(
+    ("overrides", "message"),
+    [
+        (("out=T.png",), r"out = 'T.png' is the CSV's path .* give a .csv name"),
+        (("pose=[nan,0,0]",), r"pose = \[nan, 0.0, 0.0\] must hold finite numbers"),
+    ],
+)
+def test_an_output_the_plot_would_overwrite_and_a_nan_pose_are_refused_before_any_work(overrides, message):
+    with pytest.raises(ConfigError, match=message):
+        typed(simulate_cfg(*overrides), "simulate")
