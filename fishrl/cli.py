@@ -123,3 +123,23 @@ def simulate() -> None:
     """`fishrl-simulate`: the fish model open loop (fishrl/simulate.py)."""
     check_before_run("simulate")
     _simulate()
+
+
+def figures() -> None:
+    """`fishrl-figures`: Figs 7-10 from fishrl-eval results (fishrl/figures.py). Its own `--help`;
+    nothing to draw is an error (exit 2), not a silent success."""
+    args = sys.argv[1:]
+    if args in (["--help"], ["-h"]):
+        print_help("figures")
+        raise SystemExit(0)
+    given = {a.split("=", 1)[0].lstrip("+") for a in args if "=" in a}
+    if not given & {"results", "runs"}:
+        print(
+            "Error: nothing to draw: give results=[<fishrl-eval folders>] or runs=[<training runs>] "
+            "(fishrl-figures --help).",
+            file=sys.stderr,
+        )
+        raise SystemExit(2)
+    from fishrl.figures import _main
+
+    _main()

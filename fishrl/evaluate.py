@@ -41,11 +41,16 @@ class Rollout:
         """`(B,)`: whether each fish's physics failed (non-finite or exploding state) at any step.
         The env puts such a fish back at rest at heading 0, which is the default target, so
         what follows the fault is not the policy's doing: a faulted case is scored as failed."""
-        return self.frames["physics_fault"].astype(bool).any(axis=0)
+        return self._faults().any(axis=0)
+
+    def _faults(self) -> np.ndarray:
+        """`(T + 1, B)` physics faults; none where the rollout recorded none (one built by hand)."""
+        any_frame = next(iter(self.frames.values()))
+        return self.frames.get("physics_fault", np.zeros(any_frame.shape)).astype(bool)
 
     def first_fault(self) -> np.ndarray:
         """`(B,)`: the row of each fish's first physics fault (T + 1 where it has none)."""
-        fault = self.frames["physics_fault"].astype(bool)
+        fault = self._faults()
         return np.where(fault.any(axis=0), fault.argmax(axis=0), len(self.t))
 
     def table(self, case_names: list[str]) -> pd.DataFrame:

@@ -480,26 +480,5 @@ def _main(cfg: DictConfig) -> None:
     log.info("figures in %s", Path(out).resolve())
 
 
-def main() -> None:
-    """`fishrl-figures`: its own `--help`; nothing to draw is an error (exit 2), not a silent success."""
-    import sys
-
-    from fishrl.cli import print_help
-
-    args = sys.argv[1:]
-    if args in (["--help"], ["-h"]):
-        print_help("figures")
-        raise SystemExit(0)
-    given = {a.split("=", 1)[0].lstrip("+") for a in args if "=" in a}
-    if not args or not given & {"results", "runs"}:
-        print(
-            "Error: nothing to draw: give results=[<fishrl-eval folders>] or runs=[<training runs>] "
-            "(fishrl-figures --help).",
-            file=sys.stderr,
-        )
-        raise SystemExit(2)
-    _main()
-
-
 if __name__ == "__main__":
-    main()
+    _main()

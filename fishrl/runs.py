@@ -3,8 +3,10 @@
 In a Hydra multirun one failing job must not stop (or corrupt) the rest of the sweep: the wrapper
 writes the traceback to `<job>/error.txt` and `status.json` = failed, and lets the launcher go on.
 A single run still exits non-zero. A job whose `status.json` says complete, with the same
-overrides, is skipped when the sweep is run again (`skip_completed=true`, the default); a folder
-that held another job (a rerun with other values in the same sweep folder) is run afresh.
+overrides, is skipped when the sweep is run again (`skip_completed=true`, the default). A folder
+that holds a training checkpoint is resumed by a job with the same overrides (`resume=` aside) and
+refused to any other (a rerun with other values in the same sweep folder): no command trains over a
+checkpoint it did not write.
 """
 
 from __future__ import annotations

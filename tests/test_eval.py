@@ -377,13 +377,15 @@ def test_a_failing_job_does_not_stop_the_sweep_and_reruns_skip_finished_jobs(tmp
     assert second.returncode == 0
     assert (done_dir / "final_metrics.json").stat().st_mtime == stamp  # skipped, not rerun
     assert "skipping" in second.stderr + second.stdout
-    # the same folders with another seed (seed is not in the folder name): job 0 is another job now
-    # and runs, it is not "already complete"
+    # the same folders with another seed (seed is not in the folder name): job 0 is another job now,
+    # whose folder holds the first job's checkpoint; it is refused, never trained over (issue 31
+    # item 1), and the sweep goes on
     third = _run([*cmd, "seed=7"], tmp_path)
     assert third.returncode == 0 and "skipping" not in third.stderr + third.stdout
-    rerun = json.loads((done_dir / "status.json").read_text())
-    assert rerun["status"] == "complete" and "seed=7" in rerun["overrides"]
-    assert (done_dir / "final_metrics.json").stat().st_mtime > stamp
+    assert "holds the checkpoint of another run" in third.stderr + third.stdout
+    kept = json.loads((done_dir / "status.json").read_text())
+    assert kept["status"] == "complete" and "seed=7" not in kept["overrides"]
+    assert (done_dir / "final_metrics.json").stat().st_mtime == stamp
 
 
 @pytest.mark.slow

@@ -288,16 +288,16 @@ def test_an_optional_plugin_whose_namespace_is_absent_counts_as_not_installed(mo
 
 # ------------------------------------------------------------------ issue 31 item 4
 def test_fishrl_figures_with_nothing_to_draw_exits_2_and_has_its_own_help(monkeypatch, capsys):
-    from fishrl import figures
+    from fishrl.cli import figures
 
     for argv in ([], ["out=somewhere"]):
         monkeypatch.setattr(sys, "argv", ["fishrl-figures", *argv])
         with pytest.raises(SystemExit) as info:
-            figures.main()
+            figures()
         assert info.value.code == 2 and "nothing to draw" in capsys.readouterr().err
     monkeypatch.setattr(sys, "argv", ["fishrl-figures", "--help"])
     with pytest.raises(SystemExit) as info:
-        figures.main()
+        figures()
     page = capsys.readouterr().out
     assert (
         info.value.code == 0

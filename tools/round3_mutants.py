@@ -56,7 +56,7 @@ MUTANTS = [
         '    return dict(counters)\n    counters["frames"]  # noqa',
         "not_counts",
     ),
-    ("fishrl/figures.py", '    if not args or not given & {"results", "runs"}:', "    if False:", "nothing_to_draw"),
+    ("fishrl/cli.py", '    if not given & {"results", "runs"}:', "    if False:", "nothing_to_draw"),
     (
         "tests/test_eval.py",
         "    except ModuleNotFoundError:\n        return False\n",
