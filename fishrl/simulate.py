@@ -72,7 +72,10 @@ def check_writable(out: Path) -> None:
         raise ConfigError(f"out = {str(out)!r} is a folder; give a file name, e.g. out={out / 'trajectory.csv'}.")
 
 
-CSV_BYTES_PER_ROW = 300  # measured ~270 for a 100 s run (`to_csv` of 21 float64 columns)
+# At most, not on average: pandas writes a float64 in <= 24 characters ("-1.2345678901234567e-05")
+# plus its comma, so 21 columns need <= 526 B a row (a 100 s step run averages ~270, a two-channel
+# sine ~335: an average let a run that could not fit start and die with ENOSPC, issue 32 item 5).
+CSV_BYTES_PER_ROW = len(CSV_COLUMNS) * 25 + 1
 CHUNK_ACTIONS = 2000  # action steps simulated and written at a time (20,000 rows at t_s = 0.01 s)
 PLOT_ROWS = 200_000  # beyond this the run streams to disk and the plot reads every k-th row
 
@@ -97,7 +100,7 @@ def check_size(rows: int, sim: SimConfig, duration: float, out: Path | None, ren
     (folder, free), need = free_bytes(out.parent), rows * CSV_BYTES_PER_ROW
     if need > free:
         raise ConfigError(
-            f"out = {str(out)!r}: {what}, a CSV of ~{need / 1e9:.3g} GB, and {folder} has {free / 1e9:.3g} GB free; "
+            f"out = {str(out)!r}: {what}, a CSV of up to {need / 1e9:.3g} GB, and {folder} has {free / 1e9:.3g} GB free; "
             "shorten duration, raise sim.t_s, or write elsewhere."
         )
 

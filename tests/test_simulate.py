@@ -217,7 +217,7 @@ def test_a_fault_in_a_later_chunk_names_its_time_and_keeps_every_row_before_it(t
 @pytest.mark.parametrize(
     ("overrides", "message"),
     [
-        (("duration=1e9",), r"is 100,000,000,001 rows, a CSV of ~3e\+04 GB, and .* GB free"),
+        (("duration=1e9",), r"is 100,000,000,001 rows, a CSV of up to 5.26e\+04 GB, and .* GB free"),
         (("duration=1e4", "render=true"), "render=true draws every action step and is limited to 200,000 rows"),
         (("duration=inf",), "duration = inf must be a"),
     ],
@@ -247,3 +247,16 @@ def test_a_table_that_cannot_fit_in_memory_is_refused():
 def test_an_output_the_plot_would_overwrite_and_a_nan_pose_are_refused_before_any_work(overrides, message):
     with pytest.raises(ConfigError, match=message):
         typed(simulate_cfg(*overrides), "simulate")
+
+
+def test_the_disk_check_bounds_the_widest_rows_not_the_average(tmp_path, monkeypatch):
+    """A two-channel sine writes ~335 B a row; a disk with 320 B a row free must be refused before
+    the run, not filled at t = 852 s of 1000 (issue 32 item 5)."""
+    from fishrl.configs import SimConfig
+
+    rows = 100_001
+    monkeypatch.setattr(simulate_module, "free_bytes", lambda path: (tmp_path, rows * 320))
+    with pytest.raises(ConfigError, match="a CSV of up to"):
+        simulate_module.check_size(rows, SimConfig(), 1000.0, tmp_path / "T.csv", render=False)
+    widest = ",".join(["-1.2345678901234567e-05"] * len(CSV_COLUMNS)) + "\n"
+    assert len(widest) <= simulate_module.CSV_BYTES_PER_ROW
