@@ -15,7 +15,9 @@ from __future__ import annotations
 import dataclasses
 import math
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
+from pathlib import Path
 from typing import Any
 
 from omegaconf import MISSING, DictConfig, OmegaConf
@@ -1222,6 +1224,13 @@ class SimulateConfig:
         if len(self.pose) != 3:
             raise ConfigError(f"pose = {list(self.pose)} must be [x (cm), y (cm), theta (rad)].")
         _require_numbers("pose", self.pose, length=3)
+        signal = self.input if isinstance(self.input, Mapping) else {}
+        if str(signal.get("_target_", "")).endswith("FileInput"):  # read at instantiation: look now
+            path = str(signal.get("path", ""))
+            if path not in ("", "???") and not Path(path).is_file():
+                raise ConfigError(
+                    f"input.path = {path!r} is not a file; give a CSV with columns t,u1,u2, e.g. input.path=U.csv."
+                )
         if self.out is not None and str(self.out).lower().endswith(".png"):  # the plot goes to <out>.png
             raise ConfigError(
                 f"out = {self.out!r} is the CSV's path (its plot is written beside it as .png); "

@@ -100,8 +100,8 @@ def check_size(rows: int, sim: SimConfig, duration: float, out: Path | None, ren
     (folder, free), need = free_bytes(out.parent), rows * CSV_BYTES_PER_ROW
     if need > free:
         raise ConfigError(
-            f"out = {str(out)!r}: {what}, a CSV of up to {need / 1e9:.3g} GB, and {folder} has {free / 1e9:.3g} GB free; "
-            "shorten duration, raise sim.t_s, or write elsewhere."
+            f"out = {str(out)!r}: {what}, a CSV of up to {need / 1e9:.3g} GB, and {folder} has "
+            f"{free / 1e9:.3g} GB free; shorten duration, raise sim.t_s, or write elsewhere."
         )
 
 

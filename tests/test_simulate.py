@@ -260,3 +260,13 @@ def test_the_disk_check_bounds_the_widest_rows_not_the_average(tmp_path, monkeyp
         simulate_module.check_size(rows, SimConfig(), 1000.0, tmp_path / "T.csv", render=False)
     widest = ",".join(["-1.2345678901234567e-05"] * len(CSV_COLUMNS)) + "\n"
     assert len(widest) <= simulate_module.CSV_BYTES_PER_ROW
+
+
+def test_an_input_file_that_does_not_exist_is_refused_before_the_run_folder(tmp_path, capsys):
+    from fishrl.cli import check_before_run
+
+    run_dir = tmp_path / "run"
+    with pytest.raises(SystemExit) as info:
+        check_before_run("simulate", ["input=file", f"input.path={tmp_path / 'nope.csv'}", f"hydra.run.dir={run_dir}"])
+    assert info.value.code == 2 and "nope.csv' is not a file" in capsys.readouterr().err
+    assert not run_dir.exists()
