@@ -183,6 +183,15 @@ def plot_learning_curve(metrics_csv: Path, out_png: Path) -> Path | None:
         ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel("env frames")
     fig.tight_layout()
-    fig.savefig(out_png, dpi=100)
-    plt.close(fig)
+    try:
+        fig.savefig(out_png, dpi=100)
+    except OSError as err:  # a full disk: the curve is a picture of metrics.csv, not worth ending the run
+        import errno
+
+        if err.errno != errno.ENOSPC:
+            raise
+        log.warning("%s not drawn: no space left on the device (metrics.csv and the checkpoints are intact)", out_png)
+        return None
+    finally:
+        plt.close(fig)
     return out_png

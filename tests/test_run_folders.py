@@ -402,3 +402,20 @@ def test_a_crafted_status_file_reads_as_no_status_and_a_torn_final_metrics_marks
     jobs = collect(tmp_path).set_index("job")
     assert jobs.loc["0", "frames"] == 32 and jobs.loc["0", "error"] == ""
     assert jobs.loc["1", "status"] == "unknown" and "unreadable final_metrics.json" in jobs.loc["1", "error"]
+
+
+def test_a_full_disk_at_the_learning_curve_is_a_warning_not_the_end_of_the_run(tmp_path, monkeypatch, caplog):
+    import errno
+
+    from matplotlib.figure import Figure
+
+    from fishrl.tracking import plot_learning_curve
+
+    pd.DataFrame({"frames": [8, 16], "train/episode_reward": [-1.0, -0.5]}).to_csv(tmp_path / "m.csv", index=False)
+
+    def full(*args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(Figure, "savefig", full)
+    assert plot_learning_curve(tmp_path / "m.csv", tmp_path / "curve.png") is None
+    assert "curve.png not drawn: no space left on the device" in caplog.text
