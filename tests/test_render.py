@@ -91,7 +91,7 @@ def test_link_lengths_change_the_image(renderer):
 def test_bad_render_config():
     with pytest.raises(ConfigError, match="render.filler"):
         RenderConfig(filler="skimage")
-    with pytest.raises(ConfigError, match="render.rho"):
+    with pytest.raises(ConfigError, match="obs.rho"):
         RenderConfig(rho=0.0)
 
 
