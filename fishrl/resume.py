@@ -131,7 +131,13 @@ def save_buffer(ckpt_dir: Path, buffer, frames: int) -> Path:
     """The replay buffer's transitions (storage order), its writer's cursor and the frame count it
     belongs to, as tensors in one atomically written file `buffer-<frames>.pt`: nothing in it can
     run code on load (TorchRL's own `dumps` pickles part of its state)."""
-    data = buffer.storage[: len(buffer)]
+    n = len(buffer)
+    data = buffer.storage[:n]
+    # the slice is a view, and torch.save writes a view's whole storage (a 96-frame debug run wrote
+    # its 1,000-slot pixel buffer, 33 MB). Copied when at most half full: the copy then costs less
+    # RAM than it saves disk; fuller, the file holds at most twice its transitions
+    if 2 * n <= buffer.storage.max_size:
+        data = data.clone()
     return atomic_save(
         {"format": BUFFER_FORMAT, "frames": int(frames), "data": data.to_dict(), "writer": buffer.writer.state_dict()},
         ckpt_dir / buffer_file(frames),

@@ -419,3 +419,19 @@ def test_a_full_disk_at_the_learning_curve_is_a_warning_not_the_end_of_the_run(t
     monkeypatch.setattr(Figure, "savefig", full)
     assert plot_learning_curve(tmp_path / "m.csv", tmp_path / "curve.png") is None
     assert "curve.png not drawn: no space left on the device" in caplog.text
+
+
+# ------------------------------------------------------------------ issue 31 item 5
+def test_a_partly_filled_buffer_is_saved_as_its_transitions_not_its_whole_storage(tmp_path):
+    from fishrl.collect import make_replay_buffer
+    from fishrl.configs import BufferConfig
+    from fishrl.resume import load_buffer, save_buffer
+
+    buffer = make_replay_buffer(BufferConfig(size=1000), tmp_path)
+    frames = TensorDict({"pixels": torch.ones(10, 64, 64, dtype=torch.uint8)}, batch_size=[10])
+    buffer.extend(frames)
+    path = save_buffer(tmp_path, buffer, frames=10)
+    assert path.stat().st_size < 3 * 10 * 64 * 64  # ~41 KB of images, not the 4 MB storage
+    again = make_replay_buffer(BufferConfig(size=1000), tmp_path)
+    assert load_buffer(tmp_path, again, frames=10) and len(again) == 10
+    assert torch.equal(again.storage[:10]["pixels"], frames["pixels"])
