@@ -435,3 +435,17 @@ def test_a_partly_filled_buffer_is_saved_as_its_transitions_not_its_whole_storag
     again = make_replay_buffer(BufferConfig(size=1000), tmp_path)
     assert load_buffer(tmp_path, again, frames=10) and len(again) == 10
     assert torch.equal(again.storage[:10]["pixels"], frames["pixels"])
+
+
+# ------------------------------------------------------------------ issue 32 item 10
+def test_resume_auto_of_a_finished_run_trains_nothing_and_logs_no_extra_row(tmp_path):
+    from conftest import compose_config
+
+    from fishrl.train import train
+
+    overrides = ["experiment=debug", "obs=state", "collector.total_frames=32", "logger.interval_frames=8"]
+    first = train(compose_config("train", *overrides), tmp_path)
+    rows = (tmp_path / "metrics.csv").read_text()
+    again = train(compose_config("train", *overrides, "resume=auto"), tmp_path)
+    assert again["frames"] == first["frames"] == 32 and again["updates"] == first["updates"]
+    assert (tmp_path / "metrics.csv").read_text() == rows
