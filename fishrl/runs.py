@@ -154,18 +154,20 @@ def _run_job(fn, cfg: DictConfig, job_dir: Path, hc, multirun: bool) -> Any:
     """The job, with its status and crash capture (the wrapper holds the folder's lock)."""
     overrides = list(hc.overrides.task)
     done = read_status(job_dir)
+    checkpointed = "resume" in cfg and has_training_state(job_dir)  # a training folder, not an evaluation's
     if multirun and cfg.get("skip_completed", True) and done.get("status") == "complete":
         if same_overrides(done.get("overrides"), overrides):
             log.info("skipping %s: already complete with the same overrides", job_dir)
             return done.get("result")
-        log.warning(
-            "%s was complete with other overrides %s; running %s in it afresh",
-            job_dir,
-            done.get("overrides"),
-            overrides,
-        )
+        if not checkpointed:  # a training checkpoint is refused below, never run over
+            log.warning(
+                "%s was complete with other overrides %s; running %s in it afresh",
+                job_dir,
+                done.get("overrides"),
+                overrides,
+            )
     same_job = not done or same_overrides(done.get("overrides"), overrides)
-    if "resume" in cfg and cfg.resume is None and has_training_state(job_dir):
+    if checkpointed and cfg.resume is None:
         if not same_job:  # never start over on top of another run's checkpoint
             from fishrl.errors import RunFileError
 
@@ -179,7 +181,7 @@ def _run_job(fn, cfg: DictConfig, job_dir: Path, hc, multirun: bool) -> Any:
             return None
         if not multirun and done.get("status") == "complete" and cfg.get("skip_completed", True):
             log.info(
-                "%s is complete with the same overrides: nothing to train (skip_completed=false trains on)", job_dir
+                "%s is complete with the same overrides: nothing to train (start again in another folder)", job_dir
             )
             return done.get("result")
         from omegaconf import open_dict
