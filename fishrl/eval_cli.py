@@ -20,6 +20,7 @@ from fishrl.configs import EvalConfig, typed
 from fishrl.errors import ConfigError
 from fishrl.evaluate import baseline_policy, evaluate, policy_from_checkpoint
 from fishrl.runs import hydra_job
+from fishrl.tracking import plain_torchrl_logs
 
 log = logging.getLogger(__name__)
 
@@ -27,6 +28,7 @@ log = logging.getLogger(__name__)
 def run_eval(cfg: EvalConfig | DictConfig, out_dir: str | Path) -> pd.DataFrame:
     """Evaluate `cfg.policy` on `cfg.eval` and write the results into `out_dir`."""
     cfg = cfg if isinstance(cfg, EvalConfig) else typed(cfg, "evaluate")  # every check, before any work
+    plain_torchrl_logs()
     torch.set_num_threads(cfg.torch_threads)
     if cfg.policy == "baseline":
         policy = baseline_policy(cfg.controller)

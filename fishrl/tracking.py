@@ -15,6 +15,20 @@ from fishrl.errors import RunFileError
 log = logging.getLogger(__name__)
 
 
+def plain_torchrl_logs(stream=None) -> None:
+    """TorchRL's console handler colours every line with ANSI codes, tty or not, so a redirected log
+    (`fishrl-train ... > run.log`, a SLURM .out file) fills with escapes. Where `stream` (stdout) is
+    not a terminal, its lines are written plain."""
+    import sys
+
+    stream = stream or sys.stdout
+    if getattr(stream, "isatty", lambda: False)():
+        return
+    plain = logging.Formatter("%(asctime)s [%(name)s][%(levelname)s] %(message)s")
+    for handler in logging.getLogger("torchrl").handlers:
+        handler.setFormatter(plain)
+
+
 def safe_name(name: str) -> str:
     """A tracker experiment name that cannot point outside the run folder (`name=../../X`,
     `name=${oc.env:HOME}`): path separators and leading dots become underscores."""

@@ -51,7 +51,7 @@ from fishrl.resume import (
     tensor_bytes,
 )
 from fishrl.runs import JobStopped, RunLock, StopOnSignal, hydra_job, sweep_dir, to_json, write_card
-from fishrl.tracking import MetricsLog, close_tracker, make_tracker, plot_learning_curve
+from fishrl.tracking import MetricsLog, close_tracker, make_tracker, plain_torchrl_logs, plot_learning_curve
 from fishrl.update import lr_annealer, make_update, update
 
 log = logging.getLogger(__name__)
@@ -85,6 +85,7 @@ def keep_freed_memory() -> bool:
 def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     """The loop itself: build, restore, then collect -> extend -> update -> validate/log/checkpoint."""
     ckpt_dir = run_dir / "checkpoints"
+    plain_torchrl_logs()
     torch.set_num_threads(cfg.torch_threads)
     keep_freed_memory()
     (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.structured(cfg)))

@@ -449,3 +449,19 @@ def test_resume_auto_of_a_finished_run_trains_nothing_and_logs_no_extra_row(tmp_
     again = train(compose_config("train", *overrides, "resume=auto"), tmp_path)
     assert again["frames"] == first["frames"] == 32 and again["updates"] == first["updates"]
     assert (tmp_path / "metrics.csv").read_text() == rows
+
+
+# ------------------------------------------------------------------ issue 31 item 5: plain logs
+def test_torchrls_coloured_console_lines_are_plain_when_stdout_is_not_a_terminal():
+    import io
+    import logging
+
+    import torchrl  # noqa: F401 - installs its coloured handler
+
+    from fishrl.tracking import plain_torchrl_logs
+
+    handlers = logging.getLogger("torchrl").handlers
+    assert handlers
+    record = logging.LogRecord("torchrl", logging.INFO, __file__, 1, "Initialized storage", None, None)
+    plain_torchrl_logs(io.StringIO())  # a file, not a terminal
+    assert all("\x1b" not in h.format(record) for h in handlers)
