@@ -29,6 +29,8 @@ validation:               # a deterministic yaw grid (suite=paths: square + line
   step_deg: 10.0
   offset_deg: 5.0          # -175..175: between fishrl-eval's test targets (-170..180), so selection never sees them
   duration_s: 60.0
+distill:
+  teacher: null            # an obs=state policy_best.pt: DAgger on its actions instead of RL (fishrl/distill.py)
 
 hydra:
   output_subdir: null   # .hydra/ is written by the job once it holds the folder's lock (fishrl/runs.py)
@@ -51,6 +53,9 @@ hydra:
                           recommended: yaw_hold + an abs(theta_e) reward term of weight 8,
                           the one that holds (~15 min here, obs=state)
         yaw_hold_pixels   yaw_hold_l1_stronger from the image (obs=pixels, CNN actor; ~2 h here)
+        yaw_hold_pixels_fast
+                          the same CNN actor taught by the shipped yaw_hold_l1_stronger policy of its
+                          seed (DAgger on its actions, fishrl/distill.py; ~15 min here, seeds 0-4)
         paper_yaw         Table 1 as printed (pixels, 300 s episodes, 5000 episodes; ~1.5 h here)
         path_follow       a yaw policy for waypoints and lines: moving targets, pays for speed (~15 min)
         agent             the paper's one agent for Figs 7-10: the recommended hold preset + path_follow's

@@ -812,7 +812,11 @@ class LoggerConfig:
     backend: str = "csv"
     project: str = "fishrl"
     interval_frames: int = 1000
-    """Log (and draw the learning curve) every this many env frames."""
+    """Log every this many env frames."""
+    plot_interval_s: float = 60.0
+    """Redraw learning_curve.png at a logged row at most this often (s of wall time), and always at
+    the end: matplotlib takes ~1 s a drawing, which a row every few frames would spend again and
+    again (a debug run spent 80 % of its time drawing). 0: at every row."""
     mlflow_uri: str | None = None
     """MLflow tracking URI; default: a SQLite store in the run directory."""
     wandb_mode: str = "offline"
@@ -820,6 +824,8 @@ class LoggerConfig:
     def __post_init__(self) -> None:
         if self.interval_frames < 1:
             raise ConfigError(f"logger.interval_frames = {self.interval_frames} must be >= 1 env frames.")
+        if not (_finite(self.plot_interval_s) and self.plot_interval_s >= 0):
+            raise ConfigError(f"logger.plot_interval_s = {self.plot_interval_s!r} must be a finite number >= 0 (s).")
         if self.backend not in LOGGER_BACKENDS:
             raise ConfigError(f"logger.backend = {self.backend!r} is unknown; choose one of {LOGGER_BACKENDS}.")
         if self.wandb_mode not in WANDB_MODES:
@@ -834,6 +840,59 @@ class CheckpointConfig:
     def __post_init__(self) -> None:
         if self.interval_frames < 1:
             raise ConfigError(f"checkpoint.interval_frames = {self.interval_frames} must be >= 1 env frames.")
+
+
+@dataclass
+class DistillConfig:
+    """Privileged-teacher distillation (config group `distill`, fishrl/distill.py): with `teacher`
+    set, `fishrl-train` trains the actor by DAgger on a shipped obs=state policy's actions instead
+    of by `agent.algorithm` (the fast pixel route; docs/reproduction.md, "A pixel policy in minutes")."""
+
+    teacher: str | None = None
+    """An obs=state policy checkpoint (policy_best.pt) whose actions label every visited step;
+    None: reinforcement learning (agent.algorithm)."""
+    iterations: int = 12
+    """DAgger rounds: collect, relabel, aggregate, fit, validate (each validates and checkpoints)."""
+    frames_per_iteration: int = 8192
+    """Env frames collected per round (over env.num_envs fish)."""
+    updates_per_iteration: int = 1000
+    """Adam steps per round on draws from everything aggregated so far."""
+    batch_size: int = 256
+    lr: float = 1.0e-3
+    beta_start: float = 1.0
+    """Probability that a step's action is the teacher's in round 0 (DAgger's beta; 1: round 0 is
+    plain behaviour cloning); the student acts otherwise."""
+    beta_decay: float = 0.5
+    """beta is multiplied by this after every round (0: the student alone from round 1)."""
+    action_noise: float = 0.0
+    """Std (V) of Gaussian noise on every executed action, so the data also covers small
+    recoveries (DART); the labels stay the teacher's noise-free actions."""
+    dataset_size: int = 200_000
+    """Frames kept (the oldest rounds are dropped first): ~16 KB each with 128 x 128 images."""
+
+    def __post_init__(self) -> None:
+        for key in ("iterations", "frames_per_iteration", "updates_per_iteration", "batch_size", "dataset_size"):
+            value = getattr(self, key)
+            if not (isinstance(value, int) and value >= 1):
+                raise ConfigError(f"distill.{key} = {value!r} must be an integer >= 1.")
+        if not (_finite(self.lr) and self.lr > 0):
+            raise ConfigError(f"distill.lr = {self.lr!r} must be a finite number > 0.")
+        for key in ("beta_start", "beta_decay"):
+            value = getattr(self, key)
+            if not (_finite(value) and 0.0 <= value <= 1.0):
+                raise ConfigError(f"distill.{key} = {value!r} must be in [0, 1].")
+        if not (_finite(self.action_noise) and self.action_noise >= 0):
+            raise ConfigError(f"distill.action_noise = {self.action_noise!r} must be a finite number >= 0 (V).")
+        if self.dataset_size < self.frames_per_iteration:
+            raise ConfigError(
+                f"distill.dataset_size = {self.dataset_size} is smaller than one round "
+                f"(distill.frames_per_iteration = {self.frames_per_iteration}): raise it."
+            )
+        if self.teacher is not None and not Path(self.teacher).is_file():
+            raise ConfigError(
+                f"distill.teacher = {self.teacher!r} is not a file; give an obs=state policy checkpoint, e.g. "
+                "docs/runs/yaw_hold_l1_stronger_seed0/checkpoints/policy_best.pt."
+            )
 
 
 VALIDATION_SUITES = ("yaw_grid", "paths", "agent")
@@ -932,6 +991,7 @@ class TrainConfig:
     logger: LoggerConfig = field(default_factory=LoggerConfig)
     checkpoint: CheckpointConfig = field(default_factory=CheckpointConfig)
     validation: ValidationConfig = field(default_factory=ValidationConfig)
+    distill: DistillConfig = field(default_factory=DistillConfig)
     name: str = "fishrl"
     """Experiment name in the trackers."""
     seed: int = 0
@@ -986,6 +1046,14 @@ def train_memory_bytes(cfg: TrainConfig) -> dict[str, int]:
     transition = 2 * image + 2 * 4 * 32  # uint8 images, float32 vectors and the privileged state
     frame = transition + 4 * 32  # a collected frame also carries its info entries
     held = min(cfg.buffer.size, cfg.collector.total_frames)
+    if cfg.distill.teacher is not None:  # no replay buffer: the aggregate of labelled frames instead
+        d = cfg.distill
+        kept = min(d.dataset_size, d.iterations * d.frames_per_iteration)
+        return {
+            "distillation data (distill.dataset_size)": kept * (image + 4 * 32),
+            "collected round (distill.frames_per_iteration)": d.frames_per_iteration * (image + 4 * 32),
+            "env images (env.num_envs x obs.size^2)": cfg.env.num_envs * 4 * image,
+        }
     return {
         "replay buffer (buffer.size)": held * transition if cfg.buffer.storage == "memory" else 0,
         "collected batch (collector.frames_per_batch)": cfg.collector.frames_per_batch * frame,

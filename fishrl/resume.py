@@ -66,10 +66,11 @@ def model_signature(cfg: TrainConfig) -> dict:
     return json.loads(json.dumps(sig))
 
 
-def load_resume_state(resume: str, run_dir: Path) -> tuple[dict, Path] | None:
+def load_resume_state(resume: str, run_dir: Path, fmt: str = STATE_FORMAT) -> tuple[dict, Path] | None:
     """The training state to resume from: `resume=auto` takes the latest good checkpoint in this run
     directory (none: a fresh start); a path (run directory or file) must hold a good one. Corrupt
-    or partial files are reported and skipped, never loaded."""
+    or partial files are reported and skipped, never loaded. `fmt`: the state's format tag (RL's, or
+    fishrl.distill's)."""
     auto = str(resume) == "auto"
     base = run_dir if auto else Path(resume)
     if base.is_dir():
@@ -81,7 +82,7 @@ def load_resume_state(resume: str, run_dir: Path) -> tuple[dict, Path] | None:
         if not path.exists():
             continue
         try:
-            return safe_load(path, STATE_FORMAT), path
+            return safe_load(path, fmt), path
         except CheckpointError as err:
             log.warning("skipping checkpoint: %s", err)
             errors.append(str(err))

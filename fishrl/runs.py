@@ -403,6 +403,20 @@ def hydra_choices() -> tuple[dict, list[str]]:
     return dict(hc.runtime.choices), list(hc.overrides.task)
 
 
+def teacher_card(policy_path: str) -> dict:
+    """What a distilled run's card records of its teacher: the checkpoint, and from the teacher's own
+    card (beside its checkpoints/ folder, when there is one) its experiment, seed, frames and wall_s."""
+    out: dict = {"policy": str(policy_path)}
+    card = Path(policy_path).resolve().parent.parent / CARD
+    try:
+        data = json.loads(card.read_text())
+    except (OSError, ValueError):
+        return out
+    if isinstance(data, dict):
+        out.update({k: data.get(k) for k in ("experiment", "obs", "seed", "frames", "wall_s", "commit")})
+    return out
+
+
 def write_card(run_dir: Path, cfg, final: dict) -> dict:
     """`card.json`: what a shipped run is (experiment, obs, algorithm, reward, seed, frames, wall_s, commit,
     overrides), so a figure drawn from it names where it came from. `cfg` is a `TrainConfig`."""
@@ -411,7 +425,7 @@ def write_card(run_dir: Path, cfg, final: dict) -> dict:
         "experiment": choices.get("experiment") or cfg.name,
         "name": cfg.name,
         "obs": cfg.obs.key,
-        "algorithm": cfg.agent.algorithm,
+        "algorithm": "distill" if cfg.distill.teacher else cfg.agent.algorithm,
         "reward": choices.get("reward"),
         "reward_Q": list(cfg.reward.Q),
         "terminate_on_target": bool(cfg.task.terminate_on_target),
@@ -426,5 +440,7 @@ def write_card(run_dir: Path, cfg, final: dict) -> dict:
         "validation_best": final.get("validation_best"),
         "finished": time.strftime("%Y-%m-%d %H:%M:%S"),
     }
+    if cfg.distill.teacher:  # the teacher's own training is counted apart from this run's wall_s
+        card["teacher"] = teacher_card(cfg.distill.teacher)
     (run_dir / CARD).write_text(to_json(card, indent=2) + "\n")
     return card

@@ -163,6 +163,24 @@ def atomic_write_text(path: Path, text: str) -> None:
             os.unlink(tmp)
 
 
+class CurvePlotter:
+    """Draws `learning_curve.png` from `metrics.csv` at most every `interval_s` seconds (and whenever
+    `force`d, e.g. at the end of a run): see `LoggerConfig.plot_interval_s`."""
+
+    def __init__(self, run_dir: Path, interval_s: float) -> None:
+        self.metrics_csv, self.out_png = run_dir / "metrics.csv", run_dir / "learning_curve.png"
+        self.interval_s, self.last = interval_s, -math.inf
+
+    def __call__(self, force: bool = False) -> Path | None:
+        import time
+
+        now = time.monotonic()
+        if not force and now - self.last < self.interval_s:
+            return None
+        self.last = now
+        return plot_learning_curve(self.metrics_csv, self.out_png)
+
+
 def plot_learning_curve(metrics_csv: Path, out_png: Path) -> Path | None:
     import matplotlib
 
@@ -180,8 +198,10 @@ def plot_learning_curve(metrics_csv: Path, out_png: Path) -> Path | None:
             "train/success",
             "loss/critic",
             "loss/actor",
+            "distill/loss",
             "eval/mean_abs_error_deg",
             "eval/settled",
+            "eval/held_5deg_last",
         )
         if k in df and df[k].notna().any()
     ]

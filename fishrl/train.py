@@ -51,7 +51,7 @@ from fishrl.resume import (
     tensor_bytes,
 )
 from fishrl.runs import JobStopped, RunLock, StopOnSignal, hydra_job, sweep_dir, to_json, write_card
-from fishrl.tracking import MetricsLog, close_tracker, make_tracker, plain_torchrl_logs, plot_learning_curve
+from fishrl.tracking import CurvePlotter, MetricsLog, close_tracker, make_tracker, plain_torchrl_logs
 from fishrl.update import lr_annealer, make_update, update
 
 log = logging.getLogger(__name__)
@@ -61,6 +61,10 @@ def train(cfg: TrainConfig | DictConfig, run_dir: str | Path) -> dict[str, Any]:
     """Train `cfg.agent.algorithm` per `cfg` into `run_dir` (one process per folder) -> the final metrics."""
     cfg = cfg if isinstance(cfg, TrainConfig) else typed(cfg, "train")  # every check, before any work
     with RunLock(Path(run_dir)):
+        if cfg.distill.teacher is not None:  # the fast pixel route: DAgger on a state policy's actions
+            from fishrl.distill import distill
+
+            return distill(cfg, Path(run_dir))
         return _train(cfg, Path(run_dir))
 
 
@@ -108,6 +112,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
         "wall_s": 0.0,  # of the sittings before this one (a resumed run's card counts them all)
     }
     metrics_log = MetricsLog(run_dir, None)
+    plot_curve = CurvePlotter(run_dir, cfg.logger.plot_interval_s)
     loaded = load_resume_state(cfg.resume, run_dir) if cfg.resume else None
     if loaded is not None:
         counters, best, saved_loop = restore_training_state(
@@ -202,7 +207,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             if counters["frames"] - last["log"] >= cfg.logger.interval_frames or finished:
                 metrics_log.log(log_row(pending, counters, timers, fps), counters["frames"])
                 pending, last["log"] = {}, counters["frames"]
-                plot_learning_curve(metrics_log.path, run_dir / "learning_curve.png")
+                plot_curve(force=finished)
             if counters["frames"] - last["ckpt"] >= cfg.checkpoint.interval_frames or finished:
                 checkpoint()
                 last["ckpt"] = counters["frames"]

@@ -118,6 +118,10 @@ BAD_TRAIN = [
     ("obs.size=100000", ["would need ~", "GiB of RAM"]),
     ("collector.frames_per_batch=100000000", ["would need ~", "collected batch (collector.frames_per_batch)"]),
     ("buffer.size=1000000000000 collector.total_frames=1000000000000", ["would need ~", "use buffer=memmap"]),
+    ("distill.teacher=nowhere.pt", ["distill.teacher = 'nowhere.pt' is not a file", "obs=state policy"]),
+    ("distill.beta_decay=2", ["distill.beta_decay = 2.0 must be in [0, 1]"]),
+    ("distill.frames_per_iteration=0", ["distill.frames_per_iteration = 0 must be an integer >= 1"]),
+    ("logger.plot_interval_s=-1", ["logger.plot_interval_s = -1.0 must be a finite number >= 0"]),
 ]
 
 BAD_EVAL = [

@@ -421,6 +421,24 @@ def test_a_full_disk_at_the_learning_curve_is_a_warning_not_the_end_of_the_run(t
     assert "curve.png not drawn: no space left on the device" in caplog.text
 
 
+def test_the_learning_curve_is_redrawn_at_most_every_plot_interval_and_always_when_forced(tmp_path, monkeypatch):
+    """A row every few frames redrew the curve every time (~1 s of matplotlib each: 80 % of a debug
+    run); `logger.plot_interval_s` spaces the drawings, the end of a run always draws."""
+    import fishrl.tracking as tracking
+
+    clock = [100.0]
+    drawn = []
+    monkeypatch.setattr("time.monotonic", lambda: clock[0])
+    monkeypatch.setattr(tracking, "plot_learning_curve", lambda csv, png: drawn.append(clock[0]))
+    plot = tracking.CurvePlotter(tmp_path, interval_s=60.0)
+    for t in (100.0, 130.0, 159.0, 161.0, 170.0):
+        clock[0] = t
+        plot()
+    clock[0] = 171.0
+    plot(force=True)
+    assert drawn == [100.0, 161.0, 171.0]
+
+
 # ------------------------------------------------------------------ issue 31 item 5
 def test_a_partly_filled_buffer_is_saved_as_its_transitions_not_its_whole_storage(tmp_path):
     from fishrl.collect import make_replay_buffer

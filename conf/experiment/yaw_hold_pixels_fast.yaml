@@ -1,0 +1,22 @@
+# @package _global_
+# A holding pixel policy in minutes: the paper's CNN actor on the 128x128 image + vector, trained by
+# DAgger on the actions of the shipped state policy of the same seed (yaw_hold_l1_stronger, ~13 min
+# of its own training, counted apart in the card's `teacher`) instead of by DDPG from pixels (~2 h).
+#   fishrl-train experiment=yaw_hold_pixels_fast seed=0      (seeds 0-4: the shipped teachers)
+#   fishrl-train experiment=yaw_hold_pixels_fast distill.teacher=<an obs=state policy_best.pt>
+# What differs from yaw_hold_pixels and why (docs/reproduction.md, "A pixel policy in minutes"):
+#   distill.teacher   labels every visited step with the teacher's action (fishrl/distill.py)
+#   env.num_envs 64   a round is 64 fish x 128 steps (~one 60 s episode each): the batched env's
+#                     rendering is ~9,000 frames/s at 64 fish, so the supervised steps dominate
+#   torch_threads 2   one process; both cores speed up the convolution
+defaults:
+  - yaw_hold_l1_stronger
+  - override /obs: pixels
+name: yaw_hold_pixels_fast
+torch_threads: 2
+env:
+  num_envs: 64
+collector:
+  frames_per_batch: 64     # unused by distillation; a multiple of env.num_envs as every run's
+distill:
+  teacher: docs/runs/yaw_hold_l1_stronger_seed${seed}/checkpoints/policy_best.pt

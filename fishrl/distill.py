@@ -1,0 +1,290 @@
+"""Privileged-teacher distillation (DAgger): a shipped obs=state policy teaches the pixel actor.
+
+Why: DDPG from pixels learns the CNN from a critic's gradient, ~124k updates of ~60 ms (~2 h on
+2 cores). A state policy that holds exists, and the image encodes what it reads (the joint angles
+and their change, Eqs 19-21), so the paper's CNN actor can learn the teacher's action by
+regression on the images of the states the *student* visits (DAgger, Ross et al. 2011), which
+needs a few thousand supervised steps. `fishrl-train ... distill.teacher=<policy_best.pt>` runs
+this instead of `agent.algorithm`, into the same run folder layout (policy.pt, policy_best.pt,
+metrics.csv, learning curve, card).
+
+Each round: run the batched env for `frames_per_iteration` frames, each fish's action the
+teacher's with probability beta (x `beta_decay` per round) and the student's otherwise (plus
+optional noise); label every visited step with the teacher's noise-free action on the privileged
+`state`; aggregate; `updates_per_iteration` Adam steps of the mean squared action error (in units
+of V_max) on draws from the aggregate; validate the student (`cfg.validation`) -> policy_best.pt;
+checkpoint. A resumed run restores the student, Adam, the aggregate, the counters and the RNGs
+exactly, and every round starts its fish afresh, so a resumed run collects what a straight one does.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import logging
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from omegaconf import OmegaConf
+from torch.nn import functional as F
+from tqdm import tqdm
+
+from fishrl.agents.checkpoint import CheckpointError, atomic_save, load_policy, save_policy
+from fishrl.agents.networks import make_actor, policy_spec_for
+from fishrl.collect import make_train_env
+from fishrl.configs import TrainConfig
+from fishrl.evaluate import validate_policy, validation_score
+from fishrl.resume import PREVIOUS_FILE, STATE_FILE, load_resume_state, require_space, rng_state, seed_everything
+from fishrl.resume import set_rng_state as restore_rng
+from fishrl.runs import StopOnSignal, to_json, write_card
+from fishrl.tracking import CurvePlotter, MetricsLog, close_tracker, make_tracker
+
+log = logging.getLogger(__name__)
+
+DISTILL_FORMAT = "fishrl-distill-state-v1"
+
+
+def load_teacher(path: str | Path, state_width: int) -> torch.nn.Module:
+    """The teacher's network (obs=state: it reads the env's privileged `state`), frozen."""
+    actor, spec, _ = load_policy(path)
+    if spec.image_size is not None or spec.vector_dim != state_width:
+        raise CheckpointError(
+            f"distill.teacher = {path} reads obs={spec.obs_mode} (vector {spec.vector_dim}, image {spec.image_size}); "
+            f"a teacher must be an obs=state policy reading the {state_width}-wide state, e.g. "
+            "docs/runs/yaw_hold_l1_stronger_seed0/checkpoints/policy_best.pt."
+        )
+    net = actor.module.eval()
+    for p in net.parameters():
+        p.requires_grad_(False)
+    return net
+
+
+class Aggregate:
+    """DAgger's data set: the labelled frames of each round as one chunk (inputs and the teacher's
+    action), the oldest rounds dropped beyond `max_frames`. Chunks, not one preallocated block, so
+    a checkpoint writes only what is held (torch.save writes a view's whole storage)."""
+
+    def __init__(self, max_frames: int) -> None:
+        self.max_frames = max_frames
+        self.chunks: list[dict[str, torch.Tensor]] = []
+
+    def __len__(self) -> int:
+        return sum(len(c["target"]) for c in self.chunks)
+
+    def add(self, chunk: dict[str, torch.Tensor]) -> None:
+        self.chunks.append(chunk)
+        while len(self) > self.max_frames:
+            self.chunks.pop(0)
+
+    def sample(self, n: int, generator: torch.Generator) -> dict[str, torch.Tensor]:
+        """n rows drawn uniformly with replacement, gathered chunk by chunk with `index_select`."""
+        sizes = torch.tensor([len(c["target"]) for c in self.chunks])
+        starts = torch.cumsum(sizes, 0) - sizes
+        rows = torch.randint(int(sizes.sum()), (n,), generator=generator)
+        which = torch.searchsorted(starts, rows, right=True) - 1
+        parts: dict[str, list[torch.Tensor]] = {k: [] for k in self.chunks[0]}
+        for i in which.unique().tolist():
+            local = rows[which == i] - starts[i]
+            for k, v in self.chunks[i].items():
+                parts[k].append(torch.index_select(v, 0, local))
+        return {k: torch.cat(v) for k, v in parts.items()}
+
+    def state_dict(self) -> dict:
+        return {"chunks": list(self.chunks)}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.chunks = list(state["chunks"])
+
+
+def _inputs(td, keys: list[str]) -> list[torch.Tensor]:
+    return [td.get(k) for k in keys]
+
+
+def collect_round(env, student, teacher, keys, frames: int, beta: float, noise: float, v_max: float, g):
+    """`frames` env frames under the beta-mixture, from fresh episodes (so a resumed run collects
+    what a straight one does: nothing of the env's state outlives a round but its RNG); returns
+    the labelled chunk and the round's statistics (finished episodes' rewards, faults)."""
+    steps = max(1, frames // env.batch_size[0])
+    td = env.reset()
+    recorded: dict[str, list[torch.Tensor]] = {k: [] for k in keys}
+    recorded["target"] = []
+    rewards, faults, episodes = [], 0, 0
+    student.eval()
+    with torch.no_grad():
+        for _ in range(steps):
+            label = teacher(td.get("state"))
+            own = student(*_inputs(td, keys))
+            use_teacher = (torch.rand(len(label), generator=g) < beta).unsqueeze(-1)
+            action = torch.where(use_teacher, label, own)
+            if noise:
+                action = action + noise * torch.randn(action.shape, generator=g)
+            for k in keys:
+                recorded[k].append(td.get(k).clone())
+            recorded["target"].append(label)
+            td.set("action", action.clamp(-v_max, v_max))
+            out, td = env.step_and_maybe_reset(td)
+            done = out.get(("next", "done")).reshape(-1)
+            faults += int(out.get(("next", "info", "physics_fault")).sum())
+            if done.any():
+                rewards += out.get(("next", "episode_reward")).reshape(-1)[done].tolist()
+                episodes += int(done.sum())
+    chunk = {k: torch.cat(v) for k, v in recorded.items()}
+    stats = {"train/episodes": float(episodes), "train/faults": float(faults)}
+    if rewards:
+        stats["train/episode_reward"] = float(np.mean(rewards))
+    return chunk, stats
+
+
+def fit(student, optimizer, data: Aggregate, keys, updates: int, batch: int, v_max: float, g, stop) -> list[float]:
+    """Up to `updates` Adam steps of the mean squared action error (actions / V_max); stops early on
+    a signal (the caller records how many ran)."""
+    student.train()
+    losses = []
+    for _ in range(updates):
+        if stop.requested:
+            break
+        rows = data.sample(batch, g)
+        pred = student(*_inputs(rows, keys))
+        loss = F.mse_loss(pred / v_max, rows["target"] / v_max)
+        optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        optimizer.step()
+        losses.append(loss.detach().item())
+    student.eval()
+    return losses
+
+
+def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
+    """DAgger per `cfg.distill` into `run_dir` (the caller holds its lock) -> the final metrics."""
+    d = cfg.distill
+    ckpt_dir = run_dir / "checkpoints"
+    torch.set_num_threads(cfg.torch_threads)
+    seed_everything(cfg.seed)
+    env = make_train_env(cfg)
+    env.set_seed(cfg.seed)
+    teacher = load_teacher(d.teacher, env.observation_spec["state"].shape[-1])  # refused before any file is written
+    spec = policy_spec_for(env, cfg.agent.actor)
+    actor = make_actor(spec)
+    student = actor.module
+    keys = list(actor.in_keys)
+    v_max = spec.v_max
+    optimizer = torch.optim.Adam(student.parameters(), lr=d.lr)
+    data = Aggregate(d.dataset_size)
+    g = torch.Generator().manual_seed(cfg.seed)
+    counters = {"frames": 0, "updates": 0, "episodes": 0, "iteration": 0, "collected": 0}
+    best: dict[str, float] = {}
+    before = 0.0
+    (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.structured(cfg)))
+    (run_dir / "command.txt").write_text(" ".join(sys.argv) + "\n")
+    metrics_log = MetricsLog(run_dir, None)
+    plot_curve = CurvePlotter(run_dir, cfg.logger.plot_interval_s)
+    loaded = load_resume_state(cfg.resume, run_dir, DISTILL_FORMAT) if cfg.resume else None
+    if loaded is not None:
+        state, path = loaded
+        try:
+            student.load_state_dict(state["student"])
+            optimizer.load_state_dict(state["optimizer"])
+            data.load_state_dict(state["data"])
+            counters, best, before = dict(state["counters"]), dict(state["validation_best"]), float(state["wall_s"])
+            restore_rng(state["rng"])
+            g.set_state(state["generator"])
+            env.set_rng_state(state["env_rng"])
+        except (KeyError, RuntimeError, ValueError, TypeError) as err:
+            raise CheckpointError(f"{path} is not a distillation state of this model ({err}).") from err
+        log.info("resumed distilling at round %d (%d frames): %s", counters["iteration"], counters["frames"], path)
+    if loaded is not None or metrics_log.path.exists():
+        metrics_log.truncate(counters["frames"])
+    metrics_log.logger = make_tracker(cfg.logger, run_dir, cfg.name, dataclasses.asdict(cfg), None)
+    t_start = time.perf_counter()
+    timers = {"collect": 0.0, "update": 0.0, "eval": 0.0}
+
+    def wall_s() -> float:
+        return before + time.perf_counter() - t_start
+
+    def checkpoint() -> None:
+        save_policy(ckpt_dir / "policy.pt", actor, spec, {"frames": counters["frames"], "run_dir": str(run_dir)})
+        need = sum(t.numel() * t.element_size() for c in data.chunks for t in c.values()) + (64 << 20)
+        require_space(ckpt_dir, need, f"the distillation checkpoint at round {counters['iteration']}")
+        path = ckpt_dir / STATE_FILE
+        if path.exists():
+            path.replace(path.with_name(PREVIOUS_FILE))
+        atomic_save(
+            {
+                "format": DISTILL_FORMAT,
+                "student": student.state_dict(),
+                "optimizer": optimizer.state_dict(),
+                "data": data.state_dict(),
+                "counters": dict(counters),
+                "validation_best": dict(best),
+                "wall_s": wall_s(),
+                "rng": rng_state(),
+                "generator": g.get_state(),
+                "env_rng": env.get_rng_state(),
+            },
+            path,
+        )
+
+    bar = tqdm(total=d.iterations, initial=counters["iteration"], unit="round", disable=not cfg.progress_bar)
+    with StopOnSignal() as stop:
+        while counters["iteration"] < d.iterations and not stop.requested:
+            i = counters["iteration"]
+            beta = d.beta_start * d.beta_decay**i
+            stats: dict[str, float] = {}
+            t0 = time.perf_counter()
+            if counters["collected"] == i:  # this round's data is not in the aggregate yet
+                chunk, stats = collect_round(
+                    env, student, teacher, keys, d.frames_per_iteration, beta, d.action_noise, v_max, g
+                )
+                data.add(chunk)
+                counters["frames"] += len(chunk["target"])
+                counters["episodes"] += int(stats.pop("train/episodes"))
+                counters["collected"] += 1
+            t1 = time.perf_counter()
+            timers["collect"] += t1 - t0
+            todo = (i + 1) * d.updates_per_iteration - counters["updates"]
+            losses = fit(student, optimizer, data, keys, todo, d.batch_size, v_max, g, stop)
+            counters["updates"] += len(losses)
+            t2 = time.perf_counter()
+            timers["update"] += t2 - t1
+            if counters["updates"] < (i + 1) * d.updates_per_iteration:  # a signal mid-round
+                checkpoint()
+                break
+            summary = validate_policy(actor, cfg)
+            timers["eval"] += time.perf_counter() - t2
+            score = cfg.validation.score
+            if not best or validation_score(summary, score) > validation_score(best, score):
+                best = {**summary, "frames": float(counters["frames"])}
+                meta = {"frames": counters["frames"], "run_dir": str(run_dir), "validation": best}
+                save_policy(ckpt_dir / "policy_best.pt", actor, spec, meta)
+            counters["iteration"] += 1
+            row = {
+                **stats,
+                "distill/loss": float(np.mean(losses)) if losses else float("nan"),
+                "distill/beta": beta,
+                "distill/dataset_frames": float(len(data)),
+                **{f"eval/{k}": v for k, v in summary.items()},
+                "train/episodes_total": counters["episodes"],
+                "train/updates": counters["updates"],
+                **{f"time/{k}": v for k, v in timers.items()},
+                "time/wall_s": wall_s(),
+            }
+            metrics_log.log(row, counters["frames"])
+            plot_curve()
+            checkpoint()
+            bar.update(1)
+            bar.set_postfix(loss=f"{row['distill/loss']:.3g}", held=summary.get("held_5deg_last"))
+    bar.close()
+    plot_curve(force=True)
+    final = {k: counters[k] for k in ("frames", "updates", "episodes")}
+    final.update(wall_s=wall_s(), stopped_early=stop.requested, iterations=counters["iteration"])
+    if best:
+        final["validation_best"] = best
+    (run_dir / "final_metrics.json").write_text(to_json(final, indent=2))
+    write_card(run_dir, cfg, final)
+    close_tracker(metrics_log.logger, cfg.logger)
+    log.info("distilled %s: %s", d.teacher, json.dumps(best, default=float))
+    return final

@@ -1,0 +1,113 @@
+"""The fast pixel route (fishrl/distill.py): DAgger from a shipped state policy into the CNN actor."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+import torch
+from conftest import compose_config
+
+from fishrl.agents import CheckpointError, load_policy
+from fishrl.configs import ConfigError, typed
+from fishrl.distill import Aggregate, fit, load_teacher
+from fishrl.runs import StopOnSignal
+from fishrl.train import train
+
+TEACHER = "docs/runs/yaw_hold_l1_stronger_seed0/checkpoints/policy_best.pt"
+PIXEL_POLICY = "docs/runs/fast_yaw_pixels/checkpoints/policy_best.pt"
+TINY = (
+    "experiment=yaw_hold_pixels_fast",
+    "env.num_envs=2",
+    "collector.frames_per_batch=2",
+    "obs.size=32",
+    "torch_threads=1",
+    "progress_bar=false",
+    "distill.frames_per_iteration=8",
+    "distill.updates_per_iteration=3",
+    "distill.batch_size=4",
+    "distill.dataset_size=16",
+    "validation.step_deg=120",
+    "validation.duration_s=2",
+)
+
+
+@pytest.fixture(autouse=True)
+def _repo_root(monkeypatch, request):
+    monkeypatch.chdir(request.config.rootpath)  # the preset names its teacher from the repository root
+
+
+def tiny(*overrides: str):
+    return typed(compose_config("train", *TINY, *overrides), "train")
+
+
+def test_a_distilled_run_writes_a_pixel_policy_and_a_card_that_names_its_teacher(tmp_path):
+    final = train(tiny("distill.iterations=2"), tmp_path)
+    assert final["frames"] == 16 and final["updates"] == 6 and final["iterations"] == 2
+    _, spec, meta = load_policy(tmp_path / "checkpoints" / "policy_best.pt")
+    assert spec.obs_mode == "pixels" and spec.image_size == 32 and "validation" in meta
+    card = json.loads((tmp_path / "card.json").read_text())
+    assert card["algorithm"] == "distill"
+    assert card["teacher"]["policy"] == TEACHER and card["teacher"]["experiment"] == "yaw_hold_l1_stronger"
+    assert card["teacher"]["wall_s"] > 0  # the teacher's own training, counted apart
+    rows = (tmp_path / "metrics.csv").read_text().splitlines()
+    assert len(rows) == 3 and "distill/loss" in rows[0] and "eval/held_5deg_last" in rows[0]
+
+
+def test_a_distillation_resumed_between_rounds_ends_where_a_straight_one_does(tmp_path):
+    train(tiny("distill.iterations=3"), tmp_path / "straight")
+    train(tiny("distill.iterations=1"), tmp_path / "split")
+    train(tiny("distill.iterations=3", "resume=auto"), tmp_path / "split")
+    a = torch.load(tmp_path / "straight/checkpoints/policy.pt", weights_only=True)["state_dict"]
+    b = torch.load(tmp_path / "split/checkpoints/policy.pt", weights_only=True)["state_dict"]
+    assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
+    straight = (tmp_path / "straight/metrics.csv").read_text().splitlines()
+    split = (tmp_path / "split/metrics.csv").read_text().splitlines()
+    assert len(split) == len(straight) == 4  # no round lost or logged twice
+    loss = straight[0].split(",").index("distill/loss")
+    assert [r.split(",")[loss] for r in split] == [r.split(",")[loss] for r in straight]
+
+
+def test_fitting_brings_the_students_action_error_down():
+    torch.manual_seed(0)
+    from fishrl.agents.networks import ActorNet
+    from fishrl.configs import ActorConfig
+
+    net = ActorNet(3, 32, ActorConfig(conv_channels=2, hidden=[16]), v_max=25.0)
+    g = torch.Generator().manual_seed(0)
+    pixels = torch.randint(0, 256, (64, 1, 32, 32), dtype=torch.uint8, generator=g)
+    vector = torch.randn(64, 3, generator=g)
+    target = 20.0 * torch.tanh(vector[:, :2])  # a function of what the student sees
+    data = Aggregate(64)
+    data.add({"pixels": pixels, "observation": vector, "target": target})
+    keys = ["pixels", "observation"]
+
+    def error() -> float:
+        with torch.no_grad():
+            return float(((net(pixels, vector) - target) / 25.0).pow(2).mean())
+
+    before = error()
+    with StopOnSignal() as stop:
+        losses = fit(net, torch.optim.Adam(net.parameters(), lr=3e-3), data, keys, 300, 32, 25.0, g, stop)
+    assert len(losses) == 300 and error() < before / 4
+
+
+def test_the_aggregate_drops_its_oldest_rounds_and_draws_rows_that_belong_together():
+    data = Aggregate(10)
+    for i in range(4):  # rounds of 4 frames: the first two are dropped
+        rows = torch.arange(4.0) + 10 * i
+        data.add({"observation": rows.unsqueeze(-1), "target": rows.unsqueeze(-1).repeat(1, 2)})
+    assert len(data) == 8 and float(data.chunks[0]["observation"][0]) == 20.0
+    drawn = data.sample(50, torch.Generator().manual_seed(1))
+    assert torch.equal(drawn["target"][:, 0], drawn["observation"][:, 0])  # one frame's inputs and label
+    assert set(drawn["observation"].flatten().tolist()) <= {20.0, 21.0, 22.0, 23.0, 30.0, 31.0, 32.0, 33.0}
+
+
+def test_a_pixel_policy_is_refused_as_a_teacher_and_a_missing_one_before_any_work(tmp_path):
+    with pytest.raises(CheckpointError, match="must be an obs=state policy"):
+        load_teacher(PIXEL_POLICY, 11)
+    with pytest.raises(ConfigError, match=r"distill\.teacher = 'nowhere\.pt' is not a file"):
+        tiny("distill.teacher=nowhere.pt")
+    with pytest.raises(CheckpointError, match="must be an obs=state policy"):
+        train(tiny(f"distill.teacher={PIXEL_POLICY}"), tmp_path)
+    assert not (tmp_path / "config.yaml").exists() and not (tmp_path / "checkpoints").exists()
