@@ -164,12 +164,15 @@ def atomic_write_text(path: Path, text: str) -> None:
 
 
 class CurvePlotter:
-    """Draws `learning_curve.png` from `metrics.csv` at most every `interval_s` seconds (and whenever
-    `force`d, e.g. at the end of a run): see `LoggerConfig.plot_interval_s`."""
+    """Draws `learning_curve.png` from `metrics.csv` at most every `interval_s` seconds, the first
+    time `interval_s` after it is made, and whenever `force`d (the end of a run): a run shorter than
+    `interval_s` draws once. See `LoggerConfig.plot_interval_s`."""
 
     def __init__(self, run_dir: Path, interval_s: float) -> None:
+        import time
+
         self.metrics_csv, self.out_png = run_dir / "metrics.csv", run_dir / "learning_curve.png"
-        self.interval_s, self.last = interval_s, -math.inf
+        self.interval_s, self.last = interval_s, time.monotonic()
 
     def __call__(self, force: bool = False) -> Path | None:
         import time

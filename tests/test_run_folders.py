@@ -430,13 +430,15 @@ def test_the_learning_curve_is_redrawn_at_most_every_plot_interval_and_always_wh
     drawn = []
     monkeypatch.setattr("time.monotonic", lambda: clock[0])
     monkeypatch.setattr(tracking, "plot_learning_curve", lambda csv, png: drawn.append(clock[0]))
-    plot = tracking.CurvePlotter(tmp_path, interval_s=60.0)
-    for t in (100.0, 130.0, 159.0, 161.0, 170.0):
+    plot = tracking.CurvePlotter(tmp_path, interval_s=60.0)  # made at t = 100
+    for t in (100.0, 130.0, 159.0, 161.0, 170.0, 220.0, 222.0):
         clock[0] = t
         plot()
-    clock[0] = 171.0
+    clock[0] = 223.0
     plot(force=True)
-    assert drawn == [100.0, 161.0, 171.0]
+    assert drawn == [161.0, 222.0, 223.0]
+    tracking.CurvePlotter(tmp_path, interval_s=0.0)()  # 0: at every row, the first included
+    assert len(drawn) == 4
 
 
 # ------------------------------------------------------------------ issue 31 item 5
