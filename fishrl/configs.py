@@ -851,13 +851,13 @@ class DistillConfig:
     teacher: str | None = None
     """An obs=state policy checkpoint (policy_best.pt) whose actions label every visited step;
     None: reinforcement learning (agent.algorithm)."""
-    iterations: int = 12
+    iterations: int = 10
     """DAgger rounds: collect, relabel, aggregate, fit, validate (each validates and checkpoints)."""
     frames_per_iteration: int = 8192
     """Env frames collected per round (over env.num_envs fish)."""
     updates_per_iteration: int = 1000
     """Adam steps per round on draws from everything aggregated so far."""
-    batch_size: int = 256
+    batch_size: int = 128
     lr: float = 1.0e-3
     beta_start: float = 1.0
     """Probability that a step's action is the teacher's in round 0 (DAgger's beta; 1: round 0 is

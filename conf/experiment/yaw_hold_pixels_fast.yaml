@@ -8,6 +8,7 @@
 #   distill.teacher   labels every visited step with the teacher's action (fishrl/distill.py)
 #   env.num_envs 64   a round is 64 fish x 128 steps (~one 60 s episode each): the batched env's
 #                     rendering is ~9,000 frames/s at 64 fish, so the supervised steps dominate
+#   10 rounds x 1000 Adam steps of 128 frames: beta 1, 0.5, 0.25, ... (the student drives from round 2)
 #   torch_threads 2   one process; both cores speed up the convolution
 defaults:
   - yaw_hold_l1_stronger
@@ -20,3 +21,6 @@ collector:
   frames_per_batch: 64     # unused by distillation; a multiple of env.num_envs as every run's
 distill:
   teacher: docs/runs/yaw_hold_l1_stronger_seed${seed}/checkpoints/policy_best.pt
+  iterations: 10
+  updates_per_iteration: 1000
+  batch_size: 128         # ~half the time of 256 a step: 10,000 steps fit the 30-minute budget
