@@ -132,6 +132,27 @@ def test_gymnasium_vector_env_matches_gymnasiums_sync_vector_env_step_for_step()
     assert ended >= 3  # episodes ended (by target and by time) and were autoreset on the way
 
 
+def test_a_seeded_vector_env_starts_fish_i_as_the_single_env_seeded_seed_plus_i():
+    """gymnasium's convention (SyncVectorEnv seeds sub-env i with seed + i): random start headings,
+    and through the autoresets each fish draws on from its own stream."""
+    kwargs = {"obs": "state", "t_total": 3.0}
+    ours = gym.make_vec("fishrl/FishYaw-v0", num_envs=3, vectorization_mode="vector_entry_point", **kwargs)
+    theirs = gym.make_vec("fishrl/FishYaw-v0", num_envs=3, vectorization_mode="sync", **kwargs)
+    a, _ = ours.reset(seed=5)
+    b, _ = theirs.reset(seed=5)
+    np.testing.assert_array_equal(a, b)
+    single, _ = gym.make("fishrl/FishYaw-v0", **kwargs).reset(seed=7)
+    np.testing.assert_array_equal(a[2], single)
+    starts = 0
+    for _ in range(20):  # 6 steps an episode: three autoresets per fish
+        act = np.zeros((3, 2), dtype=np.float32)
+        oa, _, ta, tra, _ = ours.step(act)
+        ob, _, tb, trb, _ = theirs.step(act)
+        np.testing.assert_allclose(oa, ob, rtol=1e-6, atol=1e-6)
+        starts += int((ta | tra).sum())
+    assert starts >= 6 and len({float(x) for x in a[:, 0]}) == 3  # fresh headings, distinct per fish
+
+
 def test_reward_terms_sum_to_the_reward():
     env = make_env(task={"name": "yaw", "terminate_on_target": False}, env={"num_envs": 4})
     td = env.rollout(20, break_when_any_done=False)

@@ -274,7 +274,9 @@ class FishVectorEnv(gym.vector.VectorEnv):
     """`num_envs` fish in one batched simulation behind gymnasium's vector API, with its next-step
     autoreset: the step after an episode ends resets that fish (its action is ignored) and returns
     its first observation with reward 0 and both flags false. Same keyword arguments as the single
-    env; fish i of the batch is the single env started the same way."""
+    env. Seeding follows gymnasium's vector convention: `reset(seed=s)` starts fish i as the single
+    env's `reset(seed=s + i)`, and each fish's later episodes draw on from its own stream, as
+    `SyncVectorEnv`'s sub-envs do (moving targets, `task.retarget_prob`, draw from one shared stream)."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 2, "autoreset_mode": AutoresetMode.NEXT_STEP}
 
@@ -290,6 +292,7 @@ class FishVectorEnv(gym.vector.VectorEnv):
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)
         self._autoreset = np.zeros(num_envs, dtype=bool)
+        self._generators: list[torch.Generator] | None = None  # fish i's stream, once seeded
 
     @property
     def core(self) -> FishCore:
@@ -306,11 +309,26 @@ class FishVectorEnv(gym.vector.VectorEnv):
         info.update({f"_{k}": np.ones(self.num_envs, dtype=bool) for k in out["info"]})
         return info
 
+    def _reset_fish(self, mask: np.ndarray) -> dict[str, Any]:
+        """Start new episodes for the fish in `mask`, each drawing from its own generator once seeded
+        (one masked reset per fish: a batched draw would interleave the fish's streams)."""
+        if self._generators is None:
+            return self.core.reset(torch.from_numpy(mask))
+        shared, out = self.core.generator, None
+        for i in np.flatnonzero(mask):
+            self.core.generator = self._generators[i]
+            out = self.core.reset(torch.from_numpy(np.arange(self.num_envs) == i))
+        self.core.generator = shared
+        if getattr(self.core.task, "generator", None) is not None:  # moving targets: the shared stream
+            self.core.task.generator = shared
+        return out
+
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         if seed is not None:
             self.core.seed(seed)
+            self._generators = [torch.Generator().manual_seed(seed + i) for i in range(self.num_envs)]
         self.core.task = self._env._task_with(options)
-        out = self.core.reset()
+        out = self._reset_fish(np.ones(self.num_envs, dtype=bool))
         self._autoreset[:] = False
         self._env._path = [[self._env._xy(out, i)] for i in range(self.num_envs)]
         return self._obs(out), self._info(out)
@@ -322,7 +340,7 @@ class FishVectorEnv(gym.vector.VectorEnv):
         terminated, truncated = self.core.terminated.numpy().copy(), self.core.truncated.numpy().copy()
         done = self._autoreset.copy()
         if done.any():  # next-step autoreset: these fish start over instead of stepping
-            started = self.core.reset(torch.from_numpy(done))
+            started = self._reset_fish(done)
             for key, value in started["info"].items():
                 out["info"][key] = torch.where(torch.from_numpy(done), value, out["info"][key])
             out.update({k: v for k, v in started.items() if k != "info"})
