@@ -818,7 +818,8 @@ class LoggerConfig:
     the end: matplotlib takes ~1 s a drawing, which a row every few frames would spend again and
     again (a debug run spent 80 % of its time drawing). 0: at every row."""
     mlflow_uri: str | None = None
-    """MLflow tracking URI; default: a SQLite store in the run directory."""
+    """MLflow tracking URI; default: one SQLite store, outputs/mlflow.db under the working directory,
+    for every run and sweep started there (runs named <experiment>_seed<seed>, tagged with both)."""
     wandb_mode: str = "offline"
 
     def __post_init__(self) -> None:

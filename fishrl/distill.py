@@ -40,7 +40,7 @@ from fishrl.configs import TrainConfig
 from fishrl.evaluate import validate_policy, validation_score
 from fishrl.resume import PREVIOUS_FILE, STATE_FILE, load_resume_state, require_space, rng_state, seed_everything
 from fishrl.resume import set_rng_state as restore_rng
-from fishrl.runs import StopOnSignal, to_json, write_card
+from fishrl.runs import StopOnSignal, run_tags, to_json, write_card
 from fishrl.tracking import CurvePlotter, MetricsLog, close_tracker, make_tracker
 
 log = logging.getLogger(__name__)
@@ -198,7 +198,9 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
         log.info("resumed distilling at round %d (%d frames): %s", counters["iteration"], counters["frames"], path)
     if loaded is not None or metrics_log.path.exists():
         metrics_log.truncate(counters["frames"])
-    metrics_log.logger = make_tracker(cfg.logger, run_dir, cfg.name, dataclasses.asdict(cfg), None)
+    tags = run_tags(cfg, run_dir)
+    run_name = f"{tags['experiment']}_seed{cfg.seed}"
+    metrics_log.logger = make_tracker(cfg.logger, run_dir, cfg.name, dataclasses.asdict(cfg), run_name, tags)
     t_start = time.perf_counter()
     timers = {"collect": 0.0, "update": 0.0, "eval": 0.0}
 

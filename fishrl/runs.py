@@ -380,16 +380,11 @@ def git_commit(path: Path | None = None) -> str | None:
     return head + ("+dirty" if dirty else "")
 
 
-def sweep_dir() -> Path | None:
-    """The multirun's sweep folder when this job is part of one (shared stores live there)."""
-    try:
-        from hydra.core.hydra_config import HydraConfig
-        from hydra.types import RunMode
-
-        hc = HydraConfig.get()
-    except (ImportError, ValueError):
-        return None
-    return Path(hc.sweep.dir) if hc.mode == RunMode.MULTIRUN else None
+def run_tags(cfg, run_dir: Path) -> dict:
+    """What names a run in a tracker's store: the preset (experiment=...), the seed, the run folder,
+    and a run name from them (`<experiment>_seed<seed>`). `cfg` is a `TrainConfig`."""
+    experiment = hydra_choices()[0].get("experiment") or cfg.name
+    return {"experiment": experiment, "seed": int(cfg.seed), "run_dir": str(Path(run_dir).resolve())}
 
 
 def hydra_choices() -> tuple[dict, list[str]]:

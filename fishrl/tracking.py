@@ -38,9 +38,18 @@ def safe_name(name: str) -> str:
     return cleaned or "fishrl"
 
 
-def make_torchrl_logger(cfg: LoggerConfig, run_dir: Path, exp_name: str, store_dir: Path | None = None):
+MLFLOW_STORE = Path("outputs") / "mlflow.db"
+"""MLflow's default store, relative to the working directory (where the default run folders,
+outputs/train/..., live): every run and sweep started there lands in one store to compare them
+in. `logger.mlflow_uri` names another."""
+
+# the scalars TensorBoard's HParams table shows beside each run's hyper-parameters
+HPARAM_METRICS = ("train/episode_reward", "eval/mean_abs_error_deg", "eval/held_5deg_last", "loss/critic")
+
+
+def make_torchrl_logger(cfg: LoggerConfig, run_dir: Path, exp_name: str):
     """A TorchRL logger writing under `run_dir` (None for backend 'none'); MLflow's default store
-    is a SQLite file in `store_dir` (a multirun's sweep folder: one store, the sweep side by side)."""
+    is `MLFLOW_STORE`."""
     from torchrl.record.loggers import get_logger
 
     exp_name = safe_name(exp_name)
@@ -53,7 +62,9 @@ def make_torchrl_logger(cfg: LoggerConfig, run_dir: Path, exp_name: str, store_d
     if cfg.backend == "mlflow":  # get_logger would give a file store, which MLflow now refuses
         from torchrl.record.loggers.mlflow import MLFlowLogger
 
-        uri = cfg.mlflow_uri or f"sqlite:///{(Path(store_dir or run_dir) / 'mlflow.db').resolve()}"
+        if not cfg.mlflow_uri:
+            MLFLOW_STORE.parent.mkdir(parents=True, exist_ok=True)
+        uri = cfg.mlflow_uri or f"sqlite:///{MLFLOW_STORE.resolve()}"
         return MLFlowLogger(exp_name=exp_name, tracking_uri=uri, artifact_location=str(run_dir / "mlflow_artifacts"))
     import os
 
@@ -79,14 +90,39 @@ def flatten(config: dict, prefix: str = "") -> dict[str, float | int | str | boo
     return flat
 
 
-def make_tracker(cfg: LoggerConfig, run_dir: Path, exp_name: str, hparams: dict, store_dir: Path | None = None):
-    """The TorchRL logger of `cfg` with the run's config recorded, flattened, as its hyper-parameters."""
-    logger = make_torchrl_logger(cfg, run_dir, exp_name, store_dir)
-    if logger is not None and hasattr(logger, "log_hparams"):
-        try:
-            logger.log_hparams(flatten(hparams))
-        except Exception as err:  # noqa: BLE001 - hparams are a convenience; the run goes on
-            log.warning("the tracker refused the hyper-parameters: %s", err)
+def make_tracker(
+    cfg: LoggerConfig,
+    run_dir: Path,
+    exp_name: str,
+    hparams: dict,
+    run_name: str | None = None,
+    tags: dict | None = None,
+):
+    """The TorchRL logger of `cfg` with the run's config recorded, flattened, as its hyper-parameters.
+
+    `run_name` and `tags` (the preset, the seed, the run folder) name the run in MLflow (which would
+    pick a random name) and go into the hyper-parameters elsewhere. TensorBoard's hyper-parameters
+    are written into the run's own event file, so its HParams table shows them beside the run's
+    scalars (`SummaryWriter.add_hparams`, which TorchRL calls, writes them into a sub-run of their own)."""
+    logger = make_torchrl_logger(cfg, run_dir, exp_name)
+    if logger is None or not hasattr(logger, "log_hparams"):
+        return logger
+    flat = {**flatten(hparams), **flatten(dict(tags or {}), "run.")}
+    try:
+        if cfg.backend == "tensorboard":
+            from torch.utils.tensorboard.summary import hparams as hparam_summaries
+
+            writer = logger.experiment._get_file_writer()
+            for summary in hparam_summaries(flat, dict.fromkeys(HPARAM_METRICS, 0.0)):
+                writer.add_summary(summary)
+        else:
+            logger.log_hparams(flat)
+        if cfg.backend == "mlflow":
+            import mlflow
+
+            mlflow.set_tags({**{k: str(v) for k, v in (tags or {}).items()}, "mlflow.runName": run_name or exp_name})
+    except Exception as err:  # noqa: BLE001 - hparams are a convenience; the run goes on
+        log.warning("the tracker refused the hyper-parameters: %s", err)
     return logger
 
 

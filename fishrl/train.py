@@ -50,7 +50,7 @@ from fishrl.resume import (
     seed_everything,
     tensor_bytes,
 )
-from fishrl.runs import JobStopped, RunLock, StopOnSignal, hydra_job, sweep_dir, to_json, write_card
+from fishrl.runs import JobStopped, RunLock, StopOnSignal, hydra_job, run_tags, to_json, write_card
 from fishrl.tracking import CurvePlotter, MetricsLog, close_tracker, make_tracker, plain_torchrl_logs
 from fishrl.update import lr_annealer, make_update, update
 
@@ -121,7 +121,9 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
         loop.update(saved_loop)
     if loaded is not None or metrics_log.path.exists():
         metrics_log.truncate(counters["frames"])  # a resumed run repeats nothing; a fresh one mixes no runs
-    metrics_log.logger = make_tracker(cfg.logger, run_dir, cfg.name, dataclasses.asdict(cfg), sweep_dir())
+    tags = run_tags(cfg, run_dir)
+    run_name = f"{tags['experiment']}_seed{cfg.seed}"
+    metrics_log.logger = make_tracker(cfg.logger, run_dir, cfg.name, dataclasses.asdict(cfg), run_name, tags)
 
     def meta() -> dict:
         return {"frames": counters["frames"], "task": dataclasses.asdict(cfg.task), "run_dir": str(run_dir)}

@@ -271,7 +271,8 @@ def test_tracking_backends(tmp_path, backend, package, monkeypatch):
     pytest.importorskip(package)
     monkeypatch.setenv("WANDB_MODE", "offline")
     monkeypatch.setenv("WANDB_DIR", str(tmp_path))
-    train(train_cfg("experiment=debug", "collector.total_frames=32", f"logger={backend}"), tmp_path)
+    monkeypatch.chdir(tmp_path)  # MLflow's default store is outputs/mlflow.db under the working directory
+    train(train_cfg("experiment=debug", "collector.total_frames=32", f"logger={backend}"), tmp_path / "run")
     written = {p.name for p in tmp_path.rglob("*")}
     expected = {"tensorboard": "tensorboard", "mlflow": "mlflow.db", "wandb": "wandb"}[backend]
     assert any(expected in name for name in written), sorted(written)[:20]
@@ -609,11 +610,40 @@ def test_an_mlflow_sweep_lands_in_one_store_with_flat_params_and_the_logged_scal
     ]
     result = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=tmp_path)
     assert result.returncode == 0, result.stderr[-3000:]
-    assert (sweep / "mlflow.db").exists() and not list(sweep.glob("*/mlflow.db"))
-    mlflow.set_tracking_uri(f"sqlite:///{sweep / 'mlflow.db'}")
+    store = tmp_path / "outputs" / "mlflow.db"  # one store for the working directory, not one per run
+    assert store.exists() and not list(sweep.rglob("mlflow.db"))
+    mlflow.set_tracking_uri(f"sqlite:///{store}")
     runs = mlflow.search_runs(experiment_names=["debug"])
     assert len(runs) == 2
     assert sorted(runs["params.seed"]) == ["0", "1"] and set(runs["params.agent.lr_actor"]) == {"0.0001"}
     assert "params.agent" not in runs  # no stringified groups
+    assert sorted(runs["tags.mlflow.runName"]) == ["debug_seed0", "debug_seed1"]  # not "chill-owl-867"
+    assert set(runs["tags.experiment"]) == {"debug"} and sorted(runs["tags.seed"]) == ["0", "1"]
     last = sorted(pd.read_csv(d / "metrics.csv")["loss/critic"].dropna().iloc[-1] for d in sweep.glob("[0-9]*"))
     assert sorted(runs["metrics.loss/critic"]) == pytest.approx(last)
+    single = subprocess.run(  # a single run from the same folder joins the same store
+        [cmd[0], "experiment=debug", "seed=2", "logger=mlflow", "collector.total_frames=16", "hydra.run.dir=single"],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        cwd=tmp_path,
+    )
+    assert single.returncode == 0, single.stderr[-3000:]
+    assert sorted(mlflow.search_runs(experiment_names=["debug"])["tags.mlflow.runName"])[-1] == "debug_seed2"
+
+
+@pytest.mark.slow
+def test_tensorboard_writes_the_hyper_parameters_into_the_runs_own_event_file(tmp_path):
+    """TorchRL's log_hparams (SummaryWriter.add_hparams) put them in a timestamped sub-run with no
+    metrics; ours go into the run's own event file, beside its scalars, for the HParams table."""
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    train(train_cfg("experiment=debug", "obs=state", "logger=tensorboard", "collector.total_frames=32"), tmp_path)
+    runs = [p for p in (tmp_path / "tensorboard").rglob("*") if p.is_dir() and list(p.glob("events.out.*"))]
+    assert len(runs) == 1, runs  # no second, metric-less run for the hyper-parameters
+    events = EventAccumulator(str(runs[0]), size_guidance={"tensors": 0})
+    events.Reload()
+    assert "loss/critic" in events.Tags()["scalars"]
+    assert "_hparams_/session_start_info" in events.PluginTagToContent("hparams")
+    content = events.PluginTagToContent("hparams")["_hparams_/session_start_info"]
+    assert b"agent.lr_actor" in content and b"run.experiment" in content
