@@ -18,7 +18,7 @@ $(STAMP): pyproject.toml
 	# torch 2.13.0 is the CPU build on local disk; anything else downloads a multi-GB CUDA build.
 	$(BIN)/pip install -q torch==2.13.0
 	# setuptools warns about every editable install (a note, not a fault of this project): silenced
-	PYTHONWARNINGS=ignore $(BIN)/pip install -q -e '.[dev,sweeps,tracking]'
+	PYTHONWARNINGS=ignore $(BIN)/pip install -q -e '.[dev,sweeps,tracking,ray,optuna]'
 	touch $(STAMP)
 
 venv: $(STAMP)  ## build the virtual environment (.venv)
@@ -32,12 +32,12 @@ demo: $(STAMP)  ## the main job on small defaults: simulate, train (debug), Figs
 	  out=outputs/demo/figures
 	@echo "Figs 7-9 and paper_comparison.md of $(DEMO_POLICY) beside the baseline: outputs/demo/figures/"
 
-test: $(STAMP)  ## lint and run the whole test suite
+test: $(STAMP)  ## lint and run the whole test suite, one pytest-xdist worker per core (docs/testing.md)
 	$(BIN)/ruff check fishrl tests benchmarks tools
-	$(BIN)/python -m pytest -q --durations=15
+	$(BIN)/python -m pytest -q -n auto --dist worksteal --durations=15
 
 test-fast: $(STAMP)  ## the fast layer: every test not marked slow (under a minute here; docs/testing.md)
-	$(BIN)/python -m pytest -q -m "not slow" --durations=5
+	$(BIN)/python -m pytest -q -m "not slow" -n auto --dist worksteal --durations=5
 
 lint: $(STAMP)  ## ruff lint
 	$(BIN)/ruff check fishrl tests benchmarks tools

@@ -3,28 +3,30 @@
 Each command composes its config, turns Hydra's and OmegaConf's errors into one message that names
 the key and the fix (with a did-you-mean, which Hydra's own messages lack), builds the typed tree
 (`OmegaConf.to_object` runs every `__post_init__` check), and only then hands over to
-`@hydra.main`, which makes the run folder and runs the job. This module imports no torch, so
-`--help` and a bad value answer in a fraction of the time a training run takes to start.
+`@hydra.main`, which makes the run folder and runs the job. This module imports no torch, and
+Hydra and the schemas only once a command gets past `--help`, so `--help` answers in well under a
+second and a bad value in a fraction of the time a training run takes to start.
 """
 
 from __future__ import annotations
 
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import hydra
-from omegaconf import DictConfig
-
-from fishrl.configs import explain, typed
 from fishrl.errors import ConfigError
+
+if TYPE_CHECKING:
+    from omegaconf import DictConfig
 
 
 def load_config(name: str, overrides: Sequence[str] = ()) -> tuple[DictConfig, Any]:
     """Compose conf/<name>.yaml with `overrides` and check it: (DictConfig, typed objects)."""
     from hydra import compose, initialize_config_module
     from hydra.core.global_hydra import GlobalHydra
+
+    from fishrl.configs import explain, typed
 
     GlobalHydra.instance().clear()
     with initialize_config_module("fishrl.conf", version_base="1.3"):
@@ -66,21 +68,28 @@ def print_help(name: str) -> None:
     print(conf["hydra"]["help"]["template"])
 
 
-@hydra.main(version_base="1.3", config_path="conf", config_name="train")
+def run_hydra(config_name: str, job: Callable[[DictConfig], Any]) -> Any:
+    """`@hydra.main` around `job` on conf/<config_name>.yaml, built when the command runs (config_path
+    is relative to this module, fishrl/conf), with the schemas registered first."""
+    import hydra
+
+    import fishrl.configs  # noqa: F401 - registers the schemas (train_schema, ...) in Hydra's ConfigStore
+
+    return hydra.main(version_base="1.3", config_path="conf", config_name=config_name)(job)()
+
+
 def _train(cfg: DictConfig) -> float | None:
     from fishrl.train import train_job
 
     return train_job(cfg)
 
 
-@hydra.main(version_base="1.3", config_path="conf", config_name="evaluate")
 def _evaluate(cfg: DictConfig) -> None:
     from fishrl.eval_cli import eval_job
 
     eval_job(cfg)
 
 
-@hydra.main(version_base="1.3", config_path="conf", config_name="simulate")
 def _simulate(cfg: DictConfig) -> None:
     from fishrl.simulate import simulate_job
 
@@ -110,19 +119,19 @@ def train() -> None:
     """`fishrl-train`: DDPG on the batched fish env (fishrl/train.py)."""
     sys.argv[1:] = resume_in_place(sys.argv[1:])
     check_before_run("train")
-    _train()
+    run_hydra("train", _train)
 
 
 def evaluate() -> None:
     """`fishrl-eval`: a policy or the baseline on an evaluation suite (fishrl/eval_cli.py)."""
     check_before_run("evaluate")
-    _evaluate()
+    run_hydra("evaluate", _evaluate)
 
 
 def simulate() -> None:
     """`fishrl-simulate`: the fish model open loop (fishrl/simulate.py)."""
     check_before_run("simulate")
-    _simulate()
+    run_hydra("simulate", _simulate)
 
 
 def figures() -> None:

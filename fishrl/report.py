@@ -15,10 +15,14 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
-
-import pandas as pd
+from typing import TYPE_CHECKING
 
 from fishrl.runs import read_status
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+# pandas (~0.5 s to import) is imported where it is used, so `fishrl-report --help` answers at once
 
 SEED_KEYS = ("seed",)
 COMPACT = {  # column of the aggregated table -> its name in the compact one
@@ -48,6 +52,8 @@ def _overrides(job: Path) -> dict[str, str]:
 
 
 def _eval_summary(job: Path) -> dict[str, float]:
+    import pandas as pd
+
     meta_path = job / "eval_meta.json"
     if not meta_path.exists():
         return {}
@@ -71,6 +77,8 @@ def _eval_summary(job: Path) -> dict[str, float]:
 
 def collect(sweep_dir: str | Path) -> pd.DataFrame:
     """One row per job folder under `sweep_dir` (folders holding `.hydra/`)."""
+    import pandas as pd
+
     sweep_dir = Path(sweep_dir)
     rows = []
     for hydra_dir in sorted(sweep_dir.rglob(".hydra")):
@@ -103,6 +111,8 @@ def collect(sweep_dir: str | Path) -> pd.DataFrame:
 
 def aggregate(jobs: pd.DataFrame) -> pd.DataFrame:
     """Mean, std and count over seeds of every numeric column, per setting (complete jobs only)."""
+    import pandas as pd
+
     done = jobs[jobs.status == "complete"]
     settings = [
         c
@@ -124,6 +134,8 @@ def aggregate(jobs: pd.DataFrame) -> pd.DataFrame:
 def compact(summary: pd.DataFrame) -> pd.DataFrame:
     """One row per configuration: its settings in one string, n (seeds), then "mean +- std" of the
     yaw-grid numbers (`COMPACT`) that the sweep has."""
+    import pandas as pd
+
     if summary.empty:
         return summary
     settings = [c for c in summary.columns if ":" not in c]
@@ -184,6 +196,8 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--metric", default=None, help="column to plot (default: eval/settled or train/episode_reward)")
     parser.add_argument("--wide", action="store_true", help="every job and every aggregated column")
     args = parser.parse_args(argv)
+    import pandas as pd
+
     jobs, summary = report(args.sweep_dir, args.metric)
     with pd.option_context("display.width", 200, "display.max_columns", 30):
         if args.wide:

@@ -70,6 +70,15 @@ def test_config_tree_and_command_front_import_no_torch():
     assert out.strip() == "[]", out
 
 
+def test_the_command_front_and_the_sweep_report_import_no_hydra_pandas_or_torchrl():
+    """`fishrl-* --help` (all five) loads neither Hydra, the schemas, pandas nor TorchRL: issue 30
+    measured 2.3 and 3.2 s for fishrl-figures and fishrl-report --help where ~0.4 s is Python's start."""
+    heavy = "('hydra', 'fishrl.configs', 'pandas', 'torchrl', 'torch')"
+    code = f"import sys, fishrl.cli, fishrl.report; print(sorted(m for m in {heavy} if m in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]", out
+
+
 def test_each_command_help_names_its_own_presets_and_groups():
     """`--help` is the command's own page: every preset with its purpose, its groups' options as
     conf/ holds them (a new experiment, reward or suite must be added to the page), exit code 0."""
