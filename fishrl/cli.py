@@ -152,3 +152,10 @@ def figures() -> None:
     from fishrl.figures import _main
 
     _main()
+
+
+def report() -> None:
+    """`fishrl-report`: a sweep's jobs in one table (fishrl/report.py; argparse, pandas once parsed)."""
+    from fishrl.report import main
+
+    main()
