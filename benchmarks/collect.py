@@ -24,7 +24,7 @@ from torchrl.data.replay_buffers.samplers import RandomSampler
 
 from fishrl.agents import make_agent
 from fishrl.collect import make_collector, make_replay_buffer, make_train_env, transition_keys
-from fishrl.configs import typed
+from fishrl.config import typed
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 

@@ -28,7 +28,7 @@ from hydra import compose, initialize_config_dir
 from fishrl.agents import make_agent
 from fishrl.agents.ddpg import make_ddpg_agent
 from fishrl.collect import make_replay_buffer, make_train_env, transition_keys
-from fishrl.configs import typed
+from fishrl.config import typed
 from fishrl.train import keep_freed_memory
 from fishrl.update import make_update
 

@@ -26,7 +26,7 @@ def load_config(name: str, overrides: Sequence[str] = ()) -> tuple[DictConfig, A
     from hydra import compose, initialize_config_module
     from hydra.core.global_hydra import GlobalHydra
 
-    from fishrl.configs import explain, typed
+    from fishrl.config import explain, typed
 
     GlobalHydra.instance().clear()
     with initialize_config_module("fishrl.conf", version_base="1.3"):
@@ -73,7 +73,7 @@ def run_hydra(config_name: str, job: Callable[[DictConfig], Any]) -> Any:
     is relative to this module, fishrl/conf), with the schemas registered first."""
     import hydra
 
-    import fishrl.configs  # noqa: F401 - registers the schemas (train_schema, ...) in Hydra's ConfigStore
+    import fishrl.config  # noqa: F401 - registers the schemas (train_schema, ...) in Hydra's ConfigStore
 
     return hydra.main(version_base="1.3", config_path="conf", config_name=config_name)(job)()
 

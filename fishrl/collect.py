@@ -14,7 +14,7 @@ from torchrl.data.replay_buffers.samplers import RandomSampler
 from torchrl.envs import Compose, InitTracker, RewardSum, StepCounter, TransformedEnv
 
 from fishrl.agents.base import Agent
-from fishrl.configs import BufferConfig, CollectorConfig, TrainConfig
+from fishrl.config import BufferConfig, CollectorConfig, TrainConfig
 from fishrl.envs.factory import make_env
 from fishrl.reward import TERMS
 

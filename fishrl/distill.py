@@ -36,7 +36,7 @@ from tqdm import tqdm
 from fishrl.agents.checkpoint import CheckpointError, atomic_save, load_policy, save_policy
 from fishrl.agents.networks import make_actor, policy_spec_for
 from fishrl.collect import make_train_env
-from fishrl.configs import TrainConfig
+from fishrl.config import TrainConfig
 from fishrl.evaluate import validate_policy, validation_score
 from fishrl.resume import PREVIOUS_FILE, STATE_FILE, load_resume_state, require_space, rng_state, seed_everything
 from fishrl.resume import set_rng_state as restore_rng

@@ -16,7 +16,7 @@ import torch
 from omegaconf import DictConfig
 
 from fishrl.agents.checkpoint import CheckpointError
-from fishrl.configs import EvalConfig, typed
+from fishrl.config import EvalConfig, typed
 from fishrl.errors import ConfigError
 from fishrl.evaluate import baseline_policy, evaluate, policy_from_checkpoint
 from fishrl.runs import hydra_job

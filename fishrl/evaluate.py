@@ -22,7 +22,7 @@ from tensordict import TensorDict
 from torchrl.envs.utils import step_mdp
 
 from fishrl.agents.checkpoint import check_policy_fits
-from fishrl.configs import STATE_EXTRA_FIELDS, VECTOR_FIELDS, ObsConfig, StrokeControllerConfig, TrainConfig, obs_of
+from fishrl.config import STATE_EXTRA_FIELDS, VECTOR_FIELDS, ObsConfig, StrokeControllerConfig, TrainConfig, obs_of
 from fishrl.errors import ConfigError
 from fishrl.tasks import task_config
 
@@ -237,7 +237,7 @@ def robustness(
     """The yaw grid on scaled fish: one row per (group, factor, target); `groups` are lists of
     parameters scaled together, named "J_z+K_M". Every case is one fish of one batch, its own row
     of the parameter table (`fish` with each parameter of the group times the factor)."""
-    from fishrl.configs import FishParams
+    from fishrl.config import FishParams
     from fishrl.physics.params import stack_params
 
     base = fish or FishParams()

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import torch
 
-from fishrl.configs import RewardConfig
+from fishrl.config import RewardConfig
 
 TERMS = ("heading", "yaw_rate", "angle_of_attack", "speed", "effort")
 

@@ -21,7 +21,7 @@ from hydra.utils import instantiate
 from omegaconf import DictConfig
 from tqdm import tqdm
 
-from fishrl.configs import FishParams, SimConfig, SimulateConfig, typed
+from fishrl.config import FishParams, SimConfig, SimulateConfig, typed
 from fishrl.errors import ConfigError, PhysicsError
 from fishrl.physics import FishSimulator
 from fishrl.physics.dynamics import outputs

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from fishrl.configs import LoggerConfig
+from fishrl.config import LoggerConfig
 from fishrl.errors import RunFileError
 
 log = logging.getLogger(__name__)

@@ -39,7 +39,7 @@ from fishrl.collect import (
     policy_weight_sync,
     transition_keys,
 )
-from fishrl.configs import TrainConfig, resolve_device, typed
+from fishrl.config import TrainConfig, resolve_device, typed
 from fishrl.evaluate import validate_policy, validation_score
 from fishrl.resume import (
     load_resume_state,

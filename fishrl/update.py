@@ -14,7 +14,7 @@ from tensordict import TensorDict
 from torch.optim.adam import adam as adam_update
 
 from fishrl.agents.base import Agent
-from fishrl.configs import AgentConfig
+from fishrl.config import AgentConfig
 
 
 def _adam_state(optim: torch.optim.Adam) -> None:

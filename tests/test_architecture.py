@@ -54,7 +54,7 @@ def _cycle(graph: dict[str, set[str]]) -> list[str] | None:
 
 def test_no_import_circle_in_the_package():
     graph = _import_graph()
-    assert "fishrl.configs" in graph and graph["fishrl.train"]  # the graph was read
+    assert "fishrl.config" in graph and graph["fishrl.train"]  # the graph was read
     assert _cycle(graph) is None, " -> ".join(_cycle(graph))
 
 
@@ -73,7 +73,7 @@ def test_config_tree_and_command_front_import_no_torch():
 def test_the_command_front_and_the_sweep_report_import_no_hydra_pandas_or_torchrl():
     """`fishrl-* --help` (all five) loads neither Hydra, the schemas, pandas nor TorchRL: issue 30
     measured 2.3 and 3.2 s for fishrl-figures and fishrl-report --help where ~0.4 s is Python's start."""
-    heavy = "('hydra', 'fishrl.configs', 'pandas', 'torchrl', 'torch')"
+    heavy = "('hydra', 'fishrl.config', 'pandas', 'torchrl', 'torch')"
     code = f"import sys, fishrl.cli, fishrl.report; print(sorted(m for m in {heavy} if m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]", out

@@ -9,7 +9,7 @@ import torch
 from conftest import compose_config
 
 from fishrl.agents import CheckpointError, load_policy
-from fishrl.configs import ConfigError, typed
+from fishrl.config import ConfigError, typed
 from fishrl.distill import Aggregate, fit, load_teacher
 from fishrl.runs import StopOnSignal
 from fishrl.train import train
@@ -71,7 +71,7 @@ def test_a_distillation_resumed_between_rounds_ends_where_a_straight_one_does(tm
 def test_fitting_brings_the_students_action_error_down():
     torch.manual_seed(0)
     from fishrl.agents.networks import ActorNet
-    from fishrl.configs import ActorConfig
+    from fishrl.config import ActorConfig
 
     net = ActorNet(3, 32, ActorConfig(conv_channels=2, hidden=[16]), v_max=25.0)
     g = torch.Generator().manual_seed(0)

@@ -339,7 +339,7 @@ def test_domain_randomization_per_fish_in_range_seeded_and_in_the_physics():
     fish, the same for the same seed; the simulator's table holds nominal x factor (the rest is
     untouched); a partial reset redraws only those fish; and the physics sees it: under the same
     input, a heavier J_z turns slower."""
-    from fishrl.configs import PARAM_NAMES, FishParams
+    from fishrl.config import PARAM_NAMES, FishParams
 
     ranges = {"J_z": [0.25, 4.0], "K_M": [0.8, 1.25]}
 

@@ -130,7 +130,7 @@ def test_robustness_cases_are_the_yaw_grid_on_each_scaled_fish(tmp_path):
     """eval=robustness: each (group, factor) block of the one-batch table equals the plain yaw
     grid run on that scaled fish alone (so fish, factor and target line up), x1 is the nominal
     fish's grid, scaling changes the result, and the summary has one row per case."""
-    from fishrl.configs import FishParams
+    from fishrl.config import FishParams
 
     short = ["eval.duration_s=20", "eval.step_deg=60", "eval.hold_window_s=10"]
     over = ["policy=baseline", "eval=robustness", *short, "eval.factors=[0.5,1.0,2.0]"]
@@ -554,7 +554,7 @@ def test_path_validation_runs_every_start_and_the_line():
     starts, and the summary from those rollouts (a still fish visits nothing and stays off the line)."""
     from tensordict.nn import TensorDictModule
 
-    from fishrl.configs import ObsConfig, TrainConfig, ValidationConfig, YawConfig
+    from fishrl.config import ObsConfig, TrainConfig, ValidationConfig, YawConfig
     from fishrl.envs.factory import make_core
     from fishrl.evaluate import validate_policy
 
@@ -585,7 +585,7 @@ def test_path_validation_counts_the_waypoints_reached_by_the_end(monkeypatch):
     """A fish that swims (the classical controller, fast strokes) is scored by the visits it has made
     when the validation ends: the count fishrl-eval's waypoints suite gives for the same route."""
     import fishrl.evaluate as evaluate
-    from fishrl.configs import ObsConfig, StrokeControllerConfig, TrainConfig, ValidationConfig, YawConfig
+    from fishrl.config import ObsConfig, StrokeControllerConfig, TrainConfig, ValidationConfig, YawConfig
 
     route = [[16.0, 16.0], [-16.0, 16.0], [-16.0, -16.0], [16.0, -16.0]]  # fishrl-eval's square
     fast = evaluate.baseline_policy(StrokeControllerConfig(amplitude=25.0))  # controller=stroke_fast
@@ -634,7 +634,7 @@ def test_a_pixel_policy_is_validated_and_evaluated_on_the_images_it_was_trained_
 
     from fishrl.agents.checkpoint import CheckpointError, check_policy_fits, save_policy
     from fishrl.agents.networks import make_actor, policy_spec_for
-    from fishrl.configs import ActorConfig, ObsConfig, TrainConfig, ValidationConfig, YawConfig
+    from fishrl.config import ActorConfig, ObsConfig, TrainConfig, ValidationConfig, YawConfig
     from fishrl.envs.factory import make_env
     from fishrl.evaluate import evaluate, policy_from_checkpoint, validate_policy
 
@@ -670,7 +670,7 @@ def test_a_pixel_checkpoint_records_how_its_images_were_drawn_and_evaluation_dra
     refused with the key to set. A checkpoint from before they were recorded keeps the defaults."""
     from fishrl.agents.checkpoint import CheckpointError, check_policy_fits, save_policy
     from fishrl.agents.networks import make_actor, policy_spec_for
-    from fishrl.configs import ActorConfig, BodyShape, ObsConfig
+    from fishrl.config import ActorConfig, BodyShape, ObsConfig
     from fishrl.envs.factory import make_env
     from fishrl.evaluate import _observation, policy_from_checkpoint
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import torch
 
-from fishrl.configs import from_mapping
+from fishrl.config import from_mapping
 from fishrl.errors import ConfigError, PhysicsError
 from fishrl.inputs import SquareInput, StepInput
 from fishrl.physics import FishParams, FishSimulator, SimConfig, rest_state, stack_params

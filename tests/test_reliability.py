@@ -19,7 +19,7 @@ from fishrl.agents import CheckpointError, load_policy
 from fishrl.agents.ddpg import make_ddpg_agent
 from fishrl.cli import check_before_run, load_config
 from fishrl.collect import make_train_env
-from fishrl.configs import typed
+from fishrl.config import typed
 from fishrl.errors import ConfigError
 from fishrl.eval_cli import run_eval
 from fishrl.train import train
@@ -722,7 +722,7 @@ def test_the_disk_check_of_a_memmap_buffer_counts_what_its_files_hold_and_exact_
     """A resumed memmap buffer rewrites its own files: only the rest of its size must be free. And
     a write that needs exactly the free bytes goes ahead."""
     import fishrl.resume
-    from fishrl.configs import BufferConfig
+    from fishrl.config import BufferConfig
     from fishrl.resume import DiskFullError, require_memmap_space, require_space
 
     monkeypatch.setattr(fishrl.resume, "free_bytes", lambda folder: (folder, 500_000))
@@ -739,7 +739,7 @@ def test_the_disk_check_of_a_memmap_buffer_counts_what_its_files_hold_and_exact_
 
 def test_a_buffer_file_the_training_state_names_but_the_disk_lacks_is_said_and_skipped(tmp_path, caplog):
     from fishrl.collect import make_replay_buffer
-    from fishrl.configs import BufferConfig
+    from fishrl.config import BufferConfig
     from fishrl.resume import load_buffer
 
     buffer = make_replay_buffer(BufferConfig(size=10), tmp_path)

@@ -317,7 +317,7 @@ def test_fishrl_figures_default_output_is_not_the_committed_docs_folder():
 def _policy_file(tmp_path: Path) -> Path:
     from fishrl.agents.checkpoint import save_policy
     from fishrl.agents.networks import PolicySpec, make_actor
-    from fishrl.configs import ActorConfig
+    from fishrl.config import ActorConfig
 
     spec = PolicySpec(vector_dim=11, image_size=None, v_max=25.0, obs_mode="state", actor=ActorConfig(hidden=[8, 8]))
     path = tmp_path / "policy.pt"
@@ -444,7 +444,7 @@ def test_the_learning_curve_is_redrawn_at_most_every_plot_interval_and_always_wh
 # ------------------------------------------------------------------ issue 31 item 5
 def test_a_partly_filled_buffer_is_saved_as_its_transitions_not_its_whole_storage(tmp_path):
     from fishrl.collect import make_replay_buffer
-    from fishrl.configs import BufferConfig
+    from fishrl.config import BufferConfig
     from fishrl.resume import load_buffer, save_buffer
 
     buffer = make_replay_buffer(BufferConfig(size=1000), tmp_path)

@@ -14,7 +14,7 @@ import pytest
 from conftest import compose_config
 
 import fishrl.simulate as simulate_module
-from fishrl.configs import typed
+from fishrl.config import typed
 from fishrl.errors import ConfigError, PhysicsError
 from fishrl.simulate import CSV_COLUMNS, run
 
@@ -230,7 +230,7 @@ def test_outputs_that_cannot_fit_are_refused_before_any_work(tmp_path, overrides
 
 
 def test_a_table_that_cannot_fit_in_memory_is_refused():
-    from fishrl.configs import FishParams, SimConfig
+    from fishrl.config import FishParams, SimConfig
     from fishrl.inputs import StepInput
 
     with pytest.raises(ConfigError, match="GiB in memory, more than the .* GiB free; give out="):
@@ -252,7 +252,7 @@ def test_an_output_the_plot_would_overwrite_and_a_nan_pose_are_refused_before_an
 def test_the_disk_check_bounds_the_widest_rows_not_the_average(tmp_path, monkeypatch):
     """A two-channel sine writes ~335 B a row; a disk with 320 B a row free must be refused before
     the run, not filled at t = 852 s of 1000 (issue 32 item 5)."""
-    from fishrl.configs import SimConfig
+    from fishrl.config import SimConfig
 
     rows = 100_001
     monkeypatch.setattr(simulate_module, "free_bytes", lambda path: (tmp_path, rows * 320))

@@ -19,7 +19,7 @@ from fishrl.agents import CheckpointError, load_policy, make_agent
 from fishrl.agents.ddpg import make_ddpg_agent
 from fishrl.agents.networks import ActorNet
 from fishrl.collect import make_collector, make_replay_buffer, make_train_env, policy_weight_sync, transition_keys
-from fishrl.configs import ActorConfig, TrainConfig, typed
+from fishrl.config import ActorConfig, TrainConfig, typed
 from fishrl.evaluate import actor_policy, validation_score, yaw_grid, yaw_grid_summary
 from fishrl.train import train
 from fishrl.update import lr_annealer, make_update
@@ -94,7 +94,7 @@ def test_debug_run_writes_its_artefacts(tmp_path):
 
 @pytest.mark.slow
 def test_a_policy_trained_with_the_temperatures_is_evaluated_with_them_and_refused_without(tmp_path):
-    from fishrl.configs import ConfigError
+    from fishrl.config import ConfigError
     from fishrl.eval_cli import run_eval
 
     cfg = train_cfg("experiment=debug", "obs=state", "obs.temperatures=true", "collector.total_frames=32")

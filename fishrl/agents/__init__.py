@@ -6,7 +6,7 @@ from fishrl.agents.checkpoint import CheckpointError, load_policy, save_policy
 from fishrl.agents.ddpg import make_ddpg_agent
 from fishrl.agents.sac import make_sac_agent
 from fishrl.agents.td3 import make_td3_agent
-from fishrl.configs import AgentConfig
+from fishrl.config import AgentConfig
 
 BUILDERS = {"ddpg": make_ddpg_agent, "td3": make_td3_agent, "sac": make_sac_agent}
 

@@ -13,7 +13,7 @@ from torchrl.modules import AdditiveGaussianModule, OrnsteinUhlenbeckProcessModu
 from torchrl.objectives import LossModule, SoftUpdate
 
 from fishrl.agents.networks import CriticNet, PolicySpec
-from fishrl.configs import AgentConfig, ExplorationConfig
+from fishrl.config import AgentConfig, ExplorationConfig
 
 
 @dataclass

@@ -9,7 +9,7 @@ from torchrl.objectives import DDPGLoss, SoftUpdate, ValueEstimators
 
 from fishrl.agents.base import Agent, adam, init_lazy, make_critic, make_noise
 from fishrl.agents.networks import make_actor, policy_spec_for
-from fishrl.configs import AgentConfig
+from fishrl.config import AgentConfig
 
 
 def make_ddpg_agent(env, cfg: AgentConfig, device: str = "cpu") -> Agent:

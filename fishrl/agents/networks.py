@@ -21,7 +21,7 @@ from torch import nn
 from torch.nn import functional as F
 from torchrl.modules import MLP, NormalParamExtractor
 
-from fishrl.configs import ActorConfig, CriticConfig, ObsConfig
+from fishrl.config import ActorConfig, CriticConfig, ObsConfig
 
 HEADS = ("deterministic", "tanh_normal")
 

@@ -11,7 +11,7 @@ from torchrl.objectives import SACLoss, SoftUpdate, ValueEstimators
 
 from fishrl.agents.base import Agent, adam, init_lazy, make_critic
 from fishrl.agents.networks import DistributionParams, actor_in_keys, make_actor, policy_spec_for
-from fishrl.configs import AgentConfig
+from fishrl.config import AgentConfig
 
 
 def make_sac_agent(env, cfg: AgentConfig, device: str = "cpu") -> Agent:

@@ -12,7 +12,7 @@ from torchrl.objectives import SoftUpdate, TD3Loss, ValueEstimators
 
 from fishrl.agents.base import Agent, adam, init_lazy, make_critic, make_noise
 from fishrl.agents.networks import make_actor, policy_spec_for
-from fishrl.configs import AgentConfig
+from fishrl.config import AgentConfig
 
 
 class _IgnoreLast(nn.Module):

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import torch
 
-from fishrl.configs import StrokeControllerConfig
+from fishrl.config import StrokeControllerConfig
 
 
 @dataclass

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from fishrl.configs import TEMPERATURE_SCALE, EnvConfig, FishParams, ObsConfig, SimConfig
+from fishrl.config import TEMPERATURE_SCALE, EnvConfig, FishParams, ObsConfig, SimConfig
 from fishrl.envs.randomization import FishRandomizer
 from fishrl.errors import ConfigError
 from fishrl.physics import FishSimulator, rest_state

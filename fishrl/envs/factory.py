@@ -1,4 +1,4 @@
-"""Build envs from typed configs (`fishrl.configs`); a plain mapping is accepted for each group
+"""Build envs from typed configs (`fishrl.config`); a plain mapping is accepted for each group
 (gymnasium kwargs, notebooks) and checked as a composed config is."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ from typing import Any
 
 import torch
 
-from fishrl.configs import EnvConfig, FishParams, ObsConfig, RewardConfig, SimConfig, TaskConfig, from_mapping
+from fishrl.config import EnvConfig, FishParams, ObsConfig, RewardConfig, SimConfig, TaskConfig, from_mapping
 from fishrl.envs.core import FishCore
 from fishrl.reward import LQRReward
 from fishrl.tasks import make_task

@@ -15,7 +15,7 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
-from fishrl.configs import obs_of
+from fishrl.config import obs_of
 from fishrl.envs.core import FishCore
 from fishrl.envs.factory import make_core
 from fishrl.tasks import make_task, task_config

@@ -14,7 +14,7 @@ from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
-from fishrl.configs import STATE_EXTRA_FIELDS, VECTOR_FIELDS
+from fishrl.config import STATE_EXTRA_FIELDS, VECTOR_FIELDS
 from fishrl.envs.core import FishCore, info_keys
 
 

@@ -1,4 +1,4 @@
-"""Parameter tables of the fish for the simulator (the dataclasses live in `fishrl.configs`).
+"""Parameter tables of the fish for the simulator (the dataclasses live in `fishrl.config.physics`).
 
 All mechanical numbers are used in one g-cm-s system exactly as Table 1 prints them, and the
 electro-thermal ones in V, ohm, W*s/degC, W/degC and degC (SPEC "Units"): no conversion anywhere.
@@ -14,7 +14,7 @@ from collections.abc import Sequence
 
 import torch
 
-from fishrl.configs import PARAM_NAMES, FishParams, SimConfig
+from fishrl.config import PARAM_NAMES, FishParams, SimConfig
 from fishrl.errors import ConfigError
 
 PARAM_INDEX: dict[str, int] = {n: i for i, n in enumerate(PARAM_NAMES)}

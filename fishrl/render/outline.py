@@ -17,7 +17,7 @@ import functools
 
 import numpy as np
 
-from fishrl.configs import BodyShape
+from fishrl.config import BodyShape
 
 N_STATIONS = 7
 N_CONTROL = 2 * N_STATIONS + 2  # tail fin, upper stations, nose, lower stations

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from fishrl.configs import RenderConfig
+from fishrl.config import RenderConfig
 from fishrl.render.outline import body_outline
 from fishrl.render.raster import FILLERS
 

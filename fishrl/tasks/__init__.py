@@ -8,7 +8,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from fishrl.configs import TASK_NAMES, TASK_SCHEMAS, TargetOutputs, TaskConfig, from_mapping
+from fishrl.config import TASK_NAMES, TASK_SCHEMAS, TargetOutputs, TaskConfig, from_mapping
 from fishrl.errors import ConfigError
 from fishrl.tasks.base import Task, wrap_angle
 from fishrl.tasks.line import LineTask

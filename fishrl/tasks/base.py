@@ -11,7 +11,7 @@ import math
 
 import torch
 
-from fishrl.configs import TargetOutputs
+from fishrl.config import TargetOutputs
 
 
 def wrap_angle(angle: torch.Tensor) -> torch.Tensor:

@@ -12,7 +12,7 @@ import math
 
 import torch
 
-from fishrl.configs import LineConfig
+from fishrl.config import LineConfig
 from fishrl.tasks.base import Task
 
 

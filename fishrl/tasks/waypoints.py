@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import torch
 
-from fishrl.configs import WaypointsConfig
+from fishrl.config import WaypointsConfig
 from fishrl.tasks.base import Task
 
 

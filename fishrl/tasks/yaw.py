@@ -12,7 +12,7 @@ import math
 
 import torch
 
-from fishrl.configs import YawConfig
+from fishrl.config import YawConfig
 from fishrl.tasks.base import Task
 
 

@@ -1,0 +1,172 @@
+"""The learner's schemas (config group `agent`): networks, exploration, DDPG / TD3 / SAC settings."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from fishrl.config.checks import _finite
+from fishrl.errors import ConfigError
+
+CRITIC_INPUTS = ("state", "observation")
+ALGORITHMS = ("ddpg", "td3", "sac")
+NOISE_PROCESSES = ("ou", "gaussian")
+LOSS_FUNCTIONS = ("l1", "l2", "smooth_l1")  # TorchRL's distance_loss
+
+
+@dataclass
+class ActorConfig:
+    conv_channels: int = 8
+    """Filters of the 8x8 convolution."""
+    kernel: int = 8
+    stride: int = 2
+    pool: int = 4
+    """Max-pooling window after the convolution."""
+    hidden: list[int] = field(default_factory=lambda: [300, 400])
+
+
+@dataclass
+class CriticConfig:
+    hidden: list[int] = field(default_factory=lambda: [300, 400])
+    input: str = "state"
+    """'state' (privileged physical state, default) or 'observation' (the actor's vector)."""
+
+
+@dataclass
+class ExplorationConfig:
+    """Noise on the deterministic actor's action, in volts (DDPG, TD3; SAC samples its own policy)."""
+
+    process: str = "ou"
+    """'ou' (Ornstein-Uhlenbeck, TorchRL's OrnsteinUhlenbeckProcessModule: the paper's) or
+    'gaussian' (independent per step, TorchRL's AdditiveGaussianModule: TD3's)."""
+    variance: float = 0.8
+    """sigma^2 of the noise (Table 1's 'actor noise variance', V^2): sigma = sqrt(variance)."""
+    theta: float = 0.15
+    """Mean attraction per unit time."""
+    dt: float = 1.0
+    """OU time step per action step (1: sigma is the per-step standard deviation)."""
+    eps_init: float = 1.0
+    eps_end: float = 1.0
+    """Noise scale annealed linearly from eps_init to eps_end over annealing_frames (1.0: none)."""
+    annealing_frames: int = 1
+
+
+@dataclass
+class TD3Config:
+    """TD3's own settings (agent=td3; TorchRL's TD3Loss). Noise in volts: TorchRL's defaults
+    (0.2 and 0.5 of a +-1 action) scaled to +-V_max = 25 V."""
+
+    policy_noise: float = 5.0
+    """Standard deviation of the noise on the target policy's action (target policy smoothing)."""
+    noise_clip: float = 12.5
+    """That noise is clipped to +-noise_clip."""
+    policy_delay: int = 2
+    """The actor and the targets are updated every policy_delay critic updates."""
+
+
+@dataclass
+class SACConfig:
+    """SAC's own settings (agent=sac; TorchRL's SACLoss, the v2 loss without a value network)."""
+
+    alpha_init: float = 1.0
+    """Initial entropy coefficient."""
+    fixed_alpha: bool = False
+    """Keep alpha at alpha_init instead of tuning it to the target entropy."""
+    target_entropy: float | None = None
+    """Target entropy (nats, of the action in volts); None: TorchRL's 'auto', -dim(action) = -2."""
+    lr_alpha: float = 3.0e-4
+
+
+@dataclass
+class AgentConfig:
+    """Hyper-parameters (Table 1) and networks (config group `agent`)."""
+
+    algorithm: str = "ddpg"
+    """'ddpg' (the paper's), 'td3' or 'sac': which TorchRL loss (config group agent=ddpg|td3|sac)."""
+    actor: ActorConfig = field(default_factory=ActorConfig)
+    critic: CriticConfig = field(default_factory=CriticConfig)
+    exploration: ExplorationConfig = field(default_factory=ExplorationConfig)
+    gamma: float = 0.99
+    tau: float = 0.001
+    """Target smoothing factor zeta (SoftUpdate tau)."""
+    lr_actor: float = 1.0e-4
+    lr_critic: float = 1.0e-3
+    lr_end: float = 1.0
+    """The actor's and critic's learning rates at the end of `lr_annealing_frames`, as a share of
+    lr_actor and lr_critic: they fall linearly from 1 to it (1.0: constant, the paper's)."""
+    lr_annealing_frames: int = 1_000_000
+    batch_size: int = 128
+    utd_ratio: float = 1.0
+    """Gradient updates per collected env step (the paper: one per action step)."""
+    loss_function: str = "l2"
+    reward_scale: float = 1.0
+    """Multiplies rewards inside the loss only (the logged reward is Eq 22 as is)."""
+    weight_decay: float = 0.0
+    compile: bool = False
+    """torch.compile the whole update into one graph (~5x updates/s for 64 x 64 nets, ~30 s to compile)."""
+    td3: TD3Config = field(default_factory=TD3Config)
+    sac: SACConfig = field(default_factory=SACConfig)
+
+    def __post_init__(self) -> None:
+        if self.algorithm not in ALGORITHMS:
+            raise ConfigError(
+                f"agent.algorithm = {self.algorithm!r} is unknown; choose one of {ALGORITHMS} (agent=...)"
+            )
+        if self.critic.input not in CRITIC_INPUTS:
+            raise ConfigError(f"agent.critic.input = {self.critic.input!r} is unknown; choose one of {CRITIC_INPUTS}.")
+        for key in ("lr_actor", "lr_critic", "tau", "batch_size", "reward_scale", "utd_ratio"):
+            value = getattr(self, key)
+            if not (_finite(value) and value > 0):
+                raise ConfigError(f"agent.{key} = {value!r} must be a finite number > 0.")
+        for key in ("lr_actor", "lr_critic"):
+            if getattr(self, key) > 1:
+                raise ConfigError(
+                    f"agent.{key} = {getattr(self, key)!r} must be <= 1 (Adam's step size; the paper's is 1e-4)."
+                )
+        for net in ("actor", "critic"):
+            hidden = getattr(self, net).hidden
+            if not all(isinstance(h, int) and h >= 1 for h in hidden):
+                raise ConfigError(f"agent.{net}.hidden = {list(hidden)} must be layer sizes, integers >= 1.")
+        for key in ("conv_channels", "kernel", "stride", "pool"):
+            value = getattr(self.actor, key)
+            if not isinstance(value, int) or value < 1:
+                raise ConfigError(f"agent.actor.{key} = {value!r} must be an integer >= 1.")
+        if not self.tau <= 1:
+            raise ConfigError(f"agent.tau = {self.tau} must be in (0, 1] (the share of the online network per update).")
+        if not 0 < self.gamma <= 1:
+            raise ConfigError(f"agent.gamma = {self.gamma} must be in (0, 1].")
+        if not (_finite(self.lr_end) and 0 <= self.lr_end <= 1):
+            raise ConfigError(f"agent.lr_end = {self.lr_end!r} must be in [0, 1] (the learning rates' final share).")
+        if self.lr_annealing_frames < 1:
+            raise ConfigError(f"agent.lr_annealing_frames = {self.lr_annealing_frames} must be >= 1.")
+        if not (_finite(self.weight_decay) and self.weight_decay >= 0):
+            raise ConfigError(f"agent.weight_decay = {self.weight_decay!r} must be a finite number >= 0.")
+        if self.loss_function not in LOSS_FUNCTIONS:
+            raise ConfigError(
+                f"agent.loss_function = {self.loss_function!r} is unknown; choose one of {LOSS_FUNCTIONS}."
+            )
+        ex = self.exploration
+        for key in ("variance", "theta", "dt", "eps_init", "eps_end"):
+            value = getattr(ex, key)
+            if not (_finite(value) and value >= 0):
+                raise ConfigError(f"agent.exploration.{key} = {value!r} must be a finite number >= 0.")
+        if ex.annealing_frames < 1:
+            raise ConfigError(f"agent.exploration.annealing_frames = {ex.annealing_frames} must be >= 1.")
+        if ex.process not in NOISE_PROCESSES:
+            raise ConfigError(f"agent.exploration.process = {ex.process!r} is unknown; choose one of {NOISE_PROCESSES}")
+        if ex.process == "gaussian" and ex.eps_end > ex.eps_init:
+            raise ConfigError(
+                f"agent.exploration.eps_end = {ex.eps_end} > eps_init = {ex.eps_init}: Gaussian noise can only "
+                "anneal downwards (TorchRL's AdditiveGaussianModule); lower eps_end."
+            )
+        td3 = self.td3
+        for key in ("policy_noise", "noise_clip"):
+            if not (_finite(getattr(td3, key)) and getattr(td3, key) >= 0):
+                raise ConfigError(f"agent.td3.{key} = {getattr(td3, key)!r} must be a finite number >= 0 (volts).")
+        if td3.policy_delay < 1:
+            raise ConfigError(f"agent.td3.policy_delay = {td3.policy_delay} must be >= 1.")
+        sac = self.sac
+        for key in ("alpha_init", "lr_alpha"):
+            if not (_finite(getattr(sac, key)) and getattr(sac, key) > 0):
+                raise ConfigError(f"agent.sac.{key} = {getattr(sac, key)!r} must be a finite number > 0.")
+        if sac.target_entropy is not None and not _finite(sac.target_entropy):
+            raise ConfigError(f"agent.sac.target_entropy = {sac.target_entropy!r} must be finite, or null for 'auto'.")

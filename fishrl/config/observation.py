@@ -1,0 +1,206 @@
+"""Reward, observation and env schemas (config groups `reward`, `obs`, `env`), and the observation layout."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, fields
+
+from fishrl.config.checks import _finite
+from fishrl.config.physics import FIXED_PARAMS, PARAM_NAMES
+from fishrl.errors import ConfigError
+
+EFFORT_ON = ("voltages", "inputs")
+
+
+@dataclass
+class RewardConfig:
+    """Eq 22's weights (config group `reward`)."""
+
+    eta: float = 1.212e-7
+    """Scaling factor eta (Table 1)."""
+    Q: list[float] = field(default_factory=lambda: [2.0, 0.05, 2000.0, 0.01])
+    """diag(Q) over [theta, omega, alpha, v_total]."""
+    R: list[float] = field(default_factory=lambda: [0.001, 0.0, 0.001, 0.0])
+    """diag(R) over the voltages [V1..V4] (4 entries) or the inputs [u1, u2] (2 entries)."""
+    effort_on: str = "voltages"
+    heading_abs: float = 0.0
+    """Weight of an added -eta * heading_abs * abs(theta_e) (rad) in the heading term; 0: Eq 22 as
+    printed. Beyond the paper: near the target theta_e^2 vanishes (3 deg: 0.003 rad^2), so the
+    quadratic term barely pays for the last degrees; abs(theta_e) pays for them at a constant rate."""
+
+    def __post_init__(self) -> None:
+        if self.effort_on not in EFFORT_ON:
+            raise ConfigError(f"reward.effort_on = {self.effort_on!r} is unknown; choose one of {EFFORT_ON}.")
+        if len(self.Q) != 4:
+            raise ConfigError(
+                f"reward.Q has {len(self.Q)} entries {list(self.Q)}; it needs 4: [theta, omega, alpha, v_total]."
+            )
+        want = 4 if self.effort_on == "voltages" else 2
+        if len(self.R) != want:
+            raise ConfigError(
+                f"reward.R has {len(self.R)} entries {list(self.R)} but reward.effort_on = {self.effort_on!r} "
+                f"needs {want} ([V1, V2, V3, V4] or [u1, u2]); e.g. reward=paper_inputs."
+            )
+        if not (_finite(self.heading_abs) and self.heading_abs >= 0):
+            raise ConfigError(f"reward.heading_abs = {self.heading_abs!r} must be a finite number >= 0 (0: Eq 22).")
+        if not all(_finite(v) for v in [self.eta, *self.Q, *self.R]):
+            raise ConfigError(
+                f"reward: eta = {self.eta}, Q = {list(self.Q)} and R = {list(self.R)} must be finite numbers."
+            )
+        if any(q < 0 for q in [*self.Q, *self.R]) or not self.eta > 0:
+            raise ConfigError(f"reward: eta = {self.eta} must be > 0 and Q = {list(self.Q)}, R = {list(self.R)} >= 0.")
+
+
+@dataclass
+class BodyShape:
+    """Half-widths (cm) at the centreline stations from tail tip to head tip, and the caps."""
+
+    tail_tip: float = 0.15
+    tail_mid: float = 0.45
+    tail_joint: float = 1.2
+    body_mid: float = 1.9
+    head_joint: float = 2.1
+    head_mid: float = 1.8
+    head_tip: float = 1.1
+    nose: float = 0.9
+    """How far the nose extends past the head tip (cm)."""
+    tail_fin: float = 0.6
+    """How far the tail fin extends past the tail tip (cm)."""
+    points: int = 96
+    """Outline points sampled from the spline (polygon vertices)."""
+
+    @property
+    def widths(self) -> tuple[float, ...]:
+        return (
+            self.tail_tip,
+            self.tail_mid,
+            self.tail_joint,
+            self.body_mid,
+            self.head_joint,
+            self.head_mid,
+            self.head_tip,
+        )
+
+    def __hash__(self) -> int:  # the outline caches its spline per shape
+        return hash(tuple(getattr(self, f.name) for f in fields(self)))
+
+
+FILLERS = ("numba", "opencv")
+
+
+@dataclass
+class RenderConfig:
+    """Image parameters (Table 1) and the outline (config group `obs`, key `render`)."""
+
+    size: int = 128
+    """p = q, image side (pixels)."""
+    rho: float = 5.0
+    """Pixels per cm."""
+    filler: str = "numba"
+    """Polygon filler: 'numba' (scanline, exact mirror symmetry) or 'opencv' (cv2.fillPoly)."""
+    parallel_min_batch: int = 256
+    """Fill images on all numba threads from this batch size on."""
+    shape: BodyShape = field(default_factory=BodyShape)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.size, int) or self.size < 16:
+            raise ConfigError(f"render.size = {self.size!r} must be an integer >= 16 pixels.")
+        if not (_finite(self.rho) and self.rho > 0):
+            raise ConfigError(f"obs.rho = {self.rho!r} must be a finite number > 0 pixels per cm.")
+        for f in fields(self.shape):
+            value = getattr(self.shape, f.name)
+            if f.name == "points":
+                if not isinstance(value, int) or value < 8:
+                    raise ConfigError(f"obs.shape.points = {value!r} must be an integer >= 8 outline points.")
+            elif not (_finite(value) and value >= 0):
+                raise ConfigError(f"obs.shape.{f.name} = {value!r} must be a finite number >= 0 cm.")
+        if self.filler not in FILLERS:
+            raise ConfigError(f"render.filler = {self.filler!r} is unknown; choose one of {FILLERS}.")
+
+
+OBS_MODES = ("pixels", "state")
+OBS_KEYS = OBS_MODES + tuple(f"{m}+temperatures" for m in OBS_MODES)
+"""What a checkpoint records of its observation: the mode, and whether the temperatures were in it."""
+OBS_KEYS_HINT = "choose pixels or state (or pixels+temperatures, state+temperatures)"
+
+
+def obs_of(key: str, name: str = "obs_mode") -> dict:
+    """The `obs` group that gives the observation `key` names ('state', 'pixels+temperatures', ...);
+    an unknown key is refused under the `name` the user gave it."""
+    if key not in OBS_KEYS:
+        raise ConfigError(f"{name} = {key!r} is unknown; {OBS_KEYS_HINT}.")
+    mode, _, extra = key.partition("+")
+    return {"mode": mode, "temperatures": extra == "temperatures"}
+
+
+VECTOR_FIELDS = ("theta_error", "vx", "vy", "omega", "omega_target", "speed_target", "alpha_target")
+STATE_EXTRA_FIELDS = ("psi1", "psi1_dot", "psi2", "psi2_dot")
+TEMPERATURE_FIELDS = ("dT1", "dT2", "dT3", "dT4")
+TEMPERATURE_SCALE = 50.0
+"""degC per observed unit: the muscles run 0-80 degC above ambient, the other inputs are O(1)."""
+
+
+@dataclass
+class ObsConfig:
+    """What the agent sees (config group `obs`)."""
+
+    mode: str = "pixels"
+    """'pixels' (image + vector, the paper) or 'state' (the image replaced by psi1, psi1_dot,
+    psi2, psi2_dot: ablations and fast training)."""
+    size: int = 128
+    rho: float = 5.0
+    filler: str = "numba"
+    shape: BodyShape = field(default_factory=BodyShape)
+    temperatures: bool = False
+    """Append the four muscles' temperatures above ambient (dT1..dT4, in units of 50 degC) to the
+    vector: the hidden state that decides what the next voltage does (beyond the paper, which
+    observes only the image and the task vector)."""
+
+    def __post_init__(self) -> None:
+        if self.mode not in OBS_MODES:
+            raise ConfigError(f"obs.mode = {self.mode!r} is unknown; choose one of {OBS_MODES} (obs=pixels|state).")
+        self.render  # noqa: B018 - validates size, rho and filler now, not when the renderer is built
+
+    @property
+    def key(self) -> str:
+        """The observation's name in a checkpoint and in evaluation (`OBS_KEYS`)."""
+        return self.mode + ("+temperatures" if self.temperatures else "")
+
+    @property
+    def render(self) -> RenderConfig:
+        return RenderConfig(size=self.size, rho=self.rho, filler=self.filler, shape=self.shape)
+
+    @property
+    def vector_fields(self) -> tuple[str, ...]:
+        extra = (STATE_EXTRA_FIELDS if self.mode == "state" else ()) + (TEMPERATURE_FIELDS if self.temperatures else ())
+        return VECTOR_FIELDS + extra
+
+
+@dataclass
+class EnvConfig:
+    """Batching and episode length (config group `env`)."""
+
+    num_envs: int = 1
+    t_total: float = 300.0
+    """Episode length (s); truncation after t_total / t_a action steps."""
+    seed: int = 0
+    randomize: dict[str, list[float]] = field(default_factory=dict)
+    """Domain randomization: {fish parameter: [low, high]} factors of the fish group's value, drawn
+    log-uniformly per fish at every reset (fishrl/envs/randomization.py; env=randomized). {}: off."""
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.num_envs, int) or self.num_envs < 1:
+            raise ConfigError(f"env.num_envs = {self.num_envs!r} must be an integer >= 1.")
+        if not (_finite(self.t_total) and self.t_total > 0):
+            raise ConfigError(f"env.t_total = {self.t_total!r} must be a finite number of seconds > 0.")
+        for name, bounds in self.randomize.items():
+            if name not in PARAM_NAMES or name in FIXED_PARAMS:
+                allowed = [n for n in PARAM_NAMES if n not in FIXED_PARAMS]
+                raise ConfigError(
+                    f"env.randomize.{name} is not a parameter that can be randomized; choose from {allowed}"
+                )
+            ok = len(bounds) == 2 and all(_finite(b) for b in bounds) and 0 < bounds[0] <= bounds[1]
+            if not ok:
+                raise ConfigError(
+                    f"env.randomize.{name} = {list(bounds)} must be [low, high] factors with 0 < low <= high, "
+                    f"e.g. env.randomize.{name}=[0.5,2.0]."
+                )

@@ -1,0 +1,341 @@
+"""`fishrl-train`'s top-level schema and the training loop's groups (collector, buffer, logger,
+checkpoint, validation, distill), with the run's memory estimate."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from omegaconf import MISSING
+
+from fishrl.config.agent import AgentConfig
+from fishrl.config.checks import MAX_SEED, MAX_TORCH_THREADS, _finite, _require_numbers, _require_poses
+from fishrl.config.observation import EnvConfig, ObsConfig, RewardConfig
+from fishrl.config.physics import FishParams, SimConfig
+from fishrl.config.task import TaskConfig
+from fishrl.errors import ConfigError
+
+STORAGES = ("memory", "memmap")
+LOGGER_BACKENDS = ("csv", "tensorboard", "mlflow", "wandb", "none")
+WANDB_MODES = ("offline", "online", "disabled")
+
+
+@dataclass
+class CollectorConfig:
+    frames_per_batch: int = 64
+    """Env frames per collector iteration (a multiple of env.num_envs)."""
+    total_frames: int = 100_000
+    init_random_frames: int = 1_000
+    """Uniformly random actions before learning starts (and no updates until then)."""
+    total_episodes: int | None = None
+    """Also stop once this many episodes have ended (the paper: 5000); None: frames only."""
+
+    def __post_init__(self) -> None:
+        if self.frames_per_batch < 1 or self.total_frames < 1:
+            raise ConfigError("collector.frames_per_batch and collector.total_frames must be >= 1.")
+        if self.init_random_frames < 0 or (self.total_episodes is not None and self.total_episodes < 1):
+            raise ConfigError(
+                f"collector.init_random_frames = {self.init_random_frames} must be >= 0 and collector.total_episodes = "
+                f"{self.total_episodes} >= 1 (or null)."
+            )
+
+    def check_fits(self, num_envs: int) -> None:
+        """A batch must hold whole steps of the batched env."""
+        if self.frames_per_batch % num_envs:
+            raise ConfigError(
+                f"collector.frames_per_batch = {self.frames_per_batch} is not a multiple of env.num_envs = {num_envs}."
+            )
+
+
+@dataclass
+class BufferConfig:
+    size: int = 1_000_000
+    storage: str = "memory"
+    """'memory' (LazyTensorStorage) or 'memmap' (LazyMemmapStorage on disk, for image buffers
+    larger than RAM: 32.8 KB per pixel transition, so 1,000,000 need ~33 GB)."""
+    scratch_dir: str | None = None
+    """Where memmap storage lives (default: <run_dir>/buffer)."""
+    checkpoint: bool = True
+    """Save the buffer's contents with each training checkpoint (memory storage only; memmap
+    storage is already on disk). False: a resumed run refills it from scratch."""
+
+    def __post_init__(self) -> None:
+        if self.storage not in STORAGES:
+            raise ConfigError(f"buffer.storage = {self.storage!r} is unknown; choose one of {STORAGES}.")
+        if self.size < 1:
+            raise ConfigError(f"buffer.size = {self.size} must be >= 1.")
+
+
+@dataclass
+class LoggerConfig:
+    backend: str = "csv"
+    project: str = "fishrl"
+    interval_frames: int = 1000
+    """Log every this many env frames."""
+    plot_interval_s: float = 60.0
+    """Redraw learning_curve.png at a logged row at most this often (s of wall time), and always at
+    the end: matplotlib takes ~1 s a drawing, which a row every few frames would spend again and
+    again (a debug run spent 80 % of its time drawing). 0: at every row."""
+    mlflow_uri: str | None = None
+    """MLflow tracking URI; default: one SQLite store, outputs/mlflow.db under the working directory,
+    for every run and sweep started there (runs named <experiment>_seed<seed>, tagged with both)."""
+    wandb_mode: str = "offline"
+
+    def __post_init__(self) -> None:
+        if self.interval_frames < 1:
+            raise ConfigError(f"logger.interval_frames = {self.interval_frames} must be >= 1 env frames.")
+        if not (_finite(self.plot_interval_s) and self.plot_interval_s >= 0):
+            raise ConfigError(f"logger.plot_interval_s = {self.plot_interval_s!r} must be a finite number >= 0 (s).")
+        if self.backend not in LOGGER_BACKENDS:
+            raise ConfigError(f"logger.backend = {self.backend!r} is unknown; choose one of {LOGGER_BACKENDS}.")
+        if self.wandb_mode not in WANDB_MODES:
+            raise ConfigError(f"logger.wandb_mode = {self.wandb_mode!r} is unknown; choose one of {WANDB_MODES}.")
+
+
+@dataclass
+class CheckpointConfig:
+    interval_frames: int = 10_000
+    """Write policy.pt and training_state.pt every this many env frames (and at the end)."""
+
+    def __post_init__(self) -> None:
+        if self.interval_frames < 1:
+            raise ConfigError(f"checkpoint.interval_frames = {self.interval_frames} must be >= 1 env frames.")
+
+
+@dataclass
+class DistillConfig:
+    """Privileged-teacher distillation (config group `distill`, fishrl/distill.py): with `teacher`
+    set, `fishrl-train` trains the actor by DAgger on a shipped obs=state policy's actions instead
+    of by `agent.algorithm` (the fast pixel route; docs/reproduction.md, "A pixel policy in minutes")."""
+
+    teacher: str | None = None
+    """An obs=state policy checkpoint (policy_best.pt) whose actions label every visited step;
+    None: reinforcement learning (agent.algorithm)."""
+    iterations: int = 10
+    """DAgger rounds: collect, relabel, aggregate, fit, validate (each validates and checkpoints)."""
+    frames_per_iteration: int = 8192
+    """Env frames collected per round (over env.num_envs fish)."""
+    updates_per_iteration: int = 1000
+    """Adam steps per round on draws from everything aggregated so far."""
+    batch_size: int = 128
+    lr: float = 1.0e-3
+    beta_start: float = 1.0
+    """Probability that a step's action is the teacher's in round 0 (DAgger's beta; 1: round 0 is
+    plain behaviour cloning); the student acts otherwise."""
+    beta_decay: float = 0.5
+    """beta is multiplied by this after every round (0: the student alone from round 1)."""
+    action_noise: float = 0.0
+    """Std (V) of Gaussian noise on every executed action, so the data also covers small
+    recoveries (DART); the labels stay the teacher's noise-free actions."""
+    dataset_size: int = 200_000
+    """Frames kept (the oldest rounds are dropped first): ~16 KB each with 128 x 128 images."""
+
+    def __post_init__(self) -> None:
+        for key in ("iterations", "frames_per_iteration", "updates_per_iteration", "batch_size", "dataset_size"):
+            value = getattr(self, key)
+            if not (isinstance(value, int) and value >= 1):
+                raise ConfigError(f"distill.{key} = {value!r} must be an integer >= 1.")
+        if not (_finite(self.lr) and self.lr > 0):
+            raise ConfigError(f"distill.lr = {self.lr!r} must be a finite number > 0.")
+        for key in ("beta_start", "beta_decay"):
+            value = getattr(self, key)
+            if not (_finite(value) and 0.0 <= value <= 1.0):
+                raise ConfigError(f"distill.{key} = {value!r} must be in [0, 1].")
+        if not (_finite(self.action_noise) and self.action_noise >= 0):
+            raise ConfigError(f"distill.action_noise = {self.action_noise!r} must be a finite number >= 0 (V).")
+        if self.dataset_size < self.frames_per_iteration:
+            raise ConfigError(
+                f"distill.dataset_size = {self.dataset_size} is smaller than one round "
+                f"(distill.frames_per_iteration = {self.frames_per_iteration}): raise it."
+            )
+        if self.teacher is not None and not Path(self.teacher).is_file():
+            raise ConfigError(
+                f"distill.teacher = {self.teacher!r} is not a file; give an obs=state policy checkpoint, e.g. "
+                "docs/runs/yaw_hold_l1_stronger_seed0/checkpoints/policy_best.pt."
+            )
+
+
+VALIDATION_SUITES = ("yaw_grid", "paths", "agent")
+VALIDATION_SCORES = ("mean_abs_error", "hold")
+
+
+@dataclass
+class ValidationConfig:
+    """A deterministic suite with the current actor during training (a yaw grid, or with
+    `suite=paths` a waypoint square and line starts): eval/* metrics, and the best policy so far
+    (`validation_score`: the lowest average abs(theta_e), or the most waypoints then the tightest
+    line) kept as checkpoints/policy_best.pt (DDPG's policy can get worse late in a run; policy.pt
+    stays the last one)."""
+
+    interval_frames: int = 0
+    """Every this many env frames once updates have begun; 0: never."""
+    step_deg: float = 10.0
+    offset_deg: float = 5.0
+    """Shift of the grid. 5 puts its targets (-175, ..., 175) between the test grid's (-170, ...,
+    180; fishrl-eval eval=yaw_grid), so choosing the best policy never looks at the test targets."""
+    duration_s: float = 60.0
+    score: str = "mean_abs_error"
+    """How the yaw grid ranks policies (`validation_score`): `mean_abs_error`, abs(theta_e) averaged
+    over targets and the whole run (reach and hold in one number, dominated by the turn), or
+    `hold`, the largest abs(theta_e) in each target's last 30 s averaged over targets (what the
+    paper's "within +-5 deg" asks of a held heading)."""
+    suite: str = "yaw_grid"
+    """What "best" means: `yaw_grid` (the grid above: reach and hold) or `paths` (a waypoint square
+    and line starts that differ from fishrl-eval's, `validation_score`: waypoints visited in
+    order plus line convergence), for policies trained to follow paths, or `agent` (both: the
+    grid's hold and the paths' visits and line, each scored in [0, 1] and summed), for one policy
+    that turns, holds and follows paths (experiment=agent)."""
+    waypoints: list[list[float]] = field(default_factory=lambda: [[22.6, 0.0], [0.0, 22.6], [-22.6, 0.0], [0.0, -22.6]])
+    """`paths`: the validation square (the test's, turned 45 deg)."""
+    waypoint_starts: list[list[float]] = field(
+        default_factory=lambda: [[0.0, 0.0, 90.0], [0.0, 0.0, -135.0], [5.0, -5.0, 0.0], [-5.0, 5.0, 180.0]]
+    )
+    """`paths`: start poses [x, y, theta (deg)] for the square, one fish each (a visit within 1 cm
+    is hit or miss; several starts make the score less so). The test starts at the origin, heading 0."""
+    waypoints_duration_s: float = 600.0
+    line_poses: list[list[float]] = field(
+        default_factory=lambda: [[0.0, 7.0, 45.0], [0.0, -7.0, -45.0], [0.0, 4.0, 180.0], [0.0, -8.0, -90.0]]
+    )
+    """`paths`: start poses [x, y, theta (deg)] on the x-axis line (the test's are other poses)."""
+    line_duration_s: float = 300.0
+
+    def __post_init__(self) -> None:
+        if self.interval_frames < 0 or not self.step_deg > 0 or not self.duration_s > 0:
+            raise ConfigError(
+                "validation.interval_frames must be >= 0 (0: off), validation.step_deg and validation.duration_s > 0."
+            )
+        if self.suite not in VALIDATION_SUITES:
+            raise ConfigError(f"validation.suite = {self.suite!r}; choose one of {list(VALIDATION_SUITES)}.")
+        if self.score not in VALIDATION_SCORES:
+            raise ConfigError(f"validation.score = {self.score!r}; choose one of {list(VALIDATION_SCORES)}.")
+        if not (self.waypoints_duration_s > 0 and self.line_duration_s > 0):
+            raise ConfigError("validation.waypoints_duration_s and validation.line_duration_s must be > 0 s.")
+        for key in ("offset_deg", "step_deg", "duration_s", "waypoints_duration_s", "line_duration_s"):
+            _require_numbers(f"validation.{key}", getattr(self, key))
+        if self.suite in ("paths", "agent"):
+            if not self.waypoints or any(len(w) != 2 for w in self.waypoints):
+                raise ConfigError(f"validation.waypoints = {self.waypoints} must be a non-empty list of [x, y] in cm.")
+            _require_numbers("validation.waypoints", self.waypoints)
+            _require_poses("validation.waypoint_starts", self.waypoint_starts)
+            _require_poses("validation.line_poses", self.line_poses)
+
+
+DEVICES = ("cpu", "cuda", "auto")
+
+
+def resolve_device(name: str) -> str:
+    """`auto` -> cuda when torch sees a GPU, else cpu; `cuda` without one is refused."""
+    import torch
+
+    if name == "auto":
+        return "cuda" if torch.cuda.is_available() else "cpu"
+    if name.startswith("cuda") and not torch.cuda.is_available():
+        raise ConfigError(f"device = {name!r} but torch sees no CUDA GPU here; use device=cpu or device=auto.")
+    return name
+
+
+@dataclass
+class TrainConfig:
+    """`fishrl-train` (conf/train.yaml): every group, and the run's own settings."""
+
+    fish: FishParams = field(default_factory=FishParams)
+    sim: SimConfig = field(default_factory=SimConfig)
+    task: Any = MISSING
+    """One of TASK_SCHEMAS; conf/task/<name>.yaml names its schema."""
+    reward: RewardConfig = field(default_factory=RewardConfig)
+    obs: ObsConfig = field(default_factory=ObsConfig)
+    env: EnvConfig = field(default_factory=EnvConfig)
+    agent: AgentConfig = field(default_factory=AgentConfig)
+    collector: CollectorConfig = field(default_factory=CollectorConfig)
+    buffer: BufferConfig = field(default_factory=BufferConfig)
+    logger: LoggerConfig = field(default_factory=LoggerConfig)
+    checkpoint: CheckpointConfig = field(default_factory=CheckpointConfig)
+    validation: ValidationConfig = field(default_factory=ValidationConfig)
+    distill: DistillConfig = field(default_factory=DistillConfig)
+    name: str = "fishrl"
+    """Experiment name in the trackers."""
+    seed: int = 0
+    torch_threads: int = 1
+    """On 2-core machines one thread per process is often several times faster."""
+    skip_completed: bool = True
+    """A multirun job whose status.json says complete is not run again."""
+    progress_bar: bool = True
+    resume: str | None = None
+    """auto (latest good checkpoint in the run folder) | a run directory | a training_state.pt."""
+    device: str = "cpu"
+    """Where the networks, the replay buffer and the update run: cpu | cuda | auto (cuda when
+    present). The physics and rendering stay on the CPU; images cross as uint8."""
+
+    def __post_init__(self) -> None:
+        if self.device not in DEVICES and not self.device.startswith("cuda:"):
+            raise ConfigError(f"device = {self.device!r} is unknown; choose one of {DEVICES} (or cuda:N).")
+        if self.device.startswith("cuda"):
+            resolve_device(self.device)  # refused now, not after the run folder exists
+        if not isinstance(self.task, TaskConfig):
+            raise ConfigError(f"task = {self.task!r} must be a task config; choose task=yaw|waypoints|line.")
+        if not 1 <= self.torch_threads <= MAX_TORCH_THREADS:
+            raise ConfigError(f"torch_threads = {self.torch_threads!r} must be an integer in [1, {MAX_TORCH_THREADS}].")
+        if self.seed < 0:
+            raise ConfigError(f"seed = {self.seed} must be >= 0 (torch and numpy seeds are unsigned).")
+        if self.seed > MAX_SEED:
+            raise ConfigError(f"seed = {self.seed} must be <= {MAX_SEED} (torch's generator takes an int64).")
+        if self.buffer.size < self.agent.batch_size:
+            raise ConfigError(
+                f"buffer.size = {self.buffer.size} is smaller than agent.batch_size = {self.agent.batch_size}: "
+                "no update could ever run. Make the buffer larger."
+            )
+        self.collector.check_fits(self.env.num_envs)
+        if not self.validation.step_deg >= MIN_GRID_STEP_DEG:
+            raise ConfigError(
+                f"validation.step_deg = {self.validation.step_deg:g} gives {360 / self.validation.step_deg:.3g} "
+                f"targets, one fish each; at least {MIN_GRID_STEP_DEG} deg (3,600 targets)."
+            )
+        check_memory(train_memory_bytes(self), "fishrl-train")
+
+
+MAX_EVAL_S = 86_400.0  # an evaluation is recorded step by step in RAM: a day of swimming is plenty
+MIN_GRID_STEP_DEG = 0.1  # a grid finer than this (3,600 fish) is a typo: 1e-7 deg asked for 26.8 GiB
+
+
+def train_memory_bytes(cfg: TrainConfig) -> dict[str, int]:
+    """What a run holds in RAM at most, by its largest parts (bytes): the replay buffer (memory storage,
+    filled to min(size, total_frames) transitions; a pixel transition holds its image and the next),
+    one collected batch, and the env's images (the frame, the previous mask and the overlay per fish)."""
+    pixels = cfg.obs.mode == "pixels"
+    image = cfg.obs.size**2 if pixels else 0
+    transition = 2 * image + 2 * 4 * 32  # uint8 images, float32 vectors and the privileged state
+    frame = transition + 4 * 32  # a collected frame also carries its info entries
+    held = min(cfg.buffer.size, cfg.collector.total_frames)
+    if cfg.distill.teacher is not None:  # no replay buffer: the aggregate of labelled frames instead
+        d = cfg.distill
+        kept = min(d.dataset_size, d.iterations * d.frames_per_iteration)
+        return {
+            "distillation data (distill.dataset_size)": kept * (image + 4 * 32),
+            "collected round (distill.frames_per_iteration)": d.frames_per_iteration * (image + 4 * 32),
+            "env images (env.num_envs x obs.size^2)": cfg.env.num_envs * 4 * image,
+        }
+    return {
+        "replay buffer (buffer.size)": held * transition if cfg.buffer.storage == "memory" else 0,
+        "collected batch (collector.frames_per_batch)": cfg.collector.frames_per_batch * frame,
+        "env images (env.num_envs x obs.size^2)": cfg.env.num_envs * 4 * image,
+    }
+
+
+def check_memory(parts: dict[str, int], command: str) -> None:
+    """Refuse a run whose estimate exceeds this machine's physical memory, with the figures (as the
+    disk is checked before a write), instead of failing in the allocator after the run folder exists."""
+    import os
+
+    try:
+        ram = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):  # not a POSIX system: nothing to compare with
+        return
+    total = sum(parts.values())
+    if total > ram:
+        largest = max(parts, key=parts.get)
+        raise ConfigError(
+            f"{command} would need ~{total / 2**30:.1f} GiB of RAM, more than this machine's {ram / 2**30:.1f} GiB "
+            f"(the largest part: {largest}, ~{parts[largest] / 2**30:.1f} GiB). Make {largest.split('(')[-1][:-1]} "
+            "smaller" + (" or use buffer=memmap (on disk)." if largest.startswith("replay") else ".")
+        )
