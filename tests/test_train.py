@@ -410,7 +410,9 @@ def test_update_moves_everything_as_the_textbook_step_eager_and_compiled(experim
         outs = [step(batch) for _ in range(3)]
         return torch.stack([torch.stack([o["loss/actor"], o["loss/critic"]]) for o in outs]), agent
 
-    for scale in (1e5, 1.0):
+    # the second agent with another reward scale checks its own graph on the state nets; the pixel
+    # nets are held to the textbook at one scale (each compiled pixel graph costs ~1 min of CPU)
+    for scale in (1e5, 1.0) if experiment == "fast_yaw" else (1e5,):
         ref_losses, ref = textbook(scale)
         for compile in (False, True):
             losses, agent = ours(scale, compile)
