@@ -20,6 +20,7 @@ exactly, and every round starts its fish afresh, so a resumed run collects what 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import json
 import logging
 import sys
@@ -139,14 +140,20 @@ def collect_round(env, student, teacher, keys, frames: int, beta: float, noise: 
     return chunk, stats
 
 
-def fit(student, optimizer, data: Aggregate, keys, updates: int, batch: int, v_max: float, g, stop) -> list[float]:
+def fit(
+    student, optimizer, data: Aggregate, keys, updates: int, batch: int, v_max: float, g, stop, lr=None
+) -> list[float]:
     """Up to `updates` Adam steps of the mean squared action error (actions / V_max); stops early on
-    a signal (the caller records how many ran)."""
+    a signal (the caller records how many ran). `lr(i)`: the learning rate of the i-th of these
+    steps (None: the optimizer's own)."""
     student.train()
     losses = []
-    for _ in range(updates):
+    for i in range(updates):
         if stop.requested:
             break
+        if lr is not None:
+            for group in optimizer.param_groups:
+                group["lr"] = lr(i)
         rows = data.sample(batch, g)
         pred = student(*_inputs(rows, keys))
         loss = F.mse_loss(pred / v_max, rows["target"] / v_max)
@@ -156,6 +163,13 @@ def fit(student, optimizer, data: Aggregate, keys, updates: int, batch: int, v_m
         losses.append(loss.detach().item())
     student.eval()
     return losses
+
+
+def learning_rate(d, done: int, i: int) -> float:
+    """The rate of the `i`-th step after `done` steps: linear from `d.lr` to `d.lr * d.lr_end` over
+    the run's iterations x updates_per_iteration steps (a function of the step, so a resumed run
+    steps as a straight one)."""
+    return d.lr * (1.0 - (1.0 - d.lr_end) * (done + i) / (d.iterations * d.updates_per_iteration))
 
 
 def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
@@ -178,6 +192,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     counters = {"frames": 0, "updates": 0, "episodes": 0, "iteration": 0, "collected": 0}
     best: dict[str, float] = {}
     before = 0.0
+    round_losses: list[float] = []  # the steps of the round in progress (saved when a signal stops it)
     (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.structured(cfg)))
     (run_dir / "command.txt").write_text(" ".join(sys.argv) + "\n")
     metrics_log = MetricsLog(run_dir, None)
@@ -190,6 +205,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             optimizer.load_state_dict(state["optimizer"])
             data.load_state_dict(state["data"])
             counters, best, before = dict(state["counters"]), dict(state["validation_best"]), float(state["wall_s"])
+            round_losses = [float(x) for x in state["round_losses"]]
             restore_rng(state["rng"])
             g.set_state(state["generator"])
             env.set_rng_state(state["env_rng"])
@@ -223,6 +239,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 "counters": dict(counters),
                 "validation_best": dict(best),
                 "wall_s": wall_s(),
+                "round_losses": list(round_losses),
                 "rng": rng_state(),
                 "generator": g.get_state(),
                 "env_rng": env.get_rng_state(),
@@ -248,8 +265,10 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             t1 = time.perf_counter()
             timers["collect"] += t1 - t0
             todo = (i + 1) * d.updates_per_iteration - counters["updates"]
-            losses = fit(student, optimizer, data, keys, todo, d.batch_size, v_max, g, stop)
-            counters["updates"] += len(losses)
+            lr = functools.partial(learning_rate, d, counters["updates"])
+            new = fit(student, optimizer, data, keys, todo, d.batch_size, v_max, g, stop, lr)
+            counters["updates"] += len(new)
+            losses = round_losses = round_losses + new  # a resumed round logs all its steps
             t2 = time.perf_counter()
             timers["update"] += t2 - t1
             if counters["updates"] < (i + 1) * d.updates_per_iteration:  # a signal mid-round
@@ -267,6 +286,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 **stats,
                 "distill/loss": float(np.mean(losses)) if losses else float("nan"),
                 "distill/beta": beta,
+                "distill/lr": optimizer.param_groups[0]["lr"],  # the round's last step's
                 "distill/dataset_frames": float(len(data)),
                 **{f"eval/{k}": v for k, v in summary.items()},
                 "train/episodes_total": counters["episodes"],
@@ -275,6 +295,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 "time/wall_s": wall_s(),
             }
             metrics_log.log(row, counters["frames"])
+            round_losses = []
             plot_curve()
             checkpoint()
             bar.update(1)

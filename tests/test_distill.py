@@ -52,11 +52,40 @@ def test_a_distilled_run_writes_a_pixel_policy_and_a_card_that_names_its_teacher
     assert card["teacher"]["wall_s"] > 0  # the teacher's own training, counted apart
     rows = (tmp_path / "metrics.csv").read_text().splitlines()
     assert len(rows) == 3 and "distill/loss" in rows[0] and "eval/held_5deg_last" in rows[0]
+    import pandas as pd
+
+    lr = pd.read_csv(tmp_path / "metrics.csv")["distill/lr"].tolist()  # 1e-3 falling to 1e-4 over 6 steps
+    assert lr == pytest.approx([1e-3 * (1 - 0.9 * 2 / 6), 1e-3 * (1 - 0.9 * 5 / 6)])
 
 
-def test_a_distillation_resumed_between_rounds_ends_where_a_straight_one_does(tmp_path):
+class StopAtCall:
+    """StopOnSignal's stand-in: a signal arrives just before the `at`-th look at `requested` (the loop
+    looks once a round, `fit` once a step)."""
+
+    def __init__(self, at: int) -> None:
+        self.at, self.calls = at, 0
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> bool:
+        return False
+
+    @property
+    def requested(self) -> bool:
+        self.calls += 1
+        return self.calls >= self.at
+
+
+@pytest.mark.parametrize("at", [5, 7], ids=["between_rounds", "mid_round"])
+def test_a_stopped_distillation_resumed_ends_where_a_straight_one_does(tmp_path, monkeypatch, at):
+    """Stopped at the start of round 2, or after its first step (3 steps a round), then resumed with
+    the same command: the same weights, learning rates and metrics rows as a straight run."""
     train(tiny("distill.iterations=3"), tmp_path / "straight")
-    train(tiny("distill.iterations=1"), tmp_path / "split")
+    with monkeypatch.context() as patch:
+        patch.setattr("fishrl.distill.StopOnSignal", lambda: StopAtCall(at))
+        final = train(tiny("distill.iterations=3"), tmp_path / "split")
+    assert final["stopped_early"] and final["updates"] == (3 if at == 5 else 4)
     train(tiny("distill.iterations=3", "resume=auto"), tmp_path / "split")
     a = torch.load(tmp_path / "straight/checkpoints/policy.pt", weights_only=True)["state_dict"]
     b = torch.load(tmp_path / "split/checkpoints/policy.pt", weights_only=True)["state_dict"]

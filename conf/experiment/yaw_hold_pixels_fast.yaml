@@ -24,3 +24,5 @@ distill:
   iterations: 10
   updates_per_iteration: 1000
   batch_size: 128         # ~half the time of 256 a step: 10,000 steps fit the 30-minute budget
+  lr_end: 0.1             # Adam's rate falls to 1e-4: seed 0 at a constant 1e-3 held 34, 23, 30, 34 of the
+                          # 36 validation targets in its last four rounds

@@ -120,6 +120,9 @@ class DistillConfig:
     """Adam steps per round on draws from everything aggregated so far."""
     batch_size: int = 128
     lr: float = 1.0e-3
+    lr_end: float = 1.0
+    """The learning rate at the last step, as a share of `lr`: it falls linearly over the run's
+    iterations x updates_per_iteration steps (1: constant)."""
     beta_start: float = 1.0
     """Probability that a step's action is the teacher's in round 0 (DAgger's beta; 1: round 0 is
     plain behaviour cloning); the student acts otherwise."""
@@ -138,7 +141,7 @@ class DistillConfig:
                 raise ConfigError(f"distill.{key} = {value!r} must be an integer >= 1.")
         if not (_finite(self.lr) and self.lr > 0):
             raise ConfigError(f"distill.lr = {self.lr!r} must be a finite number > 0.")
-        for key in ("beta_start", "beta_decay"):
+        for key in ("beta_start", "beta_decay", "lr_end"):
             value = getattr(self, key)
             if not (_finite(value) and 0.0 <= value <= 1.0):
                 raise ConfigError(f"distill.{key} = {value!r} must be in [0, 1].")
