@@ -55,7 +55,8 @@ hydra:
         yaw_hold_pixels   yaw_hold_l1_stronger from the image (obs=pixels, CNN actor; ~2 h here)
         yaw_hold_pixels_fast
                           the same CNN actor taught by the shipped yaw_hold_l1_stronger policy of its
-                          seed (DAgger on its actions, fishrl/distill.py; ~15 min here, seeds 0-4)
+                          seed (DAgger on its actions, fishrl/distill.py; ~20 min here, seeds 0-4;
+                          settles like it, holds fewer targets so far)
         paper_yaw         Table 1 as printed (pixels, 300 s episodes, 5000 episodes; ~1.5 h here)
         path_follow       a yaw policy for waypoints and lines: moving targets, pays for speed (~15 min)
         agent             the paper's one agent for Figs 7-10: the recommended hold preset + path_follow's

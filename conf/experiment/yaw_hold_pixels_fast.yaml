@@ -4,6 +4,9 @@
 # of its own training, counted apart in the card's `teacher`) instead of by DDPG from pixels (~2 h).
 #   fishrl-train experiment=yaw_hold_pixels_fast seed=0      (seeds 0-4: the shipped teachers)
 #   fishrl-train experiment=yaw_hold_pixels_fast distill.teacher=<an obs=state policy_best.pt>
+# Not yet a holder: seeds 0 and 1 (docs/runs/pixels_fast/, ~20-24 min each here beside other work)
+# settle 36/36 with abs(mean SSE) <= 5 deg, but hold 27 and 16 of 36 over the last 30 s
+# (yaw_hold_pixels: 33; docs/reproduction.md, "A pixel policy in minutes").
 # What differs from yaw_hold_pixels and why (docs/reproduction.md, "A pixel policy in minutes"):
 #   distill.teacher   labels every visited step with the teacher's action (fishrl/distill.py)
 #   env.num_envs 64   a round is 64 fish x 128 steps (~one 60 s episode each): the batched env's
