@@ -192,7 +192,8 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     counters = {"frames": 0, "updates": 0, "episodes": 0, "iteration": 0, "collected": 0}
     best: dict[str, float] = {}
     before = 0.0
-    round_losses: list[float] = []  # the steps of the round in progress (saved when a signal stops it)
+    round_losses: list[float] = []  # the round in progress: its steps' losses and its collection's
+    round_stats: dict[str, float] = {}  # statistics (both saved when a signal stops it mid-round)
     (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.structured(cfg)))
     (run_dir / "command.txt").write_text(" ".join(sys.argv) + "\n")
     metrics_log = MetricsLog(run_dir, None)
@@ -206,6 +207,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             data.load_state_dict(state["data"])
             counters, best, before = dict(state["counters"]), dict(state["validation_best"]), float(state["wall_s"])
             round_losses = [float(x) for x in state["round_losses"]]
+            round_stats = {k: float(v) for k, v in state["round_stats"].items()}
             restore_rng(state["rng"])
             g.set_state(state["generator"])
             env.set_rng_state(state["env_rng"])
@@ -240,6 +242,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 "validation_best": dict(best),
                 "wall_s": wall_s(),
                 "round_losses": list(round_losses),
+                "round_stats": dict(round_stats),
                 "rng": rng_state(),
                 "generator": g.get_state(),
                 "env_rng": env.get_rng_state(),
@@ -252,15 +255,14 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
         while counters["iteration"] < d.iterations and not stop.requested:
             i = counters["iteration"]
             beta = d.beta_start * d.beta_decay**i
-            stats: dict[str, float] = {}
             t0 = time.perf_counter()
             if counters["collected"] == i:  # this round's data is not in the aggregate yet
-                chunk, stats = collect_round(
+                chunk, round_stats = collect_round(
                     env, student, teacher, keys, d.frames_per_iteration, beta, d.action_noise, v_max, g
                 )
                 data.add(chunk)
                 counters["frames"] += len(chunk["target"])
-                counters["episodes"] += int(stats.pop("train/episodes"))
+                counters["episodes"] += int(round_stats.pop("train/episodes"))
                 counters["collected"] += 1
             t1 = time.perf_counter()
             timers["collect"] += t1 - t0
@@ -283,7 +285,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 save_policy(ckpt_dir / "policy_best.pt", actor, spec, meta)
             counters["iteration"] += 1
             row = {
-                **stats,
+                **round_stats,
                 "distill/loss": float(np.mean(losses)) if losses else float("nan"),
                 "distill/beta": beta,
                 "distill/lr": optimizer.param_groups[0]["lr"],  # the round's last step's
@@ -295,7 +297,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 "time/wall_s": wall_s(),
             }
             metrics_log.log(row, counters["frames"])
-            round_losses = []
+            round_losses, round_stats = [], {}
             plot_curve()
             checkpoint()
             bar.update(1)

@@ -93,8 +93,9 @@ def test_a_stopped_distillation_resumed_ends_where_a_straight_one_does(tmp_path,
     straight = (tmp_path / "straight/metrics.csv").read_text().splitlines()
     split = (tmp_path / "split/metrics.csv").read_text().splitlines()
     assert len(split) == len(straight) == 4  # no round lost or logged twice
-    loss = straight[0].split(",").index("distill/loss")
-    assert [r.split(",")[loss] for r in split] == [r.split(",")[loss] for r in straight]
+    for column in ("distill/loss", "train/faults"):  # a resumed round logs its steps and its collection
+        k = straight[0].split(",").index(column)
+        assert [r.split(",")[k] for r in split] == [r.split(",")[k] for r in straight], column
 
 
 def test_fitting_brings_the_students_action_error_down():
