@@ -41,6 +41,7 @@ def tiny(*overrides: str):
     return typed(compose_config("train", *TINY, *overrides), "train")
 
 
+@pytest.mark.slow
 def test_a_distilled_run_writes_a_pixel_policy_and_a_card_that_names_its_teacher(tmp_path):
     final = train(tiny("distill.iterations=2"), tmp_path)
     assert final["frames"] == 16 and final["updates"] == 6 and final["iterations"] == 2
@@ -77,6 +78,7 @@ class StopAtCall:
         return self.calls >= self.at
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("at", [5, 7], ids=["between_rounds", "mid_round"])
 def test_a_stopped_distillation_resumed_ends_where_a_straight_one_does(tmp_path, monkeypatch, at):
     """Stopped at the start of round 2, or after its first step (3 steps a round), then resumed with
