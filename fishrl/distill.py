@@ -34,12 +34,20 @@ from omegaconf import OmegaConf
 from torch.nn import functional as F
 from tqdm import tqdm
 
-from fishrl.agents.checkpoint import CheckpointError, atomic_save, load_policy, save_policy
+from fishrl.agents.checkpoint import CheckpointError, load_policy, save_policy
 from fishrl.agents.networks import make_actor, policy_spec_for
 from fishrl.collect import make_train_env
 from fishrl.config import TrainConfig
 from fishrl.evaluate import validate_policy, validation_score
-from fishrl.resume import PREVIOUS_FILE, STATE_FILE, load_resume_state, require_space, rng_state, seed_everything
+from fishrl.resume import (
+    STATE_FILE,
+    load_resume_state,
+    require_space,
+    rng_state,
+    save_generation,
+    seed_everything,
+    tensor_bytes,
+)
 from fishrl.resume import set_rng_state as restore_rng
 from fishrl.runs import StopOnSignal, run_tags, to_json, write_card
 from fishrl.tracking import CurvePlotter, MetricsLog, close_tracker, make_tracker
@@ -216,9 +224,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
         log.info("resumed distilling at round %d (%d frames): %s", counters["iteration"], counters["frames"], path)
     if loaded is not None or metrics_log.path.exists():
         metrics_log.truncate(counters["frames"])
-    tags = run_tags(cfg, run_dir)
-    run_name = f"{tags['experiment']}_seed{cfg.seed}"
-    metrics_log.logger = make_tracker(cfg.logger, run_dir, cfg.name, dataclasses.asdict(cfg), run_name, tags)
+    metrics_log.logger = make_tracker(cfg.logger, run_dir, cfg.name, dataclasses.asdict(cfg), run_tags(cfg, run_dir))
     t_start = time.perf_counter()
     timers = {"collect": 0.0, "update": 0.0, "eval": 0.0}
 
@@ -227,12 +233,10 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
 
     def checkpoint() -> None:
         save_policy(ckpt_dir / "policy.pt", actor, spec, {"frames": counters["frames"], "run_dir": str(run_dir)})
-        need = sum(t.numel() * t.element_size() for c in data.chunks for t in c.values()) + (64 << 20)
+        need = tensor_bytes(t for c in data.chunks for t in c.values()) + (64 << 20)
         require_space(ckpt_dir, need, f"the distillation checkpoint at round {counters['iteration']}")
-        path = ckpt_dir / STATE_FILE
-        if path.exists():
-            path.replace(path.with_name(PREVIOUS_FILE))
-        atomic_save(
+        save_generation(
+            ckpt_dir / STATE_FILE,
             {
                 "format": DISTILL_FORMAT,
                 "student": student.state_dict(),
@@ -247,7 +251,6 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 "generator": g.get_state(),
                 "env_rng": env.get_rng_state(),
             },
-            path,
         )
 
     bar = tqdm(total=d.iterations, initial=counters["iteration"], unit="round", disable=not cfg.progress_bar)

@@ -108,9 +108,8 @@ def save_training_state(
     `loop`: the loop's own bookkeeping (statistics not yet logged, when it last logged and validated,
     the fractional update debt), so a resumed run logs the same rows as a straight one;
     `buffer_name`: the replay buffer file of this generation (None: the buffer is not saved)."""
-    if path.exists():
-        path.replace(path.with_name(PREVIOUS_FILE))
-    atomic_save(
+    save_generation(
+        path,
         {
             "format": STATE_FORMAT,
             "buffer_file": buffer_name or "",
@@ -124,8 +123,15 @@ def save_training_state(
             "env_rng": env.get_rng_state(),
             "loop": dict(loop or {}),
         },
-        path,
     )
+
+
+def save_generation(path: Path, state: dict) -> None:
+    """Atomically write a training state (RL's or fishrl.distill's) to `path`; the one it replaces
+    becomes `training_state.prev.pt`, the fallback `load_resume_state` tries next."""
+    if path.exists():
+        path.replace(path.with_name(PREVIOUS_FILE))
+    atomic_save(state, path)
 
 
 def save_buffer(ckpt_dir: Path, buffer, frames: int) -> Path:

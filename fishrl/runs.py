@@ -381,8 +381,8 @@ def git_commit(path: Path | None = None) -> str | None:
 
 
 def run_tags(cfg, run_dir: Path) -> dict:
-    """What names a run in a tracker's store: the preset (experiment=...), the seed, the run folder,
-    and a run name from them (`<experiment>_seed<seed>`). `cfg` is a `TrainConfig`."""
+    """What names a run in a tracker's store: the preset (experiment=...), the seed and the run folder
+    (`make_tracker` names the run `<experiment>_seed<seed>` from them). `cfg` is a `TrainConfig`."""
     experiment = hydra_choices()[0].get("experiment") or cfg.name
     return {"experiment": experiment, "seed": int(cfg.seed), "run_dir": str(Path(run_dir).resolve())}
 

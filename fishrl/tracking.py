@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import logging
 import math
+import time
 from pathlib import Path
 
 import pandas as pd
@@ -95,15 +96,15 @@ def make_tracker(
     run_dir: Path,
     exp_name: str,
     hparams: dict,
-    run_name: str | None = None,
     tags: dict | None = None,
 ):
     """The TorchRL logger of `cfg` with the run's config recorded, flattened, as its hyper-parameters.
 
-    `run_name` and `tags` (the preset, the seed, the run folder) name the run in MLflow (which would
-    pick a random name) and go into the hyper-parameters elsewhere. TensorBoard's hyper-parameters
-    are written into the run's own event file, so its HParams table shows them beside the run's
-    scalars (`SummaryWriter.add_hparams`, which TorchRL calls, writes them into a sub-run of their own)."""
+    `tags` (`runs.run_tags`: the preset, the seed, the run folder) name the run in MLflow,
+    `<experiment>_seed<seed>` (it would pick a random name), and go into the hyper-parameters
+    elsewhere. TensorBoard's hyper-parameters are written into the run's own event file, so its
+    HParams table shows them beside the run's scalars (`SummaryWriter.add_hparams`, which TorchRL
+    calls, writes them into a sub-run of their own)."""
     logger = make_torchrl_logger(cfg, run_dir, exp_name)
     if logger is None or not hasattr(logger, "log_hparams"):
         return logger
@@ -120,7 +121,8 @@ def make_tracker(
         if cfg.backend == "mlflow":
             import mlflow
 
-            mlflow.set_tags({**{k: str(v) for k, v in (tags or {}).items()}, "mlflow.runName": run_name or exp_name})
+            name = f"{tags['experiment']}_seed{tags['seed']}" if tags else exp_name
+            mlflow.set_tags({**{k: str(v) for k, v in (tags or {}).items()}, "mlflow.runName": name})
     except Exception as err:  # noqa: BLE001 - hparams are a convenience; the run goes on
         log.warning("the tracker refused the hyper-parameters: %s", err)
     return logger
@@ -205,14 +207,10 @@ class CurvePlotter:
     `interval_s` draws once. See `LoggerConfig.plot_interval_s`."""
 
     def __init__(self, run_dir: Path, interval_s: float) -> None:
-        import time
-
         self.metrics_csv, self.out_png = run_dir / "metrics.csv", run_dir / "learning_curve.png"
         self.interval_s, self.last = interval_s, time.monotonic()
 
     def __call__(self, force: bool = False) -> Path | None:
-        import time
-
         now = time.monotonic()
         if not force and now - self.last < self.interval_s:
             return None

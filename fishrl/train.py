@@ -121,9 +121,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
         loop.update(saved_loop)
     if loaded is not None or metrics_log.path.exists():
         metrics_log.truncate(counters["frames"])  # a resumed run repeats nothing; a fresh one mixes no runs
-    tags = run_tags(cfg, run_dir)
-    run_name = f"{tags['experiment']}_seed{cfg.seed}"
-    metrics_log.logger = make_tracker(cfg.logger, run_dir, cfg.name, dataclasses.asdict(cfg), run_name, tags)
+    metrics_log.logger = make_tracker(cfg.logger, run_dir, cfg.name, dataclasses.asdict(cfg), run_tags(cfg, run_dir))
 
     def meta() -> dict:
         return {"frames": counters["frames"], "task": dataclasses.asdict(cfg.task), "run_dir": str(run_dir)}
