@@ -31,6 +31,7 @@ from typing import Any
 import numpy as np
 import torch
 from omegaconf import OmegaConf
+from torch import nn
 from torch.nn import functional as F
 from tqdm import tqdm
 
@@ -38,6 +39,7 @@ from fishrl.agents.checkpoint import CheckpointError, load_policy, save_policy
 from fishrl.agents.networks import make_actor, policy_spec_for
 from fishrl.collect import make_train_env
 from fishrl.config import TrainConfig
+from fishrl.config.observation import STATE_EXTRA_FIELDS, VECTOR_FIELDS
 from fishrl.evaluate import validate_policy, validation_score
 from fishrl.resume import (
     STATE_FILE,
@@ -113,14 +115,20 @@ def _inputs(td, keys: list[str]) -> list[torch.Tensor]:
     return [td.get(k) for k in keys]
 
 
-def collect_round(env, student, teacher, keys, frames: int, beta: float, noise: float, v_max: float, g):
+def collect_round(
+    env, student, teacher, keys, frames: int, beta: float, noise: float, v_max: float, g, joints: bool = False
+):
     """`frames` env frames under the beta-mixture, from fresh episodes (so a resumed run collects
     what a straight one does: nothing of the env's state outlives a round but its RNG); returns
-    the labelled chunk and the round's statistics (finished episodes' rewards, faults)."""
+    the labelled chunk and the round's statistics (finished episodes' rewards, faults). With
+    `joints`, the chunk also holds each step's psi1, psi1_dot, psi2, psi2_dot (the auxiliary
+    head's targets: the state's fields after the actor's vector)."""
     steps = max(1, frames // env.batch_size[0])
     td = env.reset()
     recorded: dict[str, list[torch.Tensor]] = {k: [] for k in keys}
     recorded["target"] = []
+    if joints:
+        recorded["joints"] = []
     rewards, faults, episodes = [], 0, 0
     student.eval()
     with torch.no_grad():
@@ -134,6 +142,8 @@ def collect_round(env, student, teacher, keys, frames: int, beta: float, noise: 
             for k in keys:
                 recorded[k].append(td.get(k).clone())
             recorded["target"].append(label)
+            if joints:
+                recorded["joints"].append(td.get("state")[:, len(VECTOR_FIELDS) :].clone())
             td.set("action", action.clamp(-v_max, v_max))
             out, td = env.step_and_maybe_reset(td)
             done = out.get(("next", "done")).reshape(-1)
@@ -148,14 +158,29 @@ def collect_round(env, student, teacher, keys, frames: int, beta: float, noise: 
     return chunk, stats
 
 
+class JointsHead(nn.Module):
+    """The auxiliary head (distill.aux_weight): CNN features -> psi1, psi1_dot, psi2, psi2_dot,
+    each in units of `scale` (its spread in the first round, kept so a resumed run scales alike)."""
+
+    def __init__(self, features: int) -> None:
+        super().__init__()
+        self.linear = nn.Linear(features, len(STATE_EXTRA_FIELDS))
+        self.register_buffer("scale", torch.ones(len(STATE_EXTRA_FIELDS)))
+
+    def loss(self, feats: torch.Tensor, joints: torch.Tensor) -> torch.Tensor:
+        return F.mse_loss(self.linear(feats), joints / self.scale)
+
+
 def fit(
-    student, optimizer, data: Aggregate, keys, updates: int, batch: int, v_max: float, g, stop, lr=None
-) -> list[float]:
-    """Up to `updates` Adam steps of the mean squared action error (actions / V_max); stops early on
-    a signal (the caller records how many ran). `lr(i)`: the learning rate of the i-th of these
-    steps (None: the optimizer's own)."""
+    student, optimizer, data: Aggregate, keys, updates: int, batch: int, v_max: float, g, stop, lr=None,
+    aux: tuple[JointsHead, float] | None = None,
+) -> tuple[list[float], list[float]]:
+    """Up to `updates` Adam steps of the mean squared action error (actions / V_max), plus
+    `weight` x the head's error with `aux = (head, weight)`; stops early on a signal (the caller
+    records how many ran). `lr(i)`: the learning rate of the i-th of these steps (None: the
+    optimizer's own). Returns each step's action loss and auxiliary loss (empty without `aux`)."""
     student.train()
-    losses = []
+    losses, aux_losses = [], []
     for i in range(updates):
         if stop.requested:
             break
@@ -163,14 +188,23 @@ def fit(
             for group in optimizer.param_groups:
                 group["lr"] = lr(i)
         rows = data.sample(batch, g)
-        pred = student(*_inputs(rows, keys))
-        loss = F.mse_loss(pred / v_max, rows["target"] / v_max)
+        if aux is None:
+            pred = student(*_inputs(rows, keys))
+            loss = F.mse_loss(pred / v_max, rows["target"] / v_max)
+            total = loss
+        else:
+            head, weight = aux
+            pred, feats = student.act_and_features(*_inputs(rows, keys))
+            loss = F.mse_loss(pred / v_max, rows["target"] / v_max)
+            extra = head.loss(feats, rows["joints"])
+            total = loss + weight * extra
+            aux_losses.append(extra.detach().item())
         optimizer.zero_grad(set_to_none=True)
-        loss.backward()
+        total.backward()
         optimizer.step()
         losses.append(loss.detach().item())
     student.eval()
-    return losses
+    return losses, aux_losses
 
 
 def learning_rate(d, done: int, i: int) -> float:
@@ -194,7 +228,9 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     student = actor.module
     keys = list(actor.in_keys)
     v_max = spec.v_max
-    optimizer = torch.optim.Adam(student.parameters(), lr=d.lr)
+    head = JointsHead(student.feature_dim) if d.aux_weight > 0 else None
+    params = list(student.parameters()) + (list(head.parameters()) if head is not None else [])
+    optimizer = torch.optim.Adam(params, lr=d.lr)
     data = Aggregate(d.dataset_size)
     g = torch.Generator().manual_seed(cfg.seed)
     counters = {"frames": 0, "updates": 0, "episodes": 0, "iteration": 0, "collected": 0}
@@ -202,6 +238,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     before = 0.0
     round_losses: list[float] = []  # the round in progress: its steps' losses and its collection's
     round_stats: dict[str, float] = {}  # statistics (both saved when a signal stops it mid-round)
+    round_aux: list[float] = []
     (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.structured(cfg)))
     (run_dir / "command.txt").write_text(" ".join(sys.argv) + "\n")
     metrics_log = MetricsLog(run_dir, None)
@@ -216,6 +253,9 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             counters, best, before = dict(state["counters"]), dict(state["validation_best"]), float(state["wall_s"])
             round_losses = [float(x) for x in state["round_losses"]]
             round_stats = {k: float(v) for k, v in state["round_stats"].items()}
+            round_aux = [float(x) for x in state.get("round_aux_losses", [])]
+            if head is not None:
+                head.load_state_dict(state["aux_head"])
             restore_rng(state["rng"])
             g.set_state(state["generator"])
             env.set_rng_state(state["env_rng"])
@@ -247,6 +287,8 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 "wall_s": wall_s(),
                 "round_losses": list(round_losses),
                 "round_stats": dict(round_stats),
+                "round_aux_losses": list(round_aux),
+                "aux_head": head.state_dict() if head is not None else None,
                 "rng": rng_state(),
                 "generator": g.get_state(),
                 "env_rng": env.get_rng_state(),
@@ -261,8 +303,10 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             t0 = time.perf_counter()
             if counters["collected"] == i:  # this round's data is not in the aggregate yet
                 chunk, round_stats = collect_round(
-                    env, student, teacher, keys, d.frames_per_iteration, beta, d.action_noise, v_max, g
+                    env, student, teacher, keys, d.frames_per_iteration, beta, d.action_noise, v_max, g, head is not None
                 )
+                if head is not None and counters["collected"] == 0:
+                    head.scale.copy_(chunk["joints"].std(0).clamp_min(1e-6))
                 data.add(chunk)
                 counters["frames"] += len(chunk["target"])
                 counters["episodes"] += int(round_stats.pop("train/episodes"))
@@ -271,9 +315,11 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             timers["collect"] += t1 - t0
             todo = (i + 1) * d.updates_per_iteration - counters["updates"]
             lr = functools.partial(learning_rate, d, counters["updates"])
-            new = fit(student, optimizer, data, keys, todo, d.batch_size, v_max, g, stop, lr)
+            aux = (head, d.aux_weight) if head is not None else None
+            new, new_aux = fit(student, optimizer, data, keys, todo, d.batch_size, v_max, g, stop, lr, aux)
             counters["updates"] += len(new)
             losses = round_losses = round_losses + new  # a resumed round logs all its steps
+            round_aux = round_aux + new_aux
             t2 = time.perf_counter()
             timers["update"] += t2 - t1
             if counters["updates"] < (i + 1) * d.updates_per_iteration:  # a signal mid-round
@@ -290,6 +336,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             row = {
                 **round_stats,
                 "distill/loss": float(np.mean(losses)) if losses else float("nan"),
+                **({"distill/aux_loss": float(np.mean(round_aux))} if round_aux else {}),
                 "distill/beta": beta,
                 "distill/lr": optimizer.param_groups[0]["lr"],  # the round's last step's
                 "distill/dataset_frames": float(len(data)),
@@ -300,7 +347,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 "time/wall_s": wall_s(),
             }
             metrics_log.log(row, counters["frames"])
-            round_losses, round_stats = [], {}
+            round_losses, round_stats, round_aux = [], {}, []
             plot_curve()
             checkpoint()
             bar.update(1)

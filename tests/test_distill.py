@@ -82,20 +82,22 @@ class StopAtCall:
 @pytest.mark.parametrize("at", [5, 7], ids=["between_rounds", "mid_round"])
 def test_a_stopped_distillation_resumed_ends_where_a_straight_one_does(tmp_path, monkeypatch, at):
     """Stopped at the start of round 2, or after its first step (3 steps a round), then resumed with
-    the same command: the same weights, learning rates and metrics rows as a straight run."""
-    train(tiny("distill.iterations=3"), tmp_path / "straight")
+    the same command: the same weights, learning rates and metrics rows as a straight run (the
+    auxiliary head on, so its weights, scale and losses are restored too)."""
+    run = ("distill.iterations=3", "distill.aux_weight=1")
+    train(tiny(*run), tmp_path / "straight")
     with monkeypatch.context() as patch:
         patch.setattr("fishrl.distill.StopOnSignal", lambda: StopAtCall(at))
-        final = train(tiny("distill.iterations=3"), tmp_path / "split")
+        final = train(tiny(*run), tmp_path / "split")
     assert final["stopped_early"] and final["updates"] == (3 if at == 5 else 4)
-    train(tiny("distill.iterations=3", "resume=auto"), tmp_path / "split")
+    train(tiny(*run, "resume=auto"), tmp_path / "split")
     a = torch.load(tmp_path / "straight/checkpoints/policy.pt", weights_only=True)["state_dict"]
     b = torch.load(tmp_path / "split/checkpoints/policy.pt", weights_only=True)["state_dict"]
     assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
     straight = (tmp_path / "straight/metrics.csv").read_text().splitlines()
     split = (tmp_path / "split/metrics.csv").read_text().splitlines()
     assert len(split) == len(straight) == 4  # no round lost or logged twice
-    for column in ("distill/loss", "train/faults"):  # a resumed round logs its steps and its collection
+    for column in ("distill/loss", "distill/aux_loss", "train/faults"):  # a resumed round logs its steps and its collection
         k = straight[0].split(",").index(column)
         assert [r.split(",")[k] for r in split] == [r.split(",")[k] for r in straight], column
 
@@ -120,8 +122,37 @@ def test_fitting_brings_the_students_action_error_down():
 
     before = error()
     with StopOnSignal() as stop:
-        losses = fit(net, torch.optim.Adam(net.parameters(), lr=3e-3), data, keys, 300, 32, 25.0, g, stop)
-    assert len(losses) == 300 and error() < before / 4
+        losses, aux_losses = fit(net, torch.optim.Adam(net.parameters(), lr=3e-3), data, keys, 300, 32, 25.0, g, stop)
+    assert len(losses) == 300 and error() < before / 4 and aux_losses == []
+
+
+def test_the_auxiliary_head_learns_to_read_the_joints_off_the_image():
+    """distill.aux_weight: the head's error on what the image shows falls (through the CNN too)."""
+    torch.manual_seed(0)
+    from fishrl.agents.networks import ActorNet
+    from fishrl.config import ActorConfig
+    from fishrl.distill import JointsHead
+
+    net = ActorNet(3, 32, ActorConfig(conv_channels=2, hidden=[16]), v_max=25.0)
+    head = JointsHead(net.feature_dim)
+    g = torch.Generator().manual_seed(0)
+    pixels = torch.randint(0, 256, (64, 1, 32, 32), dtype=torch.uint8, generator=g)
+    joints = (pixels[:, 0, :4, :4].float().mean((1, 2)).unsqueeze(-1).repeat(1, 4) - 127.5) / 64  # off the image
+    data = Aggregate(64)
+    data.add({"pixels": pixels, "observation": torch.randn(64, 3, generator=g), "target": torch.zeros(64, 2),
+              "joints": joints})
+    head.scale.copy_(joints.std(0))
+
+    def error() -> float:
+        with torch.no_grad():
+            return float(head.loss(net.features(pixels), joints))
+
+    before = error()
+    params = list(net.parameters()) + list(head.parameters())
+    with StopOnSignal() as stop:
+        _, aux_losses = fit(net, torch.optim.Adam(params, lr=3e-3), data, ["pixels", "observation"], 300, 32, 25.0,
+                            g, stop, aux=(head, 1.0))
+    assert len(aux_losses) == 300 and error() < before / 4
 
 
 def test_the_aggregate_drops_its_oldest_rounds_and_draws_rows_that_belong_together():

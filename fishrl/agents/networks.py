@@ -110,6 +110,7 @@ class ActorNet(nn.Module):
                 )
             self.crop = (pooled * cfg.pool - 1) * cfg.stride + cfg.kernel
             features = cfg.conv_channels * pooled * pooled
+        self.feature_dim = features
         out = 2 if head == "deterministic" else 4  # (loc, scale) per action for tanh_normal
         self.mlp = MLP(
             in_features=features + vector_dim, out_features=out, num_cells=list(cfg.hidden), activation_class=nn.ReLU
@@ -134,6 +135,12 @@ class ActorNet(nn.Module):
             (x,) = inputs
         return self.mlp(x)
 
+    def act_and_features(self, pixels: torch.Tensor, vector: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """(pixels (N, 1, H, W), vector (N, n)) -> (the deterministic action, the CNN features): one
+        pass for a loss that also reads the features (distillation's auxiliary head)."""
+        feats = self.features(pixels)
+        return self._squash(self.mlp(torch.cat([feats, vector], -1))), feats
+
     def distribution_params(self, *inputs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """loc and scale of the TanhNormal (head tanh_normal): what SAC's ProbabilisticActor reads."""
         return self.extract(self.trunk(*inputs))
@@ -141,7 +148,9 @@ class ActorNet(nn.Module):
     def forward(self, *inputs: torch.Tensor) -> torch.Tensor:
         """The deterministic action in +-v_max (for tanh_normal: the TanhNormal's deterministic
         sample, v_max * tanh(loc))."""
-        out = self.trunk(*inputs)
+        return self._squash(self.trunk(*inputs))
+
+    def _squash(self, out: torch.Tensor) -> torch.Tensor:
         if self.head == "tanh_normal":
             out = out[..., :2]  # NormalParamExtractor's loc half
         return self.v_max * torch.tanh(out)

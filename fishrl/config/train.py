@@ -133,6 +133,11 @@ class DistillConfig:
     recoveries (DART); the labels stay the teacher's noise-free actions."""
     dataset_size: int = 200_000
     """Frames kept (the oldest rounds are dropped first): ~16 KB each with 128 x 128 images."""
+    aux_weight: float = 0.0
+    """Weight of an auxiliary loss beside the action error: a linear head on the CNN's features
+    predicts the joint angles and rates the image draws (psi1, psi1_dot, psi2, psi2_dot, each in
+    units of its spread in the first round), so the encoder learns to read them. The head only
+    exists during training; the saved policy is the paper's actor. 0: off. Needs obs=pixels."""
 
     def __post_init__(self) -> None:
         for key in ("iterations", "frames_per_iteration", "updates_per_iteration", "batch_size", "dataset_size"):
@@ -147,6 +152,8 @@ class DistillConfig:
                 raise ConfigError(f"distill.{key} = {value!r} must be in [0, 1].")
         if not (_finite(self.action_noise) and self.action_noise >= 0):
             raise ConfigError(f"distill.action_noise = {self.action_noise!r} must be a finite number >= 0 (V).")
+        if not (_finite(self.aux_weight) and self.aux_weight >= 0):
+            raise ConfigError(f"distill.aux_weight = {self.aux_weight!r} must be a finite number >= 0 (0: off).")
         if self.dataset_size < self.frames_per_iteration:
             raise ConfigError(
                 f"distill.dataset_size = {self.dataset_size} is smaller than one round "
@@ -289,6 +296,11 @@ class TrainConfig:
                 "no update could ever run. Make the buffer larger."
             )
         self.collector.check_fits(self.env.num_envs)
+        if self.distill.teacher is not None and self.distill.aux_weight > 0 and self.obs.mode != "pixels":
+            raise ConfigError(
+                f"distill.aux_weight = {self.distill.aux_weight:g} trains a head on the CNN's features, and "
+                f"obs={self.obs.mode} has no CNN: set obs=pixels or distill.aux_weight=0."
+            )
         if not self.validation.step_deg >= MIN_GRID_STEP_DEG:
             raise ConfigError(
                 f"validation.step_deg = {self.validation.step_deg:g} gives {360 / self.validation.step_deg:.3g} "
