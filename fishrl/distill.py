@@ -40,7 +40,8 @@ from fishrl.agents.networks import make_actor, policy_spec_for
 from fishrl.collect import make_train_env
 from fishrl.config import TrainConfig
 from fishrl.config.observation import STATE_EXTRA_FIELDS, VECTOR_FIELDS
-from fishrl.evaluate import validate_policy, validation_score
+from fishrl.eval.metrics import validation_score
+from fishrl.eval.validation import validate_policy
 from fishrl.resume import (
     STATE_FILE,
     load_resume_state,
@@ -172,7 +173,16 @@ class JointsHead(nn.Module):
 
 
 def fit(
-    student, optimizer, data: Aggregate, keys, updates: int, batch: int, v_max: float, g, stop, lr=None,
+    student,
+    optimizer,
+    data: Aggregate,
+    keys,
+    updates: int,
+    batch: int,
+    v_max: float,
+    g,
+    stop,
+    lr=None,
     aux: tuple[JointsHead, float] | None = None,
 ) -> tuple[list[float], list[float]]:
     """Up to `updates` Adam steps of the mean squared action error (actions / V_max), plus
@@ -302,8 +312,9 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             beta = d.beta_start * d.beta_decay**i
             t0 = time.perf_counter()
             if counters["collected"] == i:  # this round's data is not in the aggregate yet
+                joints = head is not None
                 chunk, round_stats = collect_round(
-                    env, student, teacher, keys, d.frames_per_iteration, beta, d.action_noise, v_max, g, head is not None
+                    env, student, teacher, keys, d.frames_per_iteration, beta, d.action_noise, v_max, g, joints
                 )
                 if head is not None and counters["collected"] == 0:
                     head.scale.copy_(chunk["joints"].std(0).clamp_min(1e-6))

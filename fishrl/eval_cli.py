@@ -18,7 +18,8 @@ from omegaconf import DictConfig
 from fishrl.agents.checkpoint import CheckpointError
 from fishrl.config import EvalConfig, typed
 from fishrl.errors import ConfigError
-from fishrl.evaluate import baseline_policy, evaluate, policy_from_checkpoint
+from fishrl.eval.policies import baseline_policy, policy_from_checkpoint
+from fishrl.eval.suites import evaluate
 from fishrl.runs import hydra_job
 from fishrl.tracking import plain_torchrl_logs
 

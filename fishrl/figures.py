@@ -162,7 +162,7 @@ def fig_robustness(results: dict[str, dict], out: Path) -> list[Path]:
     """The robustness suite: average abs(theta_e) and targets settled against the scale factor,
     one column per parameter group, one line per policy (a configuration with seeds: their mean,
     band min-max)."""
-    from fishrl.evaluate import robustness_summary
+    from fishrl.eval.metrics import robustness_summary
 
     summaries: dict[str, list[pd.DataFrame]] = {}
     for label, r in results.items():
@@ -284,7 +284,7 @@ def mean_ci(values: list[float]) -> tuple[float, float, int]:
 def robustness_table(results: dict[str, dict]) -> str:
     """`robustness.md`: per parameter group and factor, each configuration's average abs(theta_e)
     and targets held within 5 deg over the last 30 s (mean +- 95 % CI over its seeds)."""
-    from fishrl.evaluate import robustness_summary
+    from fishrl.eval.metrics import robustness_summary
 
     pooled: dict[str, list[pd.DataFrame]] = {}
     for label, r in results.items():

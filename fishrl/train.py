@@ -3,7 +3,7 @@
 The loop only: build (env, agent, buffer, collector, update), restore, then for each collected
 batch extend the buffer, update, and run the log / validate / checkpoint hooks. The pieces live in
 their own modules: `collect` (env, collector, buffer), `update` (the DDPG step), `resume`
-(training state), `evaluate.validate_policy`, `tracking`, `runs` (status, signals, card).
+(training state), `eval.validation.validate_policy`, `tracking`, `runs` (status, signals, card).
 
     fishrl-train experiment=debug                    # seconds
     fishrl-train experiment=fast_yaw                 # ~11 min on a 2-core CPU
@@ -40,7 +40,8 @@ from fishrl.collect import (
     transition_keys,
 )
 from fishrl.config import TrainConfig, resolve_device, typed
-from fishrl.evaluate import validate_policy, validation_score
+from fishrl.eval.metrics import validation_score
+from fishrl.eval.validation import validate_policy
 from fishrl.resume import (
     load_resume_state,
     model_signature,

@@ -98,3 +98,22 @@ def test_each_command_help_names_its_own_presets_and_groups():
                 assert option in result.stdout, (command, group, option)
     train_page = subprocess.run([str(bin_dir / "fishrl-train"), "--help"], capture_output=True, text=True).stdout
     assert "controller:" not in train_page and "input:" not in train_page  # other commands' groups stay out
+
+
+def test_the_figures_and_the_evaluation_metrics_load_no_torch():
+    """`fishrl-figures` draws from tables: it and `fishrl.eval.metrics` (the summaries it shares
+    with training's validation) load neither torch nor TorchRL (issue 30: ~5 s of `--help` before)."""
+    heavy = "('torch', 'torchrl', 'tensordict')"
+    code = f"import sys, fishrl.figures, fishrl.eval.metrics; print(sorted(m for m in {heavy} if m in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]", out
+
+
+MAX_MODULE_LINES = 500
+
+
+def test_no_module_is_over_500_lines():
+    """One concept per module, small enough to read whole (issue 30)."""
+    sizes = {str(f.relative_to(ROOT.parent)): len(f.read_text().splitlines()) for f in ROOT.rglob("*.py")}
+    assert max(sizes.values()) > 100  # the files were read
+    assert {f: n for f, n in sizes.items() if n > MAX_MODULE_LINES} == {}

@@ -97,7 +97,8 @@ def test_a_stopped_distillation_resumed_ends_where_a_straight_one_does(tmp_path,
     straight = (tmp_path / "straight/metrics.csv").read_text().splitlines()
     split = (tmp_path / "split/metrics.csv").read_text().splitlines()
     assert len(split) == len(straight) == 4  # no round lost or logged twice
-    for column in ("distill/loss", "distill/aux_loss", "train/faults"):  # a resumed round logs its steps and its collection
+    # a resumed round logs its steps and its collection
+    for column in ("distill/loss", "distill/aux_loss", "train/faults"):
         k = straight[0].split(",").index(column)
         assert [r.split(",")[k] for r in split] == [r.split(",")[k] for r in straight], column
 
@@ -139,8 +140,14 @@ def test_the_auxiliary_head_learns_to_read_the_joints_off_the_image():
     pixels = torch.randint(0, 256, (64, 1, 32, 32), dtype=torch.uint8, generator=g)
     joints = (pixels[:, 0, :4, :4].float().mean((1, 2)).unsqueeze(-1).repeat(1, 4) - 127.5) / 64  # off the image
     data = Aggregate(64)
-    data.add({"pixels": pixels, "observation": torch.randn(64, 3, generator=g), "target": torch.zeros(64, 2),
-              "joints": joints})
+    data.add(
+        {
+            "pixels": pixels,
+            "observation": torch.randn(64, 3, generator=g),
+            "target": torch.zeros(64, 2),
+            "joints": joints,
+        }
+    )
     head.scale.copy_(joints.std(0))
 
     def error() -> float:
@@ -150,8 +157,18 @@ def test_the_auxiliary_head_learns_to_read_the_joints_off_the_image():
     before = error()
     params = list(net.parameters()) + list(head.parameters())
     with StopOnSignal() as stop:
-        _, aux_losses = fit(net, torch.optim.Adam(params, lr=3e-3), data, ["pixels", "observation"], 300, 32, 25.0,
-                            g, stop, aux=(head, 1.0))
+        _, aux_losses = fit(
+            net,
+            torch.optim.Adam(params, lr=3e-3),
+            data,
+            ["pixels", "observation"],
+            300,
+            32,
+            25.0,
+            g,
+            stop,
+            aux=(head, 1.0),
+        )
     assert len(aux_losses) == 300 and error() < before / 4
 
 

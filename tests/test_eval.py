@@ -217,13 +217,14 @@ def test_figures_from_a_small_results_folder(tmp_path):
 
 def test_the_hold_window_is_the_last_hold_window_s_of_the_run():
     """last_abs_max_deg: the largest error in [t_end - hold_window_s, t_end], edges included."""
-    from fishrl.evaluate import Rollout, _grid_rows
+    from fishrl.eval.metrics import grid_rows
+    from fishrl.eval.rollout import Rollout
 
     t = np.arange(0.0, 60.5, 0.5)
     err = np.zeros((len(t), 2))
     err[t == 29.5, 0] = np.radians(20.0)  # just before the window: not counted
     err[t == 30.0, 1] = np.radians(7.0)  # its first instant: counted
-    rows = _grid_rows(Rollout(t, {"theta_error": err}), [0.0, 0.0], threshold_deg=10.0, hold_window_s=30.0)
+    rows = grid_rows(Rollout(t, {"theta_error": err}), [0.0, 0.0], threshold_deg=10.0, hold_window_s=30.0)
     assert rows[0]["last_abs_max_deg"] == 0.0
     assert rows[1]["last_abs_max_deg"] == pytest.approx(7.0)
 
@@ -589,7 +590,8 @@ def test_path_validation_counts_the_waypoints_reached_by_the_end(monkeypatch):
 
     route = [[16.0, 16.0], [-16.0, 16.0], [-16.0, -16.0], [16.0, -16.0]]  # fishrl-eval's square
     fast = evaluate.baseline_policy(StrokeControllerConfig(amplitude=25.0))  # controller=stroke_fast
-    monkeypatch.setattr(evaluate, "actor_policy", lambda actor: fast)  # the baseline in the actor's place
+    # the baseline in the actor's place, where validation looks it up
+    monkeypatch.setattr("fishrl.eval.validation.actor_policy", lambda actor: fast)
     val = ValidationConfig(
         suite="paths",
         waypoints=route,
@@ -672,7 +674,8 @@ def test_a_pixel_checkpoint_records_how_its_images_were_drawn_and_evaluation_dra
     from fishrl.agents.networks import make_actor, policy_spec_for
     from fishrl.config import ActorConfig, BodyShape, ObsConfig
     from fishrl.envs.factory import make_env
-    from fishrl.evaluate import _observation, policy_from_checkpoint
+    from fishrl.eval.policies import policy_from_checkpoint
+    from fishrl.eval.suites import observation_for
 
     trained = ObsConfig(mode="pixels", size=64, rho=2.5, filler="opencv", shape=BodyShape(nose=1.5))
     train_env = make_env(obs=trained)
@@ -680,7 +683,7 @@ def test_a_pixel_checkpoint_records_how_its_images_were_drawn_and_evaluation_dra
     path = save_policy(tmp_path / "policy.pt", make_actor(spec), spec)
     policy, obs_mode = policy_from_checkpoint(path)
     assert policy.spec.render == {"rho": 2.5, "filler": "opencv", "shape": dataclasses.asdict(BodyShape(nose=1.5))}
-    eval_env = make_env(obs=_observation(policy, obs_mode))
+    eval_env = make_env(obs=observation_for(policy, obs_mode))
     assert torch.equal(eval_env.reset()["pixels"], train_env.reset()["pixels"])  # the same fish, the same image
     check_policy_fits(policy.spec, eval_env)
     check_policy_fits(policy.spec, make_env(obs=dataclasses.replace(trained, filler="numba")))  # same outline
@@ -691,5 +694,5 @@ def test_a_pixel_checkpoint_records_how_its_images_were_drawn_and_evaluation_dra
 
     old = dataclasses.replace(spec, render=None)  # saved before renders were recorded: the defaults
     old_policy = type("OldPolicy", (), {"spec": old})()
-    assert _observation(old_policy, "pixels") == {"mode": "pixels", "temperatures": False, "size": 64}
+    assert observation_for(old_policy, "pixels") == {"mode": "pixels", "temperatures": False, "size": 64}
     check_policy_fits(old, make_env(obs=ObsConfig(mode="pixels", size=64)))

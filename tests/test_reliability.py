@@ -123,7 +123,8 @@ BAD_TRAIN = [
     ("distill.frames_per_iteration=0", ["distill.frames_per_iteration = 0 must be an integer >= 1"]),
     ("distill.aux_weight=-1", ["distill.aux_weight = -1.0 must be a finite number >= 0"]),
     (
-        "obs=state distill.teacher=docs/runs/yaw_hold_l1_stronger_seed0/checkpoints/policy_best.pt distill.aux_weight=1",
+        "obs=state distill.aux_weight=1 distill.teacher=docs/runs/yaw_hold_l1_stronger_seed0/checkpoints/"
+        "policy_best.pt",
         ["distill.aux_weight = 1 trains a head on the CNN's features", "obs=state has no CNN"],
     ),
     ("logger.plot_interval_s=-1", ["logger.plot_interval_s = -1.0 must be a finite number >= 0"]),

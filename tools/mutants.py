@@ -14,9 +14,9 @@ run every test of their stages (`UNGUIDED`; `--unguided` does the same for any m
 
     python tools/mutants.py                                  # every module in MODULES (hours here)
     python tools/mutants.py fishrl/reward.py fishrl/tasks    # some of them
-    python tools/mutants.py fishrl/evaluate.py --max 30 --seed 1   # a reproducible sample
+    python tools/mutants.py fishrl/eval/metrics.py --max 30 --seed 1   # a reproducible sample
     python tools/mutants.py fishrl/resume.py --jobs 2        # two mutants at a time (one core each)
-    python tools/mutants.py fishrl/evaluate.py --max 48 --seed 1 --start 30   # grow the sample above
+    python tools/mutants.py fishrl/eval/metrics.py --max 48 --seed 1 --start 30   # grow the sample above
     make mutants                                             # the same as the first line
 
 Writes `<out>/mutants.md` (per module: mutants, killed, survived, kill rate, wall time; then every
@@ -63,7 +63,7 @@ MODULES: dict[str, list[list[str]]] = {
         ],
         ["tests/test_reliability.py", "-k", "sigkill or joblib"],
     ],
-    "fishrl/evaluate.py": [["tests/test_eval.py", "-m", "not slow"], ["tests/test_eval.py", "-m", "slow"]],
+    "fishrl/eval": [["tests/test_eval.py", "-m", "not slow"], ["tests/test_eval.py", "-m", "slow"]],
 }
 
 # modules whose mutants run every test of each stage: numba compiles the physics kernels, so

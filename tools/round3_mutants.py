@@ -16,19 +16,19 @@ MUTANTS = [
         "gym_env_survives",
     ),
     (
-        "fishrl/evaluate.py",
+        "fishrl/eval/suites.py",
         "    faulted = bool(roll.faulted[0])\n",
         "    faulted = False\n",
         "never_scored_as_a_settled",
     ),
     (
-        "fishrl/evaluate.py",
+        "fishrl/eval/metrics.py",
         "    faulted = roll.faulted\n    rows = []\n",
         "    faulted = roll.faulted * False\n    rows = []\n",
         "faulted_grid_target",
     ),
     (
-        "fishrl/evaluate.py",
+        "fishrl/eval/suites.py",
         '"final_abs_cte_cm": math.inf if faulted[b] else',
         '"final_abs_cte_cm":',
         "faulted_line_start",

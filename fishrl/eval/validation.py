@@ -1,0 +1,40 @@
+"""Training's validation: the current actor on the run's own observation, without exploration noise."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from fishrl.config import TrainConfig
+from fishrl.eval.metrics import paths_summary, yaw_grid_summary
+from fishrl.eval.policies import actor_policy
+from fishrl.eval.suites import line, suite_rollout, yaw_grid
+
+
+def validate_policy(actor, cfg: TrainConfig) -> dict[str, float]:
+    """Training's validation with the actor (no exploration noise), on the run's own observation
+    (`cfg.obs`: its image size, scale and outline): the yaw grid (`yaw_grid_summary`), or with
+    `validation.suite=paths` the validation square and line starts (`paths_summary`)."""
+    val, obs = cfg.validation, cfg.obs
+    policy = actor_policy(actor)
+    summary: dict[str, float] = {}
+    if val.suite in ("paths", "agent"):
+        task = {"name": "waypoints", "waypoints": val.waypoints, "init_poses": val.waypoint_starts}
+        n = len(val.waypoint_starts)
+        route = suite_rollout(policy, obs, cfg.fish, cfg.sim, task, n, val.waypoints_duration_s)
+        lines, _ = line(policy, obs, cfg.fish, cfg.sim, val.line_duration_s, task={"init_poses": val.line_poses})
+        last_sound = np.maximum(route.first_fault() - 1, 0)  # a fault ends that start's route
+        visits = route.frames["waypoints_reached"][last_sound, np.arange(n)]
+        summary = paths_summary(visits, lines, len(val.waypoints))
+        if val.suite == "paths":
+            return summary
+    table, _ = yaw_grid(
+        policy,
+        obs_mode=obs,
+        fish=cfg.fish,
+        sim=cfg.sim,
+        duration_s=val.duration_s,
+        step_deg=val.step_deg,
+        threshold_deg=cfg.task.threshold_deg,
+        offset_deg=val.offset_deg,
+    )
+    return {**yaw_grid_summary(table), **summary}
