@@ -23,6 +23,7 @@ import dataclasses
 import functools
 import json
 import logging
+import math
 import sys
 import time
 from pathlib import Path
@@ -56,6 +57,8 @@ from fishrl.runs import StopOnSignal, run_tags, to_json, write_card
 from fishrl.tracking import CurvePlotter, MetricsLog, close_tracker, make_tracker
 
 log = logging.getLogger(__name__)
+
+THETA_ERROR = VECTOR_FIELDS.index("theta_error")  # in the actor's vector (radians)
 
 DISTILL_FORMAT = "fishrl-distill-state-v1"
 
@@ -172,6 +175,18 @@ class JointsHead(nn.Module):
         return F.mse_loss(self.linear(feats), joints / self.scale)
 
 
+def action_error(pred, target, observation, v_max: float, hold: tuple[float, float] = (1.0, 10.0)):
+    """The mean squared action error in units of V_max, each row weighted by `hold = (weight, deg)`:
+    `weight` where the row's abs(theta_e) <= deg, 1 elsewhere (normalised by the weights' sum)."""
+    err = ((pred - target) / v_max).pow(2).mean(-1)
+    weight, deg = hold
+    if weight == 1.0:
+        return err.mean()
+    near = observation[..., THETA_ERROR].abs() <= math.radians(deg)
+    w = torch.where(near, weight, 1.0)
+    return (w * err).sum() / w.sum()
+
+
 def fit(
     student,
     optimizer,
@@ -184,8 +199,9 @@ def fit(
     stop,
     lr=None,
     aux: tuple[JointsHead, float] | None = None,
+    hold: tuple[float, float] = (1.0, 10.0),
 ) -> tuple[list[float], list[float]]:
-    """Up to `updates` Adam steps of the mean squared action error (actions / V_max), plus
+    """Up to `updates` Adam steps of the action error (`action_error`, weighted by `hold`), plus
     `weight` x the head's error with `aux = (head, weight)`; stops early on a signal (the caller
     records how many ran). `lr(i)`: the learning rate of the i-th of these steps (None: the
     optimizer's own). Returns each step's action loss and auxiliary loss (empty without `aux`)."""
@@ -200,12 +216,12 @@ def fit(
         rows = data.sample(batch, g)
         if aux is None:
             pred = student(*_inputs(rows, keys))
-            loss = F.mse_loss(pred / v_max, rows["target"] / v_max)
+            loss = action_error(pred, rows["target"], rows["observation"], v_max, hold)
             total = loss
         else:
             head, weight = aux
             pred, feats = student.act_and_features(*_inputs(rows, keys))
-            loss = F.mse_loss(pred / v_max, rows["target"] / v_max)
+            loss = action_error(pred, rows["target"], rows["observation"], v_max, hold)
             extra = head.loss(feats, rows["joints"])
             total = loss + weight * extra
             aux_losses.append(extra.detach().item())
@@ -327,7 +343,8 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             todo = (i + 1) * d.updates_per_iteration - counters["updates"]
             lr = functools.partial(learning_rate, d, counters["updates"])
             aux = (head, d.aux_weight) if head is not None else None
-            new, new_aux = fit(student, optimizer, data, keys, todo, d.batch_size, v_max, g, stop, lr, aux)
+            hold = (d.hold_weight, d.hold_deg)
+            new, new_aux = fit(student, optimizer, data, keys, todo, d.batch_size, v_max, g, stop, lr, aux, hold)
             counters["updates"] += len(new)
             losses = round_losses = round_losses + new  # a resumed round logs all its steps
             round_aux = round_aux + new_aux

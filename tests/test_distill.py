@@ -191,3 +191,19 @@ def test_a_pixel_policy_is_refused_as_a_teacher_and_a_missing_one_before_any_wor
     with pytest.raises(CheckpointError, match="must be an obs=state policy"):
         train(tiny(f"distill.teacher={PIXEL_POLICY}"), tmp_path)
     assert not (tmp_path / "config.yaml").exists() and not (tmp_path / "checkpoints").exists()
+
+
+def test_the_hold_weight_counts_the_steps_near_the_target_more():
+    """distill.hold_weight: rows within hold_deg of the target weigh `hold_weight`, the others 1;
+    at 1 the error is the plain mean squared action error in units of V_max."""
+    from torch.nn import functional as F
+
+    from fishrl.distill import action_error
+
+    pred = torch.tensor([[5.0, 5.0], [10.0, 10.0]])
+    target = torch.tensor([[5.0, 5.0], [0.0, 0.0]])  # exact near the target, 10 V off far from it
+    obs = torch.tensor([[0.05, 0.0], [1.0, 0.0]])  # theta_e: 2.9 deg, 57 deg
+    plain = action_error(pred, target, obs, 25.0)
+    assert plain == pytest.approx(float(F.mse_loss(pred / 25.0, target / 25.0)))
+    assert action_error(pred, target, obs, 25.0, (3.0, 10.0)) == pytest.approx(0.16 / 4)  # (3 * 0 + 1 * 0.16) / 4
+    assert action_error(pred, target, obs, 25.0, (3.0, 1.0)) == pytest.approx(0.16 / 2)  # nothing within 1 deg

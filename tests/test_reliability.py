@@ -121,6 +121,7 @@ BAD_TRAIN = [
     ("distill.teacher=nowhere.pt", ["distill.teacher = 'nowhere.pt' is not a file", "obs=state policy"]),
     ("distill.beta_decay=2", ["distill.beta_decay = 2.0 must be in [0, 1]"]),
     ("distill.frames_per_iteration=0", ["distill.frames_per_iteration = 0 must be an integer >= 1"]),
+    ("distill.hold_weight=0", ["distill.hold_weight = 0.0 must be a finite number > 0"]),
     ("distill.aux_weight=-1", ["distill.aux_weight = -1.0 must be a finite number >= 0"]),
     (
         "obs=state distill.aux_weight=1 distill.teacher=docs/runs/yaw_hold_l1_stronger_seed0/checkpoints/"

@@ -133,6 +133,11 @@ class DistillConfig:
     recoveries (DART); the labels stay the teacher's noise-free actions."""
     dataset_size: int = 200_000
     """Frames kept (the oldest rounds are dropped first): ~16 KB each with 128 x 128 images."""
+    hold_weight: float = 1.0
+    """Weight of the action error at steps whose abs(theta_e) is within `hold_deg` (1: a plain
+    mean). The turns' large errors dominate a plain mean, and a hold needs the student's actions
+    exact near the target."""
+    hold_deg: float = 10.0
     aux_weight: float = 0.0
     """Weight of an auxiliary loss beside the action error: a linear head on the CNN's features
     predicts the joint angles and rates the image draws (psi1, psi1_dot, psi2, psi2_dot, each in
@@ -152,6 +157,10 @@ class DistillConfig:
                 raise ConfigError(f"distill.{key} = {value!r} must be in [0, 1].")
         if not (_finite(self.action_noise) and self.action_noise >= 0):
             raise ConfigError(f"distill.action_noise = {self.action_noise!r} must be a finite number >= 0 (V).")
+        if not (_finite(self.hold_weight) and self.hold_weight > 0):
+            raise ConfigError(f"distill.hold_weight = {self.hold_weight!r} must be a finite number > 0 (1: plain MSE).")
+        if not (_finite(self.hold_deg) and 0 < self.hold_deg <= 180):
+            raise ConfigError(f"distill.hold_deg = {self.hold_deg!r} must be in (0, 180] (deg).")
         if not (_finite(self.aux_weight) and self.aux_weight >= 0):
             raise ConfigError(f"distill.aux_weight = {self.aux_weight!r} must be a finite number >= 0 (0: off).")
         if self.dataset_size < self.frames_per_iteration:
