@@ -13,3 +13,10 @@ repos:
         entry: ruff format --check
         language: system
         types: [python]
+      - id: mypy
+        name: mypy fishrl/
+        entry: mypy
+        args: [fishrl]
+        language: system
+        pass_filenames: false
+        types: [python]

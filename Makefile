@@ -32,15 +32,17 @@ demo: $(STAMP)  ## the main job on small defaults: simulate, train (debug), Figs
 	  out=outputs/demo/figures
 	@echo "Figs 7-9 and paper_comparison.md of $(DEMO_POLICY) beside the baseline: outputs/demo/figures/"
 
-test: $(STAMP)  ## lint and run the whole test suite, one pytest-xdist worker per core (docs/testing.md)
+test: $(STAMP)  ## lint, type-check fishrl/ and run the whole test suite, one pytest-xdist worker per core (docs/testing.md)
 	$(BIN)/ruff check fishrl tests benchmarks tools
+	$(BIN)/mypy
 	$(BIN)/python -m pytest -q -n auto --dist worksteal --durations=15
 
 test-fast: $(STAMP)  ## the fast layer: every test not marked slow (under a minute here; docs/testing.md)
 	$(BIN)/python -m pytest -q -m "not slow" -n auto --dist worksteal --durations=5
 
-lint: $(STAMP)  ## ruff lint
+lint: $(STAMP)  ## ruff lint and mypy
 	$(BIN)/ruff check fishrl tests benchmarks tools
+	$(BIN)/mypy
 
 format: $(STAMP)  ## ruff format + autofix
 	$(BIN)/ruff format fishrl tests benchmarks tools

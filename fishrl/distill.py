@@ -169,6 +169,7 @@ class JointsHead(nn.Module):
     def __init__(self, features: int) -> None:
         super().__init__()
         self.linear = nn.Linear(features, len(STATE_EXTRA_FIELDS))
+        self.scale: torch.Tensor
         self.register_buffer("scale", torch.ones(len(STATE_EXTRA_FIELDS)))
 
     def loss(self, feats: torch.Tensor, joints: torch.Tensor) -> torch.Tensor:
@@ -248,6 +249,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     seed_everything(cfg.seed)
     env = make_train_env(cfg)
     env.set_seed(cfg.seed)
+    assert d.teacher is not None, "train() dispatches here only with distill.teacher set"
     teacher = load_teacher(d.teacher, env.observation_spec["state"].shape[-1])  # refused before any file is written
     spec = policy_spec_for(env, cfg.agent.actor)
     actor = make_actor(spec)
@@ -382,7 +384,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             bar.set_postfix(loss=f"{row['distill/loss']:.3g}", held=summary.get("held_5deg_last"))
     bar.close()
     plot_curve(force=True)
-    final = {k: counters[k] for k in ("frames", "updates", "episodes")}
+    final: dict[str, Any] = {k: counters[k] for k in ("frames", "updates", "episodes")}
     final.update(wall_s=wall_s(), stopped_early=stop.requested, iterations=counters["iteration"])
     if best:
         final["validation_best"] = best

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import difflib
 from collections.abc import Iterable
+from typing import Any
 
 
 class ConfigError(ValueError):
@@ -16,7 +17,10 @@ class RunFileError(ValueError):
 
 
 class PhysicsError(FloatingPointError):
-    """The simulation produced a non-finite or exploding state."""
+    """The simulation produced a non-finite or exploding state. `trajectory`: what was simulated up
+    to it (the simulator attaches it, so `fishrl-simulate` writes the rows before the fault)."""
+
+    trajectory: Any = None
 
 
 def unknown_key_message(group: str, key: str, valid: Iterable[str]) -> str:

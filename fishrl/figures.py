@@ -12,6 +12,7 @@ import json
 import logging
 import math
 import re
+from collections.abc import Sequence
 from pathlib import Path
 
 import hydra
@@ -202,7 +203,7 @@ def fig_robustness(results: dict[str, dict], out: Path) -> list[Path]:
     return _save(fig, out, "robustness")
 
 
-def fig_validation_curves(run_dirs: list[str | Path], out: Path) -> list[Path]:
+def fig_validation_curves(run_dirs: Sequence[str | Path], out: Path) -> list[Path]:
     """Training runs side by side: the validation grid's average abs(theta_e) against the run's
     own wall time (collection + updates + validation, from metrics.csv), one line per algorithm
     (card.json; cards from before TD3 and SAC are DDPG's), the mean over its seeds and the min-max
@@ -436,7 +437,7 @@ def _fmt(v) -> str:
     return "not settled" if v is None or (isinstance(v, float) and np.isnan(v)) else f"{float(v):.1f}"
 
 
-def make_figures(result_dirs: list[str | Path], out: str | Path, run_dirs: list[str | Path] = ()) -> list[Path]:
+def make_figures(result_dirs: list[str | Path], out: str | Path, run_dirs: Sequence[str | Path] = ()) -> list[Path]:
     """Figs 7-10, the robustness figure and paper_comparison.md from evaluation results; with
     `run_dirs` (training runs), also their validation curves against wall time."""
     out = Path(out)

@@ -16,6 +16,7 @@ import json
 import logging
 import random
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import torch
@@ -43,7 +44,8 @@ def seed_everything(seed: int) -> None:
 
 
 def rng_state() -> dict:
-    np_state = np.random.get_state()
+    np_state = np.random.get_state()  # ("MT19937", keys, pos, has_gauss, cached)
+    assert isinstance(np_state, tuple)
     return {
         "torch": torch.get_rng_state(),
         "numpy_keys": torch.from_numpy(np_state[1].astype(np.int64)),
@@ -60,7 +62,9 @@ def set_rng_state(state: dict) -> None:
 
 def model_signature(cfg: TrainConfig) -> dict:
     """What a checkpoint must match to be resumed or evaluated: the networks and what they see."""
-    sig = {k: dataclasses.asdict(getattr(c, k)) for c, k in ((cfg, "obs"), (cfg.agent, "actor"), (cfg.agent, "critic"))}
+    sig: dict[str, Any] = {
+        k: dataclasses.asdict(getattr(c, k)) for c, k in ((cfg, "obs"), (cfg.agent, "actor"), (cfg.agent, "critic"))
+    }
     if cfg.agent.algorithm != "ddpg":  # DDPG checkpoints written before TD3 and SAC existed stay resumable
         sig["algorithm"] = cfg.agent.algorithm
     return json.loads(json.dumps(sig))

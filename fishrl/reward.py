@@ -8,6 +8,9 @@ inputs [u1, u2] (`effort_on: inputs`, then R has two entries). `heading_abs` > 0
 
 from __future__ import annotations
 
+import functools
+import operator
+
 import torch
 
 from fishrl.config import RewardConfig
@@ -43,5 +46,5 @@ class LQRReward:
             "speed": -eta * self.q[3] * speed_error.double() ** 2,
             "effort": -eta * (effort_vec.double() ** 2 * self.r).sum(-1),
         }
-        total = sum(terms.values())
+        total = functools.reduce(operator.add, terms.values())  # sum()'s order, without its int start
         return total, terms

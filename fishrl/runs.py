@@ -15,6 +15,7 @@ import functools
 import json
 import logging
 import signal
+import threading
 import time
 import traceback
 from collections.abc import Callable
@@ -85,7 +86,7 @@ def free_bytes(path: Path) -> tuple[Path, int]:
     """(the folder that holds `path`, the bytes free on its disk), for a size check before a write."""
     import shutil
 
-    folder = existing_folder(path)
+    folder = existing_folder(path) or Path("/")  # a relative path's parents end at "."; "/" always exists
     return folder, shutil.disk_usage(folder).free
 
 
@@ -249,18 +250,18 @@ class EndWithParent:
 
     def __init__(self, enabled: bool, poll_s: float = 1.0) -> None:
         self.enabled, self.poll_s = enabled, poll_s
-        self._done = None
+        self._done: threading.Event | None = None
         self.orphaned = False
 
     def __enter__(self) -> EndWithParent:
         if self.enabled:
             import os
-            import threading
 
-            parent, self._done = os.getppid(), threading.Event()
+            parent, done = os.getppid(), threading.Event()
+            self._done = done
 
             def watch() -> None:
-                while not self._done.wait(self.poll_s):
+                while not done.wait(self.poll_s):
                     if os.getppid() != parent:
                         self.orphaned = True
                         log.warning("the sweep's process %d is gone: stopping this job", parent)
@@ -286,7 +287,7 @@ class StopOnSignal:
 
     def __init__(self) -> None:
         self.requested = False
-        self._old = {}
+        self._old: dict[signal.Signals, Any] = {}
 
     def __enter__(self):
         for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):

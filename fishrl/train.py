@@ -105,7 +105,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     signature = model_signature(cfg)
     counters = {"frames": 0, "updates": 0, "episodes": 0, "iteration": 0}
     best: dict[str, float] = {}  # the validation summary of policy_best.pt, and its frames
-    loop = {
+    loop: dict[str, Any] = {
         "pending": {},
         "last": {},
         "timers": {"collect": 0.0, "update": 0.0, "eval": 0.0},
@@ -182,7 +182,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                             pending.setdefault(name, []).append(value)
                         counters["updates"] += 1
                 if agent.noise is not None:
-                    agent.noise.step(data.numel())
+                    agent.noise.step(data.numel())  # type: ignore[operator]  # TorchRL's annealing step()
                 anneal_lr(counters["frames"])
             sync_weights()
             timers["update"] += time.perf_counter() - t1

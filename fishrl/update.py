@@ -17,6 +17,13 @@ from fishrl.agents.base import Agent
 from fishrl.config import AgentConfig
 
 
+def _as_adam(optim: torch.optim.Optimizer) -> torch.optim.Adam:
+    """The update applies Adam's own step function to Adam's state: any other optimizer is refused."""
+    if not isinstance(optim, torch.optim.Adam):
+        raise TypeError(f"make_update steps Adam optimizers; got {type(optim).__name__}")
+    return optim
+
+
 def _adam_state(optim: torch.optim.Adam) -> None:
     """Create Adam's per-parameter state now (torch creates it lazily in the first step())."""
     for group in optim.param_groups:
@@ -111,12 +118,12 @@ def make_update(agent: Agent, reward_scale: float, compile: bool = False, update
       other frame is compiled), so a second run in the same process (a multirun over lr or
       reward scale) never reuses the first one's graphs.
     """
-    optims = list(agent.optimizers.values())
-    for optim in optims:
+    adams = {name: _as_adam(optim) for name, optim in agent.optimizers.items()}
+    for optim in adams.values():
         _adam_state(optim)
 
     def params_of(*names: str) -> list[torch.Tensor]:
-        return [p for n in names for group in agent.optimizers[n].param_groups for p in group["params"]]
+        return [p for n in names for group in adams[n].param_groups for p in group["params"]]
 
     def scaled(batch: TensorDict) -> TensorDict:
         if reward_scale != 1.0:
@@ -128,8 +135,8 @@ def make_update(agent: Agent, reward_scale: float, compile: bool = False, update
         i = 0
         with torch.no_grad():
             for name in names:
-                n = sum(len(g["params"]) for g in agent.optimizers[name].param_groups)
-                _adam_apply(agent.optimizers[name], grads[i : i + n])
+                n = sum(len(g["params"]) for g in adams[name].param_groups)
+                _adam_apply(adams[name], grads[i : i + n])
                 i += n
 
     names = list(agent.optimizers)
@@ -145,6 +152,7 @@ def make_update(agent: Agent, reward_scale: float, compile: bool = False, update
         if "alpha" in loss_td.keys():
             out["sac/alpha"] = loss_td["alpha"].detach()
         del loss_td  # nothing that outlives the gradient may hold its graph
+        assert total is not None, "the loss module gave no loss"
         apply(names, torch.autograd.grad(total, params))
         agent.target_updater.step()
         return out

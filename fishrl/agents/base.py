@@ -4,7 +4,9 @@ checkpoints and the evaluation use, and the builders they share (critic, explora
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import torch
 from tensordict.nn import TensorDictModule
@@ -30,7 +32,7 @@ class Agent:
     noise: nn.Module | None
     loss: LossModule
     target_updater: SoftUpdate
-    optimizers: dict[str, torch.optim.Optimizer]
+    optimizers: Mapping[str, torch.optim.Optimizer]
     spec: PolicySpec
     policy_delay: int = 1
     """Critic updates per actor (and target) update: TD3's delay; 1 for DDPG and SAC."""
@@ -73,7 +75,7 @@ def make_noise(env, cfg: ExplorationConfig, device: str) -> nn.Module:
     return noise.to(device)
 
 
-def noise_scale_buffers(noise: nn.Module) -> dict[str, torch.Tensor]:
+def noise_scale_buffers(noise: nn.Module) -> dict[str, Any]:
     """The noise module's start and end scale under the exploration config's names (OU calls them
     eps_init and eps_end, TorchRL's Gaussian module sigma_init and sigma_end)."""
     if isinstance(noise, AdditiveGaussianModule):

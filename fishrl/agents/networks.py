@@ -35,12 +35,12 @@ def _max_pool(x: torch.Tensor, k: int) -> tuple[torch.Tensor, torch.Tensor]:
     ATen's kernels take 1.1 and 0.7 (docs/performance.md, "The loop profiled"). As a custom op
     the graph calls ATen's; the values and gradients are `nn.MaxPool2d(k)`'s.
     """
-    return F.max_pool2d_with_indices(x, k)
+    return F.max_pool2d_with_indices(x, [k, k])
 
 
 @_max_pool.register_fake
 def _(x: torch.Tensor, k: int) -> tuple[torch.Tensor, torch.Tensor]:
-    return F.max_pool2d_with_indices(x, k)  # on fake tensors: the shapes and strides ATen gives
+    return F.max_pool2d_with_indices(x, [k, k])  # on fake tensors: the shapes and strides ATen gives
 
 
 @torch.library.custom_op("fishrl::max_pool_backward", mutates_args=())
@@ -100,7 +100,7 @@ class ActorNet(nn.Module):
                 nn.Flatten(),
             )
             # channels_last: oneDNN's backward for a 1-channel 8x8 convolution is ~5x faster in it
-            self.cnn.to(memory_format=torch.channels_last)
+            self.cnn.to(memory_format=torch.channels_last)  # type: ignore[call-overload]  # Module.to takes it
             self.pool = cfg.pool
             pooled = ((image_size - cfg.kernel) // cfg.stride + 1) // cfg.pool
             if pooled < 1:
@@ -119,6 +119,7 @@ class ActorNet(nn.Module):
 
     def features(self, pixels: torch.Tensor) -> torch.Tensor:
         """uint8 images (N, 1, H, W) -> CNN features (N, F), what `self.cnn` computes."""
+        assert self.cnn is not None, "an obs=state actor has no CNN"
         conv = self.cnn[0]
         img = pixels[..., : self.crop, : self.crop].float() / 255.0
         y = conv(img.contiguous(memory_format=torch.channels_last))

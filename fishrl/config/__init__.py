@@ -141,8 +141,8 @@ def register_configs() -> None:
     cs.store(name="simulate_schema", node=SimulateConfig)
     for name, node in TASK_SCHEMAS.items():
         cs.store(group="schema/task", name=name, node=node)
-    for name, node in SUITE_SCHEMAS.items():
-        cs.store(group="schema/eval", name=name, node=node)
+    for name, suite in SUITE_SCHEMAS.items():
+        cs.store(group="schema/eval", name=name, node=suite)
 
 
 register_configs()

@@ -30,7 +30,8 @@ def check_keys(node: Any, path: str, app: str) -> None:
             if known is not None and key not in known:
                 raise ConfigError(unknown_key_message(path or app, str(key), known))
             if known is not None:  # untyped mappings (eval.task) are checked where they are built
-                check_keys(node._get_node(key), f"{path}.{key}" if path else str(key), app)
+                name = str(key)
+                check_keys(node._get_node(key), f"{path}.{name}" if path else name, app)
 
 
 def typed(cfg: DictConfig, app: str, prefix: str = "") -> Any:
@@ -98,4 +99,5 @@ def from_mapping(cls: type, data: Any, group: str) -> Any:
         node = OmegaConf.merge(node, data or {})
     except Exception as err:  # noqa: BLE001 - OmegaConf's errors, said in our words
         raise explain(err, group, prefix=group) from err
+    assert isinstance(node, DictConfig)  # a structured dataclass merged with a mapping
     return typed(node, group, prefix=group)

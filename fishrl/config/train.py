@@ -357,7 +357,7 @@ def check_memory(parts: dict[str, int], command: str) -> None:
         return
     total = sum(parts.values())
     if total > ram:
-        largest = max(parts, key=parts.get)
+        largest = max(parts, key=lambda k: parts[k])
         raise ConfigError(
             f"{command} would need ~{total / 2**30:.1f} GiB of RAM, more than this machine's {ram / 2**30:.1f} GiB "
             f"(the largest part: {largest}, ~{parts[largest] / 2**30:.1f} GiB). Make {largest.split('(')[-1][:-1]} "

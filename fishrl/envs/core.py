@@ -7,6 +7,8 @@ flags. It is plain tensors in and out (no TorchRL or gymnasium types), so both w
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import torch
 
@@ -69,7 +71,7 @@ class FishCore:
     def seed(self, seed: int) -> None:
         self.generator.manual_seed(int(seed))
 
-    def reset(self, mask: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
+    def reset(self, mask: torch.Tensor | None = None) -> dict[str, Any]:
         """Start new episodes for the fish in `mask` (all when None); returns everyone's observation."""
         mask = torch.ones(self.batch_size, dtype=torch.bool) if mask is None else mask.reshape(-1).bool()
         n = int(mask.sum())
@@ -93,7 +95,7 @@ class FishCore:
         info.update(self._task_info(), physics_fault=torch.zeros(self.batch_size, dtype=torch.bool))
         return {**self.observe(), "info": info}
 
-    def step(self, action: torch.Tensor) -> dict[str, torch.Tensor]:
+    def step(self, action: torch.Tensor) -> dict[str, Any]:
         """Advance every fish by one action step (t_a) under `action` `(B, 2)` in V."""
         action = torch.as_tensor(action).reshape(self.batch_size, 2)
         new_state, _ = self.sim.advance(self.state, action)
@@ -160,6 +162,7 @@ class FishCore:
         args = [out.psi1.double().numpy(), out.psi2.double().numpy(), *self._link_lengths]
         if idx is not None:
             args = [a[idx] for a in args]
+        assert self.renderer is not None, "obs=state draws no images"
         return self.renderer.masks(*args)
 
     def _task_info(self) -> dict[str, torch.Tensor]:

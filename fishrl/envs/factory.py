@@ -30,14 +30,14 @@ def make_core(
     env: EnvConfig | Group = None,
 ) -> FishCore:
     """The batched env logic; `fish` may also be a `(B, P)` per-fish parameter table."""
-    env = as_config(EnvConfig, env, "env")
+    batching: EnvConfig = as_config(EnvConfig, env, "env")
     return FishCore(
-        task=make_task(task, env.num_envs),
+        task=make_task(task, batching.num_envs),
         reward=LQRReward(as_config(RewardConfig, reward, "reward")),
         fish=fish if isinstance(fish, torch.Tensor) else as_config(FishParams, fish, "fish"),
         sim=as_config(SimConfig, sim, "sim"),
         obs=as_config(ObsConfig, obs, "obs"),
-        env=env,
+        env=batching,
     )
 
 

@@ -19,6 +19,7 @@ from fishrl.config import obs_of
 from fishrl.envs.core import FishCore
 from fishrl.envs.factory import make_core
 from fishrl.tasks import make_task, task_config
+from fishrl.tasks.yaw import YawTask
 
 
 class FishGymEnv(gym.Env):
@@ -215,7 +216,7 @@ def world_frame(core: FishCore, i: int, path: np.ndarray) -> np.ndarray:
     task = core.task
     waypoints = task.points.numpy() if hasattr(task, "points") else None
     current = int(task.current[i]) if hasattr(task, "current") else None
-    line = tuple(float(v) for v in task.g) if hasattr(task, "g") else None
+    line = (float(task.g[0]), float(task.g[1]), float(task.g[2])) if hasattr(task, "g") else None
     h = VIEW_HALF_WIDTH_CM
     bounds = ((x - h, x + h), (y - h, y + h))
     t = float(core.steps[i]) * core.sim.sim.t_a
@@ -319,8 +320,10 @@ class FishVectorEnv(gym.vector.VectorEnv):
             self.core.generator = self._generators[i]
             out = self.core.reset(torch.from_numpy(np.arange(self.num_envs) == i))
         self.core.generator = shared
-        if getattr(self.core.task, "generator", None) is not None:  # moving targets: the shared stream
-            self.core.task.generator = shared
+        task = self.core.task
+        if isinstance(task, YawTask) and task.generator is not None:  # moving targets: the shared stream
+            task.generator = shared
+        assert out is not None, "a reset of no fish"
         return out
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):

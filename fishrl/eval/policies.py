@@ -16,23 +16,36 @@ def baseline_policy(cfg: StrokeControllerConfig | None = None, **kwargs) -> Poli
     from fishrl.controllers import StrokeHeadingController
 
     controller = StrokeHeadingController(**{**(dataclasses.asdict(cfg) if cfg else {}), **kwargs})
+    return BaselinePolicy(controller)
 
-    def policy(td: TensorDict) -> torch.Tensor:
-        return controller(td["observation"])
 
-    policy.reset = controller.reset
-    return policy
+class BaselinePolicy:
+    """A heading controller on the observation vector; `reset` clears its stroke phase per episode."""
+
+    def __init__(self, controller) -> None:
+        self.controller = controller
+        self.reset = controller.reset
+
+    def __call__(self, td: TensorDict) -> torch.Tensor:
+        return self.controller(td["observation"])
+
+
+class ActorPolicy:
+    """An actor module (TorchRL TensorDictModule) as a `Policy`, without writing into the caller's
+    TensorDict; `spec` and `path` are its checkpoint's, when it came from one (the suites check the
+    spec against their env)."""
+
+    def __init__(self, actor, spec=None, path=None) -> None:
+        self.actor, self.spec, self.path = actor, spec, path
+        self.device = next(actor.parameters()).device  # the env's tensors are on the CPU
+
+    def __call__(self, td: TensorDict) -> torch.Tensor:
+        return self.actor(td.clone(False).to(self.device))["action"].cpu()
 
 
 def actor_policy(actor) -> Policy:
-    """The actor module (TorchRL TensorDictModule) as a `Policy`, without writing into the caller's TensorDict."""
-
-    device = next(actor.parameters()).device  # the env's tensors are on the CPU
-
-    def policy(td: TensorDict) -> torch.Tensor:
-        return actor(td.clone(False).to(device))["action"].cpu()
-
-    return policy
+    """The actor module as a `Policy` (`ActorPolicy`)."""
+    return ActorPolicy(actor)
 
 
 def policy_from_checkpoint(path) -> tuple[Policy, str]:
@@ -46,6 +59,4 @@ def policy_from_checkpoint(path) -> tuple[Policy, str]:
     if path.is_dir():
         path = path / "checkpoints" / "policy.pt"
     actor, spec, _ = load_policy(path)
-    policy = actor_policy(actor)
-    policy.spec, policy.path = spec, path
-    return policy, spec.obs_mode
+    return ActorPolicy(actor, spec, path), spec.obs_mode

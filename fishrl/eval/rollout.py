@@ -29,7 +29,7 @@ class Rollout:
         """`(B,)`: whether each fish's physics failed (non-finite or exploding state) at any step.
         The env puts such a fish back at rest at heading 0, which is the default target, so
         what follows the fault is not the policy's doing: a faulted case is scored as failed."""
-        return self._faults().any(axis=0)
+        return np.asarray(self._faults().any(axis=0))
 
     def _faults(self) -> np.ndarray:
         """`(T + 1, B)` physics faults; none where the rollout recorded none (one built by hand)."""
@@ -84,6 +84,6 @@ def run_policy(env, policy: Policy, n_steps: int) -> Rollout:
         record(td["next"], td["next", "reward"].squeeze(-1).double().numpy())
         td = step_mdp(td)
     u = np.stack(actions + actions[-1:]) if actions else np.zeros((1, env.batch_size.numel(), 2))
-    frames = {k: np.stack(v) for k, v in frames.items()}
-    frames.update(u1=u[..., 0], u2=u[..., 1])
-    return Rollout(np.arange(n_steps + 1) * env.t_a, frames)
+    arrays = {k: np.stack(v) for k, v in frames.items()}
+    arrays.update(u1=u[..., 0], u2=u[..., 1])
+    return Rollout(np.arange(n_steps + 1) * env.t_a, arrays)

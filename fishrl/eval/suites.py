@@ -11,13 +11,14 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 import pandas as pd
 import torch
 
 from fishrl.agents.checkpoint import check_policy_fits
-from fishrl.config import ObsConfig, obs_of
+from fishrl.config import LineConfig, ObsConfig, TaskConfig, WaypointsConfig, obs_of
 from fishrl.errors import ConfigError
 from fishrl.eval.metrics import grid_rows, grid_targets_deg, robustness_summary, settling_metrics
 from fishrl.eval.rollout import Policy, Rollout, run_policy
@@ -40,15 +41,16 @@ def observation_for(policy: Policy, obs: str | ObsConfig) -> ObsConfig | dict:
 
 
 def suite_rollout(
-    policy: Policy, obs_mode: str | ObsConfig, fish, sim, task: dict, n: int, duration_s: float
+    policy: Policy, obs_mode: str | ObsConfig, fish, sim, task: dict | TaskConfig, n: int, duration_s: float
 ) -> Rollout:
     """An `n`-fish env for `task`, the policy checked against its specs, rolled for `duration_s`."""
     from fishrl.envs.factory import make_env
 
     obs = observation_for(policy, obs_mode)
     env = make_env(fish=fish, sim=sim, obs=obs, task=task, env={"num_envs": n, "t_total": duration_s})
-    if getattr(policy, "spec", None) is not None:
-        check_policy_fits(policy.spec, env, getattr(policy, "path", ""))
+    spec = getattr(policy, "spec", None)
+    if spec is not None:
+        check_policy_fits(spec, env, getattr(policy, "path", None) or "")
     return run_policy(env, policy, int(round(duration_s / env.t_a)))
 
 
@@ -150,10 +152,11 @@ def waypoints(
 ) -> tuple[pd.DataFrame, Rollout]:
     """Fig 10A: time to each waypoint (visited cyclically) from the origin."""
     task_cfg = task_config({"name": "waypoints", **(task or {})})
+    assert isinstance(task_cfg, WaypointsConfig)
     roll = suite_rollout(policy, obs_mode, fish, sim, task_cfg, 1, duration_s)
     reached = roll.frames["waypoints_reached"][: roll.first_fault()[0], 0]  # a fault ends the route
     reached = reached if len(reached) else np.zeros(1)
-    points = np.asarray(task_cfg.waypoints, dtype=float)
+    points = np.asarray(task_cfg.waypoints, dtype=np.float64)
     rows = []
     for k in range(int(reached.max())):
         w = k % len(points)
@@ -179,6 +182,7 @@ def line(
 ) -> tuple[pd.DataFrame, Rollout]:
     """Fig 10B: several initial poses; final and mean |CTE| (the mean over the second half)."""
     task_cfg = task_config({"name": "line", **(task or {})})
+    assert isinstance(task_cfg, LineConfig)
     poses = task_cfg.init_poses
     roll = suite_rollout(policy, obs_mode, fish, sim, task_cfg, len(poses), duration_s)
     cte = roll.frames["cte"]
@@ -199,7 +203,7 @@ def line(
     return pd.DataFrame(rows), roll
 
 
-SUITES = {
+SUITES: dict[str, Callable[..., tuple[pd.DataFrame, Rollout]]] = {
     "yaw_grid": yaw_grid,
     "yaw_manoeuvre": yaw_manoeuvre,
     "waypoints": waypoints,
@@ -252,9 +256,13 @@ def write_world_videos(suite: str, roll: Rollout, names: list[str], stem, task: 
 
     waypoints = line = None
     if suite == "waypoints":
-        waypoints = np.asarray(task_config({"name": "waypoints", **(task or {})}).waypoints, dtype=float)
+        route = task_config({"name": "waypoints", **(task or {})})
+        assert isinstance(route, WaypointsConfig)
+        waypoints = np.asarray(route.waypoints, dtype=np.float64)
     if suite == "line":
-        line = tuple(task_config({"name": "line", **(task or {})}).g)
+        path = task_config({"name": "line", **(task or {})})
+        assert isinstance(path, LineConfig)
+        line = (float(path.g[0]), float(path.g[1]), float(path.g[2]))
     frames = rollout_frames(roll.frames, roll.t, names, waypoints=waypoints, line=line)
     return [write_video(frames, f"{stem}{ext}") for ext in (".gif", ".mp4")]
 

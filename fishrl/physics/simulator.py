@@ -119,6 +119,7 @@ class FishSimulator:
         for k in range(math.ceil(n_steps / per_action)):
             steps = min(per_action, n_steps - done)
             state, chunk = self.advance(state, actions[k], steps, record=True)
+            assert chunk is not None  # record=True
             traj.append(chunk)
             done += steps
             try:

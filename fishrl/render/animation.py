@@ -184,7 +184,8 @@ def write_video(frames: np.ndarray, path: str | Path, fps: float = 8.0) -> Path:
         iio.imwrite(path, frames, duration=1000.0 / fps, loop=0)
         return path
     h, w = frames.shape[1:3]
-    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps, (w, h))
+    fourcc = cv2.VideoWriter_fourcc(*"mp4v")  # type: ignore[attr-defined]  # in cv2, not in its stubs
+    writer = cv2.VideoWriter(str(path), fourcc, fps, (w, h))
     if not writer.isOpened():
         raise OSError(f"OpenCV cannot write {path}; use a .gif path.")
     for frame in frames:

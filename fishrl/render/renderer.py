@@ -25,7 +25,7 @@ class BodyRenderer:
 
     def polygons(self, psi1, psi2, l1=5.0, l2=5.0, l3=5.0) -> np.ndarray:
         """`(B, M, 2)` outline polygons (cm, body frame); angles in rad, lengths in cm."""
-        return body_outline(*(_numpy(v) for v in (psi1, psi2, l1, l2, l3)), self.cfg.shape)
+        return body_outline(_numpy(psi1), _numpy(psi2), _numpy(l1), _numpy(l2), _numpy(l3), self.cfg.shape)
 
     def masks(self, psi1, psi2, l1=5.0, l2=5.0, l3=5.0) -> np.ndarray:
         """`(B, size, size)` uint8 masks Phi in {0, 1}."""

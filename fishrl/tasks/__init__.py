@@ -5,7 +5,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 from fishrl.config import TASK_NAMES, TASK_SCHEMAS, TargetOutputs, TaskConfig, from_mapping
@@ -15,7 +15,11 @@ from fishrl.tasks.line import LineTask
 from fishrl.tasks.waypoints import WaypointsTask
 from fishrl.tasks.yaw import YawTask
 
-TASKS: dict[str, type[Task]] = {"yaw": YawTask, "waypoints": WaypointsTask, "line": LineTask}
+TASKS: dict[str, Callable[[int, Any], Task]] = {  # name -> (batch_size, its config) -> task
+    "yaw": YawTask,
+    "waypoints": WaypointsTask,
+    "line": LineTask,
+}
 
 
 def task_config(cfg: TaskConfig | Mapping[str, Any] | None) -> TaskConfig:
