@@ -2,7 +2,7 @@
 per exploration-policy call, per replay draw (ours, and TorchRL's own storage on the same
 transitions) and per buffer write.
 
-    python benchmarks/collect.py                                 # paper_yaw: one env, pixels, memmap
+    python benchmarks/collect.py                                 # experiment=paper: one env, pixels, memmap
     python benchmarks/collect.py --experiment fast_yaw --threads 1
 
 Builds the experiment's env, agent, buffer and TorchRL collector as `fishrl-train` does, fills
@@ -25,6 +25,7 @@ from torchrl.data.replay_buffers.samplers import RandomSampler
 from fishrl.agents import make_agent
 from fishrl.collect import make_collector, make_replay_buffer, make_train_env, transition_keys
 from fishrl.config import typed
+from fishrl.presets import current_name
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 
@@ -39,14 +40,18 @@ def ms(fn, n: int) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--experiment", default="paper_yaw")
+    parser.add_argument("--experiment", default="paper")
     parser.add_argument("--fill", type=int, default=300)
     parser.add_argument("--n", type=int, default=200)
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--size", type=int, default=50_000, help="buffer capacity")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
-    overrides = [f"experiment={args.experiment}", f"buffer.size={args.size}", "collector.init_random_frames=0"]
+    overrides = [
+        f"experiment={current_name(args.experiment)}",
+        f"buffer.size={args.size}",
+        "collector.init_random_frames=0",
+    ]
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
         cfg = typed(compose("train", overrides=overrides), "train")
     env = make_train_env(cfg)

@@ -1,9 +1,10 @@
 """The pixel update's arithmetic beside what this machine's cores can do (issue: a fast pixel update).
 
-Counts the floating-point work of one `paper_yaw` DDPG update from the network shapes (Table 1: an
-8x8 stride-2 convolution with 8 filters on 128 x 128, max-pool 4, MLP 300 x 400; the critic an MLP
-300 x 400 on the 11-entry state and the action), measures a float32 matrix multiply (the machine's
-attainable rate) and the update's convolution work alone, and prints the ratios:
+Counts the floating-point work of one `experiment=paper` (formerly paper_yaw) DDPG update from the
+network shapes (Table 1: an 8x8 stride-2 convolution with 8 filters on 128 x 128, max-pool 4, MLP
+300 x 400; the critic an MLP 300 x 400 on the 11-entry state and the action), measures a float32
+matrix multiply (the machine's attainable rate) and the update's convolution work alone, and
+prints the ratios:
 
     python benchmarks/flops.py [--threads 2] [--batch 128] [--updates_per_s 10.7]
 
@@ -53,13 +54,13 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--batch", type=int, default=128)
-    parser.add_argument("--updates_per_s", type=float, default=None, help="measured paper_yaw updates/s")
+    parser.add_argument("--updates_per_s", type=float, default=None, help="measured experiment=paper updates/s")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
 
     parts = update_flops(args.batch)
     total = sum(parts.values())
-    print(f"paper_yaw update, batch {args.batch}: {total / 1e9:.2f} GFLOP")
+    print(f"experiment=paper update, batch {args.batch}: {total / 1e9:.2f} GFLOP")
     for name, f in parts.items():
         print(f"  {name:58s} {f / 1e9:6.3f} GFLOP ({100 * f / total:4.1f} %)")
 

@@ -1,6 +1,6 @@
 """Training throughput: env steps/s and gradient updates/s of an experiment, in steady state.
 
-    python benchmarks/train.py                                   # fast_yaw and paper_yaw
+    python benchmarks/train.py                                   # fast_yaw and paper (Table 1)
     python benchmarks/train.py --experiment fast_yaw --frames 30000
 
 Runs `fishrl.train.train` for a bounded number of frames in a temporary folder and measures the
@@ -19,10 +19,11 @@ import pandas as pd
 from hydra import compose, initialize_config_dir
 from omegaconf import open_dict
 
+from fishrl.presets import current_name
 from fishrl.train import train
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
-DEFAULT_FRAMES = {"fast_yaw": 40_000, "paper_yaw": 600}
+DEFAULT_FRAMES = {"fast_yaw": 40_000, "paper": 600}
 
 
 def measure(experiment: str, frames: int, overrides: list[str]) -> dict:
@@ -30,7 +31,7 @@ def measure(experiment: str, frames: int, overrides: list[str]) -> dict:
         cfg = compose(
             "train",
             overrides=[
-                f"experiment={experiment}",
+                f"experiment={current_name(experiment)}",
                 f"collector.total_frames={frames}",
                 "progress_bar=false",
                 "logger=none",
@@ -59,7 +60,7 @@ def measure(experiment: str, frames: int, overrides: list[str]) -> dict:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--experiment", nargs="+", default=["fast_yaw", "paper_yaw"])
+    parser.add_argument("--experiment", nargs="+", default=["fast_yaw", "paper"])
     parser.add_argument("--frames", type=int, default=None)
     parser.add_argument("overrides", nargs="*", help="extra Hydra overrides, e.g. torch_threads=2")
     args = parser.parse_args()

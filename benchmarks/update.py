@@ -2,7 +2,7 @@
 
     python benchmarks/update.py                      # fast_yaw: 64 x 64 networks, batch 128
     python benchmarks/update.py agent.actor.hidden=[300,400] agent.critic.hidden=[300,400]
-    python benchmarks/update.py --experiment paper_yaw --threads 2 --eager-only --n 20
+    python benchmarks/update.py --experiment paper --threads 2 --eager-only --n 20
     python benchmarks/update.py --experiment yaw_hold --algorithms ddpg,td3,sac   # compiled, per algorithm
 
 - textbook: `DDPGLoss` -> `.backward()` -> two `Adam.step()` -> `SoftUpdate.step()`, eager;
@@ -29,6 +29,7 @@ from fishrl.agents import make_agent
 from fishrl.agents.ddpg import make_ddpg_agent
 from fishrl.collect import make_replay_buffer, make_train_env, transition_keys
 from fishrl.config import typed
+from fishrl.presets import current_name
 from fishrl.train import keep_freed_memory
 from fishrl.update import make_update
 
@@ -73,7 +74,13 @@ def main() -> None:
     if args.algorithms:
         return per_algorithm(args)
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        over = [f"experiment={args.experiment}", "logger=none", "buffer=memory", "buffer.size=5000", *args.overrides]
+        over = [
+            f"experiment={current_name(args.experiment)}",
+            "logger=none",
+            "buffer=memory",
+            "buffer.size=5000",
+            *args.overrides,
+        ]
         cfg = typed(compose("train", overrides=over), "train")
     env = make_train_env(cfg)
     agent_cfg = cfg.agent
@@ -130,7 +137,12 @@ def per_algorithm(args) -> None:
     rows, compile_s = {}, {}
     for algorithm in args.algorithms.split(","):
         with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-            over = [f"experiment={args.experiment}", f"agent={algorithm}", "logger=none", "buffer.size=5000"]
+            over = [
+                f"experiment={current_name(args.experiment)}",
+                f"agent={algorithm}",
+                "logger=none",
+                "buffer.size=5000",
+            ]
             cfg = typed(compose("train", overrides=over + list(args.overrides)), "train")
         env = make_train_env(cfg)
         torch.manual_seed(0)

@@ -1,5 +1,5 @@
 # fishrl-train: DDPG (or TD3, SAC) on the batched fish env. The defaults list is the table of contents.
-#   fishrl-train experiment=debug | fast_yaw | fast_yaw_hold | paper_yaw
+#   fishrl-train experiment=debug | hold | hold_pixels | hold_pixels_fast | agent | paper | ...
 defaults:
   - train_schema   # the typed tree (fishrl/configs.py: TrainConfig): wrong keys and types stop here
   - _self_
@@ -13,7 +13,7 @@ defaults:
   - collector: default   # frames per batch, total frames, random warm-up  -> fishrl/train.py
   - buffer: memory       # replay storage: memory | memmap                 -> fishrl/train.py
   - logger: csv          # csv | tensorboard | mlflow | wandb | none       -> fishrl/tracking.py
-  - experiment: null     # a preset: debug, fast_yaw, fast_yaw_hold, paper_yaw
+  - experiment: null     # a preset: debug, hold, hold_pixels, ...; the studies' in ablations/
   - debug: null          # tiny settings for smoke tests
 
 name: ${task.name}_${obs.mode}   # experiment name in the trackers
@@ -41,26 +41,25 @@ hydra:
 
       Presets, experiment=...
         debug             seconds: the pixel pipeline end to end on tiny settings (CI)
-        fast_yaw          ~11 min here: the yaw task from the joint angles (obs=state), 16 fish
-        fast_yaw_hold     fast_yaw without the paper's early termination
-        fast_yaw_pixels   ~25 min here: the paper's observation (image + vector) and CNN actor
-        yaw_hold          reach and hold (~15 min here, obs=state): the hold preset's base
-          yaw_hold_quiet, yaw_hold_slow_actor, yaw_hold_lr_anneal, yaw_hold_short_horizon,
-            yaw_hold_l1, yaw_hold_l1_strong, yaw_hold_l1_stronger, yaw_hold_l1_strongest: its
-            ablations (end noise / 5, actor lr / 2, both lr falling to / 10, gamma 0.95, an
-            abs(theta_e) reward term of weight 2, 4, 8 or 16)
-        yaw_hold_l1_stronger
-                          recommended: yaw_hold + an abs(theta_e) reward term of weight 8,
-                          the one that holds (~15 min here, obs=state)
-        yaw_hold_pixels   yaw_hold_l1_stronger from the image (obs=pixels, CNN actor; ~2 h here)
-        yaw_hold_pixels_fast
-                          the same CNN actor taught by the shipped yaw_hold_l1_stronger policy of its
-                          seed (DAgger on its actions, fishrl/distill.py; ~20 min here, seeds 0-4;
-                          settles like it, holds fewer targets so far)
-        paper_yaw         Table 1 as printed (pixels, 300 s episodes, 5000 episodes; ~1.5 h here)
+        hold              recommended: reach any heading and hold it within 5 deg (obs=state, ~15 min
+                          here; the hold reward + an abs(theta_e) term of weight 8)
+        hold_pixels       hold from the image (the paper's obs=pixels and CNN actor; DDPG, ~2 h here)
+        hold_pixels_fast  the same CNN actor taught by the shipped hold policy of its seed (DAgger on
+                          its actions, fishrl/distill.py; ~20 min here, seeds 0-4; settles like it,
+                          holds fewer targets so far)
+        agent             the paper's one agent for Figs 7-10: hold + path_follow's speed term and
+                          moving targets, validated on hold + waypoints + line together
         path_follow       a yaw policy for waypoints and lines: moving targets, pays for speed (~15 min)
-        agent             the paper's one agent for Figs 7-10: the recommended hold preset + path_follow's
-                          speed term and moving targets, validated on hold + waypoints + line together
+        paper             Table 1 as printed (pixels, 300 s episodes, 5000 episodes; ~1.5 h here)
+        fast_yaw          ~11 min here: the paper's reward from the joint angles (obs=state), 16 fish
+        fast_yaw_pixels   ~25 min here: fast_yaw with the paper's observation and CNN actor
+      The studies' presets, experiment=ablations/...: fast_yaw_hold (no early termination), yaw_hold
+        (the hold reward) and its ablations yaw_hold_quiet, yaw_hold_slow_actor, yaw_hold_lr_anneal,
+        yaw_hold_short_horizon, yaw_hold_l1, yaw_hold_l1_strong, yaw_hold_l1_strongest (end noise / 5,
+        actor lr / 2, both lr falling to / 10, gamma 0.95, an abs(theta_e) weight of 2, 4 or 16).
+      Renamed on 2026-12-17, the old names still work: yaw_hold_l1_stronger -> hold, yaw_hold_pixels
+        -> hold_pixels, yaw_hold_pixels_fast -> hold_pixels_fast, paper_yaw -> paper, and the studies'
+        -> ablations/<name>.
 
       Groups, group=option
         fish: paper | twitchy_damped     sim: default          task: yaw | waypoints | line
@@ -68,7 +67,7 @@ hydra:
         env: default | randomized   agent: ddpg | td3 | sac   collector: default   buffer: memory | memmap
         logger: csv | tensorboard | mlflow | wandb | none    debug: default (tiny settings)
 
-      Any key: key=value (fishrl-train experiment=fast_yaw --cfg job prints them all).
+      Any key: key=value (fishrl-train experiment=hold --cfg job prints them all).
       device=cpu|cuda|auto, seed=N, resume=auto|<run dir>. Sweeps: fishrl-train -m seed=0,1,2
       hydra/launcher=joblib|submitit_local|submitit_slurm. Docs: README.md, docs/reproduction.md.
   run:

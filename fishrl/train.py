@@ -7,8 +7,8 @@ their own modules: `collect` (env, collector, buffer), `update` (the DDPG step),
 
     fishrl-train experiment=debug                    # seconds
     fishrl-train experiment=fast_yaw                 # ~11 min on a 2-core CPU
-    fishrl-train experiment=paper_yaw                # the paper's settings (~1.5 h)
-    fishrl-train experiment=yaw_hold agent=td3       # another algorithm on the hold preset
+    fishrl-train experiment=paper                # the paper's settings (~1.5 h)
+    fishrl-train experiment=ablations/yaw_hold agent=td3       # another algorithm on the hold preset
     fishrl-train experiment=fast_yaw resume=outputs/train/<run>   # continue a killed run
 """
 

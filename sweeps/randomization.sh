@@ -5,7 +5,7 @@
 #   bash sweeps/randomization.sh [DIR]
 set -euo pipefail
 root=${1:-multirun/randomization}; shift $(( $# > 0 ? 1 : 0 ))
-fishrl-train -m experiment=yaw_hold env=randomized name=yaw_hold_randomized seed=0,1,2 hydra/launcher=joblib \
+fishrl-train -m experiment=ablations/yaw_hold env=randomized name=yaw_hold_randomized seed=0,1,2 hydra/launcher=joblib \
   hydra.launcher.n_jobs=2 progress_bar=false hydra.sweep.dir="$root/train" "$@"
 runs=()
 for job in "$root"/train/*/; do  # labelled yaw_hold_randomized_seed<N>, so the seeds pool

@@ -4,5 +4,5 @@
 #   bash sweeps/readings.sh [SWEEP_DIR] [SEEDS=0]      (~12 min per pair of jobs on 2 cores)
 set -euo pipefail
 dir=${1:-multirun/readings}; seeds=${2:-0}
-fishrl-train -m experiment=fast_yaw,fast_yaw_hold reward=paper,paper_text,no_alpha,hold seed="$seeds" \
+fishrl-train -m experiment=fast_yaw,ablations/fast_yaw_hold reward=paper,paper_text,no_alpha,hold seed="$seeds" \
   hydra/launcher=joblib hydra.launcher.n_jobs=2 progress_bar=false hydra.sweep.dir="$dir"

@@ -22,7 +22,7 @@ case "$mode" in
          pixels=(experiment=debug obs=pixels obs.size=64 collector.total_frames=64 validation.interval_frames=0
                  seed=0)
          suite=(eval.duration_s=10) ;;
-  full)  train=('seed=0,1,2,3,4' 'experiment=fast_yaw,fast_yaw_hold' 'reward=paper,paper_text,no_alpha')
+  full)  train=('seed=0,1,2,3,4' 'experiment=fast_yaw,ablations/fast_yaw_hold' 'reward=paper,paper_text,no_alpha')
          pixels=(experiment=fast_yaw_pixels 'seed=0,1,2' torch_threads=1)
          suite=() ;;
   *) echo "usage: reproduce.sh smoke|full [DIR] [fishrl-train overrides]" >&2; exit 2 ;;

@@ -97,6 +97,8 @@ def test_each_command_help_names_its_own_presets_and_groups():
             for option in sorted(p.stem for p in (conf / group).glob("*.yaml")):
                 assert option in result.stdout, (command, group, option)
     train_page = subprocess.run([str(bin_dir / "fishrl-train"), "--help"], capture_output=True, text=True).stdout
+    for study in sorted(p.stem for p in (conf / "experiment" / "ablations").glob("*.yaml")):
+        assert study in train_page, study  # the studies' presets are named too, under ablations/
     assert "controller:" not in train_page and "input:" not in train_page  # other commands' groups stay out
 
 

@@ -17,7 +17,7 @@ from fishrl.train import train
 TEACHER = "docs/runs/yaw_hold_l1_stronger_seed0/checkpoints/policy_best.pt"
 PIXEL_POLICY = "docs/runs/fast_yaw_pixels/checkpoints/policy_best.pt"
 TINY = (
-    "experiment=yaw_hold_pixels_fast",
+    "experiment=hold_pixels_fast",
     "env.num_envs=2",
     "collector.frames_per_batch=2",
     "obs.size=32",

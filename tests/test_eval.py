@@ -329,7 +329,9 @@ def test_the_optuna_presets_knobs_are_keys_of_the_hold_preset_inside_their_range
         interval = re.compile(r"interval\(([^,]+),([^)]+)\)")
         ranges = {k: tuple(map(float, interval.search(v).groups())) for k, v in params.items()}
         for end in (0, 1):  # every knob at its low end, then at its high end
-            _, cfg = load_config("train", ["experiment=yaw_hold", *(f"{k}={r[end]}" for k, r in ranges.items())])
+            _, cfg = load_config(
+                "train", ["experiment=ablations/yaw_hold", *(f"{k}={r[end]}" for k, r in ranges.items())]
+            )
             for key, r in ranges.items():
                 node = cfg
                 for part in key.split("."):

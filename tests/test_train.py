@@ -482,7 +482,7 @@ def test_td3_and_sac_updates_move_everything_as_their_textbook_steps(algorithm):
     targets, log_alpha and Adam state as the loss -> backward -> Adam.step -> SoftUpdate.step of
     TorchRL's own recipe does, eager and compiled (the compiled graph drawing its random numbers
     as eager does: inductor's fallback_random)."""
-    cfg = typed(train_cfg("experiment=yaw_hold", f"agent={algorithm}", "env.num_envs=2"), "train")
+    cfg = typed(train_cfg("experiment=ablations/yaw_hold", f"agent={algorithm}", "env.num_envs=2"), "train")
     env = make_train_env(cfg)
 
     def fresh_agent():

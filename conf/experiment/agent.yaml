@@ -3,14 +3,14 @@
 # swims, and follows waypoints and lines with theta* from the path every action step.
 #   fishrl-train experiment=agent               (~15-20 min on a 2-core CPU, obs=state)
 #   fishrl-eval -m policy=<run>/checkpoints/policy_best.pt eval=yaw_manoeuvre,yaw_grid,waypoints,line
-# The recommended hold preset (yaw_hold_l1_stronger: the hold reward + abs(theta_e) weight 8) with
+# The recommended hold preset (hold: the hold reward + abs(theta_e) weight 8) with
 # path_follow's two changes (docs/reproduction.md, "One agent"):
 #   reward=swim + heading_abs 8   Q_v = 0.5 pays for speed, so the fish swims while it holds
 #   task.retarget_prob 0.03       moving targets: turns started while swimming, as on a path
 #   validation.suite=agent        the best policy holds the validation grid AND visits the
 #                                 validation square AND converges on the validation line
 defaults:
-  - yaw_hold_l1_stronger
+  - /experiment/hold
   - override /reward: swim
 name: agent
 reward:

@@ -1,7 +1,7 @@
 # @package _global_
 # The paper's yaw task and reward, chosen to learn on a 2-core CPU within 30 minutes.
 #   fishrl-train experiment=fast_yaw            (~11 min; then: fishrl-eval policy=<run>/checkpoints/policy_best.pt eval=yaw_grid)
-# Feeds Figs 8-9 (and Fig 7, 10 through fishrl-eval). What differs from paper_yaw and why:
+# Feeds Figs 8-9 (and Fig 7, 10 through fishrl-eval). What differs from experiment=paper and why:
 #   obs=state         the image replaced by the joint angles and rates it encodes (no CNN)
 #   16 batched fish   more episodes (and start headings) per wall second
 #   60 s episodes     the evaluation horizon; early termination at |theta_e| <= 10 deg as in the paper

@@ -8,7 +8,7 @@
 #   128k frames         the validation grid reached 36/36 near 100k frames in a trial
 #   buffer 128k         every transition kept (~4.2 GB of uint8 images in RAM)
 defaults:
-  - fast_yaw
+  - /experiment/fast_yaw
   - override /obs: pixels
 name: fast_yaw_pixels
 torch_threads: 2

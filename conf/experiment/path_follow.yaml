@@ -12,7 +12,7 @@
 #                             validation square and converges on the line from validation starts
 #                             (neither is fishrl-eval's test suite)
 defaults:
-  - yaw_hold
+  - /experiment/ablations/yaw_hold
   - override /reward: swim
 name: path_follow
 task:

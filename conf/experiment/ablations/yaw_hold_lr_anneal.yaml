@@ -2,9 +2,9 @@
 # Ablation of yaw_hold (docs/reproduction.md, "A policy that holds"): both learning rates fall
 # linearly to a tenth over the 450k frames the exploration noise anneals over, so the policy
 # stops wandering between validations as its data settle near a held heading.
-#   fishrl-train experiment=yaw_hold_lr_anneal
+#   fishrl-train experiment=ablations/yaw_hold_lr_anneal
 defaults:
-  - yaw_hold
+  - /experiment/ablations/yaw_hold
 name: yaw_hold_lr_anneal
 agent:
   lr_end: 0.1

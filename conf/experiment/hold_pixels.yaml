@@ -1,18 +1,18 @@
 # @package _global_
-# The recommended hold preset (yaw_hold_l1_stronger) with the paper's observation: the 128x128
+# The recommended hold preset (hold) with the paper's observation: the 128x128
 # body-curvature image + vector, read by the CNN actor (issue 10's "a pixel variant that holds").
-#   fishrl-train experiment=yaw_hold_pixels     (~2 h on a 2-core CPU)
-# Seed 0 (docs/runs/yaw_hold_pixels): 36/36 settled, abs(mean SSE) <= 5 deg at 36/36, swing 8.3 deg,
+#   fishrl-train experiment=hold_pixels     (~2 h on a 2-core CPU)
+# Seed 0 (docs/runs/yaw_hold_pixels, its name until 2026-12-17): 36/36 settled, abs(mean SSE) <= 5 deg at 36/36, swing 8.3 deg,
 # 33/36 held within 5 deg over the last 30 s (the state preset's five seeds: 34-36).
-# What differs from yaw_hold_l1_stronger and why (as fast_yaw_pixels differs from fast_yaw):
+# What differs from hold and why (as fast_yaw_pixels differs from fast_yaw):
 #   obs=pixels          the paper's observation
 #   utd_ratio 0.25      one update per 4 env steps: the pixel update is ~20x dearer than the state one
 #   torch_threads 2     one process; both cores speed up the convolution
 #   buffer 400k         ~13 GB of uint8 images; 500k (every transition) would need ~16.5 GB of 24
 defaults:
-  - yaw_hold_l1_stronger
+  - /experiment/hold
   - override /obs: pixels
-name: yaw_hold_pixels
+name: hold_pixels
 torch_threads: 2
 buffer:
   size: 400000

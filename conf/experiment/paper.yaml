@@ -1,12 +1,12 @@
 # @package _global_
 # Table 1 as printed: 300 s episodes, early termination, 5000 episodes (<= 3,000,000 frames),
 # pixels, CNN actor, 300x400 networks, 1,000,000-transition buffer on disk (~33 GB).
-#   fishrl-train experiment=paper_yaw
+#   fishrl-train experiment=paper
 # Feeds Figs 7-10 as the paper made them. Expected wall time: see docs/performance.md.
 defaults:
   - override /obs: pixels
   - override /buffer: memmap
-name: paper_yaw
+name: paper
 env:
   num_envs: 1
   t_total: 300.0

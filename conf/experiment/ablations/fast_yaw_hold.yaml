@@ -1,9 +1,9 @@
 # @package _global_
 # fast_yaw without the paper's early termination: the episode runs its 60 s and the reward does
 # the holding (reaching vs holding, see docs/reproduction.md).
-#   fishrl-train experiment=fast_yaw_hold
+#   fishrl-train experiment=ablations/fast_yaw_hold
 defaults:
-  - fast_yaw
+  - /experiment/fast_yaw
 name: fast_yaw_hold
 task:
   terminate_on_target: false

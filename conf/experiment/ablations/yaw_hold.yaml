@@ -1,7 +1,7 @@
 # @package _global_
 # The hold preset: reach the target and hold it (beyond the paper's Fig 9). The ablations start
-# from it; the recommended preset is yaw_hold_l1_stronger (this + an abs(theta_e) reward term).
-#   fishrl-train experiment=yaw_hold            (~15 min on a 2-core CPU, obs=state)
+# from it; the recommended preset is experiment=hold (this + an abs(theta_e) reward term).
+#   fishrl-train experiment=ablations/yaw_hold            (~15 min on a 2-core CPU, obs=state)
 # fast_yaw_hold (no early termination, 60 s episodes) with, found by the sweep in
 # docs/reproduction.md ("A policy that holds"):
 #   reward=hold          Eq 22 on the heading alone: Q_alpha = Q_v = 0 (the alpha term is ~99 % of
@@ -9,7 +9,7 @@
 #   500k frames          the validation error still falls at 300k
 #   OU noise annealed    sigma 4 V -> 0.4 V over 450k frames: late data near a held heading
 defaults:
-  - fast_yaw_hold
+  - /experiment/ablations/fast_yaw_hold
   - override /reward: hold
 name: yaw_hold
 collector:

@@ -2,21 +2,21 @@
 # A holding pixel policy in minutes: the paper's CNN actor on the 128x128 image + vector, trained by
 # DAgger on the actions of the shipped state policy of the same seed (yaw_hold_l1_stronger, ~13 min
 # of its own training, counted apart in the card's `teacher`) instead of by DDPG from pixels (~2 h).
-#   fishrl-train experiment=yaw_hold_pixels_fast seed=0      (seeds 0-4: the shipped teachers)
-#   fishrl-train experiment=yaw_hold_pixels_fast distill.teacher=<an obs=state policy_best.pt>
+#   fishrl-train experiment=hold_pixels_fast seed=0      (seeds 0-4: the shipped teachers)
+#   fishrl-train experiment=hold_pixels_fast distill.teacher=<an obs=state policy_best.pt>
 # Not yet a holder: seeds 0 and 1 (docs/runs/pixels_fast/, ~20-24 min each here beside other work)
 # settle 36/36 with abs(mean SSE) <= 5 deg, but hold 27 and 16 of 36 over the last 30 s
-# (yaw_hold_pixels: 33; docs/reproduction.md, "A pixel policy in minutes").
-# What differs from yaw_hold_pixels and why (docs/reproduction.md, "A pixel policy in minutes"):
+# (hold_pixels: 33; docs/reproduction.md, "A pixel policy in minutes").
+# What differs from hold_pixels and why (docs/reproduction.md, "A pixel policy in minutes"):
 #   distill.teacher   labels every visited step with the teacher's action (fishrl/distill.py)
 #   env.num_envs 64   a round is 64 fish x 128 steps (~one 60 s episode each): the batched env's
 #                     rendering is ~9,000 frames/s at 64 fish, so the supervised steps dominate
 #   10 rounds x 1000 Adam steps of 128 frames: beta 1, 0.5, 0.25, ... (the student drives from round 2)
 #   torch_threads 2   one process; both cores speed up the convolution
 defaults:
-  - yaw_hold_l1_stronger
+  - /experiment/hold
   - override /obs: pixels
-name: yaw_hold_pixels_fast
+name: hold_pixels_fast
 torch_threads: 2
 env:
   num_envs: 64

@@ -1,13 +1,14 @@
 # @package _global_
-# The recommended hold preset (docs/reproduction.md, "A policy that holds"): yaw_hold with an
+# The recommended hold preset (docs/reproduction.md, "A policy that holds"; shipped as
+# docs/runs/yaw_hold_l1_stronger_seed*, its name until 2026-12-17): ablations/yaw_hold with an
 # abs(theta_e) reward term of weight 8 (reward.heading_abs = 8, four times yaw_hold_l1's; at 180 deg
 # the added term is 1.3x the quadratic one), so the last degrees of a hold are worth resolving.
 # Keeps the validation that holds best (validation.score = hold). Beyond Eq 22.
 # Over 5 seeds: 36/36 settled, abs(mean SSE) <= 5 deg at 36/36, swing 8.8 deg, 35.6/36 held.
-#   fishrl-train experiment=yaw_hold_l1_stronger
+#   fishrl-train experiment=hold
 defaults:
-  - yaw_hold_l1
-name: yaw_hold_l1_stronger
+  - /experiment/ablations/yaw_hold_l1
+name: hold
 reward:
   heading_abs: 8.0
 validation:

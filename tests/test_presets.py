@@ -1,0 +1,95 @@
+"""The presets a user picks (conf/experiment/), the studies' (conf/experiment/ablations/), and the
+names they had before 2026-12-17 (fishrl/presets.py), which shipped cards and docs still use."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from omegaconf import OmegaConf
+
+from fishrl.cli import load_config
+from fishrl.presets import ABLATIONS, RENAMED, rename_presets
+
+ROOT = Path(__file__).resolve().parents[1]
+EXPERIMENTS = ROOT / "conf" / "experiment"
+
+
+def _composed(*overrides: str) -> dict:
+    cfg, _ = load_config("train", list(overrides))
+    return OmegaConf.to_container(cfg, resolve=False)
+
+
+def test_every_renamed_preset_exists_and_every_study_is_in_the_ablations_folder():
+    for old, new in RENAMED.items():
+        assert (EXPERIMENTS / f"{new}.yaml").is_file(), (old, new)
+        assert not (EXPERIMENTS / f"{old}.yaml").exists(), f"{old} is both renamed and a preset"
+    assert sorted(p.stem for p in (EXPERIMENTS / "ablations").glob("*.yaml")) == sorted(ABLATIONS)
+
+
+def test_an_old_name_on_the_command_line_is_rewritten_with_a_note_sweeps_too():
+    args, notes = rename_presets(["-m", "experiment=yaw_hold_l1_stronger,fast_yaw,yaw_hold", "seed=0,1"])
+    assert args == ["-m", "experiment=hold,fast_yaw,ablations/yaw_hold", "seed=0,1"]
+    assert notes == [
+        "experiment=yaw_hold_l1_stronger is now experiment=hold (renamed; the same config)",
+        "experiment=yaw_hold is now experiment=ablations/yaw_hold (renamed; the same config)",
+    ]
+    assert rename_presets(["experiment=debug", "name=yaw_hold"]) == (["experiment=debug", "name=yaw_hold"], [])
+
+
+def test_the_recommended_preset_is_the_hold_study_with_the_weight_8_term():
+    """`hold` composes as it did as yaw_hold_l1_stronger: ablations/yaw_hold_l1 with
+    reward.heading_abs=8 and the hold validation (the shipped runs' config)."""
+    hold = _composed("experiment=hold")
+    study = _composed("experiment=ablations/yaw_hold_l1", "reward.heading_abs=8", "validation.score=hold")
+    assert hold.pop("name") == "hold" and study.pop("name") == "yaw_hold_l1"
+    assert hold == study
+
+
+def _differences(saved, now, path: str = "") -> list[str]:
+    """Where `now` differs from `saved` on `saved`'s keys (keys added since are not differences)."""
+    if isinstance(saved, dict) and isinstance(now, dict):
+        return [d for k in saved for d in _differences(saved[k], now.get(k, "<missing>"), f"{path}.{k}")]
+    return [] if saved == now else [f"{path}: {saved!r} then, {now!r} now"]
+
+
+RUN_ONLY = ("seed=", "hydra.", "progress_bar=", "resume=", "torch_threads=", "logger.", "validation.interval")
+
+
+@pytest.mark.slow
+def test_every_shipped_cards_experiment_composes_the_config_it_was_trained_with():
+    """Each experiment a card in docs/runs/ names (old names included) composes, and a run trained
+    from the preset alone (its overrides only seed, folders, logging) saved the config it composes
+    now, on the keys the preset sets (reward, obs, task, env, agent, collector)."""
+    composed: dict[str, dict] = {}
+    checked = 0
+    for card_path in sorted((ROOT / "docs" / "runs").rglob("card.json")):
+        card = json.loads(card_path.read_text())
+        name = card.get("experiment")
+        if name is None:
+            continue
+        if name not in composed:
+            composed[name] = _composed(f"experiment={name}")
+        overrides = [o for o in card.get("overrides", []) if not o.startswith(("experiment=", *RUN_ONLY))]
+        if overrides or not (card_path.parent / "config.yaml").exists():
+            continue  # a sweep's job: its own settings on top of the preset's
+        saved = OmegaConf.to_container(OmegaConf.load(card_path.parent / "config.yaml"), resolve=False)
+        for group in ("reward", "obs", "task", "env", "agent", "collector"):
+            assert not _differences(saved[group], composed[name][group], group), (card_path, group)
+        checked += 1
+    assert {"yaw_hold_l1_stronger", "paper_yaw", "yaw_hold"} <= composed.keys()
+    assert checked >= 10, checked
+
+
+def test_fishrl_train_says_when_it_reads_an_old_name():
+    result = subprocess.run(
+        [str(Path(sys.executable).parent / "fishrl-train"), "experiment=paper_yaw", "agent.lr_actr=1"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert "fishrl: experiment=paper_yaw is now experiment=paper" in result.stderr
+    assert result.returncode == 2 and "agent.lr_actr" in result.stderr  # then checked as ever, no folder made
