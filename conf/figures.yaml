@@ -3,6 +3,8 @@
 results: []     # fishrl-eval result folders
 runs: []        # training run folders: their validation curves against wall time
 out: null      # where the figures go; null: this command's own folder (outputs/figures/<time>), never docs/
+recommended: null   # a configuration (e.g. yaw_hold_l1_stronger): Figs 7-10 show it, the baseline and the paper;
+                    # comparison_yaw_grid.png every configuration in its own panel. null: all in Figs 7-10
 hydra:
   help:
     app_name: fishrl-figures
@@ -18,6 +20,9 @@ hydra:
         runs      training run folders (metrics.csv): their validation curves against wall time
         out       the output folder; default: this command's own (outputs/figures/<time>).
                   make figures writes docs/figures (bash sweeps/figures.sh docs/figures).
+        recommended  a configuration (a label without _seed<N>): Figs 7-10 show it beside the
+                  baseline and the paper, comparison_yaw_grid.png every configuration apart;
+                  default null: every configuration in Figs 7-10
       At least one of results or runs is needed. Docs: README.md, docs/reproduction.md.
   run:
     dir: outputs/figures/${now:%Y-%m-%d_%H-%M-%S}

@@ -11,7 +11,6 @@ from __future__ import annotations
 import json
 import logging
 import math
-import re
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -25,6 +24,7 @@ import pandas as pd  # noqa: E402
 from omegaconf import DictConfig  # noqa: E402
 
 from fishrl.errors import ConfigError  # noqa: E402
+from fishrl.tables import comparison_table, configuration, robustness_table  # noqa: E402
 
 log = logging.getLogger(__name__)
 
@@ -114,49 +114,91 @@ def fig8(results: dict[str, dict], out: Path) -> list[Path]:
             ax.plot(
                 targets[unsettled], np.full(int(unsettled.sum()), 62.0), "x", color="r", label=f"{name}: not settled"
             )
-    ax.plot([-180, 180], [PAPER["fig8_settling_180_s"]] * 2, "k:", label="paper: ~20 s at +-180 deg")
+    # the paper gives one number, ~20 s at +-180 deg: drawn there only, not as a line across the targets
+    ax.plot([-180, 180], [PAPER["fig8_settling_180_s"]] * 2, "k*", ms=11, ls="none", label="paper: ~20 s at +-180 deg")
     ax.set(xlabel="target angle (deg)", ylabel="settling time (s)", title="Fig 8: settling time (|theta_e| <= 10 deg)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     return _save(fig, out, "fig8_settling_time")
 
 
+def _sse_series(tables: list[pd.DataFrame]) -> tuple[np.ndarray, pd.Series, tuple, pd.Series | None]:
+    """Fig 9's marks for one configuration, the same meaning for one seed or several: targets, the
+    mean SSE (averaged over seeds), the range of theta_e after settling (the lowest and highest
+    over seeds, as bar lengths below and above), and the largest abs(theta_e) in the last 30 s
+    (the worst seed; None for tables from before it was recorded)."""
+    means = pd.concat([t.sse_mean_deg for t in tables], axis=1)
+    centre = means.mean(axis=1)
+    low = pd.concat([t.sse_min_deg for t in tables], axis=1).min(axis=1)
+    high = pd.concat([t.sse_max_deg for t in tables], axis=1).max(axis=1)
+    last = None
+    if all("last_abs_max_deg" in t for t in tables):
+        last = pd.concat([t.last_abs_max_deg for t in tables], axis=1).max(axis=1)
+    return means.index.to_numpy(), centre, (centre - low, high - centre), last
+
+
+def _sse_label(name: str, tables: list[pd.DataFrame]) -> str:
+    return name if len(tables) == 1 else f"{name} ({len(tables)} seeds)"
+
+
+SSE_KEY = "markers: mean SSE; bars: min-max of theta_e after settling; shaded: max abs(theta_e), last 30 s"
+
+
 def fig9(results: dict[str, dict], out: Path) -> list[Path]:
-    """Mean steady-state error per target. One policy: bars min/max of its error after settling;
-    seeds: their mean, bars min-max of the seeds' means. Shaded: max abs error in the last 30 s.
-    The lower panel is the same plot at +-15 deg, where the paper's +-5 deg band can be read."""
+    """Mean steady-state error per target (`_sse_series`: the same marks for one policy or a
+    configuration's seeds). The lower panel is the same plot at +-15 deg, where the paper's
+    +-5 deg band can be read."""
     groups = _by_configuration(results)
     fig, (ax, zoom) = plt.subplots(2, 1, figsize=(9, 7.5), sharex=True, height_ratios=(3, 2))
     width = 10.0 / (len(groups) + 1)
     bound = PAPER["fig9_sse_bound_deg"]
-    series = []  # per configuration: x, centre, (lower, upper), label, the last-30-s band (or None)
-    for i, (name, tables) in enumerate(groups.items()):
-        means = pd.concat([t.sse_mean_deg for t in tables], axis=1)
-        x = means.index.to_numpy() + (i - (len(groups) - 1) / 2) * width
-        centre = means.mean(axis=1)
-        if len(tables) == 1:
-            t = tables[0]
-            lower, upper, label = centre - t.sse_min_deg, t.sse_max_deg - centre, name
-        else:
-            lower, upper = centre - means.min(axis=1), means.max(axis=1) - centre
-            label = f"{name} (mean of {len(tables)} seeds, bars: min-max over seeds)"
-        last = None
-        if all("last_abs_max_deg" in t for t in tables):  # the band the heading stayed in over the last 30 s
-            last = pd.concat([t.last_abs_max_deg for t in tables], axis=1).mean(axis=1)
-        series.append((x, centre, (lower, upper), label, last))
     for panel in (ax, zoom):
-        for x, centre, yerr, label, last in series:
-            bars = panel.errorbar(x, centre, yerr=yerr, fmt="s", ms=4, capsize=2, label=label)
+        for i, (name, tables) in enumerate(groups.items()):
+            targets, centre, yerr, last = _sse_series(tables)
+            x = targets + (i - (len(groups) - 1) / 2) * width
+            bars = panel.errorbar(x, centre, yerr=yerr, fmt="s", ms=4, capsize=2, label=_sse_label(name, tables))
             if last is not None:
                 panel.vlines(x, -last, last, colors=bars[0].get_color(), lw=4, alpha=0.25)
         panel.axhspan(-bound, bound, color="k", alpha=0.08, label="paper: |SSE| <= 5 deg")  # grey: no policy's colour
         panel.set(ylabel="steady-state error (deg)")
         panel.grid(alpha=0.3)
-    ax.set(title="Fig 9: error after settling (shaded: max abs error in the last 30 s)")
-    ax.legend(fontsize=8)
+    ax.set(title="Fig 9: error after settling")
+    ax.legend(fontsize=8, title=SSE_KEY, title_fontsize=7)
     zoom.set(xlabel="target angle (deg)", ylim=(-3 * bound, 3 * bound))
     zoom.set_title("the same, within +-15 deg", fontsize=9)
     return _save(fig, out, "fig9_steady_state_error")
+
+
+def fig_comparison(results: dict[str, dict], out: Path) -> list[Path]:
+    """Every configuration's yaw grid in its own panel (Fig 9's marks at +-15 deg), titled with
+    its summary, so configurations are compared side by side instead of on top of each other."""
+    groups = _by_configuration(results)
+    cols = min(3, len(groups))
+    rows = math.ceil(len(groups) / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(5 * cols, 3.2 * rows), sharex=True, sharey=True, squeeze=False)
+    bound = PAPER["fig9_sse_bound_deg"]
+    for panel, (name, tables) in zip(axes.flat, groups.items()):
+        targets, centre, yerr, last = _sse_series(tables)
+        bars = panel.errorbar(targets, centre, yerr=yerr, fmt="s", ms=3, capsize=1.5)
+        if last is not None:
+            panel.vlines(targets, -last, last, colors=bars[0].get_color(), lw=3, alpha=0.25)
+            held = np.mean([(t.last_abs_max_deg <= bound).sum() for t in tables])
+            summary = f"held {held:.1f} / {len(targets)}"
+        else:
+            summary = ""
+        swing = np.mean([t.sse_abs_max_deg.median() for t in tables])
+        panel.axhspan(-bound, bound, color="k", alpha=0.08)
+        panel.set_title(f"{_sse_label(name, tables)}\n{summary}, median swing {swing:.1f} deg", fontsize=9)
+        panel.set(ylim=(-3 * bound, 3 * bound))
+        panel.grid(alpha=0.3)
+    for panel in axes.flat[len(groups) :]:
+        panel.set_visible(False)
+    for panel in axes[-1]:
+        panel.set_xlabel("target angle (deg)")
+    for panel in axes[:, 0]:
+        panel.set_ylabel("error (deg)")
+    fig.suptitle(f"The yaw grid of every configuration ({SSE_KEY}; grey: the paper's +-5 deg)", fontsize=9)
+    return _save(fig, out, "comparison_yaw_grid")
 
 
 def fig_robustness(results: dict[str, dict], out: Path) -> list[Path]:
@@ -264,195 +306,42 @@ def fig10(results: dict[str, dict], out: Path, suite: str) -> list[Path]:
 
 
 # Student's t quantiles t(0.975, n - 1) for n = 2..10 (scipy is not a runtime dependency)
-T975 = {2: 12.706, 3: 4.303, 4: 3.182, 5: 2.776, 6: 2.571, 7: 2.447, 8: 2.365, 9: 2.306, 10: 2.262}
+def paper_view(by_label: dict[str, dict], recommended: str | None) -> dict[str, dict]:
+    """The policies the paper's figures draw: the `recommended` configuration's seeds and the
+    baseline, where the results hold that configuration; otherwise all of them."""
+    keep = {lb: r for lb, r in by_label.items() if configuration(lb) in (recommended, "baseline")}
+    return keep if recommended is not None and any(configuration(lb) == recommended for lb in keep) else by_label
 
 
-def configuration(label: str) -> str:
-    """The configuration a policy label belongs to: `yaw_hold_seed3` -> `yaw_hold` (seeds pooled)."""
-    return re.sub(r"_seed\d+$", "", label)
-
-
-def mean_ci(values: list[float]) -> tuple[float, float, int]:
-    """Mean, half-width of its 95 % confidence interval (Student's t), and n, NaNs dropped."""
-    v = np.asarray([x for x in values if x is not None and np.isfinite(x)], dtype=float)
-    if len(v) == 0:
-        return math.nan, math.nan, 0
-    if len(v) == 1:
-        return float(v[0]), math.nan, 1
-    return float(v.mean()), T975.get(len(v), 1.96) * float(v.std(ddof=1)) / math.sqrt(len(v)), len(v)
-
-
-def robustness_table(results: dict[str, dict]) -> str:
-    """`robustness.md`: per parameter group and factor, each configuration's average abs(theta_e)
-    and targets held within 5 deg over the last 30 s (mean +- 95 % CI over its seeds)."""
-    from fishrl.eval.metrics import robustness_summary
-
-    pooled: dict[str, list[pd.DataFrame]] = {}
-    for label, r in results.items():
-        pooled.setdefault(configuration(label), []).append(robustness_summary(r["table"]))
-    names = list(pooled)
-
-    def cell(tables, group, factor, metric) -> str:
-        values = [float(t[(t.group == group) & (t.factor == factor)][metric].iloc[0]) for t in tables]
-        m, ci, n = mean_ci(values)
-        return f"{m:.1f}" if n == 1 else f"{m:.1f} ± {ci:.1f}"
-
-    first = next(iter(pooled.values()))[0]
-    head = " | ".join(f"{n} (n = {len(pooled[n])})" for n in names)
-    lines = [
-        "# Robustness: the yaw grid on fish scaled from Table 1",
-        "",
-        "Average abs(theta_e) over the 36 targets and 60 s (deg) / targets held within 5 deg over the",
-        "last 30 s (of 36); mean ± 95 % CI over seeds where a configuration has several.",
-        "",
-        f"| parameters | factor | {head} |",
-        "|---|---:|" + "---|" * len(names),
-    ]
-    for group, factor in first[["group", "factor"]].itertuples(index=False):
-        cells = [
-            " / ".join(cell(pooled[n], group, factor, m) for m in ("mean_abs_error_deg", "held_5deg_last"))
-            for n in names
-        ]
-        lines.append(f"| {group} | x{factor:g} | " + " | ".join(cells) + " |")
-    labels = ", ".join(results)
-    lines += ["", f"Generated by `fishrl-figures` from the fishrl-eval robustness results of: {labels}.", ""]
-    return "\n".join(lines)
-
-
-def comparison_table(res: dict[str, dict[str, dict]]) -> str:
-    """One column per configuration: a single policy's numbers, or mean +- 95 % CI over its seeds."""
-    groups: dict[str, list[str]] = {}
-    for label in _labels(res):
-        groups.setdefault(configuration(label), []).append(label)
-    lines = [
-        "# Ours vs the paper",
-        "",
-        "| quantity | paper | " + " | ".join(groups) + " |",
-        "|---|---|" + "---|" * len(groups),
-    ]
-
-    def row(name, paper, value, fmt=lambda v: f"{v:.1f}"):
-        cells = []
-        for members in groups.values():
-            vals = []
-            for label in members:
-                try:
-                    vals.append(value(label))
-                except (AttributeError, KeyError, IndexError, ValueError):
-                    pass
-            if not vals:
-                cells.append("—")
-            elif len(members) == 1:
-                cells.append(_fmt_or(vals[0], fmt))
-            else:
-                m, ci, n = mean_ci(vals)
-                cell = f"{m:.1f} ± {ci:.1f} (n = {n})" if n > 1 else _fmt_or(m, fmt)
-                # seeds without the quantity (e.g. no fourth waypoint) are counted, not averaged in
-                cells.append(cell + (f" ({len(vals)} of {len(members)} seeds)" if len(vals) < len(members) else ""))
-        if any(c != "—" for c in cells):  # a quantity no result measures is left out
-            lines.append(f"| {name} | {paper} | " + " | ".join(cells) + " |")
-
-    def grid(label):
-        return res["yaw_grid"][label]["table"]
-
-    def manoeuvre(label):
-        return res["yaw_manoeuvre"][label]["table"]
-
-    def line(label):
-        return res["line"][label]["table"]
-
-    count = {"fmt": lambda v: f"{int(v)}"}
-    row(
-        "Fig 7: time to target from -178 deg (s)",
-        "~13",
-        lambda lb: res["yaw_manoeuvre"][lb]["table"].settling_time_s.iloc[0],
-    )
-    row("Fig 8: targets settled within 60 s", "36 / 36 (all plotted)", lambda lb: grid(lb).settled.sum(), **count)
-    row(
-        "Fig 8: settling time at 180 deg (s)",
-        "~20",
-        lambda lb: grid(lb).set_index("target_deg").settling_time_s.loc[180.0],
-    )
-    row("Fig 8: median settling time (s)", "grows with abs(target)", lambda lb: grid(lb).settling_time_s.median())
-    row("Fig 9: max abs(mean SSE) over targets (deg)", "<= 5", lambda lb: grid(lb).sse_mean_deg.abs().max())
-    row(
-        "Fig 9: targets with abs(mean SSE) <= 5 deg",
-        "all",
-        lambda lb: (grid(lb).sse_mean_deg.abs() <= 5).sum(),
-        **count,
-    )
-    row(
-        "Fig 9: median swing after settling, max abs(error) (deg)",
-        "error bars a few deg",
-        lambda lb: grid(lb).sse_abs_max_deg.median(),
-    )
-    row(
-        "Fig 9: targets within 5 deg throughout the last 30 s",
-        'all ("within +-5 deg")',
-        lambda lb: (grid(lb).last_abs_max_deg <= 5).sum(),
-        **count,
-    )
-    row(
-        "Figs 8-9: abs(theta_e) averaged over targets and 60 s (deg)",
-        "—",
-        lambda lb: grid(lb).mean_abs_error_deg.mean(),
-    )
-    row("Fig 10A: waypoints reached", "all four, cyclically", lambda lb: len(res["waypoints"][lb]["table"]), **count)
-    row(
-        "Fig 10A: time to the fourth waypoint (s)",
-        "— (600 s shown)",
-        lambda lb: res["waypoints"][lb]["table"].time_s.iloc[3],
-    )
-    row(
-        "Fig 10B: final abs(CTE), worst start (cm)",
-        "converges",
-        lambda lb: res["line"][lb]["table"].final_abs_cte_cm.max(),
-    )
-    n_grid = {len(grid(lb)) for lb in res.get("yaw_grid", {})}
-    counts = f"Counts are out of {', '.join(str(n) for n in sorted(n_grid))} grid targets. " if n_grid else ""
-    lines += [
-        "",
-        counts + "A configuration with several seeds shows mean ± 95 % CI over its seeds (Student's t) and n.",
-        "Generated by `fishrl-figures` (`make figures`) from the fishrl-eval results of: "
-        + ", ".join(_labels(res))
-        + "; the tables behind each number are in `tables/<policy>_<suite>.csv`.",
-    ]
-    return "\n".join(lines) + "\n"
-
-
-def _fmt_or(v, fmt) -> str:
-    return "not settled" if v is None or (isinstance(v, float) and np.isnan(v)) else fmt(v)
-
-
-def _labels(res) -> list[str]:
-    seen = []
-    for s in res.values():
-        for label in s:
-            if label not in seen:
-                seen.append(label)
-    return seen
-
-
-def _fmt(v) -> str:
-    return "not settled" if v is None or (isinstance(v, float) and np.isnan(v)) else f"{float(v):.1f}"
-
-
-def make_figures(result_dirs: list[str | Path], out: str | Path, run_dirs: Sequence[str | Path] = ()) -> list[Path]:
+def make_figures(
+    result_dirs: list[str | Path], out: str | Path, run_dirs: Sequence[str | Path] = (), recommended: str | None = None
+) -> list[Path]:
     """Figs 7-10, the robustness figure and paper_comparison.md from evaluation results; with
-    `run_dirs` (training runs), also their validation curves against wall time."""
+    `run_dirs` (training runs), also their validation curves against wall time. With
+    `recommended` (a configuration, e.g. yaw_hold_l1_stronger), Figs 7-10 show it beside the
+    baseline and the paper, and `comparison_yaw_grid` every configuration in its own panel;
+    paper_comparison.md has a column for each."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     written: list[Path] = fig_validation_curves(run_dirs, out) if run_dirs else []
     if not result_dirs:
         return written
     res = load_results(result_dirs)
+    if recommended is not None and not any(configuration(lb) == recommended for r in res.values() for lb in r):
+        raise ConfigError(
+            f"recommended = {recommended!r} is none of the results' configurations "
+            f"({sorted({configuration(lb) for r in res.values() for lb in r})}); name one or leave it null."
+        )
     if "yaw_manoeuvre" in res:
-        written += fig7(res["yaw_manoeuvre"], out)
+        written += fig7(paper_view(res["yaw_manoeuvre"], recommended), out)
     if "yaw_grid" in res:
-        written += fig8(res["yaw_grid"], out) + fig9(res["yaw_grid"], out)
+        grid = paper_view(res["yaw_grid"], recommended)
+        written += fig8(grid, out) + fig9(grid, out)
+        if recommended is not None:
+            written += fig_comparison(res["yaw_grid"], out)
     for suite in ("waypoints", "line"):
         if suite in res:
-            written += fig10(res[suite], out, suite)
+            written += fig10(paper_view(res[suite], recommended), out, suite)
     if "robustness" in res:
         written += fig_robustness(res["robustness"], out)
         (out / "robustness.md").write_text(robustness_table(res["robustness"]))
@@ -476,7 +365,7 @@ def _main(cfg: DictConfig) -> None:
     from hydra.core.hydra_config import HydraConfig
 
     out = cfg.out if cfg.out is not None else HydraConfig.get().runtime.output_dir
-    for p in make_figures(list(cfg.results), out, list(cfg.get("runs", []))):
+    for p in make_figures(list(cfg.results), out, list(cfg.get("runs", [])), cfg.get("recommended")):
         log.info("wrote %s", p)
     log.info("figures in %s", Path(out).resolve())
 

@@ -40,4 +40,10 @@ if [ -n "$failed" ]; then
   echo "fix the run named above (or move it out of $runs) and rerun make figures" >&2
   exit 1
 fi
-fishrl-figures "results=[$(find "$root" -name eval_meta.json -exec dirname {} \; | sort | paste -sd, -)]" out="$out"
+# docs/runs: Figs 7-10 show the recommended preset's runs (RECOMMENDED) beside the baseline and the
+# paper; the other configurations get comparison_yaw_grid.png and their columns in paper_comparison.md.
+# Other folders (docs/runs/grid, ...) draw every configuration in Figs 7-10 unless RECOMMENDED is set.
+recommended=${RECOMMENDED:-}
+if [ -z "$recommended" ] && [ "$runs" = docs/runs ]; then recommended=yaw_hold_l1_stronger; fi
+fishrl-figures "results=[$(find "$root" -name eval_meta.json -exec dirname {} \; | sort | paste -sd, -)]" out="$out" \
+  ${recommended:+recommended=$recommended}

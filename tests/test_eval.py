@@ -420,7 +420,7 @@ def test_report_cli(tmp_path):
 
 def test_seeds_of_one_configuration_are_pooled_with_a_confidence_interval(tmp_path):
     """Labels <config>_seed<k> become one column: mean +- 95 % CI (Student's t) over the seeds."""
-    from fishrl.figures import comparison_table, configuration, mean_ci
+    from fishrl.tables import comparison_table, configuration, mean_ci
 
     assert configuration("yaw_hold_seed3") == "yaw_hold" and configuration("fast_yaw") == "fast_yaw"
     m, ci, n = mean_ci([1.0, 2.0, 3.0])
@@ -698,3 +698,73 @@ def test_a_pixel_checkpoint_records_how_its_images_were_drawn_and_evaluation_dra
     old_policy = type("OldPolicy", (), {"spec": old})()
     assert observation_for(old_policy, "pixels") == {"mode": "pixels", "temperatures": False, "size": 64}
     check_policy_fits(old, make_env(obs=ObsConfig(mode="pixels", size=64)))
+
+
+def _grid_folder(root: Path, label: str, sse: float) -> Path:
+    """A yaw_grid result folder as fishrl-eval writes one, by hand (4 targets, every one settled)."""
+    d = root / label
+    d.mkdir(parents=True)
+    targets = [-90.0, 0.0, 90.0, 180.0]
+    table = pd.DataFrame(
+        {
+            "target_deg": targets,
+            "settled": True,
+            "settling_time_s": [3.0, 0.0, 3.0, 5.0],
+            "sse_mean_deg": sse,
+            "sse_min_deg": sse - 2.0,
+            "sse_max_deg": sse + 3.0,
+            "sse_abs_max_deg": abs(sse) + 3.0,
+            "mean_abs_error_deg": 4.0,
+            "last_abs_max_deg": abs(sse) + 1.0,
+            "held_5deg_last": abs(sse) + 1.0 <= 5.0,
+            "faulted": False,
+        }
+    )
+    table.to_csv(d / "yaw_grid.csv", index=False)
+    pd.DataFrame({"case": ["0"], "t": [0.0]}).to_csv(d / "yaw_grid_trajectories.csv", index=False)
+    (d / "eval_meta.json").write_text(json.dumps({"suite": "yaw_grid", "policy": label}))
+    return d
+
+
+def test_the_paper_figures_show_the_recommended_configuration_and_the_others_get_their_own_panels(tmp_path):
+    """issue 31 item 8: with `recommended`, Figs 8-9 draw its seeds and the baseline only, and
+    comparison_yaw_grid.png every configuration apart; a recommended name no result has is refused."""
+    from fishrl.errors import ConfigError
+    from fishrl.figures import paper_view
+
+    dirs = [
+        _grid_folder(tmp_path / "res", lb, s)
+        for lb, s in [("baseline", 4.0), ("hold_seed0", 0.5), ("hold_seed1", -0.5), ("other", 9.0)]
+    ]
+    by_label = {lb: {} for lb in ("baseline", "hold_seed0", "hold_seed1", "other")}
+    assert set(paper_view(by_label, "hold")) == {"baseline", "hold_seed0", "hold_seed1"}
+    assert set(paper_view(by_label, None)) == set(by_label)
+    names = {p.name for p in make_figures(dirs, tmp_path / "with", recommended="hold")}
+    assert {"fig9_steady_state_error.png", "comparison_yaw_grid.png"} <= names
+    assert "comparison_yaw_grid.png" not in {p.name for p in make_figures(dirs, tmp_path / "without")}
+    md = (tmp_path / "with" / "paper_comparison.md").read_text()
+    assert "other" in md.splitlines()[2].strip("| ").split(" | ")  # its column stays in the table
+    with pytest.raises(ConfigError, match="recommended = 'yaw_hold' is none of the results' configurations"):
+        make_figures(dirs, tmp_path / "bad", recommended="yaw_hold")
+
+
+def test_fig9_marks_mean_the_same_for_one_seed_and_several():
+    """The bars are the range of theta_e after settling (lowest and highest over seeds), the
+    marker the mean SSE over seeds, the band the worst seed's last-30-s maximum: one meaning."""
+    from fishrl.figures import _sse_series
+
+    def table(sse, lo, hi, last):
+        return pd.DataFrame(
+            {
+                "target_deg": [0.0],
+                "sse_mean_deg": [sse],
+                "sse_min_deg": [lo],
+                "sse_max_deg": [hi],
+                "last_abs_max_deg": [last],
+            }
+        ).set_index("target_deg")
+
+    _, centre, (below, above), last = _sse_series([table(1.0, -2.0, 4.0, 3.0)])
+    assert (centre.iloc[0], below.iloc[0], above.iloc[0], last.iloc[0]) == (1.0, 3.0, 3.0, 3.0)
+    _, centre, (below, above), last = _sse_series([table(1.0, -2.0, 4.0, 3.0), table(3.0, 0.0, 8.0, 9.0)])
+    assert (centre.iloc[0], below.iloc[0], above.iloc[0], last.iloc[0]) == (2.0, 4.0, 6.0, 9.0)

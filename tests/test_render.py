@@ -149,3 +149,12 @@ def test_parallel_filler_matches_the_serial_one_pixel_for_pixel(renderer):
     assert serial.shape == (300, 128, 128) and serial.sum() > 0
     np.testing.assert_array_equal(parallel, serial)
     np.testing.assert_array_equal(renderer.masks(psi[:, 0], psi[:, 1]), serial)  # masks() takes that path
+
+
+def test_a_world_views_header_names_what_each_number_is():
+    """issue 31 item 8: the README GIF's header read '0  t 60.0 s  e 2.4 deg' (a bare case number,
+    an unnamed error); one case shows no case name, several show theirs."""
+    from fishrl.render.animation import frame_label
+
+    assert frame_label("", 60.0, 2.4) == "t  60.0 s  theta_e   +2.4 deg"
+    assert frame_label("target -170 deg", 1.5, -12.25) == "target -170 deg  t   1.5 s  theta_e  -12.2 deg"

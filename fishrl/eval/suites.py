@@ -263,7 +263,8 @@ def write_world_videos(suite: str, roll: Rollout, names: list[str], stem, task: 
         path = task_config({"name": "line", **(task or {})})
         assert isinstance(path, LineConfig)
         line = (float(path.g[0]), float(path.g[1]), float(path.g[2]))
-    frames = rollout_frames(roll.frames, roll.t, names, waypoints=waypoints, line=line)
+    titles = {"yaw_grid": "target {} deg", "line": "start {}"}.get(suite, "{}")  # what a case's name is
+    frames = rollout_frames(roll.frames, roll.t, [titles.format(n) for n in names], waypoints=waypoints, line=line)
     return [write_video(frames, f"{stem}{ext}") for ext in (".gif", ".mp4")]
 
 

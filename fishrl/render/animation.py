@@ -194,6 +194,13 @@ def write_video(frames: np.ndarray, path: str | Path, fps: float = 8.0) -> Path:
     return path
 
 
+def frame_label(case: str, t: float, theta_error_deg: float) -> str:
+    """A world view's header: the case (when a video shows several), the time and the heading error,
+    each named with its unit."""
+    prefix = f"{case}  " if case else ""
+    return f"{prefix}t {t:5.1f} s  theta_e {theta_error_deg:+6.1f} deg"
+
+
 def rollout_frames(
     frames: dict[str, np.ndarray],
     t: np.ndarray,
@@ -219,7 +226,7 @@ def rollout_frames(
                 (0.5 * (y.min() + y.max()) - half, 0.5 * (y.min() + y.max()) + half),
             )
             current = int(frames["waypoint"][k, b]) if "waypoint" in frames else None
-            label = f"{names[b]}  t {t[k]:5.1f} s  e {np.degrees(frames['theta_error'][k, b]):6.1f} deg"
+            label = frame_label(names[b] if n > 1 else "", t[k], np.degrees(frames["theta_error"][k, b]))
             panels.append(
                 world_panel(
                     np.stack([x[: k + 1], y[: k + 1]], -1),
