@@ -57,6 +57,10 @@ def run_policy(env, policy: Policy, n_steps: int) -> Rollout:
 
     Row k holds the state at t_k, the input applied from t_k on (as in `fishrl-simulate`'s CSV; the
     last row repeats the last input) and the reward received on arriving at t_k.
+
+    Why not TorchRL's `env.rollout(n_steps, policy, break_when_any_done=False)`: it stacks every key
+    of every step, the images included (a pixel yaw grid: 36 fish x 121 steps x 16 KB, the
+    robustness suite three times that), where the suites need ten numbers per fish and step.
     """
     td = env.reset()
     if hasattr(policy, "reset"):
