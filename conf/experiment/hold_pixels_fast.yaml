@@ -4,8 +4,8 @@
 # of its own training, counted apart in the card's `teacher`) instead of by DDPG from pixels (~2 h).
 #   fishrl-train experiment=hold_pixels_fast seed=0      (seeds 0-4: the shipped teachers)
 #   fishrl-train experiment=hold_pixels_fast distill.teacher=<an obs=state policy_best.pt>
-# Not yet a holder: seeds 0 and 1 (docs/runs/pixels_fast/, ~20-24 min each here beside other work)
-# settle 36/36 with abs(mean SSE) <= 5 deg, but hold 27 and 16 of 36 over the last 30 s
+# Not yet a holder over seeds: seeds 0 and 1 (~22 min each here, two side by side) settle 36/36 and
+# hold 34 and 17 of 36 over the last 30 s with hold_weight 4 (27 and 16 without)
 # (hold_pixels: 33; docs/reproduction.md, "A pixel policy in minutes").
 # What differs from hold_pixels and why (docs/reproduction.md, "A pixel policy in minutes"):
 #   distill.teacher   labels every visited step with the teacher's action (fishrl/distill.py)
@@ -29,3 +29,5 @@ distill:
   batch_size: 128         # ~half the time of 256 a step: 10,000 steps fit the 30-minute budget
   lr_end: 0.1             # Adam's rate falls to 1e-4: seed 0 at a constant 1e-3 held 34, 23, 30, 34 of the
                           # 36 validation targets in its last four rounds
+  hold_weight: 4.0        # steps within 10 deg of the target count 4x: seed 0 held 34 of 36 on the test grid
+                          # (27 without), seed 1 17 (16); docs/reproduction.md, "A pixel policy in minutes"
