@@ -9,6 +9,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import forkcli
 import numpy as np
 import pandas as pd
 import pytest
@@ -261,7 +262,7 @@ def test_eval_render_writes_a_world_view_gif_and_mp4(tmp_path):
 
 
 def _run(cmd: list[str], cwd: Path, timeout: int = 600) -> subprocess.CompletedProcess:
-    return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
+    return forkcli.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
 
 
 def _run_sweep_script(script: str, *args: str, cwd: Path, timeout: int = 600, **env: str):

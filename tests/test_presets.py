@@ -4,10 +4,10 @@ names they had before 2026-12-17 (fishrl/presets.py), which shipped cards and do
 from __future__ import annotations
 
 import json
-import subprocess
 import sys
 from pathlib import Path
 
+import forkcli
 import pytest
 from omegaconf import OmegaConf
 
@@ -85,7 +85,7 @@ def test_every_shipped_cards_experiment_composes_the_config_it_was_trained_with(
 
 
 def test_fishrl_train_says_when_it_reads_an_old_name():
-    result = subprocess.run(
+    result = forkcli.run(
         [str(Path(sys.executable).parent / "fishrl-train"), "experiment=paper_yaw", "agent.lr_actr=1"],
         capture_output=True,
         text=True,

@@ -10,6 +10,7 @@ import sys
 import time
 from pathlib import Path
 
+import forkcli
 import pandas as pd
 import pytest
 import torch
@@ -255,7 +256,7 @@ def _frames_in_checkpoint(run_dir: Path) -> int:
 def test_sigkill_mid_run_then_resume_auto_loses_and_repeats_nothing(tmp_path, checkpoint_every):
     run_dir = tmp_path / "run"
     cmd = _debug_cmd(run_dir, checkpoint_every=checkpoint_every)
-    proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = forkcli.popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     unaligned = checkpoint_every % 16 != 0  # then kill after a checkpoint that falls between two rows
 
     def ready(frames: int) -> bool:
@@ -269,7 +270,7 @@ def test_sigkill_mid_run_then_resume_auto_loses_and_repeats_nothing(tmp_path, ch
     proc.wait()
     killed_at = _frames_in_checkpoint(run_dir)
     assert ready(killed_at) and killed_at < 480, killed_at
-    result = subprocess.run([*cmd, "resume=auto"], cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    result = forkcli.run([*cmd, "resume=auto"], cwd=tmp_path, capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr[-2000:]
     assert (
         f"resumed from {run_dir / 'checkpoints' / 'training_state.pt'} at {killed_at} frames"
@@ -284,7 +285,7 @@ def test_sigkill_mid_run_then_resume_auto_loses_and_repeats_nothing(tmp_path, ch
 @pytest.mark.slow
 def test_sigterm_checkpoints_and_exits_cleanly(tmp_path):
     run_dir = tmp_path / "run"
-    proc = subprocess.Popen(
+    proc = forkcli.popen(
         _debug_cmd(run_dir, "collector.total_frames=100000", "checkpoint.interval_frames=100000"),
         cwd=tmp_path,
         stdout=subprocess.DEVNULL,
@@ -458,7 +459,7 @@ def test_a_second_process_on_a_run_folder_is_refused_and_a_killed_ones_lock_dies
     from fishrl.runs import RunLocked
 
     run_dir = tmp_path / "run"
-    proc = subprocess.Popen(
+    proc = forkcli.popen(
         _debug_cmd(run_dir, "collector.total_frames=100000"),
         cwd=tmp_path,
         stdout=subprocess.DEVNULL,
@@ -584,7 +585,7 @@ def test_killing_a_joblib_sweeps_parent_stops_its_workers_which_checkpoint_and_r
         "checkpoint.interval_frames=1200",
         "logger.interval_frames=200",
     ]
-    parent = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    parent = forkcli.popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 300
     while len(jobs := sorted(sweep.glob("[01]_*"))) < 2 or not all((j / "metrics.csv").exists() for j in jobs):
         assert time.time() < deadline, "the sweep did not start"
@@ -601,7 +602,7 @@ def test_killing_a_joblib_sweeps_parent_stops_its_workers_which_checkpoint_and_r
         assert json.loads((job / "status.json").read_text())["status"] == "stopped"
         assert _frames_in_checkpoint(job) > 0
     stopped_at = [_frames_in_checkpoint(job) for job in jobs]
-    rerun = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    rerun = forkcli.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
     assert rerun.returncode == 0, rerun.stderr[-2000:]
     for job, frames in zip(jobs, stopped_at):
         assert json.loads((job / "status.json").read_text())["status"] == "complete"

@@ -13,6 +13,7 @@ import sys
 import time
 from pathlib import Path
 
+import forkcli
 import numpy as np
 import pandas as pd
 import pytest
@@ -134,7 +135,7 @@ def test_sigkill_loop_during_metrics_writes_then_the_same_command_finishes_with_
     kills = 0
     for _ in range(3):
         before = _state_frames(run_dir)
-        proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        proc = forkcli.popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         deadline = time.time() + 300
         while _state_frames(run_dir) <= before and proc.poll() is None and time.time() < deadline:
             time.sleep(0.01)
@@ -146,7 +147,7 @@ def test_sigkill_loop_during_metrics_writes_then_the_same_command_finishes_with_
         kills += 1
         assert pd.read_csv(run_dir / "metrics.csv").frames.is_monotonic_increasing  # readable after every kill
     assert kills >= 2
-    result = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    result = forkcli.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr[-2000:]
     assert "holds this run's checkpoint: resuming it" in result.stdout + result.stderr
     assert pd.read_csv(run_dir / "metrics.csv").frames.tolist() == list(range(8, 321, 8))
@@ -187,7 +188,7 @@ def test_fishrl_train_refuses_a_planted_link_and_writes_nothing_through_it(tmp_p
     run = tmp_path / "run"
     run.mkdir()
     (run / "config.yaml").symlink_to(victim)
-    result = subprocess.run(_debug_cmd(run), cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    result = forkcli.run(_debug_cmd(run), cwd=tmp_path, capture_output=True, text=True, timeout=300)
     assert result.returncode != 0 and "holds symbolic links" in result.stdout + result.stderr
     assert victim.read_text() == "keep\n"
     assert not (run / "checkpoints").exists() and not (run / "status.json").exists()
@@ -201,7 +202,7 @@ def test_a_refused_second_trainer_leaves_the_live_runs_hydra_files_alone(tmp_pat
     (run / ".hydra" / "overrides.yaml").write_text("- the=live_run\n")
     (run / ".hydra" / "config.yaml").write_text("live: true\n")
     with RunLock(run):  # this process is the live trainer
-        result = subprocess.run(
+        result = forkcli.run(
             _debug_cmd(run, "seed=7", "agent.lr_actor=0.5"), cwd=tmp_path, capture_output=True, text=True, timeout=300
         )
     assert result.returncode != 0 and "is in use by another training process" in result.stdout + result.stderr
@@ -211,7 +212,7 @@ def test_a_refused_second_trainer_leaves_the_live_runs_hydra_files_alone(tmp_pat
 
 # ------------------------------------------------------------------ issue 31 items 1-2: resume keeps its word
 def _stop_with_sigterm(cmd: list[str], cwd: Path, run: Path, at_frames: int = 48) -> int:
-    proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = forkcli.popen(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 300
     while _state_frames(run) < at_frames and proc.poll() is None and time.time() < deadline:
         time.sleep(0.02)
@@ -228,15 +229,15 @@ def test_sigterm_then_the_same_command_resumes_and_another_command_cannot_replac
     cmd = _debug_cmd(run)
     stopped_at = _stop_with_sigterm(cmd, tmp_path, run)
     assert 48 <= stopped_at < 320
-    other = subprocess.run(_debug_cmd(run, "seed=3"), cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    other = forkcli.run(_debug_cmd(run, "seed=3"), cwd=tmp_path, capture_output=True, text=True, timeout=300)
     assert other.returncode != 0 and "holds the checkpoint of another run" in other.stdout + other.stderr
     assert _state_frames(run) == stopped_at  # refused: the checkpoint is the stopped run's
-    same = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    same = forkcli.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
     assert same.returncode == 0, same.stderr[-2000:]
     assert "holds this run's checkpoint: resuming it" in same.stdout + same.stderr
     assert pd.read_csv(run / "metrics.csv").frames.tolist() == list(range(8, 321, 8))  # none lost, none twice
     assert json.loads((run / "status.json").read_text())["status"] == "complete"
-    again = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=300)  # complete: no more
+    again = forkcli.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=300)  # complete: no more
     assert again.returncode == 0 and "nothing to train" in again.stdout + again.stderr
     assert pd.read_csv(run / "metrics.csv").frames.tolist() == list(range(8, 321, 8))
 
@@ -248,7 +249,7 @@ def test_resume_of_a_run_folder_continues_in_that_folder(tmp_path):
     _stop_with_sigterm(cmd, tmp_path, run)
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
-    resumed = subprocess.run([*cmd[:-1], f"resume={run}"], cwd=elsewhere, capture_output=True, text=True, timeout=600)
+    resumed = forkcli.run([*cmd[:-1], f"resume={run}"], cwd=elsewhere, capture_output=True, text=True, timeout=600)
     assert resumed.returncode == 0, resumed.stderr[-2000:]
     assert f"resume: continuing {run} in place" in resumed.stdout + resumed.stderr
     assert not (elsewhere / "outputs").exists()  # no second folder with half the history

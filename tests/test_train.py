@@ -6,6 +6,7 @@ import copy
 import json
 from pathlib import Path
 
+import forkcli
 import pandas as pd
 import pytest
 import torch
@@ -597,7 +598,6 @@ def test_an_mlflow_sweep_lands_in_one_store_with_flat_params_and_the_logged_scal
     """Two seeds of a multirun share the sweep's SQLite store; each run's params are one per config
     key (agent.lr_actor, ...), and its last logged loss/critic is the one in its metrics.csv."""
     mlflow = pytest.importorskip("mlflow")
-    import subprocess
     import sys
 
     sweep = tmp_path / "sweep"
@@ -610,7 +610,7 @@ def test_an_mlflow_sweep_lands_in_one_store_with_flat_params_and_the_logged_scal
         "collector.total_frames=32",
         f"hydra.sweep.dir={sweep}",
     ]
-    result = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=tmp_path)
+    result = forkcli.run(cmd, capture_output=True, text=True, timeout=600, cwd=tmp_path)
     assert result.returncode == 0, result.stderr[-3000:]
     store = tmp_path / "outputs" / "mlflow.db"  # one store for the working directory, not one per run
     assert store.exists() and not list(sweep.rglob("mlflow.db"))
@@ -623,7 +623,7 @@ def test_an_mlflow_sweep_lands_in_one_store_with_flat_params_and_the_logged_scal
     assert set(runs["tags.experiment"]) == {"debug"} and sorted(runs["tags.seed"]) == ["0", "1"]
     last = sorted(pd.read_csv(d / "metrics.csv")["loss/critic"].dropna().iloc[-1] for d in sweep.glob("[0-9]*"))
     assert sorted(runs["metrics.loss/critic"]) == pytest.approx(last)
-    single = subprocess.run(  # a single run from the same folder joins the same store
+    single = forkcli.run(  # a single run from the same folder joins the same store
         [cmd[0], "experiment=debug", "seed=2", "logger=mlflow", "collector.total_frames=16", "hydra.run.dir=single"],
         capture_output=True,
         text=True,
