@@ -44,7 +44,8 @@ def _server():
 
 def _forkable(cmd) -> str | None:
     """The `fishrl.cli` function behind `cmd`, when it is a fishrl console script of this venv."""
-    if os.environ.get("COVERAGE_PROCESS_START"):  # coverage measures fresh interpreters only
+    if os.environ.get("COVERAGE_PROCESS_START") or os.environ.get("COVERAGE_PROCESS_CONFIG"):
+        return None  # coverage.py's `patch = subprocess` measures fresh interpreters only
         return None
     script = Path(str(cmd[0]))
     if script.parent != Path(sys.executable).parent:
