@@ -46,7 +46,7 @@ hydra:
         hold_pixels       hold from the image (the paper's obs=pixels and CNN actor; DDPG, ~2 h here)
         hold_pixels_fast  the same CNN actor taught by the shipped hold policy of its seed (DAgger on
                           its actions, fishrl/distill.py; ~20 min here, seeds 0-4; settles like it,
-                          holds fewer targets so far)
+                          holds in 4 of 5 seeds, swings more after settling)
         agent             the paper's one agent for Figs 7-10: hold + path_follow's speed term and
                           moving targets, validated on hold + waypoints + line together
         path_follow       a yaw policy for waypoints and lines: moving targets, pays for speed (~15 min)

@@ -4,9 +4,10 @@
 # of its own training, counted apart in the card's `teacher`) instead of by DDPG from pixels (~2 h).
 #   fishrl-train experiment=hold_pixels_fast seed=0      (seeds 0-4: the shipped teachers)
 #   fishrl-train experiment=hold_pixels_fast distill.teacher=<an obs=state policy_best.pt>
-# Not yet a holder over seeds: seeds 0 and 1 (~22 min each here, two side by side) settle 36/36 and
-# hold 34 and 17 of 36 over the last 30 s with hold_weight 4 (27 and 16 without)
-# (hold_pixels: 33; docs/reproduction.md, "A pixel policy in minutes").
+# Five seeds (docs/runs/pixels_fast/hold_pixels_fast_seed*, 18-23 min each here): 36/36 settled,
+# 180 deg in 3.0-3.5 s, held within 5 deg over the last 30 s at 34, 17, 35, 36, 36 of 36, but a
+# median swing after settling of 10.5-22.2 deg (hold_pixels' DDPG seed: 8.3; docs/reproduction.md,
+# "A pixel policy in minutes").
 # What differs from hold_pixels and why (docs/reproduction.md, "A pixel policy in minutes"):
 #   distill.teacher   labels every visited step with the teacher's action (fishrl/distill.py)
 #   env.num_envs 64   a round is 64 fish x 128 steps (~one 60 s episode each): the batched env's
