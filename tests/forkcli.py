@@ -50,6 +50,10 @@ def _forkable(cmd) -> str | None:
     script = Path(str(cmd[0]))
     if script.parent != Path(sys.executable).parent:
         return None
+    if {"-m", "--multirun"} & set(map(str, cmd)):
+        # a sweep starts its own workers (joblib's loky, Ray, submitit) as fresh interpreters; started
+        # from a forked parent, a two-job joblib sweep took 335 s where a fresh parent takes ~50
+        return None
     return ENTRY_POINTS.get(script.name)
 
 

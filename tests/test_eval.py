@@ -425,7 +425,7 @@ def test_seeds_of_one_configuration_are_pooled_with_a_confidence_interval(tmp_pa
 
     assert configuration("yaw_hold_seed3") == "yaw_hold" and configuration("fast_yaw") == "fast_yaw"
     m, ci, n = mean_ci([1.0, 2.0, 3.0])
-    assert (m, n) == (2.0, 3) and ci == pytest.approx(4.303 * 1.0 / math.sqrt(3))
+    assert (m, n) == (2.0, 3) and ci == pytest.approx(4.3027 * 1.0 / math.sqrt(3), rel=1e-4)  # t(0.975, 2 dof)
     base = pd.DataFrame(
         {
             "target_deg": [0.0, 180.0],
