@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import TypeVar
 
 import numpy as np
 import pandas as pd
@@ -23,6 +24,8 @@ from fishrl.errors import ConfigError
 from fishrl.eval.metrics import grid_rows, grid_targets_deg, robustness_summary, settling_metrics
 from fishrl.eval.rollout import Policy, Rollout, run_policy
 from fishrl.tasks import task_config
+
+T = TypeVar("T", WaypointsConfig, LineConfig)
 
 
 def observation_for(policy: Policy, obs: str | ObsConfig) -> ObsConfig | dict:
@@ -52,6 +55,13 @@ def suite_rollout(
     if spec is not None:
         check_policy_fits(spec, env, getattr(policy, "path", None) or "")
     return run_policy(env, policy, int(round(duration_s / env.t_a)))
+
+
+def path_task(cls: type[T], task: dict | None) -> T:
+    """A path suite's task config (`WaypointsConfig` or `LineConfig`) from its `eval.task` overrides."""
+    cfg = task_config({"name": "waypoints" if cls is WaypointsConfig else "line", **(task or {})})
+    assert isinstance(cfg, cls)
+    return cfg
 
 
 def yaw_task(threshold_deg: float, **extra) -> dict:
@@ -151,8 +161,7 @@ def waypoints(
     task: dict | None = None,
 ) -> tuple[pd.DataFrame, Rollout]:
     """Fig 10A: time to each waypoint (visited cyclically) from the origin."""
-    task_cfg = task_config({"name": "waypoints", **(task or {})})
-    assert isinstance(task_cfg, WaypointsConfig)
+    task_cfg = path_task(WaypointsConfig, task)
     roll = suite_rollout(policy, obs_mode, fish, sim, task_cfg, 1, duration_s)
     reached = roll.frames["waypoints_reached"][: roll.first_fault()[0], 0]  # a fault ends the route
     reached = reached if len(reached) else np.zeros(1)
@@ -181,8 +190,7 @@ def line(
     task: dict | None = None,
 ) -> tuple[pd.DataFrame, Rollout]:
     """Fig 10B: several initial poses; final and mean |CTE| (the mean over the second half)."""
-    task_cfg = task_config({"name": "line", **(task or {})})
-    assert isinstance(task_cfg, LineConfig)
+    task_cfg = path_task(LineConfig, task)
     poses = task_cfg.init_poses
     roll = suite_rollout(policy, obs_mode, fish, sim, task_cfg, len(poses), duration_s)
     cte = roll.frames["cte"]
@@ -256,13 +264,10 @@ def write_world_videos(suite: str, roll: Rollout, names: list[str], stem, task: 
 
     waypoints = line = None
     if suite == "waypoints":
-        route = task_config({"name": "waypoints", **(task or {})})
-        assert isinstance(route, WaypointsConfig)
-        waypoints = np.asarray(route.waypoints, dtype=np.float64)
+        waypoints = np.asarray(path_task(WaypointsConfig, task).waypoints, dtype=np.float64)
     if suite == "line":
-        path = task_config({"name": "line", **(task or {})})
-        assert isinstance(path, LineConfig)
-        line = (float(path.g[0]), float(path.g[1]), float(path.g[2]))
+        a, b, c = path_task(LineConfig, task).g
+        line = (float(a), float(b), float(c))
     titles = {"yaw_grid": "target {} deg", "line": "start {}"}.get(suite, "{}")  # what a case's name is
     frames = rollout_frames(roll.frames, roll.t, [titles.format(n) for n in names], waypoints=waypoints, line=line)
     return [write_video(frames, f"{stem}{ext}") for ext in (".gif", ".mp4")]
