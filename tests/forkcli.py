@@ -46,13 +46,12 @@ def _forkable(cmd) -> str | None:
     """The `fishrl.cli` function behind `cmd`, when it is a fishrl console script of this venv."""
     if os.environ.get("COVERAGE_PROCESS_START") or os.environ.get("COVERAGE_PROCESS_CONFIG"):
         return None  # coverage.py's `patch = subprocess` measures fresh interpreters only
-        return None
     script = Path(str(cmd[0]))
     if script.parent != Path(sys.executable).parent:
         return None
     if {"-m", "--multirun"} & set(map(str, cmd)):
         # a sweep starts its own workers (joblib's loky, Ray, submitit) as fresh interpreters; started
-        # from a forked parent, a two-job joblib sweep took 335 s where a fresh parent takes ~50
+        # from a forked parent, a two-job joblib sweep took 335 s, from a fresh one 29 s
         return None
     return ENTRY_POINTS.get(script.name)
 
@@ -71,7 +70,7 @@ def _child(entry: str, argv: list[str], cwd: str, env: dict, out: str, err: str)
         os.close(handle)
     sys.stdout = open(1, "w", buffering=1, closefd=False)  # noqa: SIM115 - the process's own stdout
     sys.stderr = open(2, "w", buffering=1, closefd=False)  # noqa: SIM115
-    sys.argv = [argv[0], *argv[1:]]
+    sys.argv = list(argv)
     code = 0
     try:
         import fishrl.cli
@@ -95,7 +94,7 @@ class Popen:
     """`subprocess.Popen`'s interface for a forked fishrl command: pid, poll, wait, send_signal,
     kill, terminate, returncode (negative: the signal that ended it), and its output."""
 
-    def __init__(self, cmd, cwd=None, env=None, entry: str | None = None, text: bool = False) -> None:
+    def __init__(self, cmd, *, entry: str, cwd=None, env=None, text: bool = False) -> None:
         self.args, self.text = list(map(str, cmd)), text
         self._files = tempfile.mkdtemp(prefix="forkcli-")
         self._out, self._err = os.path.join(self._files, "out"), os.path.join(self._files, "err")
