@@ -321,17 +321,18 @@ def make_figures(
     `recommended` (a configuration, e.g. yaw_hold_l1_stronger), Figs 7-10 show it beside the
     baseline and the paper, and `comparison_yaw_grid` every configuration in its own panel;
     paper_comparison.md has a column for each."""
+    res = load_results(result_dirs) if result_dirs else {}
+    configurations = {configuration(lb) for by_label in res.values() for lb in by_label}
+    if res and recommended is not None and recommended not in configurations:
+        raise ConfigError(
+            f"recommended = {recommended!r} is none of the results' configurations "
+            f"({sorted(configurations)}); name one or leave it null."
+        )
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     written: list[Path] = fig_validation_curves(run_dirs, out) if run_dirs else []
-    if not result_dirs:
+    if not res:
         return written
-    res = load_results(result_dirs)
-    if recommended is not None and not any(configuration(lb) == recommended for r in res.values() for lb in r):
-        raise ConfigError(
-            f"recommended = {recommended!r} is none of the results' configurations "
-            f"({sorted({configuration(lb) for r in res.values() for lb in r})}); name one or leave it null."
-        )
     if "yaw_manoeuvre" in res:
         written += fig7(paper_view(res["yaw_manoeuvre"], recommended), out)
     if "yaw_grid" in res:

@@ -747,6 +747,7 @@ def test_the_paper_figures_show_the_recommended_configuration_and_the_others_get
     assert "other" in md.splitlines()[2].strip("| ").split(" | ")  # its column stays in the table
     with pytest.raises(ConfigError, match="recommended = 'yaw_hold' is none of the results' configurations"):
         make_figures(dirs, tmp_path / "bad", recommended="yaw_hold")
+    assert not (tmp_path / "bad").exists()  # refused before anything is written
 
 
 def test_fig9_marks_mean_the_same_for_one_seed_and_several():
