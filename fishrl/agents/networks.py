@@ -192,6 +192,9 @@ class PolicySpec:
     """The images' `rho`, `filler` and outline `shape` (obs=pixels), so evaluation draws the images
     training saw; None for obs=state, and in pixel checkpoints saved before they were recorded
     (those were all trained with the defaults)."""
+    speed_command: dict | None = None
+    """{"hold": v*, "go": v*} (cm/s) of a policy trained on commanded speeds (`task.speed_command`):
+    the yaw suites ask it for `hold`, the path suites for `go`; None: every suite's own v*."""
 
     def to_dict(self) -> dict:
         return {
@@ -202,13 +205,15 @@ class PolicySpec:
             "actor": dict(vars(self.actor)),
             "head": self.head,
             "render": self.render,
+            "speed_command": self.speed_command,
         }
 
     @classmethod
     def from_dict(cls, d: dict) -> PolicySpec:
         head = d.get("head", "deterministic")  # policies saved before SAC existed
         actor = ActorConfig(**d["actor"])
-        return cls(d["vector_dim"], d["image_size"], d["v_max"], d["obs_mode"], actor, head, d.get("render"))
+        render, command = d.get("render"), d.get("speed_command")  # absent in older checkpoints
+        return cls(d["vector_dim"], d["image_size"], d["v_max"], d["obs_mode"], actor, head, render, command)
 
 
 def actor_in_keys(spec: PolicySpec) -> list[str]:
@@ -229,7 +234,14 @@ def policy_spec_for(env, cfg: ActorConfig, head: str = "deterministic") -> Polic
     core = fish_core(env)
     key = core.obs_cfg.key if core is not None else ("pixels" if image else "state")
     render = render_settings(core.obs_cfg) if core is not None and image else None
-    return PolicySpec(obs["observation"].shape[-1], image, v_max, key, cfg, head, render)
+    command = speed_command_of(getattr(core.task, "cfg", None)) if core is not None else None
+    return PolicySpec(obs["observation"].shape[-1], image, v_max, key, cfg, head, render, command)
+
+
+def speed_command_of(task_cfg) -> dict | None:
+    """A task config's commanded speeds as a checkpoint records them, or None (one v* for all)."""
+    command = getattr(task_cfg, "speed_command", None)
+    return None if command is None else {"hold": float(command.hold), "go": float(command.go)}
 
 
 def fish_core(env):

@@ -92,6 +92,7 @@ from fishrl.config.task import (  # noqa: F401
     TASK_NAMES,
     TASK_SCHEMAS,
     LineConfig,
+    SpeedCommand,
     TargetOutputs,
     TaskConfig,
     WaypointsConfig,

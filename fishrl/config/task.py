@@ -20,6 +20,33 @@ class TargetOutputs:
     speed: float = 2.0
 
 
+@dataclass
+class SpeedCommand:
+    """Commanded speed (beyond the paper): each training episode asks a fish to hold (v* = `hold`)
+    or to go (v* = `go`); the observation's speed_target says which. A policy trained so is asked to
+    hold on the yaw suites and to go on the path suites (its checkpoint records both values), since
+    in this model no gait swims faster than ~0.08 cm/s within a 10 deg peak-to-peak heading swing
+    (docs/reproduction.md, "One agent")."""
+
+    hold: float = 0.0
+    """v* (cm/s) of a hold episode and of the yaw suites."""
+    go: float = 2.0
+    """v* (cm/s) of a go episode and of the waypoint and line suites."""
+    go_prob: float = 0.5
+    """The share of training episodes that are go episodes (drawn per fish at each reset)."""
+    hold_retargets: bool = False
+    """Whether hold episodes take part in `retarget_prob` too; false: a hold episode keeps its
+    target, as experiment=hold trains, and only go episodes have moving targets."""
+
+    def check(self) -> None:
+        for key in ("hold", "go"):
+            value = getattr(self, key)
+            if not (_finite(value) and value >= 0):
+                raise ConfigError(f"task.speed_command.{key} = {value!r} must be a speed >= 0 cm/s.")
+        if not (_finite(self.go_prob) and 0.0 <= self.go_prob <= 1.0):
+            raise ConfigError(f"task.speed_command.go_prob = {self.go_prob!r} must be a probability in [0, 1].")
+
+
 TASK_NAMES = ("yaw", "waypoints", "line")
 
 
@@ -67,6 +94,8 @@ class YawConfig(TaskConfig):
     """Moving targets (training for path following): after every action step each fish draws a
     new theta* ~ U[init_range_deg] with this probability (mean 1/p steps between changes), from the
     env's seeded generator. 0: the target stays put for the whole episode (the paper)."""
+    speed_command: SpeedCommand | None = None
+    """Commanded speeds (`SpeedCommand`); None: v* = targets.speed for every episode (the paper)."""
     kind = "yaw"
 
     def __post_init__(self) -> None:
@@ -78,6 +107,8 @@ class YawConfig(TaskConfig):
         if self.retarget_prob and self.targets_deg:
             raise ConfigError("task.retarget_prob > 0 draws its own targets; leave task.targets_deg unset (null).")
         _require_numbers("task.target_deg", self.target_deg)
+        if self.speed_command is not None:
+            self.speed_command.check()
         for key in ("targets_deg", "init_theta_deg"):
             if getattr(self, key) is not None:
                 _require_numbers(f"task.{key}", getattr(self, key), nonempty=True)

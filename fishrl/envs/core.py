@@ -115,7 +115,7 @@ class FishCore:
             heading_error,
             targets.omega - self.state[:, IDX["omega"]].double(),
             targets.alpha - out.alpha.double(),
-            targets.speed - out.speed.double(),
+            self.task.speed_target - out.speed.double(),
             volts,
             clipped,
         )
@@ -135,7 +135,12 @@ class FishCore:
         targets = self.task.targets
         b = self.batch_size
         cols = [self.heading_error().float(), *s[:, BODY_VELOCITY].float().unbind(-1)]
-        cols += [torch.full((b,), v, dtype=torch.float32) for v in (targets.omega, targets.speed, targets.alpha)]
+        speed = self.task.speed_target.float()
+        cols += [
+            torch.full((b,), targets.omega, dtype=torch.float32),
+            speed,
+            torch.full((b,), targets.alpha, dtype=torch.float32),
+        ]
         o = self.out
         joints = [o.psi1.float(), o.psi1_dot.float(), o.psi2.float(), o.psi2_dot.float()]
         state = torch.stack(cols + joints, -1)

@@ -33,19 +33,21 @@ class BaselinePolicy:
 class ActorPolicy:
     """An actor module (TorchRL TensorDictModule) as a `Policy`, without writing into the caller's
     TensorDict; `spec` and `path` are its checkpoint's, when it came from one (the suites check the
-    spec against their env)."""
+    spec against their env). `speed_command` ({"hold": v, "go": v}, from the spec unless given) is
+    what a policy trained on commanded speeds is asked for on each suite."""
 
-    def __init__(self, actor, spec=None, path=None) -> None:
+    def __init__(self, actor, spec=None, path=None, speed_command: dict | None = None) -> None:
         self.actor, self.spec, self.path = actor, spec, path
+        self.speed_command = speed_command if speed_command is not None else getattr(spec, "speed_command", None)
         self.device = next(actor.parameters()).device  # the env's tensors are on the CPU
 
     def __call__(self, td: TensorDict) -> torch.Tensor:
         return self.actor(td.clone(False).to(self.device))["action"].cpu()
 
 
-def actor_policy(actor) -> Policy:
+def actor_policy(actor, speed_command: dict | None = None) -> Policy:
     """The actor module as a `Policy` (`ActorPolicy`)."""
-    return ActorPolicy(actor)
+    return ActorPolicy(actor, speed_command=speed_command)
 
 
 def policy_from_checkpoint(path) -> tuple[Policy, str]:

@@ -10,6 +10,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from typing import TypeVar
@@ -50,11 +51,24 @@ def suite_rollout(
     from fishrl.envs.factory import make_env
 
     obs = observation_for(policy, obs_mode)
+    task = commanded(task, getattr(policy, "speed_command", None))
     env = make_env(fish=fish, sim=sim, obs=obs, task=task, env={"num_envs": n, "t_total": duration_s})
     spec = getattr(policy, "spec", None)
     if spec is not None:
         check_policy_fits(spec, env, getattr(policy, "path", None) or "")
     return run_policy(env, policy, int(round(duration_s / env.t_a)))
+
+
+def commanded(task: dict | TaskConfig, command: dict | None) -> dict | TaskConfig:
+    """`task` with v* = the policy's commanded speed, when it was trained on commanded speeds: its
+    `hold` on a yaw task (turn and hold), its `go` on a path task (swim and steer)."""
+    if command is None:
+        return task
+    name = task["name"] if isinstance(task, dict) else task.name
+    speed = float(command["hold"] if name == "yaw" else command["go"])
+    if isinstance(task, dict):
+        return {**task, "targets": {**dict(task.get("targets") or {}), "speed": speed}}
+    return dataclasses.replace(task, targets=dataclasses.replace(task.targets, speed=speed))
 
 
 def path_task(cls: type[T], task: dict | None) -> T:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from fishrl.agents.networks import speed_command_of
 from fishrl.config import TrainConfig
 from fishrl.eval.metrics import paths_summary, yaw_grid_summary
 from fishrl.eval.policies import actor_policy
@@ -15,7 +16,7 @@ def validate_policy(actor, cfg: TrainConfig) -> dict[str, float]:
     (`cfg.obs`: its image size, scale and outline): the yaw grid (`yaw_grid_summary`), or with
     `validation.suite=paths` the validation square and line starts (`paths_summary`)."""
     val, obs = cfg.validation, cfg.obs
-    policy = actor_policy(actor)
+    policy = actor_policy(actor, speed_command_of(cfg.task))  # the yaw suites ask to hold, paths to go
     summary: dict[str, float] = {}
     if val.suite in ("paths", "agent"):
         task = {"name": "waypoints", "waypoints": val.waypoints, "init_poses": val.waypoint_starts}

@@ -38,6 +38,8 @@ class Task:
         self.threshold = math.radians(threshold_deg)
         self.terminate_on_target = terminate_on_target
         self.terminate_on_speed = terminate_on_speed
+        self.speed_target = torch.full((batch_size,), float(targets.speed), dtype=torch.float64)
+        """v* of each fish (cm/s): targets.speed, unless the task commands speeds per episode."""
 
     def reset(self, mask: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
         """Reset the task state of the fish in `mask` and return their `(n, 3)` initial poses."""
@@ -53,7 +55,7 @@ class Task:
         if self.terminate_on_target:
             done |= heading_error.abs() <= self.threshold
         if self.terminate_on_speed:
-            done |= speed >= self.targets.speed
+            done |= speed >= self.speed_target
         return done
 
     def info(self) -> dict[str, torch.Tensor]:

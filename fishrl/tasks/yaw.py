@@ -4,6 +4,7 @@ Training (SPEC): theta* = 0 and theta(0) ~ U[-pi, pi], everything else at rest; 
 soon as |theta_e| <= 10 deg or v_total >= v*. Evaluation sets per-fish targets and start headings.
 With `retarget_prob` > 0 the target moves: a fish draws a fresh theta* at random action steps, so
 one episode holds several turns from a swimming start, as path following asks of the policy.
+With `speed_command` each episode is a hold or a go episode, its v* observed (`SpeedCommand`).
 """
 
 from __future__ import annotations
@@ -36,6 +37,10 @@ class YawTask(Task):
         n = idx.numel()
         if self.cfg.retarget_prob:  # a new episode starts from the task's own target again
             self.theta_star[mask] = math.radians(self.cfg.target_deg)
+        command = self.cfg.speed_command
+        if command is not None:
+            go = torch.rand(n, generator=generator, dtype=torch.float64) < command.go_prob
+            self.speed_target[idx] = torch.where(go, command.go, command.hold).double()
         if self.cfg.init_theta_deg:
             table = torch.tensor(self.cfg.init_theta_deg, dtype=torch.float64)
             theta = torch.deg2rad(table[idx % len(table)])
@@ -49,6 +54,9 @@ class YawTask(Task):
         if p and mask is None and self.generator is not None:
             b = self.batch_size
             move = torch.rand(b, generator=self.generator, dtype=torch.float64) < p
+            command = self.cfg.speed_command
+            if command is not None and not command.hold_retargets:
+                move &= self.speed_target == command.go
             self.theta_star = torch.where(move, self._uniform_heading(b), self.theta_star)
         return self.theta_star
 
