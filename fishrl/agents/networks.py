@@ -241,7 +241,9 @@ def policy_spec_for(env, cfg: ActorConfig, head: str = "deterministic") -> Polic
 def speed_command_of(task_cfg) -> dict | None:
     """A task config's commanded speeds as a checkpoint records them, or None (one v* for all)."""
     command = getattr(task_cfg, "speed_command", None)
-    return None if command is None else {"hold": float(command.hold), "go": float(command.go)}
+    if command is None or not command.enabled:
+        return None
+    return {"hold": float(command.hold), "go": float(command.go)}
 
 
 def fish_core(env):

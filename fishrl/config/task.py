@@ -28,6 +28,8 @@ class SpeedCommand:
     in this model no gait swims faster than ~0.08 cm/s within a 10 deg peak-to-peak heading swing
     (docs/reproduction.md, "One agent")."""
 
+    enabled: bool = False
+    """Off: v* = targets.speed in every episode (the paper)."""
     hold: float = 0.0
     """v* (cm/s) of a hold episode and of the yaw suites."""
     go: float = 2.0
@@ -94,8 +96,8 @@ class YawConfig(TaskConfig):
     """Moving targets (training for path following): after every action step each fish draws a
     new theta* ~ U[init_range_deg] with this probability (mean 1/p steps between changes), from the
     env's seeded generator. 0: the target stays put for the whole episode (the paper)."""
-    speed_command: SpeedCommand | None = None
-    """Commanded speeds (`SpeedCommand`); None: v* = targets.speed for every episode (the paper)."""
+    speed_command: SpeedCommand = field(default_factory=SpeedCommand)
+    """Commanded speeds (`SpeedCommand`, off unless `enabled`)."""
     kind = "yaw"
 
     def __post_init__(self) -> None:
@@ -107,8 +109,7 @@ class YawConfig(TaskConfig):
         if self.retarget_prob and self.targets_deg:
             raise ConfigError("task.retarget_prob > 0 draws its own targets; leave task.targets_deg unset (null).")
         _require_numbers("task.target_deg", self.target_deg)
-        if self.speed_command is not None:
-            self.speed_command.check()
+        self.speed_command.check()
         for key in ("targets_deg", "init_theta_deg"):
             if getattr(self, key) is not None:
                 _require_numbers(f"task.{key}", getattr(self, key), nonempty=True)

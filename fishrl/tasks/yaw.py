@@ -38,7 +38,7 @@ class YawTask(Task):
         if self.cfg.retarget_prob:  # a new episode starts from the task's own target again
             self.theta_star[mask] = math.radians(self.cfg.target_deg)
         command = self.cfg.speed_command
-        if command is not None:
+        if command.enabled:
             go = torch.rand(n, generator=generator, dtype=torch.float64) < command.go_prob
             self.speed_target[idx] = torch.where(go, command.go, command.hold).double()
         if self.cfg.init_theta_deg:
@@ -55,7 +55,7 @@ class YawTask(Task):
             b = self.batch_size
             move = torch.rand(b, generator=self.generator, dtype=torch.float64) < p
             command = self.cfg.speed_command
-            if command is not None and not command.hold_retargets:
+            if command.enabled and not command.hold_retargets:
                 move &= self.speed_target == command.go
             self.theta_star = torch.where(move, self._uniform_heading(b), self.theta_star)
         return self.theta_star

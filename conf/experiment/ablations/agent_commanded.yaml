@@ -16,6 +16,7 @@ reward:
   Q: [2.0, 0.05, 0.0, 2.0]      # theta, omega, alpha, v_total
 task:
   speed_command:
+    enabled: true
     hold: 0.0
     go: 2.0
     go_prob: 0.5
