@@ -17,7 +17,11 @@ ABLATIONS = (
     "yaw_hold_slow_actor",
     "fast_yaw_hold",
 )
-"""conf/experiment/ablations/: the presets of the studies in docs/reproduction.md, not for a first run."""
+"""The studies' presets that moved from conf/experiment/ into conf/experiment/ablations/ (the
+presets of the studies in docs/reproduction.md, not for a first run)."""
+
+NEW_ABLATIONS = ("agent_commanded",)
+"""Studies added to conf/experiment/ablations/ since: they never had a name at the top level."""
 
 RENAMED = {
     "yaw_hold_l1_stronger": "hold",

@@ -770,3 +770,47 @@ def test_fig9_marks_mean_the_same_for_one_seed_and_several():
     assert (centre.iloc[0], below.iloc[0], above.iloc[0], last.iloc[0]) == (1.0, 3.0, 3.0, 3.0)
     _, centre, (below, above), last = _sse_series([table(1.0, -2.0, 4.0, 3.0), table(3.0, 0.0, 8.0, 9.0)])
     assert (centre.iloc[0], below.iloc[0], above.iloc[0], last.iloc[0]) == (2.0, 4.0, 6.0, 9.0)
+
+
+class _SpeedRecorder:
+    """A policy that records the speed_target it is shown (observation column 5) and does nothing."""
+
+    def __init__(self, speed_command):
+        self.speed_command, self.seen = speed_command, []
+
+    def __call__(self, td):
+        self.seen.append(td["observation"][:, 5].clone())
+        return torch.zeros(td["observation"].shape[0], 2)
+
+
+def test_a_policy_trained_on_commanded_speeds_is_asked_to_hold_on_yaw_suites_and_to_go_on_paths():
+    from fishrl.eval.suites import line, waypoints, yaw_manoeuvre
+
+    for suite, asked in [(yaw_grid, 0.0), (yaw_manoeuvre, 0.0), (waypoints, 1.25), (line, 1.25)]:
+        policy = _SpeedRecorder({"hold": 0.0, "go": 1.25})
+        suite(policy, duration_s=2.0)
+        assert policy.seen and all((seen == asked).all() for seen in policy.seen), suite.__name__
+    plain = _SpeedRecorder(None)
+    waypoints(plain, duration_s=2.0)
+    assert all((seen == 2.0).all() for seen in plain.seen)  # the suite's own v*, as before
+
+
+def test_the_speed_command_travels_in_the_policy_checkpoint(tmp_path):
+    from fishrl.agents.checkpoint import save_policy
+    from fishrl.agents.networks import PolicySpec, make_actor, policy_spec_for
+    from fishrl.config import ActorConfig, obs_of
+    from fishrl.envs.factory import make_env
+    from fishrl.eval.policies import policy_from_checkpoint
+
+    task = {"name": "yaw", "speed_command": {"enabled": True, "hold": 0.1, "go": 0.6}}
+    env = make_env(obs=obs_of("state"), task=task, env={"num_envs": 2})
+    spec = policy_spec_for(env, ActorConfig(hidden=[8]))
+    assert spec.speed_command == {"hold": 0.1, "go": 0.6}
+    save_policy(tmp_path / "policy.pt", make_actor(spec), spec)
+    policy, _ = policy_from_checkpoint(tmp_path / "policy.pt")
+    assert policy.speed_command == {"hold": 0.1, "go": 0.6}
+    older = spec.to_dict()
+    del older["speed_command"]  # a checkpoint from before commanded speeds
+    assert PolicySpec.from_dict(older).speed_command is None
+    plain = policy_spec_for(make_env(obs=obs_of("state"), env={"num_envs": 2}), ActorConfig(hidden=[8]))
+    assert plain.speed_command is None

@@ -12,7 +12,7 @@ import pytest
 from omegaconf import OmegaConf
 
 from fishrl.cli import load_config
-from fishrl.presets import ABLATIONS, RENAMED, rename_presets
+from fishrl.presets import ABLATIONS, NEW_ABLATIONS, RENAMED, rename_presets
 
 ROOT = Path(__file__).resolve().parents[1]
 EXPERIMENTS = ROOT / "conf" / "experiment"
@@ -27,7 +27,7 @@ def test_every_renamed_preset_exists_and_every_study_is_in_the_ablations_folder(
     for old, new in RENAMED.items():
         assert (EXPERIMENTS / f"{new}.yaml").is_file(), (old, new)
         assert not (EXPERIMENTS / f"{old}.yaml").exists(), f"{old} is both renamed and a preset"
-    assert sorted(p.stem for p in (EXPERIMENTS / "ablations").glob("*.yaml")) == sorted(ABLATIONS)
+    assert sorted(p.stem for p in (EXPERIMENTS / "ablations").glob("*.yaml")) == sorted(ABLATIONS + NEW_ABLATIONS)
 
 
 def test_an_old_name_on_the_command_line_is_rewritten_with_a_note_sweeps_too():

@@ -89,6 +89,8 @@ BAD_TRAIN = [
     ("+env.randomize.J_z=[2.0,0.5]", ["env.randomize.J_z = [2.0, 0.5]", "0 < low <= high"]),
     # path following (issue 12 item 3)
     ("task.retarget_prob=1.5", ["task.retarget_prob = 1.5", "probability in [0, 1]"]),
+    ("task.speed_command.go_prob=1.5", ["task.speed_command.go_prob = 1.5", "probability in [0, 1]"]),
+    ("task.speed_command.go=-1", ["task.speed_command.go = -1.0", ">= 0 cm/s"]),
     ("validation.suite=maze", ["validation.suite = 'maze'", "paths"]),
     ("validation.score=last", ["validation.score = 'last'", "hold"]),
     # accepted before issue 32 item 8, then failing or silently wrong after the run folder existed

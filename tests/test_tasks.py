@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
@@ -251,3 +252,46 @@ def test_moving_targets_reach_the_env_and_reset_per_fish():
     assert (first != 0).all() and (first != second).all()
     out = core.reset(torch.tensor([True, False, False]))["info"]["theta_target"]
     assert out[0] == 0 and out[1] == second[1]
+
+
+def test_a_speed_command_asks_each_episode_to_hold_or_go_and_only_go_episodes_move_their_target():
+    """task.speed_command: v* per fish from {hold, go} at each reset (seeded, about go_prob of them),
+    the rest keep targets.speed; with hold_retargets off only go fish redraw theta*."""
+    from fishrl.config import SpeedCommand
+
+    command = SpeedCommand(enabled=True, hold=0.0, go=1.5, go_prob=0.5)
+    task = YawTask(200, YawConfig(retarget_prob=0.5, speed_command=command))
+    everyone = torch.ones(200, dtype=torch.bool)
+    task.reset(everyone, torch.Generator().manual_seed(0))
+    v = task.speed_target.clone()
+    assert set(v.tolist()) == {0.0, 1.5} and 0.35 < (v == 1.5).double().mean() < 0.65
+    first = task.target_heading(torch.zeros(200, 3), everyone).clone()
+    moved = torch.zeros(200, dtype=torch.bool)
+    for _ in range(10):
+        moved |= task.target_heading(torch.zeros(200, 3)) != first
+    assert not moved[v == 0.0].any() and moved[v == 1.5].all()
+    task.reset(everyone, torch.Generator().manual_seed(1))
+    assert not torch.equal(task.speed_target, v)  # drawn again at each reset
+
+    both = YawTask(200, YawConfig(retarget_prob=0.5, speed_command=dataclasses.replace(command, hold_retargets=True)))
+    both.reset(everyone, torch.Generator().manual_seed(0))
+    hold = both.speed_target == 0.0
+    assert (both.target_heading(torch.zeros(200, 3)) != first)[hold].any()
+    off = YawTask(8, YawConfig(retarget_prob=0.5))
+    off.reset(torch.ones(8, dtype=torch.bool), torch.Generator().manual_seed(0))
+    assert (off.speed_target == off.targets.speed).all()  # disabled: the paper's v* for all
+
+
+def test_the_env_observes_and_rewards_each_fishs_own_commanded_speed():
+    task = {"name": "yaw", "speed_command": {"enabled": True, "hold": 0.0, "go": 2.0, "go_prob": 0.5}}
+    reward = {"Q": [2.0, 0.05, 0.0, 2.0]}
+    core = make_core(obs={"mode": "state"}, task=task, reward=reward, env={"num_envs": 16, "seed": 0})
+    first = core.reset()["observation"][:, 5]
+    v = core.task.speed_target.float()
+    assert (v == 0).any() and (v == 2).any()
+    torch.testing.assert_close(first, v)
+    out = core.step(torch.full((16, 2), 10.0))
+    torch.testing.assert_close(out["observation"][:, 5], v)
+    speed = core.out.speed.double()
+    expected = -core.reward.cfg.eta * 2.0 * (v.double() - speed) ** 2
+    torch.testing.assert_close(out["info"]["reward_speed"].double(), expected, rtol=1e-5, atol=1e-12)
