@@ -1,0 +1,187 @@
+"""A replay buffer that stores each image once (issue 29 item 3).
+
+A pixel transition holds the image before its step and the one after, and the one after step t of
+a fish is the one before its step t + 1, unless an episode started in between. TorchRL's storages
+keep every key of every row, so a pixel buffer costs two images a transition; TorchRL has no
+storage that shares a tensor between rows, hence this class. It keeps TorchRL's buffer for
+everything but the images (its round-robin writer, random sampler and row-gathering storage) and
+holds the images itself:
+
+- `next_frames[i]`: the image after the transition in row i, for every row;
+- `prev[i]`: the row of the same fish's previous step, whose next image is row i's image; or -1,
+  and then row i's image is in `own_frames[i]` (episode starts, a fish's first step in the buffer,
+  and the rows whose previous step the ring has overwritten).
+
+`own_frames` is allocated at full size but written at those rows only: the kernel makes a page
+resident when it is first written, so a buffer of 60 s episodes holds ~1.01 images a transition.
+Draws gather whole rows (`index_select`), as `collect._RowGather` does; `state_dict` is tensors only.
+"""
+
+from __future__ import annotations
+
+import torch
+from tensordict import TensorDict, TensorDictBase
+from torchrl.data import TensorDictReplayBuffer
+from torchrl.data.replay_buffers.samplers import RandomSampler
+
+FRAME = "pixels"
+NEXT_FRAME = ("next", "pixels")
+FORMAT = "fishrl-frame-once-buffer-v1"
+
+
+class FrameOnceBuffer:
+    """Replay of `size` transitions whose `pixels` and `("next", "pixels")` share their images."""
+
+    def __init__(self, size: int, device: str | torch.device = "cpu") -> None:
+        from fishrl.collect import RowGatherTensorStorage
+
+        self.size = int(size)
+        self.device = torch.device(device)
+        self.rows = TensorDictReplayBuffer(
+            storage=RowGatherTensorStorage(self.size, device=device), sampler=RandomSampler()
+        )
+        self.next_frames: torch.Tensor | None = None  # allocated at the first batch, when the image shape is known
+        self.own_frames: torch.Tensor | None = None
+        self.prev = torch.full((self.size,), -1, dtype=torch.long, device=self.device)
+        self.succ = torch.full((self.size,), -1, dtype=torch.long, device=self.device)
+        self.last_row: torch.Tensor | None = None  # each fish's newest row
+
+    # the parts of TorchRL's buffer the training loop and checkpoints read
+    @property
+    def storage(self):
+        return self.rows.storage
+
+    @property
+    def writer(self):
+        return self.rows.writer
+
+    def __len__(self) -> int:
+        return len(self.rows)
+
+    def _allocate(self, frame: torch.Tensor) -> None:
+        shape = (self.size, *frame.shape[1:])
+        self.next_frames = torch.empty(shape, dtype=frame.dtype, device=self.device)
+        self.own_frames = torch.empty(shape, dtype=frame.dtype, device=self.device)
+
+    def extend(self, data: TensorDictBase) -> torch.Tensor:
+        """Store a collected batch `[fish, time]` (TorchRL's collector layout); returns the rows
+        written, fish after fish, in time order.
+
+        A row links to its previous step only where the two images are equal bit for bit, so an
+        episode start (or any wrapper that changes frames) simply keeps its own copy: what a draw
+        returns is always what was collected."""
+        if data.ndim != 2:
+            raise ValueError(f"FrameOnceBuffer.extend takes a [fish, time] batch; got {tuple(data.batch_size)}.")
+        fish, steps = data.batch_size
+        flat = data.reshape(-1)
+        frames, next_frames = flat.get(FRAME).to(self.device), flat.get(NEXT_FRAME).to(self.device)
+        if self.next_frames is None:
+            self._allocate(frames)
+        assert self.next_frames is not None and self.own_frames is not None
+        index = self.rows.extend(flat.exclude(FRAME, NEXT_FRAME)).to(self.device)
+
+        # rows still held whose image is the next image of a row written over now: their own copy
+        orphans = self.succ[index]
+        keep = (orphans >= 0) & ~torch.isin(orphans, index)
+        if keep.any():
+            self.own_frames[orphans[keep]] = self.next_frames[index[keep]]
+            self.prev[orphans[keep]] = -1
+
+        # each row's previous step: the row before it in the batch, or the fish's newest row so far
+        t = torch.arange(steps, device=self.device).repeat(fish)
+        first = t == 0
+        last = self.last_row if self.last_row is not None else torch.full((fish,), -1, device=self.device)
+        prev = torch.where(first, last.repeat_interleave(steps), index.roll(1))
+        linked = (prev >= 0) & ~(first & torch.isin(prev, index))  # ... unless written over now
+        earlier = (linked & first).nonzero().flatten()  # the previous image is in the buffer
+        if len(earlier):
+            linked[earlier] = _equal_rows(self.next_frames[prev[earlier]], frames[earlier])
+        within = (linked & ~first).nonzero().flatten()  # the previous image comes in this batch
+        if len(within):
+            linked[within] = _equal_rows(next_frames[within - 1], frames[within])
+
+        self.next_frames[index] = next_frames
+        own = ~linked
+        self.own_frames[index[own]] = frames[own]
+        self.prev[index] = torch.where(linked, prev, -1)
+        self.succ[index] = -1
+        self.succ[prev[linked]] = index[linked]
+        self.last_row = index.view(fish, steps)[:, -1].clone()
+        return index
+
+    @property
+    def own_count(self) -> int:
+        """Rows that hold their own image (the rest share their previous step's next image)."""
+        return int((self.prev[: len(self)] < 0).sum())
+
+    def sample(self, batch_size: int) -> TensorDictBase:
+        """`batch_size` transitions drawn uniformly with replacement, both images filled in."""
+        td = self.rows.sample(batch_size)
+        return self._with_frames(td, td.get("index").to(self.device))
+
+    def __getitem__(self, index: torch.Tensor) -> TensorDictBase:
+        """The stored transitions at rows `index`, both images filled in."""
+        index = torch.as_tensor(index, dtype=torch.long, device=self.device)
+        return self._with_frames(self.storage[index], index)
+
+    def _with_frames(self, td: TensorDictBase, index: torch.Tensor) -> TensorDictBase:
+        assert self.next_frames is not None and self.own_frames is not None, "a draw before any extend()"
+        prev = self.prev.index_select(0, index)
+        own = prev < 0
+        frames = torch.index_select(self.next_frames, 0, prev.clamp(min=0))
+        if own.any():
+            frames[own] = torch.index_select(self.own_frames, 0, index[own])
+        td.set(FRAME, frames)
+        td.set(NEXT_FRAME, torch.index_select(self.next_frames, 0, index))
+        return td
+
+    def transition_bytes(self) -> int:
+        """Bytes a stored transition takes: its row, one image, and its links."""
+        assert self.next_frames is not None
+        row = sum(t.numel() * t.element_size() for t in self.storage[:1].values(True, True))
+        return row + self.next_frames[0].numel() * self.next_frames.element_size() + 16
+
+    # ------------------------------------------------------------------ checkpoints
+    def state_dict(self) -> dict:
+        """Everything a resumed run needs to draw the same batches, as tensors (no pickled objects)."""
+        n = len(self)
+        assert self.next_frames is not None and self.own_frames is not None
+        rows = self.storage[:n]
+        if 2 * n <= self.size:  # a view would write its whole storage (see resume.save_buffer)
+            rows = rows.clone()
+        own = (self.prev[:n] < 0).nonzero().flatten()
+        next_frames = self.next_frames[:n] if n == self.size else self.next_frames[:n].clone()
+        return {
+            "format": FORMAT,
+            "rows": rows.to_dict(),
+            "writer": self.writer.state_dict(),
+            "next_frames": next_frames,
+            "own_index": own,
+            "own_frames": self.own_frames[own],
+            "prev": self.prev[:n].clone(),
+            "succ": self.succ[:n].clone(),
+            "last_row": self.last_row if self.last_row is not None else torch.empty(0, dtype=torch.long),
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        if state.get("format") != FORMAT:
+            raise ValueError(f"not a frame-once buffer state (format {state.get('format')!r})")
+        next_frames = state["next_frames"]
+        n = next_frames.shape[0]
+        if n > self.size:
+            raise ValueError(f"the saved buffer holds {n} transitions, more than buffer.size = {self.size}")
+        self.rows.extend(TensorDict(state["rows"], batch_size=[n]))
+        self.rows.writer.load_state_dict(state["writer"])
+        self._allocate(next_frames[:1])
+        assert self.next_frames is not None and self.own_frames is not None
+        self.next_frames[:n] = next_frames.to(self.device)
+        own = state["own_index"].to(self.device)
+        self.own_frames[own] = state["own_frames"].to(self.device)
+        self.prev[:n] = state["prev"].to(self.device)
+        self.succ[:n] = state["succ"].to(self.device)
+        self.last_row = state["last_row"].to(self.device) if state["last_row"].numel() else None
+
+
+def _equal_rows(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+    """Which rows of two image batches are equal bit for bit."""
+    return (a == b).flatten(1).all(-1)

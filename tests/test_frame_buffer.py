@@ -1,0 +1,101 @@
+"""The replay buffer that stores each image once (`fishrl/frame_buffer.py`, issue 29 item 3)."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+from tensordict import TensorDict
+
+from fishrl.frame_buffer import FrameOnceBuffer
+
+
+def _batches(n: int, fish: int, steps: int, reset_prob: float, seed: int = 0):
+    """[fish, time] batches as the collector gives them: step t's next image is step t + 1's
+    image unless the fish's episode restarted (a fresh image); every image is random."""
+    g = torch.Generator().manual_seed(seed)
+
+    def image(k: int) -> torch.Tensor:
+        return torch.randint(0, 255, (k, 1, 6, 6), dtype=torch.uint8, generator=g)
+
+    current = image(fish)
+    for _ in range(n):
+        obs, nxt, act = [], [], []
+        for _ in range(steps):
+            new = image(fish)
+            obs.append(current.clone())
+            nxt.append(new)
+            act.append(torch.randn(fish, 2, generator=g))
+            reset = (torch.rand(fish, generator=g) < reset_prob)[:, None, None, None]
+            current = torch.where(reset, image(fish), new)
+        data = {"pixels": torch.stack(obs, 1), "action": torch.stack(act, 1), "next": {"pixels": torch.stack(nxt, 1)}}
+        yield TensorDict(data, [fish, steps])
+
+
+def _fill(buffer: FrameOnceBuffer, batches) -> dict[int, TensorDict]:
+    """Extend `buffer` with every batch, and return what each row must hold (the last write)."""
+    truth: dict[int, TensorDict] = {}
+    for batch in batches:
+        flat = batch.reshape(-1)
+        for row, i in enumerate(buffer.extend(batch).tolist()):
+            truth[i] = flat[row]
+    return truth
+
+
+def _assert_holds(buffer: FrameOnceBuffer, truth: dict[int, TensorDict]) -> None:
+    rows = torch.arange(len(buffer))
+    got = buffer[rows]
+    want = torch.stack([truth[i] for i in rows.tolist()])
+    for key in ("pixels", ("next", "pixels"), "action"):
+        torch.testing.assert_close(got[key], want[key], rtol=0, atol=0)
+
+
+@pytest.mark.parametrize(("size", "fish", "steps", "reset_prob"), [(17, 3, 4, 0.2), (50, 4, 5, 0.0), (9, 2, 4, 1.0)])
+def test_every_row_reads_back_what_was_collected_as_the_ring_wraps(size, fish, steps, reset_prob):
+    buffer = FrameOnceBuffer(size)
+    truth: dict[int, TensorDict] = {}
+    for k, batch in enumerate(_batches(25, fish, steps, reset_prob)):
+        truth.update(_fill(buffer, [batch]))
+        _assert_holds(buffer, truth)  # after every batch, wrapped or not
+        drawn = buffer.sample(32)
+        want = torch.stack([truth[i] for i in drawn["index"].tolist()])
+        torch.testing.assert_close(drawn["pixels"], want["pixels"], rtol=0, atol=0)
+        torch.testing.assert_close(drawn["next", "pixels"], want["next", "pixels"], rtol=0, atol=0)
+
+
+def test_images_are_stored_once_except_at_episode_starts_and_the_rings_edge():
+    buffer = FrameOnceBuffer(400)
+    _fill(buffer, _batches(10, 4, 10, 0.0))  # 400 rows, no resets: only each fish's first row
+    assert buffer.own_count == 4
+    _fill(buffer, _batches(5, 4, 10, 0.0, seed=1))  # a new stream: every fish starts afresh
+    assert buffer.own_count == 8  # 4 starts of the new stream + the 4 oldest rows left of the old
+    never = FrameOnceBuffer(40)
+    _fill(never, _batches(4, 2, 5, 1.0))  # every step a new episode: nothing to share
+    assert never.own_count == 40
+
+
+def test_its_state_dict_is_tensors_only_and_a_restored_buffer_draws_the_same_batches():
+    stream = list(_batches(12, 3, 4, 0.3))
+    buffer = FrameOnceBuffer(30)
+    _fill(buffer, stream[:9])
+    state = buffer.state_dict()
+
+    def leaves(tree):
+        for value in tree.values():
+            yield from leaves(value) if isinstance(value, dict) else [value]
+
+    assert all(isinstance(v, (torch.Tensor, int)) for v in leaves({**state, "format": torch.zeros(0)}))
+    restored = FrameOnceBuffer(30)
+    restored.load_state_dict(state)
+    torch.manual_seed(3)
+    a = buffer.sample(16)
+    torch.manual_seed(3)
+    b = restored.sample(16)
+    for key in ("index", "pixels", ("next", "pixels"), "action"):
+        torch.testing.assert_close(a[key], b[key], rtol=0, atol=0)
+    _fill(buffer, stream[9:])  # and both go on alike, the same stream
+    _fill(restored, stream[9:])
+    rows = torch.arange(30)
+    torch.testing.assert_close(buffer[rows]["pixels"], restored[rows]["pixels"], rtol=0, atol=0)
+    assert restored.own_count == buffer.own_count  # the fish's newest rows came back: links go on
+    with pytest.raises(ValueError, match="frame-once"):
+        FrameOnceBuffer(30).load_state_dict({"format": "something else"})
