@@ -16,6 +16,7 @@ from torchrl.envs import Compose, InitTracker, RewardSum, StepCounter, Transform
 from fishrl.agents.base import Agent
 from fishrl.config import BufferConfig, CollectorConfig, TrainConfig
 from fishrl.envs.factory import make_env
+from fishrl.frame_buffer import FrameOnceBuffer
 from fishrl.reward import TERMS
 
 
@@ -48,9 +49,14 @@ class RowGatherMemmapStorage(_RowGather, LazyMemmapStorage):
     """TorchRL's on-disk storage, drawing batches by rows (`_RowGather`)."""
 
 
-def make_replay_buffer(cfg: BufferConfig, run_dir: Path, device: str = "cpu") -> TensorDictReplayBuffer:
-    """Replay in RAM (on `device`) or on disk (memmap; batches are moved to `device` when drawn).
+def make_replay_buffer(
+    cfg: BufferConfig, run_dir: Path, device: str = "cpu", pixels: bool = False
+) -> TensorDictReplayBuffer | FrameOnceBuffer:
+    """Replay in RAM (on `device`; with `pixels`, each image stored once unless
+    `buffer.frames_once=false`) or on disk (memmap; batches are moved to `device` when drawn).
     No batch size of its own: every draw says how many transitions it takes."""
+    if pixels and cfg.frames_once and cfg.storage == "memory":
+        return FrameOnceBuffer(cfg.size, device=device)
     if cfg.storage == "memmap":
         storage = RowGatherMemmapStorage(
             cfg.size, scratch_dir=cfg.scratch_dir or str(run_dir / "buffer"), existsok=True
@@ -59,6 +65,12 @@ def make_replay_buffer(cfg: BufferConfig, run_dir: Path, device: str = "cpu") ->
         return TensorDictReplayBuffer(storage=storage, sampler=RandomSampler(), transform=transform)
     storage = RowGatherTensorStorage(cfg.size, device=device)
     return TensorDictReplayBuffer(storage=storage, sampler=RandomSampler())
+
+
+def store(buffer: TensorDictReplayBuffer | FrameOnceBuffer, data: TensorDict) -> None:
+    """A collected `[fish, time]` batch into the buffer: as it is for the frame-once buffer (it
+    links each step to the one before), as rows for TorchRL's."""
+    buffer.extend(data if isinstance(buffer, FrameOnceBuffer) else data.reshape(-1))
 
 
 def make_collector(cfg: CollectorConfig, env, policy, frames_done: int, device: str = "cpu") -> Collector:

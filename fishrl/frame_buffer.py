@@ -33,7 +33,7 @@ class FrameOnceBuffer:
     """Replay of `size` transitions whose `pixels` and `("next", "pixels")` share their images."""
 
     def __init__(self, size: int, device: str | torch.device = "cpu") -> None:
-        from fishrl.collect import RowGatherTensorStorage
+        from fishrl.collect import RowGatherTensorStorage  # collect builds this buffer: imported late
 
         self.size = int(size)
         self.device = torch.device(device)
@@ -127,10 +127,10 @@ class FrameOnceBuffer:
     def _with_frames(self, td: TensorDictBase, index: torch.Tensor) -> TensorDictBase:
         assert self.next_frames is not None and self.own_frames is not None, "a draw before any extend()"
         prev = self.prev.index_select(0, index)
-        own = prev < 0
         frames = torch.index_select(self.next_frames, 0, prev.clamp(min=0))
-        if own.any():
-            frames[own] = torch.index_select(self.own_frames, 0, index[own])
+        own = (prev < 0).nonzero().flatten()
+        if len(own):  # whole rows again: a boolean-mask copy goes element by element (~10x slower)
+            frames.index_copy_(0, own, torch.index_select(self.own_frames, 0, index.index_select(0, own)))
         td.set(FRAME, frames)
         td.set(NEXT_FRAME, torch.index_select(self.next_frames, 0, index))
         return td

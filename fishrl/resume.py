@@ -25,6 +25,7 @@ from tensordict import TensorDict
 from fishrl.agents.base import Agent, noise_scale_buffers
 from fishrl.agents.checkpoint import STATE_FORMAT, CheckpointError, atomic_save, safe_load
 from fishrl.config import AgentConfig, BufferConfig, TrainConfig
+from fishrl.frame_buffer import FrameOnceBuffer
 from fishrl.runs import free_bytes
 
 log = logging.getLogger(__name__)
@@ -142,6 +143,9 @@ def save_buffer(ckpt_dir: Path, buffer, frames: int) -> Path:
     """The replay buffer's transitions (storage order), its writer's cursor and the frame count it
     belongs to, as tensors in one atomically written file `buffer-<frames>.pt`: nothing in it can
     run code on load (TorchRL's own `dumps` pickles part of its state)."""
+    if isinstance(buffer, FrameOnceBuffer):  # its rows, its images once, the links between them
+        payload = {"format": BUFFER_FORMAT, "frames": int(frames), "frame_once": buffer.state_dict()}
+        return atomic_save(payload, ckpt_dir / buffer_file(frames))
     n = len(buffer)
     data = buffer.storage[:n]
     # the slice is a view, and torch.save writes a view's whole storage (a 96-frame debug run wrote
@@ -191,6 +195,8 @@ def tensor_bytes(tensors) -> int:
 
 def transition_bytes(buffer) -> int:
     """Bytes one stored transition takes (all its tensors), from the buffer's first entry."""
+    if isinstance(buffer, FrameOnceBuffer):
+        return buffer.transition_bytes()
     return tensor_bytes(buffer.storage[:1].values(True, True))
 
 
@@ -243,6 +249,19 @@ def load_buffer(ckpt_dir: Path, buffer, frames: int, name: str | None = None) ->
             frames,
         )
         return False
+    frame_once = isinstance(buffer, FrameOnceBuffer)
+    if frame_once != ("frame_once" in saved):
+        log.warning(
+            "replay buffer not restored: %s was saved with buffer.frames_once=%s and this run has %s; "
+            "it refills from the environment (run with the checkpoint's setting to keep it)",
+            path,
+            str(not frame_once).lower(),
+            str(frame_once).lower(),
+        )
+        return False
+    if frame_once:
+        buffer.load_state_dict(saved["frame_once"])
+        return True
     n = len(next(iter(_leaves(saved["data"]))))
     buffer.extend(TensorDict(saved["data"], batch_size=[n]))
     buffer.writer.load_state_dict(saved["writer"])

@@ -37,6 +37,7 @@ from fishrl.collect import (
     make_replay_buffer,
     make_train_env,
     policy_weight_sync,
+    store,
     transition_keys,
 )
 from fishrl.config import TrainConfig, resolve_device, typed
@@ -101,7 +102,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     env.set_seed(cfg.seed)
     device = resolve_device(cfg.device)
     agent = make_agent(env, cfg.agent, device)
-    buffer = make_replay_buffer(cfg.buffer, run_dir, device)
+    buffer = make_replay_buffer(cfg.buffer, run_dir, device, pixels="pixels" in env.observation_spec.keys())
     signature = model_signature(cfg)
     counters = {"frames": 0, "updates": 0, "episodes": 0, "iteration": 0}
     best: dict[str, float] = {}  # the validation summary of policy_best.pt, and its frames
@@ -164,7 +165,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     with StopOnSignal() as stop:
         for data in () if done_already else collector:
             timers["collect"] += time.perf_counter() - t0
-            buffer.extend(data.reshape(-1).select(*keys))
+            store(buffer, data.select(*keys))
             counters["frames"] += data.numel()
             counters["iteration"] += 1
             stats = batch_stats(data)

@@ -802,7 +802,7 @@ def test_the_speed_command_travels_in_the_policy_checkpoint(tmp_path):
     from fishrl.envs.factory import make_env
     from fishrl.eval.policies import policy_from_checkpoint
 
-    task = {"name": "yaw", "speed_command": {"enabled": True, "hold": 0.1, "go": 0.6}}
+    task = {"name": "yaw", "terminate_on_speed": False, "speed_command": {"enabled": True, "hold": 0.1, "go": 0.6}}
     env = make_env(obs=obs_of("state"), task=task, env={"num_envs": 2})
     spec = policy_spec_for(env, ActorConfig(hidden=[8]))
     assert spec.speed_command == {"hold": 0.1, "go": 0.6}

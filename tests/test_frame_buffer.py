@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 import torch
 from tensordict import TensorDict
@@ -75,7 +77,7 @@ def test_images_are_stored_once_except_at_episode_starts_and_the_rings_edge():
 
 def test_its_state_dict_is_tensors_only_and_a_restored_buffer_draws_the_same_batches():
     stream = list(_batches(12, 3, 4, 0.3))
-    buffer = FrameOnceBuffer(30)
+    buffer = FrameOnceBuffer(60)
     _fill(buffer, stream[:9])
     state = buffer.state_dict()
 
@@ -84,7 +86,7 @@ def test_its_state_dict_is_tensors_only_and_a_restored_buffer_draws_the_same_bat
             yield from leaves(value) if isinstance(value, dict) else [value]
 
     assert all(isinstance(v, (torch.Tensor, int)) for v in leaves({**state, "format": torch.zeros(0)}))
-    restored = FrameOnceBuffer(30)
+    restored = FrameOnceBuffer(60)
     restored.load_state_dict(state)
     torch.manual_seed(3)
     a = buffer.sample(16)
@@ -94,8 +96,35 @@ def test_its_state_dict_is_tensors_only_and_a_restored_buffer_draws_the_same_bat
         torch.testing.assert_close(a[key], b[key], rtol=0, atol=0)
     _fill(buffer, stream[9:])  # and both go on alike, the same stream
     _fill(restored, stream[9:])
-    rows = torch.arange(30)
+    rows = torch.arange(60)
     torch.testing.assert_close(buffer[rows]["pixels"], restored[rows]["pixels"], rtol=0, atol=0)
     assert restored.own_count == buffer.own_count  # the fish's newest rows came back: links go on
     with pytest.raises(ValueError, match="frame-once"):
         FrameOnceBuffer(30).load_state_dict({"format": "something else"})
+
+
+def test_the_training_collector_s_batches_link_step_to_step_and_read_back_exactly(tmp_path):
+    """With the debug preset's env and TorchRL's collector (random actions, 4 fish, 20-step
+    episodes), nearly every image is stored once: own copies only at episode starts and each
+    fish's first step; and every row reads back what was collected."""
+    from conftest import compose_config
+
+    from fishrl.collect import make_collector, make_replay_buffer, make_train_env
+    from fishrl.config import typed
+
+    cfg = typed(compose_config("train", "experiment=debug", "obs.size=16", "env.num_envs=4"), "train")
+    env = make_train_env(cfg)
+    buffer = make_replay_buffer(cfg.buffer, tmp_path, pixels=True)
+    assert isinstance(buffer, FrameOnceBuffer)
+    collector = make_collector(
+        dataclasses.replace(cfg.collector, total_frames=96, init_random_frames=96, frames_per_batch=8), env, None, 0
+    )
+    truth: dict[int, TensorDict] = {}
+    episodes = 0
+    for data in collector:
+        assert data.batch_size == (4, 2)  # [fish, time]
+        episodes += int(data["next", "done"].sum())
+        truth.update(_fill(buffer, [data.select("pixels", ("next", "pixels"), "action").clone()]))
+    collector.shutdown()
+    _assert_holds(buffer, truth)
+    assert len(buffer) == 96 and buffer.own_count <= 4 + episodes < 96 // 2

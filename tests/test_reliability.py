@@ -91,6 +91,10 @@ BAD_TRAIN = [
     ("task.retarget_prob=1.5", ["task.retarget_prob = 1.5", "probability in [0, 1]"]),
     ("task.speed_command.go_prob=1.5", ["task.speed_command.go_prob = 1.5", "probability in [0, 1]"]),
     ("task.speed_command.go=-1", ["task.speed_command.go = -1.0", ">= 0 cm/s"]),
+    (
+        "task.speed_command.enabled=true task.terminate_on_speed=true",
+        ["task.speed_command.hold = 0 with task.terminate_on_speed = true", "task.terminate_on_speed=false"],
+    ),
     ("validation.suite=maze", ["validation.suite = 'maze'", "paths"]),
     ("validation.score=last", ["validation.score = 'last'", "hold"]),
     # accepted before issue 32 item 8, then failing or silently wrong after the run folder existed

@@ -260,7 +260,7 @@ def test_a_speed_command_asks_each_episode_to_hold_or_go_and_only_go_episodes_mo
     from fishrl.config import SpeedCommand
 
     command = SpeedCommand(enabled=True, hold=0.0, go=1.5, go_prob=0.5)
-    task = YawTask(200, YawConfig(retarget_prob=0.5, speed_command=command))
+    task = YawTask(200, YawConfig(retarget_prob=0.5, terminate_on_speed=False, speed_command=command))
     everyone = torch.ones(200, dtype=torch.bool)
     task.reset(everyone, torch.Generator().manual_seed(0))
     v = task.speed_target.clone()
@@ -273,7 +273,8 @@ def test_a_speed_command_asks_each_episode_to_hold_or_go_and_only_go_episodes_mo
     task.reset(everyone, torch.Generator().manual_seed(1))
     assert not torch.equal(task.speed_target, v)  # drawn again at each reset
 
-    both = YawTask(200, YawConfig(retarget_prob=0.5, speed_command=dataclasses.replace(command, hold_retargets=True)))
+    command = dataclasses.replace(command, hold_retargets=True)
+    both = YawTask(200, YawConfig(retarget_prob=0.5, terminate_on_speed=False, speed_command=command))
     both.reset(everyone, torch.Generator().manual_seed(0))
     hold = both.speed_target == 0.0
     assert (both.target_heading(torch.zeros(200, 3)) != first)[hold].any()
@@ -283,7 +284,8 @@ def test_a_speed_command_asks_each_episode_to_hold_or_go_and_only_go_episodes_mo
 
 
 def test_the_env_observes_and_rewards_each_fishs_own_commanded_speed():
-    task = {"name": "yaw", "speed_command": {"enabled": True, "hold": 0.0, "go": 2.0, "go_prob": 0.5}}
+    command = {"enabled": True, "hold": 0.0, "go": 2.0, "go_prob": 0.5}
+    task = {"name": "yaw", "terminate_on_speed": False, "speed_command": command}
     reward = {"Q": [2.0, 0.05, 0.0, 2.0]}
     core = make_core(obs={"mode": "state"}, task=task, reward=reward, env={"num_envs": 16, "seed": 0})
     first = core.reset()["observation"][:, 5]

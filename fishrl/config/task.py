@@ -110,6 +110,11 @@ class YawConfig(TaskConfig):
             raise ConfigError("task.retarget_prob > 0 draws its own targets; leave task.targets_deg unset (null).")
         _require_numbers("task.target_deg", self.target_deg)
         self.speed_command.check()
+        if self.speed_command.enabled and self.terminate_on_speed and self.speed_command.hold == 0:
+            raise ConfigError(
+                "task.speed_command.hold = 0 with task.terminate_on_speed = true ends every hold episode "
+                "at its first step (v_total >= v* = 0); set task.terminate_on_speed=false."
+            )
         for key in ("targets_deg", "init_theta_deg"):
             if getattr(self, key) is not None:
                 _require_numbers(f"task.{key}", getattr(self, key), nonempty=True)

@@ -9,12 +9,14 @@
 # experiment=agent (hold + reward=swim + moving targets + validation.suite=agent) with
 #   task.speed_command       hold | go per episode, half and half; only go episodes move their target
 #   Q_v = 2                  four times agent's, so that a go episode swims (hold episodes pay Q_v v^2)
+#   terminate_on_speed off   v_total >= v* would end every hold episode at once (v* = 0)
 defaults:
   - /experiment/agent
 name: agent_commanded
 reward:
   Q: [2.0, 0.05, 0.0, 2.0]      # theta, omega, alpha, v_total
 task:
+  terminate_on_speed: false     # the paper's rule ends an episode at v_total >= v*: a hold's v* is 0
   speed_command:
     enabled: true
     hold: 0.0

@@ -1,0 +1,101 @@
+"""Resident memory of a pixel replay buffer, each image stored once (`fishrl/frame_buffer.py`)
+or twice (TorchRL's storage, `buffer.frames_once=false`), and the cost of a draw from each.
+
+    python benchmarks/buffer_memory.py --frames 500000                 # the frame-once buffer
+    python benchmarks/buffer_memory.py --frames 100000 --kind torchrl  # the same, two images a row
+
+Fills the buffer with `--frames` transitions shaped like `hold_pixels`' (16 fish, 2 steps a
+batch, 128 x 128 uint8 images, 60 s = 120-step episodes, the vectors of obs=pixels) and reports
+the process's resident set (VmRSS) before and after, per transition, and the ms of a 128-draw.
+Ends with lines `key=value`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import torch
+from tensordict import TensorDict
+
+from fishrl.collect import RowGatherTensorStorage
+from fishrl.frame_buffer import FrameOnceBuffer
+from fishrl.train import keep_freed_memory
+
+
+def rss_bytes() -> int:
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) * 1024
+    raise RuntimeError("no VmRSS in /proc/self/status")
+
+
+def batches(n_frames: int, fish: int = 16, steps: int = 2, size: int = 128, episode: int = 120):
+    """Collector-like [fish, time] batches: step t's next image is step t + 1's image, except at
+    each fish's episode end (a fresh image); the images are cheap patterns, distinct per step."""
+    pattern = torch.randint(0, 255, (fish, 1, size, size), dtype=torch.uint8)
+    t = 0
+
+    def image(k: int) -> torch.Tensor:
+        return pattern + k  # uint8 wraps: distinct from the images around it
+
+    for _ in range(n_frames // (fish * steps)):
+        obs = torch.stack([image(t + s) for s in range(steps)], 1)
+        nxt = torch.stack([image(t + s + 1) for s in range(steps)], 1)
+        for s in range(steps):
+            if (t + s + 1) % episode == 0:
+                nxt[:, s] = image(t + s + 101)  # the terminal image; the reset image follows
+        t += steps
+        if t % episode == 0:
+            pattern = torch.randint(0, 255, (fish, 1, size, size), dtype=torch.uint8)
+        vec = {"observation": torch.zeros(fish, steps, 7), "state": torch.zeros(fish, steps, 11)}
+        nvec = {**vec, "reward": torch.zeros(fish, steps, 1), "done": torch.zeros(fish, steps, 1, dtype=torch.bool)}
+        nvec["terminated"] = nvec["done"].clone()
+        yield TensorDict(
+            {"pixels": obs, "action": torch.zeros(fish, steps, 2), **vec, "next": {"pixels": nxt, **nvec}},
+            [fish, steps],
+        )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--frames", type=int, default=500_000)
+    parser.add_argument("--kind", choices=["frame_once", "torchrl"], default="frame_once")
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    keep_freed_memory()  # as fishrl-train does: a draw's 2 MB of images reuses freed memory
+    before = rss_bytes()
+    if args.kind == "frame_once":
+        buffer = FrameOnceBuffer(args.frames)
+        extend = buffer.extend
+    else:
+        from torchrl.data import TensorDictReplayBuffer
+        from torchrl.data.replay_buffers.samplers import RandomSampler
+
+        buffer = TensorDictReplayBuffer(storage=RowGatherTensorStorage(args.frames), sampler=RandomSampler())
+        extend = lambda td: buffer.extend(td.reshape(-1))  # noqa: E731
+    t0 = time.perf_counter()
+    for data in batches(args.frames):
+        extend(data)
+    fill_s = time.perf_counter() - t0
+    after = rss_bytes()
+    buffer.sample(128)
+    t0 = time.perf_counter()
+    for _ in range(200):
+        buffer.sample(128)
+    draw_ms = (time.perf_counter() - t0) / 200 * 1e3
+    print(f"kind={args.kind}")
+    print(f"transitions={len(buffer)}")
+    if isinstance(buffer, FrameOnceBuffer):
+        print(f"own_images={buffer.own_count}")
+    print(f"rss_before_gb={before / 1e9:.3f}")
+    print(f"rss_after_gb={after / 1e9:.3f}")
+    print(f"buffer_gb={(after - before) / 1e9:.3f}")
+    print(f"bytes_per_transition={(after - before) / len(buffer):.0f}")
+    print(f"fill_s={fill_s:.1f}")
+    print(f"draw_128_ms={draw_ms:.3f}")
+
+
+if __name__ == "__main__":
+    main()
