@@ -55,7 +55,7 @@ def _assert_holds(buffer: FrameOnceBuffer, truth: dict[int, TensorDict]) -> None
 def test_every_row_reads_back_what_was_collected_as_the_ring_wraps(size, fish, steps, reset_prob):
     buffer = FrameOnceBuffer(size)
     truth: dict[int, TensorDict] = {}
-    for k, batch in enumerate(_batches(25, fish, steps, reset_prob)):
+    for batch in _batches(25, fish, steps, reset_prob):
         truth.update(_fill(buffer, [batch]))
         _assert_holds(buffer, truth)  # after every batch, wrapped or not
         drawn = buffer.sample(32)
