@@ -1,4 +1,4 @@
-"""Resident memory of a pixel replay buffer, each image stored once (`fishrl/frame_buffer.py`)
+"""Resident memory of a pixel replay buffer, each image stored once (`fishrl/replay.py`)
 or twice (TorchRL's storage, `buffer.frames_once=false`), and the cost of a draw from each.
 
     python benchmarks/buffer_memory.py --frames 500000                 # the frame-once buffer
@@ -19,7 +19,7 @@ import torch
 from tensordict import TensorDict
 
 from fishrl.collect import RowGatherTensorStorage
-from fishrl.frame_buffer import FrameOnceBuffer
+from fishrl.replay import FrameOnceBuffer
 from fishrl.train import keep_freed_memory
 
 

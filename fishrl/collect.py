@@ -1,76 +1,30 @@
-"""Collection for training: the transformed env, TorchRL's collector, the replay buffer, what a
-transition keeps, and the statistics of a collected batch."""
+"""Collection for training: the transformed env, TorchRL's collector, what a transition keeps, and
+the statistics of a collected batch (the replay buffer: `fishrl/replay.py`)."""
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from pathlib import Path
 
-import torch
-from tensordict import TensorDict, is_tensor_collection
+from tensordict import TensorDict
 from torchrl.collectors import Collector
-from torchrl.data import LazyMemmapStorage, LazyTensorStorage, TensorDictReplayBuffer
-from torchrl.data.replay_buffers.samplers import RandomSampler
 from torchrl.envs import Compose, InitTracker, RewardSum, StepCounter, TransformedEnv
 
 from fishrl.agents.base import Agent
-from fishrl.config import BufferConfig, CollectorConfig, TrainConfig
+from fishrl.config import CollectorConfig, TrainConfig
 from fishrl.envs.factory import make_env
-from fishrl.frame_buffer import FrameOnceBuffer
+from fishrl.replay import (  # noqa: F401 - the buffer's home before it had its own module
+    FrameOnceBuffer,
+    RowGatherMemmapStorage,
+    RowGatherTensorStorage,
+    make_replay_buffer,
+    store,
+)
 from fishrl.reward import TERMS
 
 
 def make_train_env(cfg: TrainConfig) -> TransformedEnv:
     env = make_env(cfg.fish, cfg.sim, cfg.task, cfg.reward, cfg.obs, cfg.env)
     return TransformedEnv(env, Compose(InitTracker(), StepCounter(), RewardSum()))
-
-
-class _RowGather:
-    """Draws a batch with `index_select` on each stored tensor instead of advanced indexing: the
-    same values, but torch's advanced indexing copies a batch of uint8 images element by element
-    (~3 ms for 128 images of 128 x 128 here) where `index_select` copies whole rows (~0.3 ms)."""
-
-    def get(self, index):
-        storage = self._storage
-        rows = isinstance(index, torch.Tensor) and index.ndim == 1 and index.dtype in (torch.int64, torch.int32)
-        if not rows or self.ndim != 1 or not is_tensor_collection(storage):  # anything else: TorchRL's own way
-            return super().get(index)
-        if not self._is_full:
-            storage = storage[: self._len_along_dim0]
-        index = index.to(storage.device)
-        return storage.apply(lambda x: torch.index_select(x, 0, index), batch_size=index.shape)
-
-
-class RowGatherTensorStorage(_RowGather, LazyTensorStorage):
-    """TorchRL's in-memory storage, drawing batches by rows (`_RowGather`)."""
-
-
-class RowGatherMemmapStorage(_RowGather, LazyMemmapStorage):
-    """TorchRL's on-disk storage, drawing batches by rows (`_RowGather`)."""
-
-
-def make_replay_buffer(
-    cfg: BufferConfig, run_dir: Path, device: str = "cpu", pixels: bool = False
-) -> TensorDictReplayBuffer | FrameOnceBuffer:
-    """Replay in RAM (on `device`; with `pixels`, each image stored once unless
-    `buffer.frames_once=false`) or on disk (memmap; batches are moved to `device` when drawn).
-    No batch size of its own: every draw says how many transitions it takes."""
-    if pixels and cfg.frames_once and cfg.storage == "memory":
-        return FrameOnceBuffer(cfg.size, device=device)
-    if cfg.storage == "memmap":
-        storage = RowGatherMemmapStorage(
-            cfg.size, scratch_dir=cfg.scratch_dir or str(run_dir / "buffer"), existsok=True
-        )
-        transform = None if device == "cpu" else (lambda td: td.to(device))
-        return TensorDictReplayBuffer(storage=storage, sampler=RandomSampler(), transform=transform)
-    storage = RowGatherTensorStorage(cfg.size, device=device)
-    return TensorDictReplayBuffer(storage=storage, sampler=RandomSampler())
-
-
-def store(buffer: TensorDictReplayBuffer | FrameOnceBuffer, data: TensorDict) -> None:
-    """A collected `[fish, time]` batch into the buffer: as it is for the frame-once buffer (it
-    links each step to the one before), as rows for TorchRL's."""
-    buffer.extend(data if isinstance(buffer, FrameOnceBuffer) else data.reshape(-1))
 
 
 def make_collector(cfg: CollectorConfig, env, policy, frames_done: int, device: str = "cpu") -> Collector:

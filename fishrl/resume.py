@@ -25,7 +25,7 @@ from tensordict import TensorDict
 from fishrl.agents.base import Agent, noise_scale_buffers
 from fishrl.agents.checkpoint import STATE_FORMAT, CheckpointError, atomic_save, safe_load
 from fishrl.config import AgentConfig, BufferConfig, TrainConfig
-from fishrl.frame_buffer import FrameOnceBuffer
+from fishrl.replay import FrameOnceBuffer
 from fishrl.runs import free_bytes
 
 log = logging.getLogger(__name__)

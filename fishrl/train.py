@@ -31,18 +31,11 @@ from tqdm import tqdm
 
 from fishrl.agents import make_agent
 from fishrl.agents.checkpoint import save_policy
-from fishrl.collect import (
-    batch_stats,
-    make_collector,
-    make_replay_buffer,
-    make_train_env,
-    policy_weight_sync,
-    store,
-    transition_keys,
-)
+from fishrl.collect import batch_stats, make_collector, make_train_env, policy_weight_sync, transition_keys
 from fishrl.config import TrainConfig, resolve_device, typed
 from fishrl.eval.metrics import validation_score
 from fishrl.eval.validation import validate_policy
+from fishrl.replay import make_replay_buffer, store
 from fishrl.resume import (
     load_resume_state,
     model_signature,

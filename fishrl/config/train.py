@@ -60,7 +60,7 @@ class BufferConfig:
     """Save the buffer's contents with each training checkpoint (memory storage only; memmap
     storage is already on disk). False: a resumed run refills it from scratch."""
     frames_once: bool = True
-    """Pixel observations in memory storage: store each image once (`fishrl/frame_buffer.py`), not
+    """Pixel observations in memory storage: store each image once (`fishrl/replay.py`), not
     once as a step's image and again as the step before's next image. False: TorchRL's storage
     keeps both (twice the images' RAM). Memmap storage always keeps both."""
 

@@ -1,4 +1,4 @@
-"""The replay buffer that stores each image once (`fishrl/frame_buffer.py`, issue 29 item 3)."""
+"""The replay buffer that stores each image once (`fishrl/replay.py`, issue 29 item 3)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import pytest
 import torch
 from tensordict import TensorDict
 
-from fishrl.frame_buffer import FrameOnceBuffer
+from fishrl.replay import FrameOnceBuffer
 
 
 def _batches(n: int, fish: int, steps: int, reset_prob: float, seed: int = 0):

@@ -1,4 +1,8 @@
-"""A replay buffer that stores each image once (issue 29 item 3).
+"""The replay buffers: TorchRL's storages drawn by rows, and one that stores each image once.
+
+`make_replay_buffer` picks one from `buffer=`; `store` puts a collected batch in it.
+
+The frame-once buffer (issue 29 item 3).
 
 A pixel transition holds the image before its step and the one after, and the one after step t of
 a fish is the one before its step t + 1, unless an episode started in between. TorchRL's storages
@@ -19,10 +23,39 @@ Draws gather whole rows (`index_select`), as `collect._RowGather` does; `state_d
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import torch
-from tensordict import TensorDict, TensorDictBase
-from torchrl.data import TensorDictReplayBuffer
+from tensordict import TensorDict, TensorDictBase, is_tensor_collection
+from torchrl.data import LazyMemmapStorage, LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.data.replay_buffers.samplers import RandomSampler
+
+from fishrl.config import BufferConfig
+
+
+class _RowGather:
+    """Draws a batch with `index_select` on each stored tensor instead of advanced indexing: the
+    same values, but torch's advanced indexing copies a batch of uint8 images element by element
+    (~3 ms for 128 images of 128 x 128 here) where `index_select` copies whole rows (~0.3 ms)."""
+
+    def get(self, index):
+        storage = self._storage
+        rows = isinstance(index, torch.Tensor) and index.ndim == 1 and index.dtype in (torch.int64, torch.int32)
+        if not rows or self.ndim != 1 or not is_tensor_collection(storage):  # anything else: TorchRL's own way
+            return super().get(index)
+        if not self._is_full:
+            storage = storage[: self._len_along_dim0]
+        index = index.to(storage.device)
+        return storage.apply(lambda x: torch.index_select(x, 0, index), batch_size=index.shape)
+
+
+class RowGatherTensorStorage(_RowGather, LazyTensorStorage):
+    """TorchRL's in-memory storage, drawing batches by rows (`_RowGather`)."""
+
+
+class RowGatherMemmapStorage(_RowGather, LazyMemmapStorage):
+    """TorchRL's on-disk storage, drawing batches by rows (`_RowGather`)."""
+
 
 FRAME = "pixels"
 NEXT_FRAME = ("next", "pixels")
@@ -33,8 +66,6 @@ class FrameOnceBuffer:
     """Replay of `size` transitions whose `pixels` and `("next", "pixels")` share their images."""
 
     def __init__(self, size: int, device: str | torch.device = "cpu") -> None:
-        from fishrl.collect import RowGatherTensorStorage  # collect builds this buffer: imported late
-
         self.size = int(size)
         self.device = torch.device(device)
         self.rows = TensorDictReplayBuffer(
@@ -180,6 +211,30 @@ class FrameOnceBuffer:
         self.prev[:n] = state["prev"].to(self.device)
         self.succ[:n] = state["succ"].to(self.device)
         self.last_row = state["last_row"].to(self.device) if state["last_row"].numel() else None
+
+
+def make_replay_buffer(
+    cfg: BufferConfig, run_dir: Path, device: str = "cpu", pixels: bool = False
+) -> TensorDictReplayBuffer | FrameOnceBuffer:
+    """Replay in RAM (on `device`; with `pixels`, each image stored once unless
+    `buffer.frames_once=false`) or on disk (memmap; batches are moved to `device` when drawn).
+    No batch size of its own: every draw says how many transitions it takes."""
+    if pixels and cfg.frames_once and cfg.storage == "memory":
+        return FrameOnceBuffer(cfg.size, device=device)
+    if cfg.storage == "memmap":
+        storage = RowGatherMemmapStorage(
+            cfg.size, scratch_dir=cfg.scratch_dir or str(run_dir / "buffer"), existsok=True
+        )
+        transform = None if device == "cpu" else (lambda td: td.to(device))
+        return TensorDictReplayBuffer(storage=storage, sampler=RandomSampler(), transform=transform)
+    storage = RowGatherTensorStorage(cfg.size, device=device)
+    return TensorDictReplayBuffer(storage=storage, sampler=RandomSampler())
+
+
+def store(buffer: TensorDictReplayBuffer | FrameOnceBuffer, data: TensorDict) -> None:
+    """A collected `[fish, time]` batch into the buffer: as it is for the frame-once buffer (it
+    links each step to the one before), as rows for TorchRL's."""
+    buffer.extend(data if isinstance(buffer, FrameOnceBuffer) else data.reshape(-1))
 
 
 def _equal_rows(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
