@@ -128,3 +128,23 @@ def test_the_training_collector_s_batches_link_step_to_step_and_read_back_exactl
     collector.shutdown()
     _assert_holds(buffer, truth)
     assert len(buffer) == 96 and buffer.own_count <= 4 + episodes < 96 // 2
+
+
+@pytest.mark.slow
+def test_a_debug_run_trains_the_same_weights_with_either_buffer(tmp_path):
+    """The frame-once buffer draws what TorchRL's storage holds, so a pixel run ends on the same
+    weights, bit for bit, with buffer.frames_once=true (default) and false; and it checkpoints
+    about half the images."""
+    from conftest import compose_config
+
+    from fishrl.train import train
+
+    weights, images = {}, {}
+    for once in (True, False):
+        run = tmp_path / f"once_{once}"
+        train(compose_config("train", "experiment=debug", "logger=none", f"buffer.frames_once={once}"), run)
+        weights[once] = torch.load(run / "checkpoints" / "policy.pt", weights_only=True)["state_dict"]
+        images[once] = sum(p.stat().st_size for p in (run / "checkpoints").glob("buffer-*.pt"))
+    for name, value in weights[True].items():
+        torch.testing.assert_close(value, weights[False][name], rtol=0, atol=0)
+    assert images[True] < 0.6 * images[False]
