@@ -72,6 +72,37 @@ def transition_keys(agent: Agent) -> list:
     return keys
 
 
+class Collection:
+    """What the training loop collects with: the keys a transition keeps (`transition_keys`), then,
+    from `start(frames_done)`, TorchRL's collector acting with the agent's exploration policy
+    (`make_collector`; started after a resume has restored the RNGs it draws from), the weight sync
+    to call after updates (`policy_weight_sync`) and a batch's statistics (`batch_stats`)."""
+
+    def __init__(self, cfg: CollectorConfig, env, agent: Agent, device: str = "cpu") -> None:
+        self.cfg, self.env, self.agent, self.device = cfg, env, agent, device
+        self.keys = transition_keys(agent)
+        self.collector: Collector | None = None
+        self.sync_weights: Callable[[], None] = lambda: None
+
+    def start(self, frames_done: int) -> Collection:
+        policy = self.agent.exploration_policy
+        self.collector = make_collector(self.cfg, self.env, policy, frames_done, self.device)
+        self.sync_weights = policy_weight_sync(self.collector, policy)
+        return self
+
+    def __iter__(self):
+        assert self.collector is not None, "Collection.start() first"
+        return iter(self.collector)
+
+    @staticmethod
+    def stats(data: TensorDict) -> dict[str, float]:
+        return batch_stats(data)
+
+    def shutdown(self) -> None:
+        if self.collector is not None:
+            self.collector.shutdown()
+
+
 def batch_stats(data: TensorDict) -> dict[str, float]:
     nxt = data.get("next")
     done = nxt.get("done").squeeze(-1)

@@ -23,7 +23,7 @@ import torch
 from tensordict import TensorDict
 
 from fishrl.agents.base import Agent, noise_scale_buffers
-from fishrl.agents.checkpoint import STATE_FORMAT, CheckpointError, atomic_save, safe_load
+from fishrl.agents.checkpoint import STATE_FORMAT, CheckpointError, atomic_save, safe_load, save_policy
 from fishrl.config import AgentConfig, BufferConfig, TrainConfig
 from fishrl.replay import FrameOnceBuffer
 from fishrl.runs import free_bytes
@@ -369,3 +369,101 @@ def _restore(state, path, agent, env, buffer, buffer_cfg, signature, agent_cfg) 
             )
     log.info("resumed from %s at %d frames (%d updates)", path, counters["frames"], counters["updates"])
     return counters, dict(state.get("validation_best", {})), dict(state.get("loop", {}))
+
+
+# ------------------------------------------------------------------ the loop's state and its checkpoints
+@dataclasses.dataclass
+class TrainState:
+    """The training loop's own state, what a checkpoint holds of it besides the networks, optimizers,
+    RNGs and buffer: the counters, the best validation (policy_best.pt's), the statistics gathered
+    for the next log row, the frame each hook last ran at, the timers, the fractional update debt,
+    and the wall time of the sittings before this one (a resumed run's card counts them all)."""
+
+    counters: dict[str, int] = dataclasses.field(
+        default_factory=lambda: dict.fromkeys(("frames", "updates", "episodes", "iteration"), 0)
+    )
+    best: dict[str, float] = dataclasses.field(default_factory=dict)
+    pending: dict[str, list[float]] = dataclasses.field(default_factory=dict)
+    last: dict[str, int] = dataclasses.field(default_factory=dict)
+    timers: dict[str, float] = dataclasses.field(
+        default_factory=lambda: dict.fromkeys(("collect", "update", "eval"), 0.0)
+    )
+    update_debt: float = 0.0
+    wall_s: float = 0.0
+
+    @classmethod
+    def resumed(cls, counters: dict, best: dict, loop: dict) -> TrainState:
+        """The state a checkpoint's counters, best and loop bookkeeping describe; from nothing, a
+        fresh one. The log and validation clocks go on from the checkpoint; the checkpoint's starts
+        at its frames."""
+        start = counters["frames"]
+        fresh = cls()
+        return cls(
+            counters=dict(counters),
+            best=dict(best),
+            pending={k: list(v) for k, v in loop.get("pending", {}).items()},
+            last={**dict.fromkeys(("log", "val"), start), **loop.get("last", {}), "ckpt": start},
+            timers=dict(loop.get("timers", fresh.timers)),
+            update_debt=float(loop.get("update_debt", 0.0)),
+            wall_s=float(loop.get("wall_s", 0.0)),
+        )
+
+    def loop(self, wall_s: float) -> dict:
+        """The loop bookkeeping a checkpoint stores (the format of every checkpoint written so far)."""
+        keys = ("pending", "last", "timers", "update_debt")
+        return {**{k: getattr(self, k) for k in keys}, "wall_s": wall_s}
+
+
+class Checkpointer:
+    """One run's checkpoints. `restore()` once at the start: the state of `resume=` (the agent,
+    RNGs, env and buffer put back) or a fresh one; `save(state, wall_s)` at each checkpoint: the
+    policy, then one generation (buffer file, training state; `save_checkpoint`). A memmap buffer's
+    disk space is checked when it is built, before any work."""
+
+    def __init__(self, cfg: TrainConfig, run_dir: Path, agent: Agent, env, buffer, keys: list) -> None:
+        """`keys`: what a stored transition holds (the memmap's size on disk)."""
+        self.cfg, self.run_dir, self.agent, self.env, self.buffer = cfg, run_dir, agent, env, buffer
+        self.ckpt_dir = run_dir / "checkpoints"
+        per_transition = tensor_bytes(env.fake_tensordict().select(*keys).values(True, True))
+        self.per_transition = per_transition
+        self.signature = model_signature(cfg)
+        self.memmap = cfg.buffer.storage == "memmap"
+        self.resumed = False
+        if self.memmap:
+            require_memmap_space(cfg.buffer, run_dir, per_transition)
+
+    def restore(self) -> TrainState:
+        cfg = self.cfg
+        loaded = load_resume_state(cfg.resume, self.run_dir) if cfg.resume else None
+        if loaded is None:
+            return TrainState.resumed(TrainState().counters, {}, {})
+        counters, best, loop = restore_training_state(
+            loaded, self.agent, self.env, self.buffer, cfg.buffer, self.signature, cfg.agent
+        )
+        self.resumed = True
+        return TrainState.resumed(counters, best, loop)
+
+    def policy_meta(self, state: TrainState) -> dict:
+        """What a policy checkpoint records of the run: its frames, task and folder."""
+        return {
+            "frames": state.counters["frames"],
+            "task": dataclasses.asdict(self.cfg.task),
+            "run_dir": str(self.run_dir),
+        }
+
+    def save_best(self, state: TrainState) -> None:
+        """policy_best.pt: the actor of the best validation so far (`state.best`, in its meta)."""
+        meta = {**self.policy_meta(state), "validation": state.best}
+        save_policy(self.ckpt_dir / "policy_best.pt", self.agent.actor, self.agent.spec, meta)
+
+    def save(self, state: TrainState, wall_s: float) -> None:
+        buffer, cfg = self.buffer, self.cfg
+        reserve = (cfg.buffer.size - len(buffer)) * self.per_transition if self.memmap else 0  # a memmap still growing
+        save_policy(self.ckpt_dir / "policy.pt", self.agent.actor, self.agent.spec, self.policy_meta(state))
+        saved = {
+            "counters": state.counters,
+            "best": state.best,
+            "signature": self.signature,
+            "loop": state.loop(wall_s),
+        }
+        save_checkpoint(self.ckpt_dir, self.agent, self.env, buffer, cfg.buffer, saved, reserve)

@@ -30,21 +30,12 @@ from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from fishrl.agents import make_agent
-from fishrl.agents.checkpoint import save_policy
-from fishrl.collect import batch_stats, make_collector, make_train_env, policy_weight_sync, transition_keys
+from fishrl.collect import Collection, make_train_env
 from fishrl.config import TrainConfig, resolve_device, typed
 from fishrl.eval.metrics import validation_score
 from fishrl.eval.validation import validate_policy
 from fishrl.replay import make_replay_buffer, store
-from fishrl.resume import (
-    load_resume_state,
-    model_signature,
-    require_memmap_space,
-    restore_training_state,
-    save_checkpoint,
-    seed_everything,
-    tensor_bytes,
-)
+from fishrl.resume import Checkpointer, seed_everything
 from fishrl.runs import JobStopped, RunLock, StopOnSignal, hydra_job, run_tags, to_json, write_card
 from fishrl.tracking import CurvePlotter, MetricsLog, close_tracker, make_tracker, plain_torchrl_logs
 from fishrl.update import lr_annealer, make_update, update
@@ -83,7 +74,6 @@ def keep_freed_memory() -> bool:
 
 def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     """The loop itself: build, restore, then collect -> extend -> update -> validate/log/checkpoint."""
-    ckpt_dir = run_dir / "checkpoints"
     plain_torchrl_logs()
     torch.set_num_threads(cfg.torch_threads)
     keep_freed_memory()
@@ -96,59 +86,26 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     device = resolve_device(cfg.device)
     agent = make_agent(env, cfg.agent, device)
     buffer = make_replay_buffer(cfg.buffer, run_dir, device, pixels="pixels" in env.observation_spec.keys())
-    signature = model_signature(cfg)
-    counters = {"frames": 0, "updates": 0, "episodes": 0, "iteration": 0}
-    best: dict[str, float] = {}  # the validation summary of policy_best.pt, and its frames
-    loop: dict[str, Any] = {
-        "pending": {},
-        "last": {},
-        "timers": {"collect": 0.0, "update": 0.0, "eval": 0.0},
-        "update_debt": 0.0,
-        "wall_s": 0.0,  # of the sittings before this one (a resumed run's card counts them all)
-    }
+    collection = Collection(cfg.collector, env, agent, device)
+    checkpointer = Checkpointer(cfg, run_dir, agent, env, buffer, collection.keys)
+    state = checkpointer.restore()
+    counters, last, timers = state.counters, state.last, state.timers  # updated in place below
     metrics_log = MetricsLog(run_dir, None)
     plot_curve = CurvePlotter(run_dir, cfg.logger.plot_interval_s)
-    loaded = load_resume_state(cfg.resume, run_dir) if cfg.resume else None
-    if loaded is not None:
-        counters, best, saved_loop = restore_training_state(
-            loaded, agent, env, buffer, cfg.buffer, signature, cfg.agent
-        )
-        loop.update(saved_loop)
-    if loaded is not None or metrics_log.path.exists():
+    if checkpointer.resumed or metrics_log.path.exists():
         metrics_log.truncate(counters["frames"])  # a resumed run repeats nothing; a fresh one mixes no runs
     metrics_log.logger = make_tracker(cfg.logger, run_dir, cfg.name, dataclasses.asdict(cfg), run_tags(cfg, run_dir))
 
-    def meta() -> dict:
-        return {"frames": counters["frames"], "task": dataclasses.asdict(cfg.task), "run_dir": str(run_dir)}
-
-    per_transition = tensor_bytes(env.fake_tensordict().select(*transition_keys(agent)).values(True, True))
-    memmap = cfg.buffer.storage == "memmap"
-    if memmap:
-        require_memmap_space(cfg.buffer, run_dir, per_transition)
-
-    def checkpoint() -> None:
-        reserve = (cfg.buffer.size - len(buffer)) * per_transition if memmap else 0  # the memmap still growing
-        save_policy(ckpt_dir / "policy.pt", agent.actor, agent.spec, meta())
-        loop.update(pending=pending, last=last, timers=timers, update_debt=update_debt, wall_s=wall_s())
-        state = {"counters": counters, "best": best, "signature": signature, "loop": loop}
-        save_checkpoint(ckpt_dir, agent, env, buffer, cfg.buffer, state, reserve)
-
-    collector = make_collector(cfg.collector, env, agent.exploration_policy, counters["frames"], device)
-    sync_weights = policy_weight_sync(collector, agent.exploration_policy)
-    keys = transition_keys(agent)
+    collection.start(counters["frames"])
     anneal_lr = lr_annealer(agent, cfg.agent)
     anneal_lr(counters["frames"])
     step_fn = make_update(agent, cfg.agent.reward_scale, cfg.agent.compile, counters["updates"])
-    start_frames = counters["frames"]
-    last = {**dict.fromkeys(("log", "val"), start_frames), **loop["last"], "ckpt": start_frames}
-    pending: dict[str, list[float]] = {k: list(v) for k, v in loop["pending"].items()}
-    timers, update_debt, latest_reward = dict(loop["timers"]), float(loop["update_debt"]), float("nan")
+    start_frames, latest_reward = counters["frames"], float("nan")
     bar = tqdm(total=cfg.collector.total_frames, initial=start_frames, unit="frames", disable=not cfg.progress_bar)
     t_start = t0 = time.perf_counter()
-    before = float(loop["wall_s"])
 
     def wall_s() -> float:
-        return before + time.perf_counter() - t_start
+        return state.wall_s + time.perf_counter() - t_start
 
     done_already = counters["frames"] >= cfg.collector.total_frames  # resuming a finished run: nothing to add
     if done_already:
@@ -156,29 +113,30 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             "the checkpoint is at %d of %d frames: nothing to train", counters["frames"], cfg.collector.total_frames
         )
     with StopOnSignal() as stop:
-        for data in () if done_already else collector:
+        for data in () if done_already else collection:
             timers["collect"] += time.perf_counter() - t0
-            store(buffer, data.select(*keys))
+            store(buffer, data.select(*collection.keys))
             counters["frames"] += data.numel()
             counters["iteration"] += 1
-            stats = batch_stats(data)
+            stats = collection.stats(data)
             counters["episodes"] += int(stats.get("train/episodes", 0))
             for k, v in stats.items():
-                pending.setdefault(k, []).append(v)
+                state.pending.setdefault(k, []).append(v)
             t1 = time.perf_counter()
             if counters["frames"] >= cfg.collector.init_random_frames and len(buffer) >= cfg.agent.batch_size:
-                update_debt += data.numel() * cfg.agent.utd_ratio
-                n, update_debt = int(update_debt), update_debt - int(update_debt)
+                state.update_debt += data.numel() * cfg.agent.utd_ratio
+                n = int(state.update_debt)
+                state.update_debt -= n
                 if n:  # one draw for n updates: the buffer does not change between them (with replacement)
                     batches = buffer.sample(n * cfg.agent.batch_size).reshape(n, cfg.agent.batch_size)
                     for i in range(n):
                         for name, value in update(step_fn, batches[i]).items():
-                            pending.setdefault(name, []).append(value)
+                            state.pending.setdefault(name, []).append(value)
                         counters["updates"] += 1
                 if agent.noise is not None:
                     agent.noise.step(data.numel())  # type: ignore[operator]  # TorchRL's annealing step()
                 anneal_lr(counters["frames"])
-            sync_weights()
+            collection.sync_weights()
             timers["update"] += time.perf_counter() - t1
             interval = cfg.validation.interval_frames
             if interval and counters["updates"] and counters["frames"] - last["val"] >= interval:
@@ -186,11 +144,11 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 summary = validate_policy(agent.actor, cfg)
                 timers["eval"] += time.perf_counter() - t2
                 for k, v in summary.items():
-                    pending.setdefault(f"eval/{k}", []).append(v)
+                    state.pending.setdefault(f"eval/{k}", []).append(v)
                 score = cfg.validation.score
-                if not best or validation_score(summary, score) > validation_score(best, score):
-                    best = {**summary, "frames": float(counters["frames"])}
-                    save_policy(ckpt_dir / "policy_best.pt", agent.actor, agent.spec, {**meta(), "validation": best})
+                if not state.best or validation_score(summary, score) > validation_score(state.best, score):
+                    state.best = {**summary, "frames": float(counters["frames"])}
+                    checkpointer.save_best(state)
                 last["val"] = counters["frames"]
             latest_reward = stats.get("train/episode_reward", latest_reward)
             elapsed = time.perf_counter() - t_start
@@ -200,23 +158,23 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             enough = cfg.collector.total_episodes is not None and counters["episodes"] >= cfg.collector.total_episodes
             finished = counters["frames"] >= cfg.collector.total_frames or enough or stop.requested
             if counters["frames"] - last["log"] >= cfg.logger.interval_frames or finished:
-                metrics_log.log(log_row(pending, counters, timers, fps), counters["frames"])
-                pending, last["log"] = {}, counters["frames"]
+                metrics_log.log(log_row(state.pending, counters, timers, fps), counters["frames"])
+                state.pending, last["log"] = {}, counters["frames"]
                 plot_curve(force=finished)
             if counters["frames"] - last["ckpt"] >= cfg.checkpoint.interval_frames or finished:
-                checkpoint()
+                checkpointer.save(state, wall_s())
                 last["ckpt"] = counters["frames"]
             if finished:
                 break
             t0 = time.perf_counter()
     bar.close()
-    collector.shutdown()
+    collection.shutdown()
     final = {**counters, "wall_s": wall_s(), "stopped_early": stop.requested}
     final.pop("iteration")
     if metrics_log.rows:
         final.update({k: v for k, v in metrics_log.rows[-1].items() if isinstance(v, float)})
-    if best:
-        final["validation_best"] = best
+    if state.best:
+        final["validation_best"] = state.best
     (run_dir / "final_metrics.json").write_text(to_json(final, indent=2))
     write_card(run_dir, cfg, final)
     close_tracker(metrics_log.logger, cfg.logger)
