@@ -2,8 +2,9 @@
 
 The loop only: build (env, agent, buffer, collector, update), restore, then for each collected
 batch extend the buffer, update, and run the log / validate / checkpoint hooks. The pieces live in
-their own modules: `collect` (env, collector, buffer), `update` (the DDPG step), `resume`
-(training state), `eval.validation.validate_policy`, `tracking`, `runs` (status, signals, card).
+their own modules: `collect` (env, `Collection`), `replay` (the buffer), `update` (the DDPG step),
+`resume` (`TrainState`, `Checkpointer`), `eval.validation.validate_policy`, `tracking`, `runs`
+(status, signals, card).
 
     fishrl-train experiment=debug                    # seconds
     fishrl-train experiment=fast_yaw                 # ~11 min on a 2-core CPU
