@@ -119,3 +119,16 @@ def test_no_module_is_over_500_lines():
     sizes = {str(f.relative_to(ROOT.parent)): len(f.read_text().splitlines()) for f in ROOT.rglob("*.py")}
     assert max(sizes.values()) > 100  # the files were read
     assert {f: n for f, n in sizes.items() if n > MAX_MODULE_LINES} == {}
+
+
+def test_the_training_loop_enters_its_checkpoints_and_its_collection_at_two_names_each():
+    """issue 30: train.py reads as the algorithm; resume.py's and collect.py's parts sit behind
+    `seed_everything` + `Checkpointer` and `make_train_env` + `Collection` (no more names)."""
+    used: dict[str, set[str]] = {}
+    for node in ast.walk(ast.parse((ROOT / "train.py").read_text())):
+        if isinstance(node, ast.ImportFrom) and node.module in ("fishrl.resume", "fishrl.collect"):
+            used.setdefault(node.module, set()).update(a.name for a in node.names)
+    assert used == {
+        "fishrl.resume": {"Checkpointer", "seed_everything"},
+        "fishrl.collect": {"Collection", "make_train_env"},
+    }
