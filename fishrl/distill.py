@@ -19,7 +19,6 @@ exactly, and every round starts its fish afresh, so a resumed run collects what 
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import json
 import logging
@@ -53,7 +52,7 @@ from fishrl.resume import (
     tensor_bytes,
 )
 from fishrl.resume import set_rng_state as restore_rng
-from fishrl.runs import StopOnSignal, run_tags, to_json, write_card
+from fishrl.runs import StopOnSignal, to_json, write_card
 from fishrl.tracking import CurvePlotter, MetricsLog, close_tracker, make_tracker
 
 log = logging.getLogger(__name__)
@@ -292,7 +291,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
         log.info("resumed distilling at round %d (%d frames): %s", counters["iteration"], counters["frames"], path)
     if loaded is not None or metrics_log.path.exists():
         metrics_log.truncate(counters["frames"])
-    metrics_log.logger = make_tracker(cfg.logger, run_dir, cfg.name, dataclasses.asdict(cfg), run_tags(cfg, run_dir))
+    metrics_log.logger = make_tracker(cfg, run_dir)
     t_start = time.perf_counter()
     timers = {"collect": 0.0, "update": 0.0, "eval": 0.0}
 
@@ -390,6 +389,6 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
         final["validation_best"] = best
     (run_dir / "final_metrics.json").write_text(to_json(final, indent=2))
     write_card(run_dir, cfg, final)
-    close_tracker(metrics_log.logger, cfg.logger)
+    close_tracker(metrics_log.logger)
     log.info("distilled %s: %s", d.teacher, json.dumps(best, default=float))
     return final

@@ -3,6 +3,7 @@ pandas `metrics.csv` in every run directory (the learning curve and the resume c
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 import time
@@ -10,8 +11,9 @@ from pathlib import Path
 
 import pandas as pd
 
-from fishrl.config import LoggerConfig
+from fishrl.config import LoggerConfig, TrainConfig
 from fishrl.errors import RunFileError
+from fishrl.runs import run_tags
 
 log = logging.getLogger(__name__)
 
@@ -91,24 +93,22 @@ def flatten(config: dict, prefix: str = "") -> dict[str, float | int | str | boo
     return flat
 
 
-def make_tracker(
-    cfg: LoggerConfig,
-    run_dir: Path,
-    exp_name: str,
-    hparams: dict,
-    tags: dict | None = None,
-):
-    """The TorchRL logger of `cfg` with the run's config recorded, flattened, as its hyper-parameters.
+def make_tracker(train_cfg: TrainConfig, run_dir: Path):
+    """The TorchRL logger of `train_cfg.logger` with the run's config recorded, flattened, as its
+    hyper-parameters (None for logger=csv: metrics.csv is written by `MetricsLog` anyway).
 
-    `tags` (`runs.run_tags`: the preset, the seed, the run folder) name the run in MLflow,
+    Its tags (`runs.run_tags`: the preset, the seed, the run folder) name the run in MLflow,
     `<experiment>_seed<seed>` (it would pick a random name), and go into the hyper-parameters
     elsewhere. TensorBoard's hyper-parameters are written into the run's own event file, so its
     HParams table shows them beside the run's scalars (`SummaryWriter.add_hparams`, which TorchRL
     calls, writes them into a sub-run of their own)."""
+    cfg, exp_name = train_cfg.logger, train_cfg.name
+    tags = run_tags(train_cfg, run_dir)
+    hparams = dataclasses.asdict(train_cfg)
     logger = make_torchrl_logger(cfg, run_dir, exp_name)
     if logger is None or not hasattr(logger, "log_hparams"):
         return logger
-    flat = {**flatten(hparams), **flatten(dict(tags or {}), "run.")}
+    flat = {**flatten(hparams), **flatten(tags, "run.")}
     try:
         if cfg.backend == "tensorboard":
             from torch.utils.tensorboard.summary import hparams as hparam_summaries
@@ -121,20 +121,21 @@ def make_tracker(
         if cfg.backend == "mlflow":
             import mlflow
 
-            name = f"{tags['experiment']}_seed{tags['seed']}" if tags else exp_name
-            mlflow.set_tags({**{k: str(v) for k, v in (tags or {}).items()}, "mlflow.runName": name})
+            name = f"{tags['experiment']}_seed{tags['seed']}"
+            mlflow.set_tags({**{k: str(v) for k, v in tags.items()}, "mlflow.runName": name})
     except Exception as err:  # noqa: BLE001 - hparams are a convenience; the run goes on
         log.warning("the tracker refused the hyper-parameters: %s", err)
     return logger
 
 
-def close_tracker(logger, cfg: LoggerConfig) -> None:
-    """End the tracker's run, so the next job of a multirun in this process starts its own."""
+def close_tracker(logger) -> None:
+    """End the tracker's run, so the next job of a multirun in this process starts its own (TorchRL's
+    loggers have no close; the class name is read so that neither wandb nor mlflow is imported)."""
     if logger is None:
         return
-    if cfg.backend == "wandb":
+    if type(logger).__name__ == "WandbLogger":
         logger.experiment.finish()
-    elif cfg.backend == "mlflow":
+    elif type(logger).__name__ == "MLFlowLogger":
         import mlflow
 
         mlflow.end_run()

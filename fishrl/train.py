@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import ctypes
 import ctypes.util
-import dataclasses
 import json
 import logging
 import sys
@@ -37,7 +36,7 @@ from fishrl.eval.metrics import validation_score
 from fishrl.eval.validation import validate_policy
 from fishrl.replay import make_replay_buffer, store
 from fishrl.resume import Checkpointer, seed_everything
-from fishrl.runs import JobStopped, RunLock, StopOnSignal, hydra_job, run_tags, to_json, write_card
+from fishrl.runs import JobStopped, RunLock, StopOnSignal, hydra_job, to_json, write_card
 from fishrl.tracking import CurvePlotter, MetricsLog, close_tracker, make_tracker, plain_torchrl_logs
 from fishrl.update import lr_annealer, make_update, update
 
@@ -95,7 +94,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     plot_curve = CurvePlotter(run_dir, cfg.logger.plot_interval_s)
     if checkpointer.resumed or metrics_log.path.exists():
         metrics_log.truncate(counters["frames"])  # a resumed run repeats nothing; a fresh one mixes no runs
-    metrics_log.logger = make_tracker(cfg.logger, run_dir, cfg.name, dataclasses.asdict(cfg), run_tags(cfg, run_dir))
+    metrics_log.logger = make_tracker(cfg, run_dir)
 
     collection.start(counters["frames"])
     anneal_lr = lr_annealer(agent, cfg.agent)
@@ -178,7 +177,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
         final["validation_best"] = state.best
     (run_dir / "final_metrics.json").write_text(to_json(final, indent=2))
     write_card(run_dir, cfg, final)
-    close_tracker(metrics_log.logger, cfg.logger)
+    close_tracker(metrics_log.logger)
     return final
 
 

@@ -132,3 +132,22 @@ def test_the_training_loop_enters_its_checkpoints_and_its_collection_at_two_name
         "fishrl.resume": {"Checkpointer", "seed_everything"},
         "fishrl.collect": {"Collection", "make_train_env"},
     }
+
+
+def test_following_cfg_from_the_train_command_enters_few_modules():
+    """issue 30: `tools/cfg_flow.py` follows the config (the TrainConfig and its nodes, by type)
+    from fishrl-train's job through every call that passes it on: <= 30 module entries, <= 8 calls
+    back up to a higher layer (29 and 10 before the tracker took the TrainConfig whole)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("cfg_flow", ROOT.parent / "tools" / "cfg_flow.py")
+    assert spec and spec.loader
+    cfg_flow = importlib.util.module_from_spec(spec)
+    sys.modules["cfg_flow"] = cfg_flow  # its dataclass looks its module up
+    spec.loader.exec_module(cfg_flow)
+    got = cfg_flow.count()
+    entries = set(got["entries"])
+    assert ("fishrl.train", "fishrl.collect", "make_train_env") in entries  # the counter follows cfg
+    assert ("fishrl.collect", "fishrl.envs.factory", "make_env") in entries  # ... and cfg.env on
+    assert ("fishrl.eval.validation", "fishrl.eval.suites", "yaw_grid") in entries  # ... through validation
+    assert len(got["entries"]) <= 30 and len(got["ups"]) <= 8, (len(got["entries"]), len(got["ups"]))
