@@ -594,7 +594,7 @@ def test_path_validation_counts_the_waypoints_reached_by_the_end(monkeypatch):
     route = [[16.0, 16.0], [-16.0, 16.0], [-16.0, -16.0], [16.0, -16.0]]  # fishrl-eval's square
     fast = evaluate.baseline_policy(StrokeControllerConfig(amplitude=25.0))  # controller=stroke_fast
     # the baseline in the actor's place, where validation looks it up
-    monkeypatch.setattr("fishrl.eval.validation.actor_policy", lambda actor: fast)
+    monkeypatch.setattr("fishrl.eval.validation.actor_policy", lambda actor, *command: fast)
     val = ValidationConfig(
         suite="paths",
         waypoints=route,

@@ -297,3 +297,31 @@ def test_the_env_observes_and_rewards_each_fishs_own_commanded_speed():
     speed = core.out.speed.double()
     expected = -core.reward.cfg.eta * 2.0 * (v.double() - speed) ** 2
     torch.testing.assert_close(out["info"]["reward_speed"].double(), expected, rtol=1e-5, atol=1e-12)
+
+
+def test_every_task_and_suite_is_registered_once_where_it_is_defined():
+    """issue 30: a task is its schema and its class, a suite its schema and its function, each
+    added to a registry by a decorator; conf/ names exactly the registered ones."""
+    from pathlib import Path
+
+    import yaml
+
+    from fishrl.config import SUITE_SCHEMAS, TASK_NAMES, TASK_SCHEMAS
+    from fishrl.eval.suites import SUITES
+    from fishrl.registry import Registry
+    from fishrl.tasks import TASKS
+
+    conf = Path(__file__).resolve().parents[1] / "conf"
+    task_files = {yaml.safe_load(f.read_text())["name"] for f in (conf / "task").glob("*.yaml")}
+    suite_files = {yaml.safe_load(f.read_text())["suite"] for f in (conf / "eval").glob("*.yaml")}
+    assert set(TASKS) == set(TASK_SCHEMAS) == set(TASK_NAMES) == task_files == {"yaw", "waypoints", "line"}
+    assert set(SUITES) == set(SUITE_SCHEMAS) == suite_files
+    assert all(TASKS[name].name == name == TASK_SCHEMAS[name].kind for name in TASKS)
+    assert all(SUITE_SCHEMAS[name].kind == name for name in SUITES)
+
+    table: Registry[int] = Registry("thing.name", "thing=a|b")
+    table.add("a")(1)
+    with pytest.raises(ValueError, match="registered twice"):
+        table.add("a")(2)
+    with pytest.raises(ConfigError, match=r"thing.name = 'c' is unknown; choose one of \['a'\] \(thing=a\|b\)"):
+        table.lookup("c")

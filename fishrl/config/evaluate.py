@@ -14,8 +14,9 @@ from fishrl.config.physics import FIXED_PARAMS, PARAM_NAMES, FishParams, SimConf
 from fishrl.config.task import LineConfig, WaypointsConfig
 from fishrl.config.train import MAX_EVAL_S, MIN_GRID_STEP_DEG
 from fishrl.errors import ConfigError
+from fishrl.registry import Registry
 
-EVAL_SUITES = ("yaw_grid", "yaw_manoeuvre", "waypoints", "line", "robustness")
+SUITE_SCHEMAS: Registry[type[SuiteConfig]] = Registry("eval.suite", "eval=yaw_grid|...")  # each below
 
 
 @dataclass
@@ -28,10 +29,7 @@ class SuiteConfig:
     kind = ""
 
     def __post_init__(self) -> None:
-        if self.suite not in EVAL_SUITES:
-            raise ConfigError(
-                f"eval.suite = {self.suite!r} is unknown; choose one of {sorted(EVAL_SUITES)} (eval=yaw_grid|...)."
-            )
+        SUITE_SCHEMAS.lookup(self.suite)  # an unknown suite is refused with the choices
         if self.suite != self.kind:
             raise ConfigError(
                 f"eval.suite = {self.suite!r} but the eval group holds {self.kind!r}; use eval={self.suite}."
@@ -46,6 +44,7 @@ class SuiteConfig:
         return {f.name: getattr(self, f.name) for f in fields(self) if f.name != "suite"}
 
 
+@SUITE_SCHEMAS.add("yaw_grid")
 @dataclass
 class YawGridSuite(SuiteConfig):
     """Figs 8-9: from theta = 0 to every target in (-180, 180] deg at `step_deg`, one batch."""
@@ -68,6 +67,7 @@ class YawGridSuite(SuiteConfig):
             raise ConfigError(f"eval.step_deg = {self.step_deg:g} must be >= {MIN_GRID_STEP_DEG} deg (3,600 targets).")
 
 
+@SUITE_SCHEMAS.add("yaw_manoeuvre")
 @dataclass
 class YawManoeuvreSuite(SuiteConfig):
     """Fig 7: from (0, 0, start_deg) to target_deg."""
@@ -79,6 +79,7 @@ class YawManoeuvreSuite(SuiteConfig):
     kind = "yaw_manoeuvre"
 
 
+@SUITE_SCHEMAS.add("waypoints")
 @dataclass
 class WaypointsSuite(SuiteConfig):
     """Fig 10A: the yaw policy steering at waypoints."""
@@ -94,6 +95,7 @@ class WaypointsSuite(SuiteConfig):
         from_mapping(WaypointsConfig, self.task, "eval.task")  # unknown keys and bad values, now
 
 
+@SUITE_SCHEMAS.add("line")
 @dataclass
 class LineSuite(SuiteConfig):
     """Fig 10B: the yaw policy following a line from several initial poses."""
@@ -109,6 +111,7 @@ class LineSuite(SuiteConfig):
         from_mapping(LineConfig, self.task, "eval.task")  # unknown keys and bad values, now
 
 
+@SUITE_SCHEMAS.add("robustness")
 @dataclass
 class RobustnessSuite(YawGridSuite):
     """The yaw grid on fish that differ from the fish group's: for each group of parameters and
@@ -136,13 +139,7 @@ class RobustnessSuite(YawGridSuite):
                 raise ConfigError(f"eval.groups[{i}] = {list(params)}: {bad or 'empty'}; choose from {allowed}.")
 
 
-SUITE_SCHEMAS: dict[str, type[SuiteConfig]] = {
-    "robustness": RobustnessSuite,
-    "yaw_grid": YawGridSuite,
-    "yaw_manoeuvre": YawManoeuvreSuite,
-    "waypoints": WaypointsSuite,
-    "line": LineSuite,
-}
+EVAL_SUITES = tuple(SUITE_SCHEMAS)  # in the order they are defined
 
 
 @dataclass

@@ -9,6 +9,7 @@ from omegaconf import MISSING
 
 from fishrl.config.checks import _finite, _require_numbers, _require_poses
 from fishrl.errors import ConfigError
+from fishrl.registry import Registry
 
 
 @dataclass
@@ -49,7 +50,7 @@ class SpeedCommand:
             raise ConfigError(f"task.speed_command.go_prob = {self.go_prob!r} must be a probability in [0, 1].")
 
 
-TASK_NAMES = ("yaw", "waypoints", "line")
+TASK_SCHEMAS: Registry[type[TaskConfig]] = Registry("task.name", "task=yaw|waypoints|line")  # each below
 
 
 @dataclass
@@ -66,10 +67,7 @@ class TaskConfig:
     kind = ""  # the name this schema serves
 
     def __post_init__(self) -> None:
-        if self.name not in TASK_NAMES:
-            raise ConfigError(
-                f"task.name = {self.name!r} is unknown; choose one of {sorted(TASK_NAMES)} (task=yaw|waypoints|line)."
-            )
+        TASK_SCHEMAS.lookup(self.name)  # an unknown name is refused with the choices
         if self.name != self.kind:
             raise ConfigError(
                 f"task.name = {self.name!r} but the task group holds {self.kind!r}; use task={self.name}."
@@ -80,6 +78,7 @@ class TaskConfig:
             _require_numbers(f"task.targets.{name}", getattr(self.targets, name))
 
 
+@TASK_SCHEMAS.add("yaw")
 @dataclass
 class YawConfig(TaskConfig):
     """Yaw control (Section 6.1)."""
@@ -125,6 +124,7 @@ class YawConfig(TaskConfig):
             )
 
 
+@TASK_SCHEMAS.add("waypoints")
 @dataclass
 class WaypointsConfig(TaskConfig):
     """Waypoint following (Section 6.2, Fig 10A)."""
@@ -162,6 +162,7 @@ class WaypointsConfig(TaskConfig):
             raise ConfigError(f"task.radius = {self.radius} must be a finite number of cm.")
 
 
+@TASK_SCHEMAS.add("line")
 @dataclass
 class LineConfig(TaskConfig):
     """Line following (Section 6.2, Fig 10B, Eq 23)."""
@@ -191,4 +192,4 @@ class LineConfig(TaskConfig):
             _require_numbers(f"task.{key}", getattr(self, key))
 
 
-TASK_SCHEMAS: dict[str, type[TaskConfig]] = {"yaw": YawConfig, "waypoints": WaypointsConfig, "line": LineConfig}
+TASK_NAMES = tuple(TASK_SCHEMAS)  # ("yaw", "waypoints", "line"), in the order they are defined

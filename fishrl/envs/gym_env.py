@@ -18,7 +18,7 @@ from gymnasium.vector.utils import batch_space
 from fishrl.config import obs_of
 from fishrl.envs.core import FishCore
 from fishrl.envs.factory import make_core
-from fishrl.tasks import make_task, task_config
+from fishrl.tasks import TASKS, make_task, task_config
 from fishrl.tasks.yaw import YawTask
 
 
@@ -147,23 +147,14 @@ class FishGymEnv(gym.Env):
         if not options:
             return self._default_task
         options = dict(options)
-        known = RESET_OPTIONS[self.task_cfg.name]
-        unknown = sorted(set(options) - set(known))
+        task_cls = TASKS.lookup(self.task_cfg.name)
+        unknown = sorted(set(options) - set(task_cls.reset_options))
         if unknown:
             raise ValueError(
-                f"reset options {unknown} are unknown for task {self.task_cfg.name!r}; known: {list(known)}."
+                f"reset options {unknown} are unknown for task {self.task_cfg.name!r}; "
+                f"known: {list(task_cls.reset_options)}."
             )
-        changes: dict[str, Any] = {}
-        if "theta" in options:
-            changes["init_theta_deg"] = [math.degrees(float(options["theta"]))]
-        if "theta_star" in options:
-            changes["target_deg"], changes["targets_deg"] = math.degrees(float(options["theta_star"])), None
-        if "pose" in options:
-            x, y, theta = (float(v) for v in options["pose"])
-            pose = [x, y, math.degrees(theta)]
-            changes["init_pose" if self.task_cfg.name == "waypoints" else "init_poses"] = (
-                pose if self.task_cfg.name == "waypoints" else [pose]
-            )
+        changes = task_cls.config_changes(options)
         cfg = dataclasses.replace(self.task_cfg, **changes) if changes else self.task_cfg
         return make_task(cfg, self.core.batch_size)
 
@@ -198,7 +189,6 @@ class FishGymEnv(gym.Env):
         return world_frame(self.core, 0, np.asarray(self._path[0]))
 
 
-RESET_OPTIONS = {"yaw": ("theta", "theta_star"), "waypoints": ("pose",), "line": ("pose",)}
 VIEW_HALF_WIDTH_CM = 20.0
 
 

@@ -21,12 +21,13 @@ import torch
 
 from fishrl.agents.checkpoint import check_policy_fits
 from fishrl.config import LineConfig, ObsConfig, TaskConfig, WaypointsConfig, obs_of
-from fishrl.errors import ConfigError
 from fishrl.eval.metrics import grid_rows, grid_targets_deg, robustness_summary, settling_metrics
 from fishrl.eval.rollout import Policy, Rollout, run_policy
+from fishrl.registry import Registry
 from fishrl.tasks import task_config
 
 T = TypeVar("T", WaypointsConfig, LineConfig)
+SUITES: Registry[Callable[..., tuple[pd.DataFrame, Rollout]]] = Registry("eval.suite", "eval=yaw_grid|...")  # below
 
 
 def observation_for(policy: Policy, obs: str | ObsConfig) -> ObsConfig | dict:
@@ -88,6 +89,7 @@ def yaw_task(threshold_deg: float, **extra) -> dict:
     }
 
 
+@SUITES.add("yaw_grid")
 def yaw_grid(
     policy: Policy,
     obs_mode: str | ObsConfig = "state",
@@ -112,6 +114,7 @@ def yaw_grid(
     return pd.DataFrame(grid_rows(roll, targets, threshold_deg, hold_window_s)), roll
 
 
+@SUITES.add("robustness")
 def robustness(
     policy: Policy,
     obs_mode: str | ObsConfig = "state",
@@ -145,6 +148,7 @@ def robustness(
     return pd.DataFrame(rows)[columns], roll
 
 
+@SUITES.add("yaw_manoeuvre")
 def yaw_manoeuvre(
     policy: Policy,
     obs_mode: str | ObsConfig = "state",
@@ -166,6 +170,7 @@ def yaw_manoeuvre(
     return pd.DataFrame([{**row, "faulted": faulted}]), roll
 
 
+@SUITES.add("waypoints")
 def waypoints(
     policy: Policy,
     obs_mode: str | ObsConfig = "state",
@@ -195,6 +200,7 @@ def waypoints(
     return pd.DataFrame(rows, columns=["visit", "waypoint", "x_w", "y_w", "time_s"]), roll
 
 
+@SUITES.add("line")
 def line(
     policy: Policy,
     obs_mode: str | ObsConfig = "state",
@@ -225,15 +231,6 @@ def line(
     return pd.DataFrame(rows), roll
 
 
-SUITES: dict[str, Callable[..., tuple[pd.DataFrame, Rollout]]] = {
-    "yaw_grid": yaw_grid,
-    "yaw_manoeuvre": yaw_manoeuvre,
-    "waypoints": waypoints,
-    "line": line,
-    "robustness": robustness,
-}
-
-
 def evaluate(
     suite: str,
     policy: Policy,
@@ -251,11 +248,10 @@ def evaluate(
 
     from fishrl.runs import to_json
 
-    if suite not in SUITES:
-        raise ConfigError(f"eval.suite = {suite!r} is unknown; choose one of {sorted(SUITES)}.")
+    run_suite = SUITES.lookup(suite)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    table, roll = SUITES[suite](policy, obs_mode=obs_mode, fish=fish, sim=sim, **kwargs)
+    table, roll = run_suite(policy, obs_mode=obs_mode, fish=fish, sim=sim, **kwargs)
     table.to_csv(out_dir / f"{suite}.csv", index=False)
     names = case_names(suite, table, roll)
     traj = roll.table(names)

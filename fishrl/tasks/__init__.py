@@ -6,20 +6,13 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from typing import Any
+from typing import Any, cast
 
-from fishrl.config import TASK_NAMES, TASK_SCHEMAS, TargetOutputs, TaskConfig, from_mapping
-from fishrl.errors import ConfigError
-from fishrl.tasks.base import Task, wrap_angle
-from fishrl.tasks.line import LineTask
+from fishrl.config import TASK_SCHEMAS, TargetOutputs, TaskConfig, from_mapping
+from fishrl.tasks.base import TASKS, Task, wrap_angle
+from fishrl.tasks.line import LineTask  # each module registers its task in TASKS
 from fishrl.tasks.waypoints import WaypointsTask
 from fishrl.tasks.yaw import YawTask
-
-TASKS: dict[str, Callable[[int, Any], Task]] = {  # name -> (batch_size, its config) -> task
-    "yaw": YawTask,
-    "waypoints": WaypointsTask,
-    "line": LineTask,
-}
 
 
 def task_config(cfg: TaskConfig | Mapping[str, Any] | None) -> TaskConfig:
@@ -27,17 +20,13 @@ def task_config(cfg: TaskConfig | Mapping[str, Any] | None) -> TaskConfig:
     if isinstance(cfg, TaskConfig):
         return cfg
     data = dict(cfg or {})
-    name = data.get("name", "yaw")
-    if name not in TASK_SCHEMAS:
-        raise ConfigError(
-            f"task.name = {name!r} is unknown; choose one of {sorted(TASK_NAMES)} (task=yaw|waypoints|line)."
-        )
-    return from_mapping(TASK_SCHEMAS[name], data, "task")
+    return from_mapping(TASK_SCHEMAS.lookup(data.get("name", "yaw")), data, "task")
 
 
 def make_task(cfg: TaskConfig | Mapping[str, Any] | None, batch_size: int) -> Task:
     cfg = task_config(cfg)
-    return TASKS[cfg.name](batch_size, cfg)
+    build = cast(Callable[[int, TaskConfig], Task], TASKS.lookup(cfg.name))  # each task's (batch_size, cfg)
+    return build(batch_size, cfg)
 
 
 __all__ = [

@@ -12,6 +12,15 @@ import math
 import torch
 
 from fishrl.config import TargetOutputs
+from fishrl.registry import Registry
+
+TASKS: Registry[type[Task]] = Registry("task.name", "task=yaw|waypoints|line")  # `@TASKS.add` on each class
+
+
+def pose_deg(pose) -> list[float]:
+    """A reset option's (x, y, theta in rad) as the config's [x, y, theta in deg]."""
+    x, y, theta = (float(v) for v in pose)
+    return [x, y, math.degrees(theta)]
 
 
 def wrap_angle(angle: torch.Tensor) -> torch.Tensor:
@@ -24,6 +33,13 @@ class Task:
     """Base class; subclasses fill `initial_pose` and `target_heading`."""
 
     name = "task"
+    reset_options: tuple[str, ...] = ()
+    """What `FishGymEnv.reset(options=...)` may set for this task (`config_changes` applies them)."""
+
+    @staticmethod
+    def config_changes(options: dict) -> dict:
+        """The task config's fields that the reset options (`reset_options`) set."""
+        return {}
 
     def __init__(
         self,

@@ -13,11 +13,17 @@ import math
 import torch
 
 from fishrl.config import LineConfig
-from fishrl.tasks.base import Task
+from fishrl.tasks.base import TASKS, Task, pose_deg
 
 
+@TASKS.add("line")
 class LineTask(Task):
     name = "line"
+    reset_options = ("pose",)
+
+    @staticmethod
+    def config_changes(options: dict) -> dict:
+        return {"init_poses": [pose_deg(options["pose"])]} if "pose" in options else {}
 
     def __init__(self, batch_size: int, cfg: LineConfig | None = None) -> None:
         cfg = cfg or LineConfig()

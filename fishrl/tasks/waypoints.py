@@ -9,11 +9,17 @@ from __future__ import annotations
 import torch
 
 from fishrl.config import WaypointsConfig
-from fishrl.tasks.base import Task
+from fishrl.tasks.base import TASKS, Task, pose_deg
 
 
+@TASKS.add("waypoints")
 class WaypointsTask(Task):
     name = "waypoints"
+    reset_options = ("pose",)
+
+    @staticmethod
+    def config_changes(options: dict) -> dict:
+        return {"init_pose": pose_deg(options["pose"])} if "pose" in options else {}
 
     def __init__(self, batch_size: int, cfg: WaypointsConfig | None = None) -> None:
         cfg = cfg or WaypointsConfig()

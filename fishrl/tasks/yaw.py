@@ -14,11 +14,22 @@ import math
 import torch
 
 from fishrl.config import YawConfig
-from fishrl.tasks.base import Task
+from fishrl.tasks.base import TASKS, Task
 
 
+@TASKS.add("yaw")
 class YawTask(Task):
     name = "yaw"
+    reset_options = ("theta", "theta_star")
+
+    @staticmethod
+    def config_changes(options: dict) -> dict:
+        changes: dict = {}
+        if "theta" in options:
+            changes["init_theta_deg"] = [math.degrees(float(options["theta"]))]
+        if "theta_star" in options:
+            changes["target_deg"], changes["targets_deg"] = math.degrees(float(options["theta_star"])), None
+        return changes
 
     def __init__(self, batch_size: int, cfg: YawConfig | None = None) -> None:
         cfg = cfg or YawConfig()
