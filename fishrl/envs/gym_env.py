@@ -130,7 +130,7 @@ class FishGymEnv(gym.Env):
         else:
             self.observation_space = vector
         self._default_task = self.core.task  # plain resets reuse it (reset() restarts its state)
-        self._path: list[list[tuple[float, float]]] = [[] for _ in range(num_envs)]
+        self.paths: list[list[tuple[float, float]]] = [[] for _ in range(num_envs)]  # swum so far, drawn by render()
 
     def _obs(self, out: dict[str, Any], i: int = 0):
         vector = out["observation"][i].numpy().astype(np.float32)
@@ -142,7 +142,7 @@ class FishGymEnv(gym.Env):
     def _info(out: dict[str, Any], i: int = 0) -> dict[str, Any]:
         return {k: v[i].item() for k, v in out["info"].items()}
 
-    def _task_with(self, options: Mapping[str, Any] | None):
+    def task_for(self, options: Mapping[str, Any] | None):
         """The task config with the reset options applied (start pose, target) -> a task object."""
         if not options:
             return self._default_task
@@ -162,15 +162,15 @@ class FishGymEnv(gym.Env):
         super().reset(seed=seed)
         if seed is not None:
             self.core.seed(seed)
-        self.core.task = self._task_with(options)
+        self.core.task = self.task_for(options)
         out = self.core.reset()
-        self._path[0] = [self._xy(out, 0)]
+        self.paths[0] = [self.position(out, 0)]
         return self._obs(out), self._info(out)
 
     def step(self, action):
         action = torch.as_tensor(np.asarray(action, dtype=np.float64)).reshape(1, 2)
         out = self.core.step(action)
-        self._path[0].append(self._xy(out, 0))
+        self.paths[0].append(self.position(out, 0))
         return (
             self._obs(out),
             float(out["reward"][0]),
@@ -180,13 +180,14 @@ class FishGymEnv(gym.Env):
         )
 
     @staticmethod
-    def _xy(out: dict[str, Any], i: int) -> tuple[float, float]:
+    def position(out: dict[str, Any], i: int) -> tuple[float, float]:
+        """Fish `i`'s (x, y) in a step's output (FishVectorEnv keeps its paths with it too)."""
         return float(out["info"]["x"][i]), float(out["info"]["y"][i])
 
     def render(self):
         if self.render_mode != "rgb_array":
             return None
-        return world_frame(self.core, 0, np.asarray(self._path[0]))
+        return world_frame(self.core, 0, np.asarray(self.paths[0]))
 
 
 VIEW_HALF_WIDTH_CM = 20.0
@@ -197,7 +198,7 @@ def world_frame(core: FishCore, i: int, path: np.ndarray) -> np.ndarray:
     on the fish) beside its observation image (for obs=state, the body image it would see)."""
     import cv2
 
-    from fishrl.render.animation import PANEL, world_panel
+    from fishrl.render.animation import PANEL, frame_label, world_panel
 
     renderer = core.renderer or _state_renderer()
     o = core.out
@@ -210,7 +211,7 @@ def world_frame(core: FishCore, i: int, path: np.ndarray) -> np.ndarray:
     h = VIEW_HALF_WIDTH_CM
     bounds = ((x - h, x + h), (y - h, y + h))
     t = float(core.steps[i]) * core.sim.sim.t_a
-    label = f"t {t:5.1f} s  theta_e {math.degrees(float(core.heading_error()[i])):6.1f} deg"
+    label = frame_label("", t, math.degrees(float(core.heading_error()[i])))
     left = world_panel(
         path, (x, y, theta), (psi1, psi2), renderer, bounds, label, float(core.theta_star[i]), waypoints, current, line
     )
@@ -320,10 +321,10 @@ class FishVectorEnv(gym.vector.VectorEnv):
         if seed is not None:
             self.core.seed(seed)
             self._generators = [torch.Generator().manual_seed(seed + i) for i in range(self.num_envs)]
-        self.core.task = self._env._task_with(options)
+        self.core.task = self._env.task_for(options)
         out = self._reset_fish(np.ones(self.num_envs, dtype=bool))
         self._autoreset[:] = False
-        self._env._path = [[self._env._xy(out, i)] for i in range(self.num_envs)]
+        self._env.paths = [[self._env.position(out, i)] for i in range(self.num_envs)]
         return self._obs(out), self._info(out)
 
     def step(self, actions):
@@ -339,12 +340,12 @@ class FishVectorEnv(gym.vector.VectorEnv):
             out.update({k: v for k, v in started.items() if k != "info"})
             rewards[done], terminated[done], truncated[done] = 0.0, False, False
         for i in range(self.num_envs):
-            xy = self._env._xy(out, i)
-            self._env._path[i] = [xy] if done[i] else [*self._env._path[i], xy]
+            xy = self._env.position(out, i)
+            self._env.paths[i] = [xy] if done[i] else [*self._env.paths[i], xy]
         self._autoreset = terminated | truncated
         return self._obs(out), rewards, terminated, truncated, self._info(out)
 
     def render(self):
         if self.render_mode != "rgb_array":
             return None
-        return tuple(world_frame(self.core, i, np.asarray(self._env._path[i])) for i in range(self.num_envs))
+        return tuple(world_frame(self.core, i, np.asarray(self._env.paths[i])) for i in range(self.num_envs))
