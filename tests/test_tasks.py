@@ -325,3 +325,12 @@ def test_every_task_and_suite_is_registered_once_where_it_is_defined():
         table.add("a")(2)
     with pytest.raises(ConfigError, match=r"thing.name = 'c' is unknown; choose one of \['a'\] \(thing=a\|b\)"):
         table.lookup("c")
+
+
+def test_each_task_says_what_a_world_view_draws_of_it():
+    """The env's render() and the evaluation videos draw a task's waypoints or line from one place."""
+    square = make_task({"name": "waypoints", "waypoints": [[1.0, 2.0], [3.0, 4.0]]}, 2).overlay()
+    assert square["line"] is None and square["waypoints"].tolist() == [[1.0, 2.0], [3.0, 4.0]]
+    line = make_task({"name": "line", "g": [1.0, -1.0, 0.5]}, 2).overlay()
+    assert line == {"waypoints": None, "line": (1.0, -1.0, 0.5)}
+    assert make_task({"name": "yaw"}, 2).overlay() == {"waypoints": None, "line": None}

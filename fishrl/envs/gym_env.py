@@ -205,15 +205,22 @@ def world_frame(core: FishCore, i: int, path: np.ndarray) -> np.ndarray:
     psi1, psi2 = float(o.psi1[i]), float(o.psi2[i])
     x, y, theta = (float(v) for v in core.state[i, :3])
     task = core.task
-    waypoints = task.points.numpy() if hasattr(task, "points") else None
-    current = int(task.current[i]) if hasattr(task, "current") else None
-    line = (float(task.g[0]), float(task.g[1]), float(task.g[2])) if hasattr(task, "g") else None
+    current = int(task.current[i]) if hasattr(task, "current") else None  # the waypoint it heads for
     h = VIEW_HALF_WIDTH_CM
     bounds = ((x - h, x + h), (y - h, y + h))
     t = float(core.steps[i]) * core.sim.sim.t_a
     label = frame_label("", t, math.degrees(float(core.heading_error()[i])))
+    theta_star = float(core.theta_star[i])
     left = world_panel(
-        path, (x, y, theta), (psi1, psi2), renderer, bounds, label, float(core.theta_star[i]), waypoints, current, line
+        path,
+        (x, y, theta),
+        (psi1, psi2),
+        renderer,
+        bounds,
+        label,
+        theta_star,
+        current_waypoint=current,
+        **task.overlay(),
     )
     if core.renderer is not None:
         image = core.pixels[i]

@@ -24,7 +24,7 @@ from fishrl.config import LineConfig, ObsConfig, TaskConfig, WaypointsConfig, ob
 from fishrl.eval.metrics import grid_rows, grid_targets_deg, robustness_summary, settling_metrics
 from fishrl.eval.rollout import Policy, Rollout, run_policy
 from fishrl.registry import Registry
-from fishrl.tasks import task_config
+from fishrl.tasks import make_task, task_config
 
 T = TypeVar("T", WaypointsConfig, LineConfig)
 SUITES: Registry[Callable[..., tuple[pd.DataFrame, Rollout]]] = Registry("eval.suite", "eval=yaw_grid|...")  # below
@@ -272,14 +272,10 @@ def write_world_videos(suite: str, roll: Rollout, names: list[str], stem, task: 
     target, waypoints or line)."""
     from fishrl.render.animation import rollout_frames, write_video
 
-    waypoints = line = None
-    if suite == "waypoints":
-        waypoints = np.asarray(path_task(WaypointsConfig, task).waypoints, dtype=np.float64)
-    if suite == "line":
-        a, b, c = path_task(LineConfig, task).g
-        line = (float(a), float(b), float(c))
+    schema = {"waypoints": WaypointsConfig, "line": LineConfig}.get(suite)
+    overlay = make_task(path_task(schema, task), 1).overlay() if schema else {"waypoints": None, "line": None}
     titles = {"yaw_grid": "target {} deg", "line": "start {}"}.get(suite, "{}")  # what a case's name is
-    frames = rollout_frames(roll.frames, roll.t, [titles.format(n) for n in names], waypoints=waypoints, line=line)
+    frames = rollout_frames(roll.frames, roll.t, [titles.format(n) for n in names], **overlay)
     return [write_video(frames, f"{stem}{ext}") for ext in (".gif", ".mp4")]
 
 

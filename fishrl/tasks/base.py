@@ -41,6 +41,11 @@ class Task:
         """The task config's fields that the reset options (`reset_options`) set."""
         return {}
 
+    def overlay(self) -> dict:
+        """What a world view draws of the task (`render.animation.world_panel`'s `waypoints`,
+        `line`): the env's render() and the evaluation videos both ask the task."""
+        return {"waypoints": None, "line": None}
+
     def __init__(
         self,
         batch_size: int,

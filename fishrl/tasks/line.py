@@ -25,6 +25,9 @@ class LineTask(Task):
     def config_changes(options: dict) -> dict:
         return {"init_poses": [pose_deg(options["pose"])]} if "pose" in options else {}
 
+    def overlay(self) -> dict:
+        return {"waypoints": None, "line": tuple(float(v) for v in self.g)}
+
     def __init__(self, batch_size: int, cfg: LineConfig | None = None) -> None:
         cfg = cfg or LineConfig()
         super().__init__(batch_size, cfg.targets, cfg.threshold_deg, cfg.terminate_on_target, cfg.terminate_on_speed)

@@ -21,6 +21,9 @@ class WaypointsTask(Task):
     def config_changes(options: dict) -> dict:
         return {"init_pose": pose_deg(options["pose"])} if "pose" in options else {}
 
+    def overlay(self) -> dict:
+        return {"waypoints": self.points.numpy(), "line": None}
+
     def __init__(self, batch_size: int, cfg: WaypointsConfig | None = None) -> None:
         cfg = cfg or WaypointsConfig()
         super().__init__(batch_size, cfg.targets, cfg.threshold_deg, cfg.terminate_on_target, cfg.terminate_on_speed)
