@@ -20,7 +20,12 @@ ABLATIONS = (
 """The studies' presets that moved from conf/experiment/ into conf/experiment/ablations/ (the
 presets of the studies in docs/reproduction.md, not for a first run)."""
 
-NEW_ABLATIONS = ("agent_commanded", "agent_commanded_cruise", "agent_commanded_pixels_fast")
+NEW_ABLATIONS = (
+    "agent_commanded",
+    "agent_commanded_brisk",
+    "agent_commanded_cruise",
+    "agent_commanded_pixels_fast",
+)
 """Studies added to conf/experiment/ablations/ since: they never had a name at the top level."""
 
 RENAMED = {
