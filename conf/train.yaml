@@ -58,8 +58,9 @@ hydra:
         yaw_hold_short_horizon, yaw_hold_l1, yaw_hold_l1_strong, yaw_hold_l1_strongest (end noise / 5,
         actor lr / 2, both lr falling to / 10, gamma 0.95, an abs(theta_e) weight of 2, 4 or 16);
         agent_commanded (agent with a commanded speed: hold episodes v* = 0, go episodes v* = 2 cm/s),
-        agent_commanded_cruise and agent_commanded_brisk (go at v* = 0.3 or 0.6 cm/s, Q_v = 4) and
-        agent_commanded_pixels_fast (the CNN actor, taught by the state policy of its seed).
+        agent_commanded_cruise and agent_commanded_brisk (go at v* = 0.3 or 0.6 cm/s, Q_v = 4),
+        agent_commanded_pixels_fast and agent_commanded_cruise_pixels_fast (the CNN actor, taught by
+        the state policy of its seed).
       Renamed on 2026-12-17, the old names still work: yaw_hold_l1_stronger -> hold, yaw_hold_pixels
         -> hold_pixels, yaw_hold_pixels_fast -> hold_pixels_fast, paper_yaw -> paper, and the studies'
         -> ablations/<name>.

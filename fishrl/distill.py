@@ -36,7 +36,7 @@ from torch.nn import functional as F
 from tqdm import tqdm
 
 from fishrl.agents.checkpoint import CheckpointError, load_policy, save_policy
-from fishrl.agents.networks import make_actor, policy_spec_for
+from fishrl.agents.networks import make_actor, policy_spec_for, speed_command_of
 from fishrl.collect import make_train_env
 from fishrl.config import TrainConfig
 from fishrl.config.observation import STATE_EXTRA_FIELDS, VECTOR_FIELDS
@@ -62,14 +62,22 @@ THETA_ERROR = VECTOR_FIELDS.index("theta_error")  # in the actor's vector (radia
 DISTILL_FORMAT = "fishrl-distill-state-v1"
 
 
-def load_teacher(path: str | Path, state_width: int) -> torch.nn.Module:
-    """The teacher's network (obs=state: it reads the env's privileged `state`), frozen."""
+def load_teacher(path: str | Path, state_width: int, speed_command: dict | None = None) -> torch.nn.Module:
+    """The teacher's network (obs=state: it reads the env's privileged `state`), frozen. It must
+    have been trained on this run's commanded speeds (`task.speed_command`), or none as here: v* is
+    in what it reads, and a speed it never saw would label every action wrongly."""
     actor, spec, _ = load_policy(path)
     if spec.image_size is not None or spec.vector_dim != state_width:
         raise CheckpointError(
             f"distill.teacher = {path} reads obs={spec.obs_mode} (vector {spec.vector_dim}, image {spec.image_size}); "
             f"a teacher must be an obs=state policy reading the {state_width}-wide state, e.g. "
             "docs/runs/yaw_hold_l1_stronger_seed0/checkpoints/policy_best.pt."
+        )
+    if spec.speed_command != speed_command:
+        raise CheckpointError(
+            f"distill.teacher = {path} was trained with the commanded speeds {spec.speed_command}, this run's "
+            f"task.speed_command gives {speed_command}; set task.speed_command as the teacher's preset does "
+            "(its config.yaml), or pick a teacher trained on this run's."
         )
     net = actor.module.eval()
     for p in net.parameters():
@@ -249,7 +257,8 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     env = make_train_env(cfg)
     env.set_seed(cfg.seed)
     assert d.teacher is not None, "train() dispatches here only with distill.teacher set"
-    teacher = load_teacher(d.teacher, env.observation_spec["state"].shape[-1])  # refused before any file is written
+    width = env.observation_spec["state"].shape[-1]
+    teacher = load_teacher(d.teacher, width, speed_command_of(cfg.task))  # refused before any file is written
     spec = policy_spec_for(env, cfg.agent.actor)
     actor = make_actor(spec)
     student = actor.module

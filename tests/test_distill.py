@@ -16,6 +16,7 @@ from fishrl.train import train
 
 TEACHER = "docs/runs/yaw_hold_l1_stronger_seed0/checkpoints/policy_best.pt"
 PIXEL_POLICY = "docs/runs/fast_yaw_pixels/checkpoints/policy_best.pt"
+COMMANDED_TEACHER = "docs/runs/agent/agent_commanded_seed0/checkpoints/policy_best.pt"
 TINY = (
     "experiment=hold_pixels_fast",
     "env.num_envs=2",
@@ -190,7 +191,13 @@ def test_a_pixel_policy_is_refused_as_a_teacher_and_a_missing_one_before_any_wor
         tiny("distill.teacher=nowhere.pt")
     with pytest.raises(CheckpointError, match="must be an obs=state policy"):
         train(tiny(f"distill.teacher={PIXEL_POLICY}"), tmp_path)
+    commanded = ("task.speed_command.enabled=true", "task.terminate_on_speed=false")
+    speeds = r"\{'hold': 0.0, 'go': 2.0\}"
+    with pytest.raises(CheckpointError, match=rf"trained with the commanded speeds None, .* gives {speeds}"):
+        train(tiny(*commanded), tmp_path)  # the hold teacher never saw a commanded speed
     assert not (tmp_path / "config.yaml").exists() and not (tmp_path / "checkpoints").exists()
+    with pytest.raises(CheckpointError, match=rf"trained with the commanded speeds {speeds}, .* gives None"):
+        load_teacher(COMMANDED_TEACHER, 11)
 
 
 def test_the_hold_weight_counts_the_steps_near_the_target_more():
