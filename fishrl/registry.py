@@ -13,16 +13,20 @@ T = TypeVar("T")
 
 
 class Registry(dict[str, T]):
-    """`key` is the config key that picks an entry (`task.name`), `hint` how a user picks one."""
+    """`key` is the config key that picks an entry (`task.name`), `hint` how a user picks one;
+    `stamp`, when given, is the attribute each registered class gets its name in (`YawTask.name`),
+    so the name is written once, in the decorator."""
 
-    def __init__(self, key: str, hint: str = "") -> None:
+    def __init__(self, key: str, hint: str = "", stamp: str | None = None) -> None:
         super().__init__()
-        self.key, self.hint = key, hint
+        self.key, self.hint, self.stamp = key, hint, stamp
 
     def add(self, name: str) -> Callable[[T], T]:
         def register(thing: T) -> T:
             if name in self:
                 raise ValueError(f"{self.key} {name!r} is registered twice: {self[name]!r} and {thing!r}")
+            if self.stamp:
+                setattr(thing, self.stamp, name)
             self[name] = thing
             return thing
 

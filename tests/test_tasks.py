@@ -326,6 +326,12 @@ def test_every_task_and_suite_is_registered_once_where_it_is_defined():
     with pytest.raises(ConfigError, match=r"thing.name = 'c' is unknown; choose one of \['a'\] \(thing=a\|b\)"):
         table.lookup("c")
 
+    class Thing:
+        kind = ""
+
+    stamped: Registry[type] = Registry("thing.kind", stamp="kind")
+    assert stamped.add("b")(Thing) is Thing and Thing.kind == "b"  # the name, written once in the decorator
+
 
 def test_each_task_says_what_a_world_view_draws_of_it():
     """The env's render() and the evaluation videos draw a task's waypoints or line from one place."""

@@ -16,7 +16,7 @@ from fishrl.config.train import MAX_EVAL_S, MIN_GRID_STEP_DEG
 from fishrl.errors import ConfigError
 from fishrl.registry import Registry
 
-SUITE_SCHEMAS: Registry[type[SuiteConfig]] = Registry("eval.suite", "eval=yaw_grid|...")  # each below
+SUITE_SCHEMAS: Registry[type[SuiteConfig]] = Registry("eval.suite", "eval=yaw_grid|...", stamp="kind")
 
 
 @dataclass
@@ -26,7 +26,7 @@ class SuiteConfig:
     suite: str = MISSING
     duration_s: float = 60.0
 
-    kind = ""
+    kind = ""  # the suite this schema serves, set by @SUITE_SCHEMAS.add
 
     def __post_init__(self) -> None:
         SUITE_SCHEMAS.lookup(self.suite)  # an unknown suite is refused with the choices
@@ -54,7 +54,6 @@ class YawGridSuite(SuiteConfig):
     threshold_deg: float = 10.0
     hold_window_s: float = 30.0
     """`last_abs_max_deg` is the largest abs(theta_e) in the run's last this many seconds."""
-    kind = "yaw_grid"
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -76,7 +75,6 @@ class YawManoeuvreSuite(SuiteConfig):
     start_deg: float = -178.0
     target_deg: float = 0.0
     threshold_deg: float = 10.0
-    kind = "yaw_manoeuvre"
 
 
 @SUITE_SCHEMAS.add("waypoints")
@@ -88,7 +86,6 @@ class WaypointsSuite(SuiteConfig):
     duration_s: float = 600.0
     task: dict[str, Any] = field(default_factory=dict)
     """Overrides of the waypoints task (task/waypoints.yaml's keys)."""
-    kind = "waypoints"
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -104,7 +101,6 @@ class LineSuite(SuiteConfig):
     duration_s: float = 300.0
     task: dict[str, Any] = field(default_factory=dict)
     """Overrides of the line task (task/line.yaml's keys)."""
-    kind = "line"
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -122,7 +118,6 @@ class RobustnessSuite(YawGridSuite):
     groups: list[list[str]] = field(default_factory=lambda: [["J_z", "K_M"], ["C_th"], ["K_j1", "K_j2"]])
     """Fish parameters scaled together, one list per group (named "J_z+K_M" in tables); [C_th] is
     the muscle's time constant tau = C_th / lambda. A list: an override replaces it."""
-    kind = "robustness"
 
     def __post_init__(self) -> None:
         super().__post_init__()

@@ -50,7 +50,7 @@ class SpeedCommand:
             raise ConfigError(f"task.speed_command.go_prob = {self.go_prob!r} must be a probability in [0, 1].")
 
 
-TASK_SCHEMAS: Registry[type[TaskConfig]] = Registry("task.name", "task=yaw|waypoints|line")  # each below
+TASK_SCHEMAS: Registry[type[TaskConfig]] = Registry("task.name", "task=yaw|waypoints|line", stamp="kind")
 
 
 @dataclass
@@ -64,7 +64,7 @@ class TaskConfig:
     terminate_on_speed: bool = True
     targets: TargetOutputs = field(default_factory=TargetOutputs)
 
-    kind = ""  # the name this schema serves
+    kind = ""  # the name this schema serves, set by @TASK_SCHEMAS.add
 
     def __post_init__(self) -> None:
         TASK_SCHEMAS.lookup(self.name)  # an unknown name is refused with the choices
@@ -97,7 +97,6 @@ class YawConfig(TaskConfig):
     env's seeded generator. 0: the target stays put for the whole episode (the paper)."""
     speed_command: SpeedCommand = field(default_factory=SpeedCommand)
     """Commanded speeds (`SpeedCommand`, off unless `enabled`)."""
-    kind = "yaw"
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -143,7 +142,6 @@ class WaypointsConfig(TaskConfig):
     """Several start poses [x, y, theta (deg)], cycled over the batch (validation); None: init_pose."""
     terminate_on_target: bool = False
     terminate_on_speed: bool = False
-    kind = "waypoints"
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -180,7 +178,6 @@ class LineConfig(TaskConfig):
     """[x (cm), y (cm), theta (deg)] cycled over the batch."""
     terminate_on_target: bool = False
     terminate_on_speed: bool = False
-    kind = "line"
 
     def __post_init__(self) -> None:
         super().__post_init__()

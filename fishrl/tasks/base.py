@@ -14,7 +14,7 @@ import torch
 from fishrl.config import TargetOutputs
 from fishrl.registry import Registry
 
-TASKS: Registry[type[Task]] = Registry("task.name", "task=yaw|waypoints|line")  # `@TASKS.add` on each class
+TASKS: Registry[type[Task]] = Registry("task.name", "task=yaw|waypoints|line", stamp="name")  # @TASKS.add
 
 
 def pose_deg(pose) -> list[float]:
@@ -32,7 +32,7 @@ def wrap_angle(angle: torch.Tensor) -> torch.Tensor:
 class Task:
     """Base class; subclasses fill `initial_pose` and `target_heading`."""
 
-    name = "task"
+    name = "task"  # each task's, set by @TASKS.add
     reset_options: tuple[str, ...] = ()
     """What `FishGymEnv.reset(options=...)` may set for this task (`config_changes` applies them)."""
 

@@ -18,7 +18,6 @@ from fishrl.tasks.base import TASKS, Task, pose_deg
 
 @TASKS.add("line")
 class LineTask(Task):
-    name = "line"
     reset_options = ("pose",)
 
     @staticmethod

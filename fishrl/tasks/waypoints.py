@@ -14,7 +14,6 @@ from fishrl.tasks.base import TASKS, Task, pose_deg
 
 @TASKS.add("waypoints")
 class WaypointsTask(Task):
-    name = "waypoints"
     reset_options = ("pose",)
 
     @staticmethod

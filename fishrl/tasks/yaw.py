@@ -19,7 +19,6 @@ from fishrl.tasks.base import TASKS, Task
 
 @TASKS.add("yaw")
 class YawTask(Task):
-    name = "yaw"
     reset_options = ("theta", "theta_star")
 
     @staticmethod
