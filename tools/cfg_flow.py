@@ -212,25 +212,30 @@ class Flow:
             self.follow(module, fn, param, node_type)
 
 
-def count() -> dict:
-    """The entries in depth-first call order, the indices of those that go back up, the layers."""
-    flow = Flow()
-    module, fn = resolve(*ENTRY) or (None, None)
-    assert fn is not None, ENTRY
-    # the console script composes the config itself and hands it to train_job: start there
-    job = resolve("fishrl.train", "train_job")
-    assert job is not None
-    flow.enter(module, job[0], job[1], [("cfg", "TrainConfig")])
+def _tally(entries: list[tuple[str, str, str]], start: str) -> dict:
+    """The entries, the indices of those that go back up (from `start`'s layer on), per module, the layers."""
     layer = layers()
-    ups, previous = [], layer[module]
-    for i, (_, callee, _) in enumerate(flow.entries):
+    ups, previous = [], layer[start]
+    for i, (_, callee, _) in enumerate(entries):
         if layer[callee] > previous:
             ups.append(i)
         previous = layer[callee]
     per_module: dict[str, int] = {}
-    for _, callee, _ in flow.entries:
+    for _, callee, _ in entries:
         per_module[callee] = per_module.get(callee, 0) + 1
-    return {"entries": flow.entries, "ups": ups, "modules": per_module, "layers": layer}
+    return {"entries": entries, "ups": ups, "modules": per_module, "layers": layer}
+
+
+def count() -> dict:
+    """The entries in depth-first call order, the indices of those that go back up, the layers."""
+    flow = Flow()
+    module = ENTRY[0]
+    assert resolve(*ENTRY), ENTRY
+    # the console script composes the config itself and hands it to train_job: start there
+    job = resolve("fishrl.train", "train_job")
+    assert job is not None
+    flow.enter(module, job[0], job[1], [("cfg", "TrainConfig")])
+    return _tally(flow.entries, module)
 
 
 def trace(overrides: list[str]) -> dict:
@@ -282,17 +287,7 @@ def trace(overrides: list[str]) -> dict:
             train(cfg, run_dir)
         finally:
             sys.setprofile(None)
-    entries = [(caller, callee, name) for caller, _, callee, name in sites]
-    layer = layers()
-    ups, previous = [], layer["fishrl.train"]
-    for i, (_, callee, _) in enumerate(entries):
-        if layer[callee] > previous:
-            ups.append(i)
-        previous = layer[callee]
-    per_module: dict[str, int] = {}
-    for _, callee, _ in entries:
-        per_module[callee] = per_module.get(callee, 0) + 1
-    return {"entries": entries, "ups": ups, "modules": per_module, "layers": layer}
+    return _tally([(caller, callee, name) for caller, _, callee, name in sites], "fishrl.train")
 
 
 def main() -> None:
