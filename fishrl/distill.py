@@ -58,24 +58,27 @@ from fishrl.tracking import CurvePlotter, MetricsLog, close_tracker, make_tracke
 log = logging.getLogger(__name__)
 
 THETA_ERROR = VECTOR_FIELDS.index("theta_error")  # in the actor's vector (radians)
+SPEED_TARGET = VECTOR_FIELDS.index("speed_target")  # v* (cm/s), the commanded mode with task.speed_command
 
 DISTILL_FORMAT = "fishrl-distill-state-v1"
 
 
-def load_teacher(path: str | Path, state_width: int, speed_command: dict | None = None) -> torch.nn.Module:
+def load_teacher(
+    path: str | Path, state_width: int, speed_command: dict | None = None, key: str = "distill.teacher"
+) -> torch.nn.Module:
     """The teacher's network (obs=state: it reads the env's privileged `state`), frozen. It must
     have been trained on this run's commanded speeds (`task.speed_command`), or none as here: v* is
     in what it reads, and a speed it never saw would label every action wrongly."""
     actor, spec, _ = load_policy(path)
     if spec.image_size is not None or spec.vector_dim != state_width:
         raise CheckpointError(
-            f"distill.teacher = {path} reads obs={spec.obs_mode} (vector {spec.vector_dim}, image {spec.image_size}); "
+            f"{key} = {path} reads obs={spec.obs_mode} (vector {spec.vector_dim}, image {spec.image_size}); "
             f"a teacher must be an obs=state policy reading the {state_width}-wide state, e.g. "
             "docs/runs/yaw_hold_l1_stronger_seed0/checkpoints/policy_best.pt."
         )
     if spec.speed_command != speed_command:
         raise CheckpointError(
-            f"distill.teacher = {path} was trained with the commanded speeds {spec.speed_command}, this run's "
+            f"{key} = {path} was trained with the commanded speeds {spec.speed_command}, this run's "
             f"task.speed_command gives {speed_command}; set task.speed_command as the teacher's preset does "
             "(its config.yaml), or pick a teacher trained on this run's."
         )
@@ -83,6 +86,49 @@ def load_teacher(path: str | Path, state_width: int, speed_command: dict | None 
     for p in net.parameters():
         p.requires_grad_(False)
     return net
+
+
+def trained_speed(path: str | Path) -> float:
+    """The one v* (cm/s) a policy was trained on: `task.targets.speed` in its run's config.yaml,
+    beside its checkpoints/ folder (as fishrl-train writes it)."""
+    config = Path(path).resolve().parent.parent / "config.yaml"
+    try:
+        speed = OmegaConf.load(config).task.targets.speed
+        return float(speed)
+    except (OSError, ValueError, TypeError, AttributeError) as err:
+        raise CheckpointError(
+            f"distill.hold_teacher = {path}: its v* is read from {config} (task.targets.speed), which "
+            f"could not be read ({err}); give a checkpoint inside its fishrl-train run folder."
+        ) from err
+
+
+class CommandedTeachers(nn.Module):
+    """Two teachers of one commanded-speed student (distill.hold_teacher): the rows whose v* is the
+    command's `hold` are labelled by `hold`, shown the v* it was trained on instead; the others by
+    `go`. Why: in this model one policy trained by DDPG on both modes trades its hold for its swim
+    (docs/reproduction.md, "One agent"), while a hold preset and a go policy each do theirs."""
+
+    def __init__(self, hold: nn.Module, hold_speed: float, go: nn.Module, command_hold: float) -> None:
+        super().__init__()
+        self.hold, self.go = hold, go
+        self.hold_speed, self.command_hold = hold_speed, command_hold
+
+    def forward(self, state: torch.Tensor) -> torch.Tensor:
+        in_hold = (state[..., SPEED_TARGET] - self.command_hold).abs() < 1e-6
+        shown = state.clone()
+        shown[..., SPEED_TARGET] = self.hold_speed
+        return torch.where(in_hold.unsqueeze(-1), self.hold(shown), self.go(state))
+
+
+def make_teacher(d, state_width: int, speed_command: dict | None) -> nn.Module:
+    """`distill.teacher`, or with `distill.hold_teacher` the pair (`CommandedTeachers`); refused
+    before any file is written."""
+    teacher = load_teacher(d.teacher, state_width, speed_command)
+    if d.hold_teacher is None:
+        return teacher
+    assert speed_command is not None, "TrainConfig refuses distill.hold_teacher without task.speed_command"
+    hold = load_teacher(d.hold_teacher, state_width, None, key="distill.hold_teacher")
+    return CommandedTeachers(hold, trained_speed(d.hold_teacher), teacher, speed_command["hold"])
 
 
 class Aggregate:
@@ -258,7 +304,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     env.set_seed(cfg.seed)
     assert d.teacher is not None, "train() dispatches here only with distill.teacher set"
     width = env.observation_spec["state"].shape[-1]
-    teacher = load_teacher(d.teacher, width, speed_command_of(cfg.task))  # refused before any file is written
+    teacher = make_teacher(d, width, speed_command_of(cfg.task))
     spec = policy_spec_for(env, cfg.agent.actor)
     actor = make_actor(spec)
     student = actor.module

@@ -438,5 +438,7 @@ def write_card(run_dir: Path, cfg, final: dict) -> dict:
     }
     if cfg.distill.teacher:  # the teacher's own training is counted apart from this run's wall_s
         card["teacher"] = teacher_card(cfg.distill.teacher)
+        if cfg.distill.hold_teacher:  # it labels the hold episodes, `teacher` the go episodes
+            card["hold_teacher"] = teacher_card(cfg.distill.hold_teacher)
     (run_dir / CARD).write_text(to_json(card, indent=2) + "\n")
     return card

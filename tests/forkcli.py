@@ -20,6 +20,7 @@ import subprocess
 import sys
 import tempfile
 import traceback
+import weakref
 from pathlib import Path
 
 ENTRY_POINTS = {
@@ -97,6 +98,7 @@ class Popen:
     def __init__(self, cmd, *, entry: str, cwd=None, env=None, text: bool = False) -> None:
         self.args, self.text = list(map(str, cmd)), text
         self._files = tempfile.mkdtemp(prefix="forkcli-")
+        weakref.finalize(self, shutil.rmtree, self._files, True)  # the output files go with the handle
         self._out, self._err = os.path.join(self._files, "out"), os.path.join(self._files, "err")
         target = (entry, self.args, str(cwd or os.getcwd()), dict(os.environ if env is None else env))
         self._process = _server().Process(target=_child, args=(*target, self._out, self._err), daemon=False)

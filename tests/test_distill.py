@@ -214,3 +214,47 @@ def test_the_hold_weight_counts_the_steps_near_the_target_more():
     assert plain == pytest.approx(float(F.mse_loss(pred / 25.0, target / 25.0)))
     assert action_error(pred, target, obs, 25.0, (3.0, 10.0)) == pytest.approx(0.16 / 4)  # (3 * 0 + 1 * 0.16) / 4
     assert action_error(pred, target, obs, 25.0, (3.0, 1.0)) == pytest.approx(0.16 / 2)  # nothing within 1 deg
+
+
+def test_two_teachers_label_the_hold_rows_with_the_hold_policy_shown_its_own_speed():
+    """distill.hold_teacher: a row whose v* is the command's hold is the hold teacher's action on
+    the state with v* set to the speed it was trained on; every other row is the go teacher's."""
+    from fishrl.distill import SPEED_TARGET, CommandedTeachers, trained_speed
+
+    hold = load_teacher(TEACHER, 11)
+    go = load_teacher(COMMANDED_TEACHER, 11, {"hold": 0.0, "go": 2.0})
+    assert trained_speed(TEACHER) == 2.0  # task.targets.speed in its run's config.yaml
+    pair = CommandedTeachers(hold, 2.0, go, 0.0)
+    g = torch.Generator().manual_seed(0)
+    state = torch.randn(6, 11, generator=g)
+    state[:, SPEED_TARGET] = torch.tensor([0.0, 2.0, 0.0, 2.0, 2.0, 0.0])
+    shown = state.clone()
+    shown[:, SPEED_TARGET] = 2.0
+    labels = pair(state)
+    in_hold = state[:, SPEED_TARGET] == 0.0
+    assert torch.equal(labels[in_hold], hold(shown)[in_hold])
+    assert torch.equal(labels[~in_hold], go(state)[~in_hold])
+    assert not torch.allclose(hold(shown), go(state))  # the two teachers act differently on these rows
+    assert torch.equal(state[:, SPEED_TARGET], torch.tensor([0.0, 2.0, 0.0, 2.0, 2.0, 0.0]))  # not written to
+    from fishrl.agents.networks import speed_command_of
+    from fishrl.distill import make_teacher
+
+    cfg = typed(compose_config("train", "experiment=ablations/agent_commanded_distilled", "seed=1"), "train")
+    preset = make_teacher(cfg.distill, 11, speed_command_of(cfg.task))  # the preset's pair, of its seed
+    assert isinstance(preset, CommandedTeachers) and (preset.hold_speed, preset.command_hold) == (2.0, 0.0)
+    assert torch.equal(preset(state)[in_hold], load_teacher(cfg.distill.hold_teacher, 11)(shown)[in_hold])
+
+
+def test_a_hold_teacher_needs_a_go_teacher_and_commanded_speeds_before_any_work(tmp_path):
+    with pytest.raises(ConfigError, match="distill.hold_teacher labels the hold episodes of task.speed_command"):
+        tiny(f"distill.hold_teacher={TEACHER}")
+    with pytest.raises(ConfigError, match="set distill.teacher too"):
+        tiny("distill.teacher=null", f"distill.hold_teacher={TEACHER}")
+    with pytest.raises(ConfigError, match="distill.hold_teacher = 'nowhere.pt' is not a file"):
+        tiny("distill.hold_teacher=nowhere.pt")
+    from fishrl.distill import trained_speed
+
+    lone = tmp_path / "policy_best.pt"
+    lone.write_bytes(open(TEACHER, "rb").read())  # a checkpoint outside its run folder: no config.yaml
+    with pytest.raises(CheckpointError, match="its v\\* is read from .*config.yaml"):
+        trained_speed(lone)

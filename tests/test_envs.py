@@ -319,9 +319,10 @@ def test_waypoints_env_reports_progress():
 
 
 @pytest.mark.slow
-def test_third_party_library_trains_unmodified():
+def test_third_party_library_trains_unmodified(tmp_path, monkeypatch):
     """Stable-Baselines3 TD3 learns for a few hundred steps on the gymnasium envs as registered."""
     sb3 = pytest.importorskip("stable_baselines3")
+    monkeypatch.setenv("SB3_LOGDIR", str(tmp_path))  # its logger makes a folder per learn(), in /tmp by default
     env = gym.make("fishrl/FishYaw-v0", obs="state")
     model = sb3.TD3("MlpPolicy", env, learning_starts=50, batch_size=32, buffer_size=1000, seed=0, device="cpu")
     model.learn(total_timesteps=200)

@@ -116,6 +116,10 @@ class DistillConfig:
     teacher: str | None = None
     """An obs=state policy checkpoint (policy_best.pt) whose actions label every visited step;
     None: reinforcement learning (agent.algorithm)."""
+    hold_teacher: str | None = None
+    """With task.speed_command: an obs=state policy trained on one v* (e.g. the hold preset's) that
+    labels the steps of hold episodes, shown the v* it was trained on (its run's config.yaml);
+    `teacher` then labels the go episodes only. None: `teacher` labels every step."""
     iterations: int = 10
     """DAgger rounds: collect, relabel, aggregate, fit, validate (each validates and checkpoints)."""
     frames_per_iteration: int = 8192
@@ -172,10 +176,17 @@ class DistillConfig:
                 f"distill.dataset_size = {self.dataset_size} is smaller than one round "
                 f"(distill.frames_per_iteration = {self.frames_per_iteration}): raise it."
             )
-        if self.teacher is not None and not Path(self.teacher).is_file():
+        for key in ("teacher", "hold_teacher"):
+            path = getattr(self, key)
+            if path is not None and not Path(path).is_file():
+                raise ConfigError(
+                    f"distill.{key} = {path!r} is not a file; give an obs=state policy checkpoint, e.g. "
+                    "docs/runs/yaw_hold_l1_stronger_seed0/checkpoints/policy_best.pt."
+                )
+        if self.hold_teacher is not None and self.teacher is None:
             raise ConfigError(
-                f"distill.teacher = {self.teacher!r} is not a file; give an obs=state policy checkpoint, e.g. "
-                "docs/runs/yaw_hold_l1_stronger_seed0/checkpoints/policy_best.pt."
+                "distill.hold_teacher labels the hold episodes and distill.teacher the go episodes: set "
+                "distill.teacher too (a policy trained on task.speed_command), or drop distill.hold_teacher."
             )
 
 
@@ -313,6 +324,13 @@ class TrainConfig:
             raise ConfigError(
                 f"distill.aux_weight = {self.distill.aux_weight:g} trains a head on the CNN's features, and "
                 f"obs={self.obs.mode} has no CNN: set obs=pixels or distill.aux_weight=0."
+            )
+        command = getattr(self.task, "speed_command", None)
+        if self.distill.hold_teacher is not None and not (command is not None and command.enabled):
+            raise ConfigError(
+                "distill.hold_teacher labels the hold episodes of task.speed_command, which is off: set "
+                "task.speed_command.enabled=true (e.g. experiment=ablations/agent_commanded) or drop "
+                "distill.hold_teacher."
             )
         if not self.validation.step_deg >= MIN_GRID_STEP_DEG:
             raise ConfigError(

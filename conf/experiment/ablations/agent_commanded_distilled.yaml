@@ -1,0 +1,24 @@
+# @package _global_
+# The commanded-speed agent (ablations/agent_commanded: hold | go per episode, v* observed) as one
+# actor taught by two teachers (issue 28; docs/reproduction.md, "One agent"): DAgger on the actions
+# of the hold preset's policy in hold episodes (docs/runs/yaw_hold_l1_stronger_seed*, shown its own
+# v* = 2 cm/s) and of agent_commanded's policy in go episodes (docs/runs/agent/agent_commanded_seed*),
+# both of the same seed. Why: trained by DDPG on both modes, one actor trades its hold for its swim
+# (agent_commanded swims and does not hold, _cruise holds and swims less); each teacher does one.
+#   fishrl-train experiment=ablations/agent_commanded_distilled seed=0
+# Its training is the teachers' (counted apart in the card's `teacher` and `hold_teacher`) plus this.
+defaults:
+  - /experiment/ablations/agent_commanded
+name: agent_commanded_distilled
+env:
+  num_envs: 64             # a round is 64 fish x 128 steps: one 60 s episode each, half hold, half go
+collector:
+  frames_per_batch: 64     # unused by distillation; a multiple of env.num_envs as every run's
+distill:
+  teacher: docs/runs/agent/agent_commanded_seed${seed}/checkpoints/policy_best.pt
+  hold_teacher: docs/runs/yaw_hold_l1_stronger_seed${seed}/checkpoints/policy_best.pt
+  iterations: 10
+  updates_per_iteration: 2000
+  batch_size: 256
+  lr_end: 0.1              # as the pixel route's (hold_pixels_fast)
+  hold_weight: 4.0         # steps within 10 deg of the target count 4x: a hold needs its last degrees exact
