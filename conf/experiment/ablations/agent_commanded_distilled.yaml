@@ -10,6 +10,10 @@
 defaults:
   - /experiment/ablations/agent_commanded
 name: agent_commanded_distilled
+agent:
+  actor:
+    hidden: [256, 256]     # the student holds two behaviours: at 64 x 64 (the teachers') seed 0's action
+                           # error was 1.5e-3 V_max^2 after 9 rounds, its validation swing 11-12 deg; at 256 x 256 4e-4, 8.5-9 deg
 env:
   num_envs: 64             # a round is 64 fish x 128 steps: one 60 s episode each, half hold, half go
 collector:
@@ -17,8 +21,9 @@ collector:
 distill:
   teacher: docs/runs/agent/agent_commanded_seed${seed}/checkpoints/policy_best.pt
   hold_teacher: docs/runs/yaw_hold_l1_stronger_seed${seed}/checkpoints/policy_best.pt
-  iterations: 10
-  updates_per_iteration: 2000
+  iterations: 20
+  updates_per_iteration: 4000
   batch_size: 256
-  lr_end: 0.1              # as the pixel route's (hold_pixels_fast)
+  dataset_size: 400000     # every round kept (20 x 8,192 frames)
+  lr_end: 0.05
   hold_weight: 4.0         # steps within 10 deg of the target count 4x: a hold needs its last degrees exact
