@@ -61,7 +61,8 @@ hydra:
         agent_commanded_cruise and agent_commanded_brisk (go at v* = 0.3 or 0.6 cm/s, Q_v = 4),
         agent_commanded_pixels_fast and agent_commanded_cruise_pixels_fast (the CNN actor, taught by
         the state policy of its seed); agent_commanded_distilled (one actor taught by two teachers:
-        the hold preset's policy in hold episodes, agent_commanded's in go episodes).
+        the hold preset's policy in hold episodes, agent_commanded's in go episodes) and
+        agent_commanded_distilled_pixels_fast (the CNN actor taught by the same two).
       Renamed on 2026-12-17, the old names still work: yaw_hold_l1_stronger -> hold, yaw_hold_pixels
         -> hold_pixels, yaw_hold_pixels_fast -> hold_pixels_fast, paper_yaw -> paper, and the studies'
         -> ablations/<name>.

@@ -411,8 +411,8 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 break
             summary = validate_policy(actor, cfg)
             timers["eval"] += time.perf_counter() - t2
-            score = cfg.validation.score
-            if not best or validation_score(summary, score) > validation_score(best, score):
+            score = (cfg.validation.score, cfg.validation.line_tolerance_cm)
+            if not best or validation_score(summary, *score) > validation_score(best, *score):
                 best = {**summary, "frames": float(counters["frames"])}
                 meta = {"frames": counters["frames"], "run_dir": str(run_dir), "validation": best}
                 save_policy(ckpt_dir / "policy_best.pt", actor, spec, meta)

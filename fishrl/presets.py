@@ -26,6 +26,7 @@ NEW_ABLATIONS = (
     "agent_commanded_cruise",
     "agent_commanded_cruise_pixels_fast",
     "agent_commanded_distilled",
+    "agent_commanded_distilled_pixels_fast",
     "agent_commanded_pixels_fast",
 )
 """Studies added to conf/experiment/ablations/ since: they never had a name at the top level."""

@@ -145,8 +145,8 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 timers["eval"] += time.perf_counter() - t2
                 for k, v in summary.items():
                     state.pending.setdefault(f"eval/{k}", []).append(v)
-                score = cfg.validation.score
-                if not state.best or validation_score(summary, score) > validation_score(state.best, score):
+                score = (cfg.validation.score, cfg.validation.line_tolerance_cm)
+                if not state.best or validation_score(summary, *score) > validation_score(state.best, *score):
                     state.best = {**summary, "frames": float(counters["frames"])}
                     checkpointer.save_best(state)
                 last["val"] = counters["frames"]
@@ -210,4 +210,4 @@ def train_job(cfg: DictConfig, job_dir: Path) -> float:
     if final.get("stopped_early"):
         raise JobStopped(f"a signal at {final['frames']} frames, checkpointed")
     best = final.get("validation_best")
-    return -validation_score(best, cfg.validation.score) if best else float("nan")
+    return -validation_score(best, cfg.validation.score, cfg.validation.line_tolerance_cm) if best else float("nan")

@@ -17,6 +17,7 @@ import torch
 from conftest import compose_config
 
 from fishrl.agents import CheckpointError
+from fishrl.config import ConfigError, typed
 from fishrl.eval_cli import run_eval
 from fishrl.evaluate import baseline_policy, grid_targets_deg, settling_metrics, yaw_grid, yaw_grid_summary
 from fishrl.figures import make_figures
@@ -551,6 +552,31 @@ def test_path_validation_ranks_waypoints_first_then_the_line():
     assert score([6, 4], 1.0) == score([4, 4], 1.0)
     assert score([4, 2], 0.0) == pytest.approx(score([3, 3], 0.0))
     assert score([0], 50.0) == score([0], 10.0) == 0.0
+
+
+def test_agent_validation_sums_hold_visits_and_line_and_a_tolerance_lets_the_hold_decide():
+    """validation.suite=agent: three parts in [0, 1] summed. With validation.line_tolerance_cm a
+    converged line scores alike, so between two policies that swim and converge the one that holds
+    tighter wins; without it a millimetre of line outweighs a degree of hold."""
+    from fishrl.evaluate import validation_score
+
+    def agent(last_deg: float, visited: float, cte: float) -> dict[str, float]:
+        return {
+            "mean_last_abs_max_deg": last_deg,
+            "waypoints_visited": visited,
+            "waypoints_total": 4.0,
+            "line_worst_final_cte_cm": cte,
+        }
+
+    assert validation_score(agent(5.0, 2.0, 4.0)) == pytest.approx(0.75 + 0.5 + 0.6)
+    assert validation_score(agent(30.0, 0.0, 12.0)) == 0.0
+    tight_hold, tight_line = agent(2.8, 4.0, 0.56), agent(3.24, 4.0, 0.28)  # seed 0's rounds 9 and 2
+    assert validation_score(tight_line) > validation_score(tight_hold)
+    assert validation_score(tight_hold, "hold", 2.0) > validation_score(tight_line, "hold", 2.0)
+    assert validation_score(agent(3.0, 4.0, 6.0), "hold", 2.0) == pytest.approx(0.85 + 1.0 + 0.5)  # (6 - 2) / 8
+    assert validation_score(agent(3.0, 4.0, 11.0), "hold", 2.0) == pytest.approx(0.85 + 1.0)
+    with pytest.raises(ConfigError, match="validation.line_tolerance_cm = 10.0 must be in"):
+        typed(compose_config("train", "validation.line_tolerance_cm=10"), "train")
 
 
 def test_path_validation_runs_every_start_and_the_line():

@@ -233,6 +233,9 @@ class ValidationConfig:
     )
     """`paths`: start poses [x, y, theta (deg)] on the x-axis line (the test's are other poses)."""
     line_duration_s: float = 300.0
+    line_tolerance_cm: float = 0.0
+    """`paths`, `agent`: a worst final abs(CTE) within this scores as a converged line (1), falling
+    to 0 at 10 cm; 0: 1 - CTE / 10 cm, every millimetre counts (`validation_score`)."""
 
     def __post_init__(self) -> None:
         if self.interval_frames < 0 or not self.step_deg > 0 or not self.duration_s > 0:
@@ -247,6 +250,10 @@ class ValidationConfig:
             raise ConfigError("validation.waypoints_duration_s and validation.line_duration_s must be > 0 s.")
         for key in ("offset_deg", "step_deg", "duration_s", "waypoints_duration_s", "line_duration_s"):
             _require_numbers(f"validation.{key}", getattr(self, key))
+        if not (_finite(self.line_tolerance_cm) and 0.0 <= self.line_tolerance_cm < 10.0):
+            raise ConfigError(
+                f"validation.line_tolerance_cm = {self.line_tolerance_cm!r} must be in [0, 10) cm (0: every mm counts)."
+            )
         if self.suite in ("paths", "agent"):
             if not self.waypoints or any(len(w) != 2 for w in self.waypoints):
                 raise ConfigError(f"validation.waypoints = {self.waypoints} must be a non-empty list of [x, y] in cm.")

@@ -119,7 +119,7 @@ def paths_summary(visits, lines: pd.DataFrame, n_points: int) -> dict[str, float
     }
 
 
-def validation_score(summary: dict[str, float], score: str = "mean_abs_error") -> float:
+def validation_score(summary: dict[str, float], score: str = "mean_abs_error", line_tolerance_cm: float = 0.0) -> float:
     """Higher is better.
 
     Yaw grid, `score="mean_abs_error"`: minus abs(theta_e) averaged over the grid's targets and
@@ -131,21 +131,22 @@ def validation_score(summary: dict[str, float], score: str = "mean_abs_error") -
 
     Paths: the waypoints visited in order up to one lap, averaged over the starts (so one more
     waypoint from every start beats any line result, and 4 is the target), plus 1 - worst final
-    |CTE| / 10 cm (0 at 10 cm or worse).
+    |CTE| / 10 cm (0 at 10 cm or worse). With `line_tolerance_cm` (validation.line_tolerance_cm) a
+    worst |CTE| within it counts 1, falling linearly to 0 at 10 cm: a line that has converged
+    scores alike, so its last millimetres do not outweigh the hold (0: every millimetre counts).
 
     Agent (a summary with both the grid's and the paths' keys): three parts in [0, 1], summed: the
     hold, 1 - the grid's `mean_last_abs_max_deg` / 20 deg (0 at 20 deg or worse); the waypoints
     visited in order over their number; and the line part above. Each part counts alike, so a
     policy that holds but does not swim to the waypoints loses as much as one that swims but swings.
     """
-    if "waypoints_visited" in summary and "mean_last_abs_max_deg" in summary:
-        hold = 1.0 - min(summary["mean_last_abs_max_deg"], 20.0) / 20.0
-        visits = summary["waypoints_visited"] / summary["waypoints_total"]
-        line_part = 1.0 - min(summary["line_worst_final_cte_cm"], 10.0) / 10.0
-        return hold + visits + line_part
     if "waypoints_visited" in summary:
-        line_part = 1.0 - min(summary["line_worst_final_cte_cm"], 10.0) / 10.0
-        return summary["waypoints_visited"] + line_part
+        tol = line_tolerance_cm
+        line_part = 1.0 - min(max(summary["line_worst_final_cte_cm"] - tol, 0.0), 10.0 - tol) / (10.0 - tol)
+        if "mean_last_abs_max_deg" not in summary:
+            return summary["waypoints_visited"] + line_part
+        hold = 1.0 - min(summary["mean_last_abs_max_deg"], 20.0) / 20.0
+        return hold + summary["waypoints_visited"] / summary["waypoints_total"] + line_part
     if score == "hold":
         return -summary.get("mean_last_abs_max_deg", math.inf)  # a summary from before the key: the worst
     return -summary["mean_abs_error_deg"]

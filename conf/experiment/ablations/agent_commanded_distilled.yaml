@@ -27,3 +27,7 @@ distill:
   dataset_size: 400000     # every round kept (20 x 8,192 frames)
   lr_end: 0.05
   hold_weight: 4.0         # steps within 10 deg of the target count 4x: a hold needs its last degrees exact
+validation:
+  line_tolerance_cm: 2.0   # issue 28's line target: a converged line scores 1, so the hold decides between
+                           # rounds that swim and converge (seed 0 without it kept round 2 of 20: line 0.28 cm,
+                           # swing 12.3 deg, over round 9: 0.56 cm, 8.3 deg)
