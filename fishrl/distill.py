@@ -1,4 +1,4 @@
-"""Privileged-teacher distillation (DAgger): a shipped obs=state policy teaches the pixel actor.
+"""Privileged-teacher distillation (DAgger): shipped obs=state policies teach an actor (pixels or state).
 
 Why: DDPG from pixels learns the CNN from a critic's gradient, ~124k updates of ~60 ms (~2 h on
 2 cores). A state policy that holds exists, and the image encodes what it reads (the joint angles
@@ -13,8 +13,11 @@ teacher's with probability beta (x `beta_decay` per round) and the student's oth
 optional noise); label every visited step with the teacher's noise-free action on the privileged
 `state`; aggregate; `updates_per_iteration` Adam steps of the mean squared action error (in units
 of V_max) on draws from the aggregate; validate the student (`cfg.validation`) -> policy_best.pt;
-checkpoint. A resumed run restores the student, Adam, the aggregate, the counters and the RNGs
-exactly, and every round starts its fish afresh, so a resumed run collects what a straight one does.
+checkpoint. With `distill.hold_teacher` (a commanded-speed student, `task.speed_command`), two
+teachers label: that one the hold episodes, `teacher` the go episodes (`CommandedTeachers`), so
+one actor learns the behaviours that DDPG found only in two policies. A resumed run restores the
+student, Adam, the aggregate, the counters and the RNGs exactly, and every round starts its fish
+afresh, so a resumed run collects what a straight one does.
 """
 
 from __future__ import annotations
