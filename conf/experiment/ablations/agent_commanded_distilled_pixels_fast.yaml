@@ -9,3 +9,5 @@ defaults:
 name: agent_commanded_distilled_pixels_fast
 distill:
   hold_teacher: docs/runs/yaw_hold_l1_stronger_seed${seed}/checkpoints/policy_best.pt
+validation:
+  line_tolerance_cm: 2.0   # as the state student's: a converged line scores 1, the hold decides
