@@ -5,9 +5,9 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 # mutants tested at a time (make mutants JOBS=8 on a bigger machine)
 JOBS    ?= 2
-DEMO_POLICY ?= docs/runs/yaw_hold_l1_stronger_seed0/checkpoints/policy_best.pt
+DEMO_POLICY ?= docs/runs/agent/agent_commanded_distilled_seed0/checkpoints/policy_best.pt
 
-.PHONY: help venv demo test test-fast lint format bench figures grid-figures reproduce reproduce-smoke mutants clean
+.PHONY: help venv demo test test-fast lint format bench figures agent-figures grid-figures reproduce reproduce-smoke mutants clean
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-8s %s\n", $$1, $$2}'
@@ -55,6 +55,9 @@ bench: $(STAMP)  ## throughput tables (docs/performance.md)
 
 figures: $(STAMP)  ## Figs 7-10, paper_comparison.md and tables/ from the runs in docs/runs beside the baseline
 	. $(BIN)/activate && bash sweeps/figures.sh docs/figures
+
+agent-figures: $(STAMP)  ## docs/figures/agent/ from every run in docs/runs/agent (the one agent, issue 28; ~10 min)
+	. $(BIN)/activate && bash sweeps/figures.sh docs/figures/agent docs/runs/agent
 
 grid-figures: $(STAMP)  ## docs/figures/grid/ from the shipped policies of the readings grid (~3 min)
 	. $(BIN)/activate && bash sweeps/figures.sh docs/figures/grid docs/runs/grid yaw_grid,yaw_manoeuvre
