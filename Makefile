@@ -57,7 +57,7 @@ figures: $(STAMP)  ## Figs 7-10, paper_comparison.md and tables/ from the runs i
 	. $(BIN)/activate && bash sweeps/figures.sh docs/figures
 
 agent-figures: $(STAMP)  ## docs/figures/agent/ from every run in docs/runs/agent (the one agent, issue 28; ~10 min)
-	. $(BIN)/activate && bash sweeps/figures.sh docs/figures/agent docs/runs/agent
+	. $(BIN)/activate && RECOMMENDED=agent_commanded_distilled bash sweeps/figures.sh docs/figures/agent docs/runs/agent
 
 grid-figures: $(STAMP)  ## docs/figures/grid/ from the shipped policies of the readings grid (~3 min)
 	. $(BIN)/activate && bash sweeps/figures.sh docs/figures/grid docs/runs/grid yaw_grid,yaw_manoeuvre

@@ -7,6 +7,9 @@
 # (agent_commanded swims and does not hold, _cruise holds and swims less); each teacher does one.
 #   fishrl-train experiment=ablations/agent_commanded_distilled seed=0
 # Its training is the teachers' (counted apart in the card's `teacher` and `hold_teacher`) plus this.
+# Five seeds (docs/runs/agent/agent_commanded_distilled_seed*): every issue-28 target in 5 of 5 on the
+# test suites: 36/36 settled, 180 deg in 2.5-3.0 s, swing 8.5-10.0 deg, held 34-36 (mean 35.6),
+# 9-11 waypoints in 600 s, every line start within 1.14 cm.
 defaults:
   - /experiment/ablations/agent_commanded
 name: agent_commanded_distilled
@@ -24,7 +27,7 @@ distill:
   iterations: 20
   updates_per_iteration: 4000
   batch_size: 256
-  dataset_size: 400000     # every round kept (20 x 8,192 frames)
+  dataset_size: 400000     # room for every round (20 x 8,192 = 164k frames)
   lr_end: 0.05
   hold_weight: 4.0         # steps within 10 deg of the target count 4x: a hold needs its last degrees exact
 validation:
