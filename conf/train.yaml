@@ -62,7 +62,8 @@ hydra:
         agent_commanded_pixels_fast and agent_commanded_cruise_pixels_fast (the CNN actor, taught by
         the state policy of its seed); agent_commanded_distilled (one actor taught by two teachers:
         the hold preset's policy in hold episodes, agent_commanded's in go episodes) and
-        agent_commanded_distilled_pixels_fast (the CNN actor taught by the same two).
+        agent_commanded_distilled_pixels_fast (the CNN actor taught by the same two);
+        hold_pixels_fast_wide (hold_pixels_fast with a 256 x 256 head after the paper's CNN).
       Renamed on 2026-12-17, the old names still work: yaw_hold_l1_stronger -> hold, yaw_hold_pixels
         -> hold_pixels, yaw_hold_pixels_fast -> hold_pixels_fast, paper_yaw -> paper, and the studies'
         -> ablations/<name>.
