@@ -16,7 +16,8 @@ name: agent_commanded_distilled
 agent:
   actor:
     hidden: [256, 256]     # the student holds two behaviours: at 64 x 64 (the teachers') seed 0's action
-                           # error was 1.5e-3 V_max^2 after 9 rounds, its validation swing 11-12 deg; at 256 x 256 4e-4, 8.5-9 deg
+                           # error was 1.5e-3 V_max^2 after 9 rounds, its validation swing 10.5-13.3 deg over
+                           # rounds 3-9; at 256 x 256 5.6e-4 (2.2e-4 after 20) and 8.3-11.4 deg
 env:
   num_envs: 64             # a round is 64 fish x 128 steps: one 60 s episode each, half hold, half go
 collector:
