@@ -55,7 +55,7 @@ from fishrl.resume import (
     tensor_bytes,
 )
 from fishrl.resume import set_rng_state as restore_rng
-from fishrl.runs import StopOnSignal, to_json, write_card
+from fishrl.runs import StopOnSignal, run_folder_of, to_json, write_card
 from fishrl.tracking import CurvePlotter, MetricsLog, close_tracker, make_tracker
 
 log = logging.getLogger(__name__)
@@ -94,7 +94,7 @@ def load_teacher(
 def trained_speed(path: str | Path) -> float:
     """The one v* (cm/s) a policy was trained on: `task.targets.speed` in its run's config.yaml,
     beside its checkpoints/ folder (as fishrl-train writes it)."""
-    config = Path(path).resolve().parent.parent / "config.yaml"
+    config = run_folder_of(path) / "config.yaml"
     try:
         speed = OmegaConf.load(config).task.targets.speed
         return float(speed)

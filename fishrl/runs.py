@@ -399,11 +399,17 @@ def hydra_choices() -> tuple[dict, list[str]]:
     return dict(hc.runtime.choices), list(hc.overrides.task)
 
 
+def run_folder_of(policy_path: str | Path) -> Path:
+    """The fishrl-train run folder a checkpoint sits in (<run>/checkpoints/<policy>.pt), where its
+    card.json and config.yaml are."""
+    return Path(policy_path).resolve().parent.parent
+
+
 def teacher_card(policy_path: str) -> dict:
     """What a distilled run's card records of its teacher: the checkpoint, and from the teacher's own
     card (beside its checkpoints/ folder, when there is one) its experiment, seed, frames and wall_s."""
     out: dict = {"policy": str(policy_path)}
-    card = Path(policy_path).resolve().parent.parent / CARD
+    card = run_folder_of(policy_path) / CARD
     try:
         data = json.loads(card.read_text())
     except (OSError, ValueError):

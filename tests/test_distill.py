@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 
 import pytest
 import torch
@@ -255,6 +256,6 @@ def test_a_hold_teacher_needs_a_go_teacher_and_commanded_speeds_before_any_work(
     from fishrl.distill import trained_speed
 
     lone = tmp_path / "policy_best.pt"
-    lone.write_bytes(open(TEACHER, "rb").read())  # a checkpoint outside its run folder: no config.yaml
+    shutil.copy(TEACHER, lone)  # a checkpoint outside its run folder: no config.yaml
     with pytest.raises(CheckpointError, match="its v\\* is read from .*config.yaml"):
         trained_speed(lone)
