@@ -12,13 +12,15 @@ DEMO_POLICY ?= docs/runs/agent/agent_commanded_distilled_seed0/checkpoints/polic
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-8s %s\n", $$1, $$2}'
 
+# --no-compile: pip would byte-compile every installed file (torch, ray, mlflow: ~1 min here);
+# Python compiles the modules a run imports on first import instead (docs/testing.md)
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
-	$(BIN)/pip install -q --upgrade pip
+	$(BIN)/pip install -q --no-compile --upgrade pip
 	# torch 2.13.0 is the CPU build on local disk; anything else downloads a multi-GB CUDA build.
-	$(BIN)/pip install -q torch==2.13.0
+	$(BIN)/pip install -q --no-compile torch==2.13.0
 	# setuptools warns about every editable install (a note, not a fault of this project): silenced
-	PYTHONWARNINGS=ignore $(BIN)/pip install -q -e '.[dev,sweeps,tracking,ray,optuna]'
+	PYTHONWARNINGS=ignore $(BIN)/pip install -q --no-compile -e '.[dev,sweeps,tracking,ray,optuna]'
 	touch $(STAMP)
 
 venv: $(STAMP)  ## build the virtual environment (.venv)
@@ -32,10 +34,13 @@ demo: $(STAMP)  ## the main job on small defaults: simulate, train (debug), Figs
 	  out=outputs/demo/figures
 	@echo "Figs 7-9 and paper_comparison.md of $(DEMO_POLICY) beside the baseline: outputs/demo/figures/"
 
+# mypy (~50 s cold, one core) runs beside pytest, which leaves a core idle at times (subprocess
+# start-ups, waits on signals, the last test); make test fails if either fails
 test: $(STAMP)  ## lint, type-check fishrl/ and run the whole test suite, one pytest-xdist worker per core (docs/testing.md)
 	$(BIN)/ruff check fishrl tests benchmarks tools
-	$(BIN)/mypy
-	$(BIN)/python -m pytest -q -n auto --dist worksteal --durations=15
+	$(BIN)/mypy > .mypy.log 2>&1 & mypy=$$!; \
+	  $(BIN)/python -m pytest -q -n auto --dist worksteal --durations=15; tests=$$?; \
+	  wait $$mypy; types=$$?; cat .mypy.log; exit $$(( tests || types ))
 
 test-fast: $(STAMP)  ## the fast layer: every test not marked slow (under a minute here; docs/testing.md)
 	$(BIN)/python -m pytest -q -m "not slow" -n auto --dist worksteal --durations=5
