@@ -1,5 +1,5 @@
 # fishrl-train: DDPG (or TD3, SAC) on the batched fish env. The defaults list is the table of contents.
-#   fishrl-train experiment=debug | hold | hold_pixels | hold_pixels_fast | agent | paper | ...
+#   fishrl-train experiment=debug | hold | hold_pixels | hold_pixels_distilled | agent | paper | ...
 defaults:
   - train_schema   # the typed tree (fishrl/configs.py: TrainConfig): wrong keys and types stop here
   - _self_
@@ -44,9 +44,8 @@ hydra:
         hold              recommended: reach any heading and hold it within 5 deg (obs=state, ~15 min
                           here; the hold reward + an abs(theta_e) term of weight 8)
         hold_pixels       hold from the image (the paper's obs=pixels and CNN actor; DDPG, ~2 h here)
-        hold_pixels_fast  the same CNN actor taught by the shipped hold policy of its seed (DAgger on
-                          its actions, fishrl/distill.py; ~20 min here, seeds 0-4; settles like it,
-                          holds in 4 of 5 seeds, swings more after settling)
+        hold_pixels_distilled  the same CNN actor taught by the shipped hold policy of its seed
+                          (DAgger on its actions, fishrl/distill.py; ~20-25 min here, seeds 0-4)
         agent             the paper's one agent for Figs 7-10: hold + path_follow's speed term and
                           moving targets, validated on hold + waypoints + line together
         path_follow       a yaw policy for waypoints and lines: moving targets, pays for speed (~15 min)
@@ -63,10 +62,11 @@ hydra:
         the state policy of its seed); agent_commanded_distilled (one actor taught by two teachers:
         the hold preset's policy in hold episodes, agent_commanded's in go episodes) and
         agent_commanded_distilled_pixels_fast (the CNN actor taught by the same two);
-        hold_pixels_fast_wide (hold_pixels_fast with a 256 x 256 head after the paper's CNN).
-      Renamed on 2026-12-17, the old names still work: yaw_hold_l1_stronger -> hold, yaw_hold_pixels
-        -> hold_pixels, yaw_hold_pixels_fast -> hold_pixels_fast, paper_yaw -> paper, and the studies'
-        -> ablations/<name>.
+        hold_pixels_fast (the first fast pixel route: a 64 x 64 head, 10 rounds) and
+        hold_pixels_fast_wide (a 256 x 256 head, 10 rounds; hold_pixels_distilled runs it 20).
+      Renamed, the old names still work: yaw_hold_l1_stronger -> hold, yaw_hold_pixels -> hold_pixels,
+        paper_yaw -> paper, yaw_hold_pixels_fast and hold_pixels_fast -> ablations/hold_pixels_fast,
+        and the studies' -> ablations/<name>.
 
       Groups, group=option
         fish: paper | twitchy_damped     sim: default          task: yaw | waypoints | line

@@ -16,9 +16,11 @@ ABLATIONS = (
     "yaw_hold_short_horizon",
     "yaw_hold_slow_actor",
     "fast_yaw_hold",
+    "hold_pixels_fast",
 )
 """The studies' presets that moved from conf/experiment/ into conf/experiment/ablations/ (the
-presets of the studies in docs/reproduction.md, not for a first run)."""
+presets of the studies in docs/reproduction.md, not for a first run; hold_pixels_fast on 2026-12-18,
+when hold_pixels_distilled replaced it as the fast pixel route)."""
 
 NEW_ABLATIONS = (
     "agent_commanded",
@@ -35,7 +37,7 @@ NEW_ABLATIONS = (
 RENAMED = {
     "yaw_hold_l1_stronger": "hold",
     "yaw_hold_pixels": "hold_pixels",
-    "yaw_hold_pixels_fast": "hold_pixels_fast",
+    "yaw_hold_pixels_fast": "ablations/hold_pixels_fast",
     "paper_yaw": "paper",
     **{name: f"ablations/{name}" for name in ABLATIONS},
 }

@@ -10,7 +10,7 @@
 # (the shipped seeds ran as experiment=hold_pixels_fast agent.actor.hidden=[256,256] torch_threads=1,
 # the same config: docs/runs/pixels_fast/hold_pixels_fast_wide_seed*)
 defaults:
-  - /experiment/hold_pixels_fast
+  - /experiment/ablations/hold_pixels_fast
 name: hold_pixels_fast_wide
 agent:
   actor:

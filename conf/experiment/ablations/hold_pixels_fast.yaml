@@ -2,8 +2,8 @@
 # A holding pixel policy in minutes: the paper's CNN actor on the 128x128 image + vector, trained by
 # DAgger on the actions of the shipped state policy of the same seed (yaw_hold_l1_stronger, ~13 min
 # of its own training, counted apart in the card's `teacher`) instead of by DDPG from pixels (~2 h).
-#   fishrl-train experiment=hold_pixels_fast seed=0      (seeds 0-4: the shipped teachers)
-#   fishrl-train experiment=hold_pixels_fast distill.teacher=<an obs=state policy_best.pt>
+#   fishrl-train experiment=ablations/hold_pixels_fast seed=0      (seeds 0-4: the shipped teachers)
+#   fishrl-train experiment=ablations/hold_pixels_fast distill.teacher=<an obs=state policy_best.pt>
 # Five seeds (docs/runs/pixels_fast/hold_pixels_fast_seed*, 18-23 min each here): 36/36 settled,
 # 180 deg in 3.0-3.5 s, held within 5 deg over the last 30 s at 34, 17, 35, 36, 36 of 36, but a
 # median swing after settling of 10.5-22.2 deg (hold_pixels' DDPG seed: 8.3; docs/reproduction.md,

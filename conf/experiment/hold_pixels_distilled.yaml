@@ -1,0 +1,18 @@
+# @package _global_
+# The fast pixel route (issue 29): the paper's CNN actor on the 128x128 image + vector, taught by
+# the shipped state policy of its seed (the hold preset's docs/runs/yaw_hold_l1_stronger_seed<N>,
+# ~13 min of its own training, counted apart in the card's `teacher`) by DAgger on its actions,
+# instead of by DDPG from the pixels (hold_pixels, ~2 h here).
+#   fishrl-train experiment=hold_pixels_distilled seed=0      (seeds 0-4: the shipped teachers)
+#   fishrl-train experiment=hold_pixels_distilled distill.teacher=<an obs=state policy_best.pt>
+# = ablations/hold_pixels_fast_wide (the paper's CNN, then 256 x 256 before the action) over 20
+# DAgger rounds instead of 10: at 10 rounds the students' action error was still falling (seed 1:
+# 0.0039 V_max^2 at round 10, 0.0022 at round 20) and two seeds of five swung > 10 deg after settling.
+# Five seeds: docs/runs/hold_pixels_distilled_seed* (docs/reproduction.md, "A pixel policy in
+# minutes"; they ran as experiment=ablations/hold_pixels_fast_wide distill.iterations=20, the same
+# config: tests/test_presets.py).
+defaults:
+  - /experiment/ablations/hold_pixels_fast_wide
+name: hold_pixels_distilled
+distill:
+  iterations: 20
