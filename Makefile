@@ -12,8 +12,10 @@ DEMO_POLICY ?= docs/runs/agent/agent_commanded_distilled_seed0/checkpoints/polic
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-8s %s\n", $$1, $$2}'
 
-# --no-compile: pip would byte-compile every installed file (torch, ray, mlflow: ~1 min here);
-# Python compiles the modules a run imports on first import instead (docs/testing.md)
+# pip byte-compiles the installed files one at a time (~1 min here); compileall does it on every
+# core instead. They must be compiled at install: this host sets PYTHONDONTWRITEBYTECODE=1, so a
+# module left uncompiled is compiled from source by every process that imports it (docs/testing.md).
+# (The one file excluded is torch's Python 3.12-only test helper, which pip skips as well.)
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install -q --no-compile --upgrade pip
@@ -21,6 +23,7 @@ $(STAMP): pyproject.toml
 	$(BIN)/pip install -q --no-compile torch==2.13.0
 	# setuptools warns about every editable install (a note, not a fault of this project): silenced
 	PYTHONWARNINGS=ignore $(BIN)/pip install -q --no-compile -e '.[dev,sweeps,tracking,ray,optuna]'
+	$(BIN)/python -m compileall -q -j 0 -x py312_intrinsics $(VENV)/lib > /dev/null
 	touch $(STAMP)
 
 venv: $(STAMP)  ## build the virtual environment (.venv)
