@@ -483,8 +483,12 @@ def test_a_rerun_sweep_job_resumes_from_its_checkpoint_and_returns_the_sweep_obj
 def test_reproduce_smoke_goes_from_training_to_figures_with_seeds_pooled(tmp_path):
     """make reproduce-smoke's pipeline: 2 configurations x 2 seeds trained and the pixel stage's one
     job, every policy evaluated, Figs 7-9 and paper_comparison.md with one column per configuration
-    (n = 2, the pixel one n = 1) beside the baseline."""
-    result = _run_sweep_script("reproduce.sh", "smoke", str(tmp_path / "r"), cwd=tmp_path, timeout=900)
+    (n = 2, the pixel one n = 1) beside the baseline. The jobs run in the multirun's own process
+    (Hydra's basic launcher, through the script's LAUNCHER): joblib's two workers would each import
+    fishrl again (~7 s of CPU apiece), and joblib sweeps have their own tests."""
+    result = _run_sweep_script(
+        "reproduce.sh", "smoke", str(tmp_path / "r"), cwd=tmp_path, timeout=900, LAUNCHER="hydra/launcher=basic"
+    )
     assert result.returncode == 0, result.stderr[-3000:]
     md = (tmp_path / "r" / "figures" / "paper_comparison.md").read_text()
     assert "| quantity | paper | baseline | debug_hold_term | debug_paper_term | debug_pixels_paper_term |" in md
