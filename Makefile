@@ -38,8 +38,8 @@ demo: $(STAMP)  ## the main job on small defaults: simulate, train (debug), Figs
 	  out=outputs/demo/figures
 	@echo "Figs 7-9 and paper_comparison.md of $(DEMO_POLICY) beside the baseline: outputs/demo/figures/"
 
-# mypy (~50 s cold, one core) runs beside pytest, which leaves a core idle at times (subprocess
-# start-ups, waits on signals, the last test); make test fails if either fails
+# mypy (~57 s cold, one core) runs beside pytest, which leaves a core idle at times (subprocess
+# start-ups, waits, the last test: ~10 s saved on a clean clone here); make test fails if either fails
 test: $(STAMP)  ## lint, type-check fishrl/ and run the whole test suite, one pytest-xdist worker per core (docs/testing.md)
 	$(BIN)/ruff check fishrl tests benchmarks tools
 	$(BIN)/mypy > .mypy.log 2>&1 & mypy=$$!; \

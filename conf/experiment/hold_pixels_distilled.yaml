@@ -7,7 +7,7 @@
 #   fishrl-train experiment=hold_pixels_distilled distill.teacher=<an obs=state policy_best.pt>
 # = ablations/hold_pixels_fast_wide (the paper's CNN, then 256 x 256 before the action) over 20
 # DAgger rounds instead of 10: at 10 rounds the students' action error was still falling (seed 1:
-# 0.0039 V_max^2 at round 10, 0.0022 at round 20) and two seeds of five swung > 10 deg after settling.
+# 0.0039 V_max^2 at round 10, 0.0022 at round 20) and three seeds of five swung > 10 deg after settling.
 # Five seeds: docs/runs/hold_pixels_distilled_seed* (docs/reproduction.md, "A pixel policy in
 # minutes"; they ran as experiment=ablations/hold_pixels_fast_wide distill.iterations=20, the same
 # config: tests/test_presets.py).
