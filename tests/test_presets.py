@@ -49,7 +49,6 @@ def test_the_recommended_preset_is_the_hold_study_with_the_weight_8_term():
     assert hold == study
 
 
-
 def test_the_fast_pixel_route_is_the_wide_head_over_twenty_rounds():
     """`hold_pixels_distilled` composes as its shipped seeds ran: ablations/hold_pixels_fast_wide
     with distill.iterations=20 (docs/runs/hold_pixels_distilled_seed*)."""
@@ -58,6 +57,7 @@ def test_the_fast_pixel_route_is_the_wide_head_over_twenty_rounds():
     assert route.pop("name") == "hold_pixels_distilled" and ran.pop("name") == "hold_pixels_fast_wide"
     assert route == ran
     assert route["agent"]["actor"]["hidden"] == [256, 256] and route["obs"]["mode"] == "pixels"
+
 
 def _differences(saved, now, path: str = "") -> list[str]:
     """Where `now` differs from `saved` on `saved`'s keys (keys added since are not differences)."""
