@@ -1,0 +1,4 @@
+- experiment=hold_pixels
+- seed=2
+- torch_threads=1
+- progress_bar=false
