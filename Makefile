@@ -15,7 +15,8 @@ help:  ## list the targets
 # pip byte-compiles the installed files one at a time (~1 min here); compileall does it on every
 # core instead. They must be compiled at install: this host sets PYTHONDONTWRITEBYTECODE=1, so a
 # module left uncompiled is compiled from source by every process that imports it (docs/testing.md).
-# Not compiled: the packages' own test folders (never imported here; 18 % of the files) and torch's
+# Not compiled: the packages' own test folders (never imported here; 18 % of the files; matched
+# below site-packages/, so a clone under a tests/ folder still compiles) and torch's
 # Python 3.12-only test helper (pip skips it too).
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -24,7 +25,7 @@ $(STAMP): pyproject.toml
 	$(BIN)/pip install -q --no-compile torch==2.13.0
 	# setuptools warns about every editable install (a note, not a fault of this project): silenced
 	PYTHONWARNINGS=ignore $(BIN)/pip install -q --no-compile -e '.[dev,sweeps,tracking,ray,optuna]'
-	$(BIN)/python -m compileall -q -j 0 -x '/tests?/|py312_intrinsics' $(VENV)/lib > /dev/null
+	$(BIN)/python -m compileall -q -j 0 -x 'site-packages/(.*/)?tests?/|py312_intrinsics' $(VENV)/lib > /dev/null
 	touch $(STAMP)
 
 venv: $(STAMP)  ## build the virtual environment (.venv)
