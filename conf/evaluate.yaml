@@ -11,7 +11,8 @@ defaults:
   - controller: stroke    # used when policy=baseline
 
 policy: baseline          # 'baseline' or a policy.pt / training run directory
-label: null               # name in tables and figures (default: 'baseline' or the run's name)
+label: null               # name in tables and figures (default: 'baseline' or the run's folder name;
+                          # card: <experiment>[_<obs>]_<reward>_<term|hold>_seed<N> from the run's card.json)
 obs_mode: null            # pixels | state for the baseline (default: state); a checkpoint brings its own
 torch_threads: 1
 render: false            # true: also <suite>.gif and <suite>.mp4, world views of the first four cases
@@ -37,6 +38,10 @@ hydra:
 
       Groups, group=option
         fish: paper | twitchy_damped   sim: default   controller: stroke | stroke_fast (the baseline)
+
+      label=<name> names the policy in tables and figures; label=card takes it from the run's
+      card.json (<experiment>[_<obs>]_<reward>_<term|hold>_seed<N>; fishrl-figures pools the seeds), so
+      that one multirun evaluates many runs: fishrl-eval -m policy=<run>,<run> label=card eval=yaw_grid
 
       Any key: key=value (--cfg job prints them all). All suites at once:
       fishrl-eval -m policy=baseline eval=yaw_grid,yaw_manoeuvre,waypoints,line

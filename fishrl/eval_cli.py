@@ -4,6 +4,7 @@ fishrl-eval policy=outputs/train/<run>/checkpoints/policy.pt eval=yaw_grid      
 fishrl-eval policy=outputs/train/<run>/checkpoints/policy_best.pt eval=yaw_grid  # the best validated one
 fishrl-eval policy=outputs/train/<run> eval=yaw_grid                              # = .../policy.pt
 fishrl-eval policy=baseline eval=yaw_manoeuvre
+fishrl-eval -m policy=<run>,<run>,baseline label=card eval=yaw_grid   # labels from each run's card.json
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from fishrl.config import EvalConfig, typed
 from fishrl.errors import ConfigError
 from fishrl.eval.policies import baseline_policy, policy_from_checkpoint
 from fishrl.eval.suites import evaluate
-from fishrl.runs import hydra_job
+from fishrl.runs import card_label, hydra_job, run_folder_of
 from fishrl.tracking import plain_torchrl_logs
 
 log = logging.getLogger(__name__)
@@ -34,7 +35,7 @@ def run_eval(cfg: EvalConfig | DictConfig, out_dir: str | Path) -> pd.DataFrame:
     if cfg.policy == "baseline":
         policy = baseline_policy(cfg.controller)
         obs_mode = cfg.obs_mode or "state"
-        label = cfg.label or "baseline"
+        label = "baseline" if cfg.label in (None, "card") else cfg.label
     else:
         path = Path(cfg.policy)
         if not path.exists():
@@ -42,10 +43,13 @@ def run_eval(cfg: EvalConfig | DictConfig, out_dir: str | Path) -> pd.DataFrame:
                 f"policy = {cfg.policy!r} does not exist; give a policy.pt, a training run directory, or "
                 "policy=baseline."
             )
+        if cfg.label == "card":
+            label = card_label(run_folder_of(path) if path.is_file() else path)
+        else:
+            label = cfg.label or (path.parent.parent.name if path.is_file() else path.name)
         policy, obs_mode = policy_from_checkpoint(path)
         if cfg.obs_mode and cfg.obs_mode != obs_mode:
             raise ConfigError(f"obs_mode = {cfg.obs_mode!r} but the policy at {path} was trained with obs={obs_mode}.")
-        label = cfg.label or (path.parent.parent.name if path.is_file() else path.name)
     suite = cfg.eval.suite
     table = evaluate(
         suite, policy, obs_mode, out_dir, label, fish=cfg.fish, sim=cfg.sim, render=cfg.render, **cfg.eval.kwargs()

@@ -419,6 +419,28 @@ def teacher_card(policy_path: str) -> dict:
     return out
 
 
+def card_label(run_dir: Path) -> str:
+    """A run's label from its card.json, `<experiment>[_<obs>]_<reward>_<term|hold>_seed<N>` (term:
+    early termination on reaching the target; the observation only where the experiment's name does
+    not say it, never for obs=state): `fishrl-eval label=card`, and what reproduce.sh gives each run,
+    so that fishrl-figures pools labels that differ only in their _seed<N>."""
+    from fishrl.errors import RunFileError
+
+    path = Path(run_dir) / CARD
+    try:
+        card = json.loads(path.read_text())
+        experiment, obs, reward, seed = (card[k] for k in ("experiment", "obs", "reward", "seed"))
+        term = "term" if card["terminate_on_target"] else "hold"
+    except (OSError, ValueError, KeyError, TypeError) as err:
+        raise RunFileError(
+            f"label=card reads the run's {path}, which is missing or incomplete ({err!r}); name the policy "
+            "yourself with label=<name>."
+        ) from None
+    if obs != "state" and obs not in experiment:
+        experiment += f"_{obs}"
+    return f"{experiment}_{reward}_{term}_seed{seed}"
+
+
 def write_card(run_dir: Path, cfg, final: dict) -> dict:
     """`card.json`: what a shipped run is (experiment, obs, algorithm, reward, seed, frames, wall_s, commit,
     overrides), so a figure drawn from it names where it came from. `cfg` is a `TrainConfig`."""

@@ -32,15 +32,21 @@ fishrl-train -m "${train[@]}" "${launcher[@]}" progress_bar=false \
   hydra.sweep.dir="$root/train" "$@"
 fishrl-train -m "${pixels[@]}" "${launcher[@]}" progress_bar=false \
   hydra.sweep.dir="$root/train_pixels" "$@"
+policies=()
 for job in "$root"/train*/*/; do  # every training stage: train/, train_pixels/
-  label=$(python "$(dirname "$0")/run_label.py" "$job") || continue  # complete jobs only
+  python "$(dirname "$0")/run_label.py" "$job" > /dev/null || continue  # complete jobs only
   policy="${job}checkpoints/policy_best.pt"; [ -f "$policy" ] || policy="${job}checkpoints/policy.pt"
-  fishrl-eval -m "policy=\"$policy\"" label="$label" eval=yaw_grid,yaw_manoeuvre "${suite[@]}" \
-    hydra.sweep.dir="$root/eval/$label" hydra/job_logging=disabled
+  policies+=("\"$policy\"")
 done
-fishrl-eval -m policy=baseline eval=yaw_grid,yaw_manoeuvre "${suite[@]}" hydra.sweep.dir="$root/eval/baseline" \
-  hydra/job_logging=disabled
-results=$(find "$root/eval" -name eval_meta.json -exec dirname {} \; | sort | python -c "import sys
-print(','.join(repr(line.strip()) for line in sys.stdin))")
+# one process for every evaluation (each fresh fishrl-eval costs ~6 s of imports); label=card names
+# each policy from its run's card.json, as run_label.py does
+fishrl-eval -m "policy=$(IFS=,; echo "${policies[*]}"),baseline" label=card eval=yaw_grid,yaw_manoeuvre \
+  "${suite[@]}" hydra.sweep.dir="$root/eval" hydra/job_logging=disabled
+# the results in the order of their labels (the tables' columns: the baseline, then each configuration)
+results=$(find "$root/eval" -name eval_meta.json | python -c "import json, sys
+from pathlib import Path
+metas = sorted(Path(line.strip()) for line in sys.stdin)
+metas.sort(key=lambda p: json.loads(p.read_text())['policy'])
+print(','.join(repr(str(p.parent)) for p in metas))")
 fishrl-figures "results=[$results]" out="$root/figures"
 echo "figures and paper_comparison.md: $root/figures"

@@ -50,11 +50,22 @@ def _forkable(cmd) -> str | None:
     script = Path(str(cmd[0]))
     if script.parent != Path(sys.executable).parent:
         return None
-    if {"-m", "--multirun"} & set(map(str, cmd)):
-        # a sweep starts its own workers (joblib's loky, Ray, submitit) as fresh interpreters; started
-        # from a forked parent, a two-job joblib sweep took 335 s, from a fresh one 29 s
+    if {"-m", "--multirun"} & set(map(str, cmd)) and not _in_process_sweep(cmd):
+        # a sweep that starts its own workers (joblib's loky, Ray, submitit) starts fresh: from a
+        # forked parent, a two-job joblib sweep took 335 s, from a fresh one 29 s
         return None
     return ENTRY_POINTS.get(script.name)
+
+
+def _in_process_sweep(cmd) -> bool:
+    """A multirun whose jobs run one after another in its own process (Hydra's basic launcher, the
+    default of every fishrl command): no `hydra/launcher=` other than basic, and no `tune=` preset
+    (conf/tune/ picks joblib; the only other place a launcher is chosen)."""
+    for arg in map(str, cmd[1:]):
+        key, _, value = arg.lstrip("+~").partition("=")
+        if (key == "hydra/launcher" and value != "basic") or key == "tune":
+            return False
+    return True
 
 
 def _child(entry: str, argv: list[str], cwd: str, env: dict, out: str, err: str) -> None:

@@ -151,3 +151,20 @@ def test_following_cfg_from_the_train_command_enters_few_modules():
     assert ("fishrl.collect", "fishrl.envs.factory", "make_env") in entries  # ... and cfg.env on
     assert ("fishrl.eval.validation", "fishrl.eval.suites", "yaw_grid") in entries  # ... through validation
     assert len(got["entries"]) <= 30 and len(got["ups"]) <= 8, (len(got["entries"]), len(got["ups"]))
+
+
+def test_the_harness_forks_a_sweep_only_when_its_jobs_run_in_its_own_process():
+    """tests/forkcli.py forks a `-m` command from its preloaded server only on Hydra's basic
+    launcher (a forked parent made joblib's workers crawl, 335 s against 29 s); it reads the launcher
+    from the command line and conf/tune/, so no other config may pick one."""
+    import forkcli
+
+    train = str(Path(sys.executable).parent / "fishrl-train")
+    assert forkcli._forkable([train, "-m", "seed=0,1"]) == "train"
+    assert forkcli._forkable([train, "-m", "seed=0,1", "hydra/launcher=basic"]) == "train"
+    for other in ("hydra/launcher=joblib", "hydra/launcher=submitit_local", "+tune=yaw_hold"):
+        assert forkcli._forkable([train, "-m", "seed=0,1", other]) is None, other
+    assert forkcli._forkable([train, "seed=0", "hydra/launcher=joblib"]) == "train"  # one job: no workers
+    conf = ROOT.parent / "conf"
+    picks = {p.relative_to(conf).parts[0] for p in conf.rglob("*.yaml") if "override /hydra/launcher" in p.read_text()}
+    assert picks == {"tune"}

@@ -172,6 +172,30 @@ def test_eval_refuses_missing_or_mismatched_checkpoints(tmp_path):
         run_eval(eval_cfg(f"policy={bad}"), tmp_path)
 
 
+def test_label_card_names_a_policy_from_its_runs_card_and_refuses_a_run_without_one(tmp_path):
+    """label=card (one fishrl-eval multirun over many runs, as reproduce.sh does): the label says
+    the experiment, the observation where the name does not, the reward, the ending and the seed;
+    a run without a readable card is refused, naming the file, before the policy is loaded."""
+    from fishrl.errors import RunFileError
+    from fishrl.runs import card_label
+
+    run = tmp_path / "run"
+    (run / "checkpoints").mkdir(parents=True)
+    card = {"experiment": "debug", "obs": "pixels", "reward": "paper", "terminate_on_target": True, "seed": 3}
+    (run / "card.json").write_text(json.dumps(card))
+    assert card_label(run) == "debug_pixels_paper_term_seed3"
+    (run / "card.json").write_text(json.dumps(card | {"obs": "state", "terminate_on_target": False}))
+    assert card_label(run) == "debug_paper_hold_seed3"
+    (run / "card.json").write_text(json.dumps(card | {"experiment": "fast_yaw_pixels"}))
+    assert card_label(run) == "fast_yaw_pixels_paper_term_seed3"
+    (run / "card.json").unlink()
+    (run / "checkpoints" / "policy.pt").write_bytes(b"not a checkpoint")
+    with pytest.raises(RunFileError, match=r"label=card reads the run's .*card\.json.*label=<name>"):
+        run_eval(eval_cfg(f"policy={run / 'checkpoints' / 'policy.pt'}", "label=card"), tmp_path)
+    run_eval(eval_cfg("policy=baseline", "label=card", "eval=yaw_manoeuvre", "eval.duration_s=2"), tmp_path)
+    assert json.loads((tmp_path / "eval_meta.json").read_text())["policy"] == "baseline"
+
+
 def _fake_results(root: Path) -> list[Path]:
     """A small results folder per suite, as fishrl-eval writes them, for the figure tests."""
     dirs = []
