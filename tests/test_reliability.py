@@ -317,7 +317,8 @@ def test_corrupt_checkpoints_are_reported_and_skipped(tmp_path, caplog):
     ckpt = tmp_path / "checkpoints"
     assert (ckpt / "training_state.prev.pt").exists()
     first = pd.read_csv(tmp_path / "metrics.csv")
-    (ckpt / "training_state.pt").write_bytes(b"\x80\x04partial")  # a torn write
+    state = ckpt / "training_state.pt"
+    state.write_bytes(state.read_bytes()[:1000])  # a torn write: the file's first kilobyte
     with caplog.at_level("INFO"):
         resumed = train(compose_cfg("train", "experiment=debug", "collector.total_frames=96", "resume=auto"), tmp_path)
     assert resumed["frames"] == 96
