@@ -27,6 +27,7 @@ from fishrl.agents.checkpoint import STATE_FORMAT, CheckpointError, atomic_save,
 from fishrl.config import AgentConfig, BufferConfig, TrainConfig
 from fishrl.replay import FrameOnceBuffer
 from fishrl.runs import free_bytes
+from fishrl.train_state import TrainState
 
 log = logging.getLogger(__name__)
 
@@ -371,49 +372,7 @@ def _restore(state, path, agent, env, buffer, buffer_cfg, signature, agent_cfg) 
     return counters, dict(state.get("validation_best", {})), dict(state.get("loop", {}))
 
 
-# ------------------------------------------------------------------ the loop's state and its checkpoints
-@dataclasses.dataclass
-class TrainState:
-    """The training loop's own state, what a checkpoint holds of it besides the networks, optimizers,
-    RNGs and buffer: the counters, the best validation (policy_best.pt's), the statistics gathered
-    for the next log row, the frame each hook last ran at, the timers, the fractional update debt,
-    and the wall time of the sittings before this one (a resumed run's card counts them all)."""
-
-    counters: dict[str, int] = dataclasses.field(
-        default_factory=lambda: dict.fromkeys(("frames", "updates", "episodes", "iteration"), 0)
-    )
-    best: dict[str, float] = dataclasses.field(default_factory=dict)
-    pending: dict[str, list[float]] = dataclasses.field(default_factory=dict)
-    last: dict[str, int] = dataclasses.field(default_factory=dict)
-    timers: dict[str, float] = dataclasses.field(
-        default_factory=lambda: dict.fromkeys(("collect", "update", "eval"), 0.0)
-    )
-    update_debt: float = 0.0
-    wall_s: float = 0.0
-
-    @classmethod
-    def resumed(cls, counters: dict, best: dict, loop: dict) -> TrainState:
-        """The state a checkpoint's counters, best and loop bookkeeping describe; from nothing, a
-        fresh one. The log and validation clocks go on from the checkpoint; the checkpoint's starts
-        at its frames."""
-        start = counters["frames"]
-        fresh = cls()
-        return cls(
-            counters=dict(counters),
-            best=dict(best),
-            pending={k: list(v) for k, v in loop.get("pending", {}).items()},
-            last={**dict.fromkeys(("log", "val"), start), **loop.get("last", {}), "ckpt": start},
-            timers=dict(loop.get("timers", fresh.timers)),
-            update_debt=float(loop.get("update_debt", 0.0)),
-            wall_s=float(loop.get("wall_s", 0.0)),
-        )
-
-    def loop(self, wall_s: float) -> dict:
-        """The loop bookkeeping a checkpoint stores (the format of every checkpoint written so far)."""
-        keys = ("pending", "last", "timers", "update_debt")
-        return {**{k: getattr(self, k) for k in keys}, "wall_s": wall_s}
-
-
+# ------------------------------------------------------------------ the loop's checkpoints
 class Checkpointer:
     """One run's checkpoints. `restore()` once at the start: the state of `resume=` (the agent,
     RNGs, env and buffer put back) or a fresh one; `save(state, wall_s)` at each checkpoint: the

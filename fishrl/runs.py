@@ -464,6 +464,8 @@ def write_card(run_dir: Path, cfg, final: dict) -> dict:
         "validation_best": final.get("validation_best"),
         "finished": time.strftime("%Y-%m-%d %H:%M:%S"),
     }
+    if final.get("sittings"):  # each process that trained it: start, commit, frames, buffer, seconds
+        card["sittings"] = final["sittings"]
     if cfg.distill.teacher:  # the teacher's own training is counted apart from this run's wall_s
         card["teacher"] = teacher_card(cfg.distill.teacher)
         if cfg.distill.hold_teacher:  # it labels the hold episodes, `teacher` the go episodes

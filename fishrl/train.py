@@ -3,8 +3,8 @@
 The loop only: build (env, agent, buffer, collector, update), restore, then for each collected
 batch extend the buffer, update, and run the log / validate / checkpoint hooks. The pieces live in
 their own modules: `collect` (env, `Collection`), `replay` (the buffer), `update` (the DDPG step),
-`resume` (`TrainState`, `Checkpointer`), `eval.validation.validate_policy`, `tracking`, `runs`
-(status, signals, card).
+`train_state` (`TrainState`, each sitting's record), `resume` (`Checkpointer`),
+`eval.validation.validate_policy`, `tracking`, `runs` (status, signals, card).
 
     fishrl-train experiment=debug                    # seconds
     fishrl-train experiment=fast_yaw                 # ~11 min on a 2-core CPU
@@ -36,7 +36,7 @@ from fishrl.eval.metrics import validation_score
 from fishrl.eval.validation import validate_policy
 from fishrl.replay import make_replay_buffer, store
 from fishrl.resume import Checkpointer, seed_everything
-from fishrl.runs import JobStopped, RunLock, StopOnSignal, hydra_job, to_json, write_card
+from fishrl.runs import JobStopped, RunLock, StopOnSignal, git_commit, hydra_job, to_json, write_card
 from fishrl.tracking import CurvePlotter, MetricsLog, close_tracker, make_tracker, plain_torchrl_logs
 from fishrl.update import lr_annealer, make_update, update
 
@@ -89,6 +89,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     collection = Collection(cfg.collector, env, agent, device)
     checkpointer = Checkpointer(cfg, run_dir, agent, env, buffer, collection.keys)
     state = checkpointer.restore()
+    state.start_sitting(git_commit(), len(buffer), cfg.torch_threads)
     counters, last, timers = state.counters, state.last, state.timers  # updated in place below
     metrics_log = MetricsLog(run_dir, None)
     plot_curve = CurvePlotter(run_dir, cfg.logger.plot_interval_s)
@@ -170,6 +171,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     bar.close()
     collection.shutdown()
     final = {**counters, "wall_s": wall_s(), "stopped_early": stop.requested}
+    final["sittings"] = state.end_sitting(final["wall_s"])
     final.pop("iteration")
     if metrics_log.rows:
         final.update({k: v for k, v in metrics_log.rows[-1].items() if isinstance(v, float)})

@@ -179,7 +179,7 @@ def test_a_resumed_runs_wall_time_counts_every_sitting(tmp_path):
     far (here set to 1000 s by hand), and the resumed sitting adds its own."""
     import time
 
-    first = train(train_cfg("experiment=debug", "collector.total_frames=48"), tmp_path)
+    first = train(train_cfg("experiment=debug", "collector.total_frames=48", "buffer.checkpoint=false"), tmp_path)
     path = tmp_path / "checkpoints" / "training_state.pt"
     state = torch.load(path, weights_only=False)
     assert 0 < state["loop"]["wall_s"] <= first["wall_s"]
@@ -188,7 +188,23 @@ def test_a_resumed_runs_wall_time_counts_every_sitting(tmp_path):
     t = time.perf_counter()
     resumed = train(train_cfg("experiment=debug", "resume=auto"), tmp_path)
     assert 1000.0 < resumed["wall_s"] < 1000.0 + (time.perf_counter() - t)
-    assert json.loads((tmp_path / "card.json").read_text())["wall_s"] == round(resumed["wall_s"], 1)
+    card = json.loads((tmp_path / "card.json").read_text())
+    assert card["wall_s"] == round(resumed["wall_s"], 1)
+    # and the card says how it was run: one record per sitting, from the checkpoint and this process
+    first_sitting, second = card["sittings"]
+    assert (first_sitting["frames_at_start"], first_sitting["frames_at_end"]) == (0, 48)
+    assert (second["frames_at_start"], second["frames_at_end"]) == (48, resumed["frames"])
+    assert first_sitting["buffer_rows_at_start"] == 0 and second["buffer_rows_at_start"] == 0  # none was saved
+    assert first_sitting["wall_s"] == pytest.approx(first["wall_s"], abs=0.1) and second["wall_s_before"] == 1000.0
+    assert 0 < second["wall_s"] < time.perf_counter() - t and second["commit"] == card["commit"]
+    # a checkpoint from before sittings were kept: the card says the earlier ones are unknown
+    state = torch.load(path, weights_only=False)
+    del state["loop"]["sittings"]
+    torch.save(state, path)
+    again = train(train_cfg("experiment=debug", "resume=auto", "collector.total_frames=160"), tmp_path)
+    note, third = again["sittings"]
+    assert "not recorded" in note["note"] and third["frames_at_start"] == resumed["frames"]
+    assert third["buffer_rows_at_start"] == resumed["frames"] - 48  # what the second sitting collected, saved
 
 
 @pytest.mark.slow
@@ -649,3 +665,14 @@ def test_tensorboard_writes_the_hyper_parameters_into_the_runs_own_event_file(tm
     assert "_hparams_/session_start_info" in events.PluginTagToContent("hparams")
     content = events.PluginTagToContent("hparams")["_hparams_/session_start_info"]
     assert b"agent.lr_actor" in content and b"run.experiment" in content
+
+
+def test_a_checkpoints_sittings_reach_the_card_only_as_plain_records():
+    """`sittings` comes from a file a user may hand over: anything but a list of flat records of
+    strings, numbers and None (what `start_sitting` writes) is dropped, not shipped into card.json."""
+    from fishrl.train_state import TrainState
+
+    counters = dict.fromkeys(("frames", "updates", "episodes", "iteration"), 0)
+    saved = [{"started": "now", "frames_at_start": 0, "commit": None}, {"x": object()}, "text", {1: 2}, {"y": [1]}]
+    assert TrainState.resumed(counters, {}, {"sittings": saved}).sittings == [saved[0]]
+    assert TrainState.resumed(counters, {}, {"sittings": "not a list"}).sittings == []
