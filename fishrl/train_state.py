@@ -54,7 +54,7 @@ class TrainState:
 
     def start_sitting(self, commit: str | None, buffer_rows: int, torch_threads: int) -> None:
         """Open this process's entry in `sittings`: when, from which commit, at how many frames, and
-        what the replay buffer held then (0 after a resume: it was not restored)."""
+        what the replay buffer held then (0 after a resume that could not restore it)."""
         if not self.sittings and self.counters["frames"] > 0:  # a checkpoint from before sittings were kept
             self.sittings.append({"note": "the sittings before this checkpoint's format were not recorded"})
         self.sittings.append(
