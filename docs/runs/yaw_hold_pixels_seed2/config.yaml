@@ -221,5 +221,5 @@ seed: 2
 torch_threads: 1
 skip_completed: true
 progress_bar: false
-resume: null
+resume: auto
 device: cpu

@@ -1,4 +1,0 @@
-- experiment=hold_pixels
-- seed=2
-- torch_threads=1
-- progress_bar=false
