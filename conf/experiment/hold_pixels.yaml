@@ -2,8 +2,9 @@
 # The recommended hold preset (hold) with the paper's observation: the 128x128
 # body-curvature image + vector, read by the CNN actor (issue 10's "a pixel variant that holds").
 #   fishrl-train experiment=hold_pixels     (~2 h on a 2-core CPU)
-# Seed 0 (docs/runs/yaw_hold_pixels, its name until 2026-12-17): 36/36 settled, abs(mean SSE) <= 5 deg at 36/36, swing 8.3 deg,
-# 33/36 held within 5 deg over the last 30 s (the state preset's five seeds: 34-36).
+# Seeds 0-2 (docs/runs/yaw_hold_pixels, _seed1, _seed2; its name until 2026-12-17): 36/36 settled and
+# abs(mean SSE) <= 5 deg at 36/36 in each, swing 8.3, 10.2, 9.4 deg, held within 5 deg over the last
+# 30 s at 33, 21, 35 of 36 (the state preset's five seeds: 34-36; docs/reproduction.md, "Over three seeds").
 # What differs from hold and why (as fast_yaw_pixels differs from fast_yaw):
 #   obs=pixels          the paper's observation
 #   utd_ratio 0.25      one update per 4 env steps: the pixel update is ~20x dearer than the state one
