@@ -38,9 +38,10 @@ for job in "$root"/train*/*/; do  # every training stage: train/, train_pixels/
   policy="${job}checkpoints/policy_best.pt"; [ -f "$policy" ] || policy="${job}checkpoints/policy.pt"
   policies+=("\"$policy\"")
 done
+policies+=(baseline)
 # one process for every evaluation (each fresh fishrl-eval costs ~6 s of imports); label=card names
 # each policy from its run's card.json, as run_label.py does
-fishrl-eval -m "policy=$(IFS=,; echo "${policies[*]}"),baseline" label=card eval=yaw_grid,yaw_manoeuvre \
+fishrl-eval -m "policy=$(IFS=,; echo "${policies[*]}")" label=card eval=yaw_grid,yaw_manoeuvre \
   "${suite[@]}" hydra.sweep.dir="$root/eval" hydra/job_logging=disabled
 # the results in the order of their labels (the tables' columns: the baseline, then each configuration)
 results=$(find "$root/eval" -name eval_meta.json | python -c "import json, sys
