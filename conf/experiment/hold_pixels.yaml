@@ -9,7 +9,8 @@
 #   obs=pixels          the paper's observation
 #   utd_ratio 0.25      one update per 4 env steps: the pixel update is ~20x dearer than the state one
 #   torch_threads 2     one process; both cores speed up the convolution
-#   buffer 400k         ~13 GB of uint8 images; 500k (every transition) would need ~16.5 GB of 24
+#   buffer 400k         chosen when it meant ~13 GB of images; with the frame-once buffer since (16.8 KB a
+#                       frame, docs/performance.md) it is ~6.7 GB, and 500k would fit (8.4 GB); kept for the shipped seeds
 defaults:
   - /experiment/hold
   - override /obs: pixels
