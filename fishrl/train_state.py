@@ -48,7 +48,9 @@ class TrainState:
         )
 
     def loop(self, wall_s: float) -> dict:
-        """The loop bookkeeping a checkpoint stores (the format of every checkpoint written so far)."""
+        """The loop bookkeeping a checkpoint stores, with this sitting's record brought up to now
+        (`end_sitting`), so a run killed after this checkpoint still says how far that sitting got;
+        checkpoints from before `sittings` lack the key (`resumed` reads them as having none)."""
         keys = ("pending", "last", "timers", "update_debt")
         return {**{k: getattr(self, k) for k in keys}, "wall_s": wall_s, "sittings": self.end_sitting(wall_s)}
 
