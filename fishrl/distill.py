@@ -38,7 +38,7 @@ from torch import nn
 from torch.nn import functional as F
 from tqdm import tqdm
 
-from fishrl.agents.checkpoint import CheckpointError, load_policy, save_policy
+from fishrl.agents.checkpoint import CheckpointError, load_policy, save_policy, validated_path
 from fishrl.agents.networks import make_actor, policy_spec_for, speed_command_of
 from fishrl.collect import make_train_env
 from fishrl.config import TrainConfig
@@ -419,6 +419,9 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 best = {**summary, "frames": float(counters["frames"])}
                 meta = {"frames": counters["frames"], "run_dir": str(run_dir), "validation": best}
                 save_policy(ckpt_dir / "policy_best.pt", actor, spec, meta)
+            if cfg.validation.keep_each:
+                meta = {"frames": counters["frames"], "run_dir": str(run_dir), "validation": summary}
+                save_policy(validated_path(ckpt_dir, counters["frames"]), actor, spec, meta)
             counters["iteration"] += 1
             row = {
                 **round_stats,

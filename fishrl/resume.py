@@ -23,7 +23,7 @@ import torch
 from tensordict import TensorDict
 
 from fishrl.agents.base import Agent, noise_scale_buffers
-from fishrl.agents.checkpoint import STATE_FORMAT, CheckpointError, atomic_save, safe_load, save_policy
+from fishrl.agents.checkpoint import STATE_FORMAT, CheckpointError, atomic_save, safe_load, save_policy, validated_path
 from fishrl.config import AgentConfig, BufferConfig, TrainConfig
 from fishrl.replay import FrameOnceBuffer
 from fishrl.runs import free_bytes
@@ -414,6 +414,12 @@ class Checkpointer:
         """policy_best.pt: the actor of the best validation so far (`state.best`, in its meta)."""
         meta = {**self.policy_meta(state), "validation": state.best}
         save_policy(self.ckpt_dir / "policy_best.pt", self.agent.actor, self.agent.spec, meta)
+
+    def save_validated(self, state: TrainState, summary: dict) -> None:
+        """With validation.keep_each: this validation's actor, whether best or not (`validated_path`)."""
+        meta = {**self.policy_meta(state), "validation": summary}
+        path = validated_path(self.ckpt_dir, state.counters["frames"])
+        save_policy(path, self.agent.actor, self.agent.spec, meta)
 
     def save(self, state: TrainState, wall_s: float) -> None:
         buffer, cfg = self.buffer, self.cfg

@@ -150,6 +150,8 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 if not state.best or validation_score(summary, *score) > validation_score(state.best, *score):
                     state.best = {**summary, "frames": float(counters["frames"])}
                     checkpointer.save_best(state)
+                if cfg.validation.keep_each:
+                    checkpointer.save_validated(state, summary)
                 last["val"] = counters["frames"]
             latest_reward = stats.get("train/episode_reward", latest_reward)
             elapsed = time.perf_counter() - t_start

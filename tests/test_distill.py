@@ -45,8 +45,13 @@ def tiny(*overrides: str):
 
 @pytest.mark.slow
 def test_a_distilled_run_writes_a_pixel_policy_and_a_card_that_names_its_teacher(tmp_path):
-    final = train(tiny("distill.iterations=2"), tmp_path)
+    final = train(tiny("distill.iterations=2", "validation.keep_each=true"), tmp_path)
     assert final["frames"] == 16 and final["updates"] == 6 and final["iterations"] == 2
+    each = sorted((tmp_path / "checkpoints" / "validated").glob("policy_*.pt"))  # one per round, in order
+    assert [load_policy(p)[2]["frames"] for p in each] == [8, 16]
+    final_path = tmp_path / "checkpoints" / "policy.pt"
+    last, final_policy = (load_policy(p)[0].module.state_dict() for p in (each[-1], final_path))
+    assert all(torch.equal(v, final_policy[k]) for k, v in last.items())
     _, spec, meta = load_policy(tmp_path / "checkpoints" / "policy_best.pt")
     assert spec.obs_mode == "pixels" and spec.image_size == 32 and "validation" in meta
     card = json.loads((tmp_path / "card.json").read_text())

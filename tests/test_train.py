@@ -135,9 +135,12 @@ def test_policy_best_is_chosen_by_the_configured_score(tmp_path, monkeypatch, sc
 
     monkeypatch.setattr(train_module, "validate_policy", validate)
     over = ("experiment=debug", "obs=state", "collector.total_frames=48", "validation.interval_frames=16")
-    final = train(train_cfg(*over, f"validation.score={score}"), tmp_path)
+    final = train(train_cfg(*over, f"validation.score={score}", "validation.keep_each=true"), tmp_path)
     assert len(seen) == 3
     assert {k: v for k, v in final["validation_best"].items() if k != "frames"} == seen[kept]
+    kept_each = sorted((tmp_path / "checkpoints" / "validated").glob("policy_*.pt"))  # every one, best or not
+    assert [load_policy(p)[2]["validation"] for p in kept_each] == seen
+    assert [load_policy(p)[2]["frames"] for p in kept_each] == [16, 32, 48]
 
 
 @pytest.mark.slow

@@ -75,6 +75,11 @@ def save_policy(path: str | Path, actor: TensorDictModule, spec: PolicySpec, met
     )
 
 
+def validated_path(ckpt_dir: str | Path, frames: int) -> Path:
+    """Where validation.keep_each keeps the actor validated at `frames` (zero-padded: listed in order)."""
+    return Path(ckpt_dir) / "validated" / f"policy_{frames:09d}.pt"
+
+
 def load_policy(path: str | Path) -> tuple[TensorDictModule, PolicySpec, dict]:
     """Rebuild the actor from a policy checkpoint: `(actor, spec, meta)`."""
     data = safe_load(path, POLICY_FORMAT)

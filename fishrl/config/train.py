@@ -236,6 +236,10 @@ class ValidationConfig:
     line_tolerance_cm: float = 0.0
     """`paths`, `agent`: a worst final abs(CTE) within this scores as a converged line (1), falling
     to 0 at 10 cm; 0: 1 - CTE / 10 cm, every millimetre counts (`validation_score`)."""
+    keep_each: bool = False
+    """Also keep every validated actor, not only the best, as checkpoints/validated/policy_<frames>.pt
+    (its validation summary in the meta), so any of them can be scored later, e.g. on the test grid
+    (`fishrl-eval policy=...`): which validation picks the policy that tests best. ~0.1-1 MB each."""
 
     def __post_init__(self) -> None:
         if self.interval_frames < 0 or not self.step_deg > 0 or not self.duration_s > 0:
