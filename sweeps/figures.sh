@@ -30,13 +30,12 @@ if [[ $suites == *waypoints* || $suites == *line* ]]; then
     hydra/job_logging=disabled
 fi
 # set -e: a fishrl-eval that exits non-zero stops the script here. A failed job inside its
-# multirun does not make it exit non-zero (the sweep goes on; the job leaves error.txt), so look:
+# multirun does not make it exit non-zero (the sweep goes on; its status.json says failed), so look:
 # the committed figures are not redrawn without a run; the evaluations that worked stay in $root.
 for pid in "${pids[@]}"; do wait "$pid"; done
-failed=$(find "$root" -name error.txt | sort)
-if [ -n "$failed" ]; then
+if ! failed=$(python "$(dirname "$0")/failed_jobs.py" "$root"); then
   echo "figures.sh: $(echo "$failed" | wc -l) evaluation(s) failed, so $out was not redrawn:" >&2
-  while IFS= read -r f; do echo "  $(dirname "$f"): $(tail -n 1 "$f")" >&2; done <<< "$failed"
+  echo "$failed" >&2
   echo "fix the run named above (or move it out of $runs) and rerun make figures" >&2
   exit 1
 fi

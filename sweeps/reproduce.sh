@@ -43,6 +43,14 @@ policies+=(baseline)
 # each policy from its run's card.json, as run_label.py does
 fishrl-eval -m "policy=$(IFS=,; echo "${policies[*]}")" label=card eval=yaw_grid,yaw_manoeuvre \
   "${suite[@]}" hydra.sweep.dir="$root/eval" hydra/job_logging=disabled
+# a failed job inside that multirun does not make fishrl-eval exit non-zero (the sweep goes on),
+# so look before drawing: no figures from a partial set of policies
+if ! failed=$(python "$(dirname "$0")/failed_jobs.py" "$root/eval"); then
+  echo "reproduce.sh: $(echo "$failed" | wc -l) evaluation(s) failed, so no figures were drawn:" >&2
+  echo "$failed" >&2
+  echo "fix the runs named above and rerun reproduce.sh (finished trainings and evaluations are kept)" >&2
+  exit 1
+fi
 # the results in the order of their labels (the tables' columns: the baseline, then each configuration)
 results=$(find "$root/eval" -name eval_meta.json | python -c "import json, sys
 from pathlib import Path

@@ -868,3 +868,21 @@ def test_the_speed_command_travels_in_the_policy_checkpoint(tmp_path):
     assert PolicySpec.from_dict(older).speed_command is None
     plain = policy_spec_for(make_env(obs=obs_of("state"), env={"num_envs": 2}), ActorConfig(hidden=[8]))
     assert plain.speed_command is None
+
+
+def test_failed_jobs_names_each_job_whose_status_says_failed_at_any_depth(tmp_path):
+    """sweeps/failed_jobs.py, which figures.sh and reproduce.sh run before drawing: a job rerun to
+    completion after a failure (its old error.txt still there) is not counted; a torn status is."""
+    jobs = {"a/0": {"status": "complete"}, "a/1": {"status": "failed", "error": "CheckpointError: torn"}}
+    for name, status in jobs.items():
+        (tmp_path / name).mkdir(parents=True)
+        (tmp_path / name / "status.json").write_text(json.dumps(status))
+    (tmp_path / "a" / "0" / "error.txt").write_text("an old traceback")
+    script = [sys.executable, str(ROOT / "sweeps" / "failed_jobs.py"), str(tmp_path)]
+    result = subprocess.run(script, capture_output=True, text=True, check=False)
+    assert result.returncode == 1 and result.stdout.splitlines() == [f"  {tmp_path / 'a' / '1'}: CheckpointError: torn"]
+    (tmp_path / "a" / "1" / "status.json").write_text('{"status": "compl')
+    result = subprocess.run(script, capture_output=True, text=True, check=False)
+    assert result.returncode == 1 and "unreadable status.json" in result.stdout
+    (tmp_path / "a" / "1" / "status.json").write_text('{"status": "complete"}')
+    assert subprocess.run(script, capture_output=True, check=False).returncode == 0
