@@ -562,6 +562,14 @@ def test_hold_validation_ranks_by_the_last_window_not_the_whole_run():
     assert validation_score(fast_swinging) > validation_score(slow_holding)
     assert validation_score(slow_holding, "hold") == pytest.approx(-3.5)
     assert validation_score({"mean_abs_error_deg": 1.0}, "hold") == -math.inf  # a summary from before the key
+    # hold_swing: the hold plus the median swing after settling (9 deg here): a tighter hold that
+    # overshoots more on its way in loses to a looser one that does not
+    assert validation_score(slow_holding, "hold_swing") == pytest.approx(-(3.5 + 9.0))
+    overshooting = {**slow_holding, "mean_last_abs_max_deg": 3.0, "median_swing_deg": 11.0}
+    assert validation_score(overshooting, "hold") > validation_score(slow_holding, "hold")
+    assert validation_score(slow_holding, "hold_swing") > validation_score(overshooting, "hold_swing")
+    unsettled = {**slow_holding, "median_swing_deg": math.nan}  # no target settled: the worst
+    assert validation_score(unsettled, "hold_swing") == -math.inf
 
 
 def test_path_validation_ranks_waypoints_first_then_the_line():

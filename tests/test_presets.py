@@ -50,10 +50,12 @@ def test_the_recommended_preset_is_the_hold_study_with_the_weight_8_term():
 
 
 def test_the_fast_pixel_route_is_the_wide_head_over_twenty_rounds():
-    """`hold_pixels_distilled` composes as its shipped seeds ran: ablations/hold_pixels_fast_wide
-    with distill.iterations=20 (docs/runs/hold_pixels_distilled_seed*)."""
+    """`hold_pixels_distilled` is ablations/hold_pixels_fast_wide over 20 rounds, kept by the
+    72-target validation ranked by hold and swing (the earlier seeds in docs/runs/pixels_fast/
+    ran without the last three overrides)."""
     route = _composed("experiment=hold_pixels_distilled")
-    ran = _composed("experiment=ablations/hold_pixels_fast_wide", "distill.iterations=20")
+    grid = ("validation.step_deg=5", "validation.offset_deg=2.5", "validation.score=hold_swing")
+    ran = _composed("experiment=ablations/hold_pixels_fast_wide", "distill.iterations=20", *grid)
     assert route.pop("name") == "hold_pixels_distilled" and ran.pop("name") == "hold_pixels_fast_wide"
     assert route == ran
     assert route["agent"]["actor"]["hidden"] == [256, 256] and route["obs"]["mode"] == "pixels"

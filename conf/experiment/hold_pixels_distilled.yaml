@@ -16,3 +16,7 @@ defaults:
 name: hold_pixels_distilled
 distill:
   iterations: 20
+validation:                # 72 targets (none on the test grid's or the old validation's), ranked by
+  step_deg: 5.0            # the hold plus the swing: with the 36-target grid and the hold alone, seed 0
+  offset_deg: 2.5          # kept its round 20 (test grid: 33 held) over rounds 14-19, which held 36
+  score: hold_swing        # (docs/reproduction.md, "Which round to keep")

@@ -191,7 +191,7 @@ class DistillConfig:
 
 
 VALIDATION_SUITES = ("yaw_grid", "paths", "agent")
-VALIDATION_SCORES = ("mean_abs_error", "hold")
+VALIDATION_SCORES = ("mean_abs_error", "hold", "hold_swing")
 
 
 @dataclass
@@ -213,7 +213,8 @@ class ValidationConfig:
     """How the yaw grid ranks policies (`validation_score`): `mean_abs_error`, abs(theta_e) averaged
     over targets and the whole run (reach and hold in one number, dominated by the turn), or
     `hold`, the largest abs(theta_e) in each target's last 30 s averaged over targets (what the
-    paper's "within +-5 deg" asks of a held heading)."""
+    paper's "within +-5 deg" asks of a held heading), or `hold_swing`, that plus the median swing
+    after settling (both errors the hold targets bound)."""
     suite: str = "yaw_grid"
     """What "best" means: `yaw_grid` (the grid above: reach and hold) or `paths` (a waypoint square
     and line starts that differ from fishrl-eval's, `validation_score`: waypoints visited in

@@ -127,7 +127,10 @@ def validation_score(summary: dict[str, float], score: str = "mean_abs_error", l
     just keeps turning crosses every target's band within 60 s, and its mean steady-state error
     averages out near 0; its average abs(theta_e) (~90 deg) gives it away. `score="hold"`: minus
     the largest abs(theta_e) of each target's last 30 s, averaged over targets: a fish that has
-    not reached a target by then, or swings about it, scores its worst error there.
+    not reached a target by then, or swings about it, scores its worst error there. `score="hold_swing"`:
+    that plus the median swing after settling (the largest abs(theta_e) from the first step inside
+    the band), both in degrees: the two errors the hold targets bound, so a policy that holds but
+    overshoots on its way in does not win on the hold alone.
 
     Paths: the waypoints visited in order up to one lap, averaged over the starts (so one more
     waypoint from every start beats any line result, and 4 is the target), plus 1 - worst final
@@ -149,4 +152,7 @@ def validation_score(summary: dict[str, float], score: str = "mean_abs_error", l
         return hold + summary["waypoints_visited"] / summary["waypoints_total"] + line_part
     if score == "hold":
         return -summary.get("mean_last_abs_max_deg", math.inf)  # a summary from before the key: the worst
+    if score == "hold_swing":
+        swing = summary.get("median_swing_deg", math.nan)  # NaN when no target settled: the worst
+        return -(summary.get("mean_last_abs_max_deg", math.inf) + (swing if math.isfinite(swing) else math.inf))
     return -summary["mean_abs_error_deg"]
