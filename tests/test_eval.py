@@ -894,3 +894,31 @@ def test_failed_jobs_names_each_job_whose_status_says_failed_at_any_depth(tmp_pa
     assert result.returncode == 1 and "unreadable status.json" in result.stdout
     (tmp_path / "a" / "1" / "status.json").write_text('{"status": "complete"}')
     assert subprocess.run(script, capture_output=True, check=False).returncode == 0
+
+
+def test_ship_run_never_replaces_a_shipped_run_silently(tmp_path):
+    """sweeps/ship_run.sh: a second run shipped under a name already in docs/runs/ is refused (the
+    shipped card and policy stay), REPLACE=1 replaces it, and a new name is shipped with rounds.csv."""
+    run = tmp_path / "run"
+    (run / "checkpoints").mkdir(parents=True)
+    for name, text in {"card.json": '{"seed": 1}', "rounds.csv": "frames\n8\n", "checkpoints/policy.pt": "new"}.items():
+        (run / name).write_text(text)
+    shipped = tmp_path / "docs" / "runs" / "taken"
+    (shipped / "checkpoints").mkdir(parents=True)
+    (shipped / "card.json").write_text('{"seed": 0}')
+    (shipped / "checkpoints" / "policy.pt").write_text("old")
+
+    def ship(name: str, **env: str) -> subprocess.CompletedProcess:
+        script = ["bash", str(ROOT / "sweeps" / "ship_run.sh"), str(run), name]
+        return subprocess.run(
+            script, cwd=tmp_path, capture_output=True, text=True, check=False, env={"PATH": "/usr/bin:/bin", **env}
+        )
+
+    refused = ship("taken")
+    assert refused.returncode == 2 and "REPLACE=1" in refused.stderr
+    assert (shipped / "card.json").read_text() == '{"seed": 0}' and (
+        shipped / "checkpoints" / "policy.pt"
+    ).read_text() == "old"
+    assert ship("taken", REPLACE="1").returncode == 0 and (shipped / "checkpoints" / "policy.pt").read_text() == "new"
+    assert ship("fresh").returncode == 0
+    assert (tmp_path / "docs" / "runs" / "fresh" / "rounds.csv").read_text() == "frames\n8\n"
