@@ -55,8 +55,9 @@ from fishrl.resume import (
     tensor_bytes,
 )
 from fishrl.resume import set_rng_state as restore_rng
-from fishrl.runs import StopOnSignal, run_folder_of, to_json, write_card
+from fishrl.runs import StopOnSignal, git_commit, run_folder_of, to_json, write_card
 from fishrl.tracking import CurvePlotter, MetricsLog, close_tracker, make_tracker
+from fishrl.train_state import TrainState, plain_sittings
 
 log = logging.getLogger(__name__)
 
@@ -349,6 +350,10 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
         log.info("resumed distilling at round %d (%d frames): %s", counters["iteration"], counters["frames"], path)
     if loaded is not None or metrics_log.path.exists():
         metrics_log.truncate(counters["frames"])
+    # card.json's `sittings` (TrainState's record, the DDPG loop's): each process that distilled this run
+    saved = loaded[0].get("sittings") if loaded is not None else None
+    record = TrainState(counters=counters, wall_s=before, sittings=plain_sittings(saved))
+    record.start_sitting(git_commit(), len(data), cfg.torch_threads)
     metrics_log.logger = make_tracker(cfg, run_dir)
     t_start = time.perf_counter()
     timers = {"collect": 0.0, "update": 0.0, "eval": 0.0}
@@ -377,6 +382,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 "rng": rng_state(),
                 "generator": g.get_state(),
                 "env_rng": env.get_rng_state(),
+                "sittings": record.end_sitting(wall_s()),
             },
         )
 
@@ -446,6 +452,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     plot_curve(force=True)
     final: dict[str, Any] = {k: counters[k] for k in ("frames", "updates", "episodes")}
     final.update(wall_s=wall_s(), stopped_early=stop.requested, iterations=counters["iteration"])
+    final["sittings"] = record.end_sitting(final["wall_s"])
     if best:
         final["validation_best"] = best
     (run_dir / "final_metrics.json").write_text(to_json(final, indent=2))

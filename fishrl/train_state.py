@@ -44,7 +44,7 @@ class TrainState:
             timers=dict(loop.get("timers", fresh.timers)),
             update_debt=float(loop.get("update_debt", 0.0)),
             wall_s=float(loop.get("wall_s", 0.0)),
-            sittings=_sittings(loop.get("sittings")),
+            sittings=plain_sittings(loop.get("sittings")),
         )
 
     def loop(self, wall_s: float) -> dict:
@@ -82,7 +82,7 @@ class TrainState:
         return self.sittings
 
 
-def _sittings(saved) -> list[dict]:
+def plain_sittings(saved) -> list[dict]:
     """A checkpoint's `sittings` as plain records (names to strings, numbers, None); anything else,
     as a crafted or torn file could hold, is dropped rather than shipped into a card."""
     plain = (str, int, float, type(None))
