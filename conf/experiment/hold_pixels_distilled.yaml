@@ -8,9 +8,11 @@
 # = ablations/hold_pixels_fast_wide (the paper's CNN, then 256 x 256 before the action) over 20
 # DAgger rounds instead of 10: at 10 rounds the students' action error was still falling (seed 1:
 # 0.0039 V_max^2 at round 10, 0.0022 at round 20) and three seeds of five swung > 10 deg after settling.
-# Five seeds: docs/runs/hold_pixels_distilled_seed* (docs/reproduction.md, "A pixel policy in
-# minutes"; they ran as experiment=ablations/hold_pixels_fast_wide distill.iterations=20, the same
-# config: tests/test_presets.py).
+# The round kept is the one the 72-target validation below ranks best by hold and swing.
+# Five seeds: docs/runs/hold_pixels_distilled_seed* (docs/reproduction.md, "Which round to keep";
+# they ran as experiment=hold_pixels_distilled validation.keep_each=true). The earlier five, kept by
+# the default 36-target validation on the hold alone (seed 0 then held 33 of 36), are in
+# docs/runs/pixels_fast/hold_pixels_fast_wide_r20_seed*: the same students round by round.
 defaults:
   - /experiment/ablations/hold_pixels_fast_wide
 name: hold_pixels_distilled
