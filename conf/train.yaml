@@ -45,7 +45,7 @@ hydra:
                           here; the hold reward + an abs(theta_e) term of weight 8)
         hold_pixels       hold from the image (the paper's obs=pixels and CNN actor; DDPG, ~2 h here)
         hold_pixels_distilled  the same CNN actor taught by the shipped hold policy of its seed
-                          (DAgger on its actions, fishrl/distill.py; 19-22 min here, seeds 0-4)
+                          (DAgger on its actions, fishrl/distill.py; 17-21 min here, seeds 0-4)
         agent             the paper's one agent for Figs 7-10: hold + path_follow's speed term and
                           moving targets, validated on hold + waypoints + line together
         path_follow       a yaw policy for waypoints and lines: moving targets, pays for speed (~15 min)
