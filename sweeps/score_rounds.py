@@ -8,7 +8,7 @@ Grids: `test` (fishrl-eval eval=yaw_grid: -170..180 deg at 10 deg steps), `val36
 validation: -175..175 at 10) and `val72` (hold_pixels_distilled's: -177.5..177.5 at 5), 60 s each,
 from theta = 0, on the run's own observation, fish and sim (its .hydra/overrides.yaml, composed
 as fishrl-train composed it). Why a script: fishrl-eval scores one policy a process; this scores a
-run's twenty in one, ~10 s each on one thread."""
+run's twenty in one, ~5 s a round on one thread."""
 
 from __future__ import annotations
 

@@ -111,11 +111,8 @@ def test_a_stopped_distillation_resumed_ends_where_a_straight_one_does(tmp_path,
     # the card says it ran in two sittings: the second began at the first's frames and data (the
     # stop mid-round came after round 2's collection)
     sittings, stop = json.loads((tmp_path / "split" / "card.json").read_text())["sittings"], 8 if at == 5 else 16
-    assert [s["frames_at_start"] for s in sittings] == [0, stop] and [s["frames_at_end"] for s in sittings] == [
-        stop,
-        24,
-    ]
-    assert [s["buffer_rows_at_start"] for s in sittings] == [0, stop] and sittings[1]["wall_s_before"] > 0
+    frames = [(s["frames_at_start"], s["frames_at_end"], s["buffer_rows_at_start"]) for s in sittings]
+    assert frames == [(0, stop, 0), (stop, 24, stop)] and sittings[1]["wall_s_before"] > 0
     assert len(json.loads((tmp_path / "straight" / "card.json").read_text())["sittings"]) == 1
 
 

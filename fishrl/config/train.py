@@ -240,8 +240,8 @@ class ValidationConfig:
     keep_each: bool = False
     """Also keep every validated actor, not only the best, as checkpoints/validated/policy_<frames>.pt
     (its validation summary in the meta), so any of them can be scored later, e.g. on the test grid
-    (`fishrl-eval policy=...`): which validation picks the policy that tests best. One actor each
-    (2 MB for hold_pixels_distilled's, 20 a run)."""
+    (`fishrl-eval policy=...`, or every round at once: sweeps/score_rounds.py): which validation picks
+    the policy that tests best. One actor each (2 MB for hold_pixels_distilled's, 20 a run)."""
 
     def __post_init__(self) -> None:
         if self.interval_frames < 0 or not self.step_deg > 0 or not self.duration_s > 0:
