@@ -194,7 +194,8 @@ def run(cfg: SimulateConfig | DictConfig, run_dir: str | Path | None = None) -> 
     signal = instantiate(cfg.input)
     out = cfg.out or str(Path(run_dir or ".") / "trajectory.csv")
     torch.set_num_threads(cfg.torch_threads)
-    return simulate(cfg.fish, sim, signal, cfg.duration, tuple(cfg.pose), out, cfg.plot, cfg.render)
+    x, y, theta = (float(v) for v in cfg.pose)  # SimulateConfig checks that there are three
+    return simulate(cfg.fish, sim, signal, cfg.duration, (x, y, theta), out, cfg.plot, cfg.render)
 
 
 def simulate_job(cfg: DictConfig) -> None:
