@@ -421,13 +421,12 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             summary = validate_policy(actor, cfg)
             timers["eval"] += time.perf_counter() - t2
             score = (cfg.validation.score, cfg.validation.line_tolerance_cm)
+            meta = {"frames": counters["frames"], "run_dir": str(run_dir)}
             if not best or validation_score(summary, *score) > validation_score(best, *score):
                 best = {**summary, "frames": float(counters["frames"])}
-                meta = {"frames": counters["frames"], "run_dir": str(run_dir), "validation": best}
-                save_policy(ckpt_dir / "policy_best.pt", actor, spec, meta)
+                save_policy(ckpt_dir / "policy_best.pt", actor, spec, {**meta, "validation": best})
             if cfg.validation.keep_each:
-                meta = {"frames": counters["frames"], "run_dir": str(run_dir), "validation": summary}
-                save_policy(validated_path(ckpt_dir, counters["frames"]), actor, spec, meta)
+                save_policy(validated_path(ckpt_dir, counters["frames"]), actor, spec, {**meta, "validation": summary})
             counters["iteration"] += 1
             row = {
                 **round_stats,
