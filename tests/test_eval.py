@@ -922,3 +922,30 @@ def test_ship_run_never_replaces_a_shipped_run_silently(tmp_path):
     assert ship("taken", REPLACE="1").returncode == 0 and (shipped / "checkpoints" / "policy.pt").read_text() == "new"
     assert ship("fresh").returncode == 0
     assert (tmp_path / "docs" / "runs" / "fresh" / "rounds.csv").read_text() == "frames\n8\n"
+
+
+@pytest.mark.slow
+def test_score_rounds_scores_every_kept_round_as_fishrl_eval_and_the_validation_did(tmp_path, monkeypatch):
+    """sweeps/score_rounds.py: one rounds.csv row per validated actor (validation.keep_each=true), in
+    training order; its test grid is fishrl-eval's numbers for that actor, its validation grid the
+    training's own validation of it."""
+    import runpy
+
+    from fishrl.agents import load_policy
+    from fishrl.train import train
+
+    run = tmp_path / "run"
+    over = ["experiment=debug", "obs=state", "collector.total_frames=32", "validation.interval_frames=16"]
+    train(compose_config("train", *over, "validation.duration_s=60", "validation.keep_each=true"), run)
+    (run / ".hydra").mkdir()
+    (run / ".hydra" / "overrides.yaml").write_text("".join(f"- {o}\n" for o in [*over, "hydra.run.dir=x"]))
+    script = runpy.run_path(str(ROOT / "sweeps" / "score_rounds.py"))
+    monkeypatch.setitem(script["score_run"].__globals__, "GRIDS", {"test": (90.0, 0.0), "val": (10.0, 5.0)})
+    rounds = script["score_run"](run).to_dict("records")
+    kept = sorted((run / "checkpoints" / "validated").glob("policy_*.pt"))
+    assert [r["frames"] for r in rounds] == [16, 32] and [r["round"] for r in rounds] == [1, 2]
+    for row, policy in zip(rounds, kept, strict=True):
+        tested = run_eval(eval_cfg(f"policy={policy}", "eval=yaw_grid", "eval.step_deg=90"), tmp_path / policy.stem)
+        for grid, expected in (("test", yaw_grid_summary(tested)), ("val", load_policy(policy)[2]["validation"])):
+            got = {k.removeprefix(f"{grid}/"): v for k, v in row.items() if k.startswith(f"{grid}/")}
+            assert len(got) == 5 and got == pytest.approx({k: expected[k] for k in got}, nan_ok=True)
