@@ -178,10 +178,13 @@ class FrameOnceBuffer:
         n = len(self)
         assert self.next_frames is not None and self.own_frames is not None
         rows = self.storage[:n]
-        if 2 * n <= self.size:  # a view would write its whole storage (see resume.save_buffer)
-            rows = rows.clone()
+        # a view writes its whole storage (see resume.save_buffer), a copy doubles what it copies:
+        # copied only when at most half full, so a checkpoint never needs more RAM than the full
+        # buffer (copying 350k of 400k images took a run to 12.8 GB and the OOM killer, 2026-12-22)
+        small = 2 * n <= self.size
+        rows = rows.clone() if small else rows
         own = (self.prev[:n] < 0).nonzero().flatten()
-        next_frames = self.next_frames[:n] if n == self.size else self.next_frames[:n].clone()
+        next_frames = self.next_frames[:n].clone() if small else self.next_frames[:n]
         return {
             "format": FORMAT,
             "rows": rows.to_dict(),
