@@ -297,7 +297,7 @@ def apply_settings(agent: Agent, cfg: AgentConfig) -> list[str]:
     scales = noise_scale_buffers(agent.noise) if agent.noise is not None else {}
     for key, buffer in scales.items():
         value = getattr(cfg.exploration, key)
-        if abs(float(buffer) - value) > 1e-12:
+        if float(buffer) != float(torch.tensor(value, dtype=buffer.dtype)):  # 0.1 is 0.100000001 in float32
             changed.append(f"agent.exploration.{key} = {value} (the checkpoint had {float(buffer):g})")
             buffer.fill_(value)
     for change in dict.fromkeys(changed):

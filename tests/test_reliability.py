@@ -509,14 +509,17 @@ def _restore_into_fresh_agent(run_dir, cfg):
 @pytest.mark.slow
 def test_resume_applies_the_command_lines_learning_rates_and_says_so(tmp_path, caplog):
     """resume=... agent.lr_actor=0.05: the restored optimizer uses 0.05, not the checkpoint's 1e-4,
-    and the log says which setting came from where; a different network is still refused."""
-    train(compose_cfg("train", "experiment=debug", "obs=state", "collector.total_frames=32"), tmp_path)
-    cfg = typed(compose_cfg("train", "experiment=debug", "obs=state", "agent.lr_actor=0.05"), "train")
+    and the log says which setting came from where, and nothing about the noise, which is the
+    checkpoint's (0.1, not a float32 number); a different network is still refused."""
+    noise = "agent.exploration.eps_end=0.1"
+    train(compose_cfg("train", "experiment=debug", "obs=state", noise, "collector.total_frames=32"), tmp_path)
+    cfg = typed(compose_cfg("train", "experiment=debug", "obs=state", noise, "agent.lr_actor=0.05"), "train")
     with caplog.at_level("WARNING"):
         agent, _ = _restore_into_fresh_agent(tmp_path, cfg)
     assert {g["lr"] for g in agent.optim_actor.param_groups} == {0.05}
     assert {g["lr"] for g in agent.optim_critic.param_groups} == {cfg.agent.lr_critic}
     assert "resume takes agent.lr_actor = 0.05 (the checkpoint had 0.0001) from the command line" in caplog.text
+    assert "agent.exploration" not in caplog.text
     assert int(agent.optim_actor.state_dict()["state"][0]["step"]) > 0  # Adam's moments were restored
 
 
