@@ -237,7 +237,7 @@ def load_buffer(ckpt_dir: Path, buffer, frames: int, name: str | None = None) ->
             log.warning("replay buffer not restored: %s is missing; it refills from the environment", path)
         return False
     try:
-        saved = safe_load(path, BUFFER_FORMAT)
+        saved = safe_load(path, BUFFER_FORMAT, mmap=True)  # copied into the buffer from the file's pages
     except CheckpointError as err:
         log.warning("replay buffer not restored: %s; it refills from the environment", err)
         return False

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 
 import pytest
 import torch
@@ -101,6 +102,49 @@ def test_its_state_dict_is_tensors_only_and_a_restored_buffer_draws_the_same_bat
     assert restored.own_count == buffer.own_count  # the fish's newest rows came back: links go on
     with pytest.raises(ValueError, match="frame-once"):
         FrameOnceBuffer(30).load_state_dict({"format": "something else"})
+
+
+def test_its_state_dict_copies_the_images_only_when_at_most_half_full():
+    """A checkpoint never needs more RAM than the full buffer: more than half full, the state holds
+    views of the images (the file then holds the whole storage); at most half full, a compact copy
+    (the file holds only what is stored). Copying 350k of 400k images took a run to the OOM killer."""
+    for batches, shared in ((3, True), (2, False)):  # 36 or 24 of 60 rows
+        buffer = FrameOnceBuffer(60)
+        _fill(buffer, _batches(batches, 3, 4, 0.0))
+        state = buffer.state_dict()
+        assert buffer.next_frames is not None
+        storage = state["next_frames"].untyped_storage()
+        assert (storage.data_ptr() == buffer.next_frames.untyped_storage().data_ptr()) is shared
+        assert storage.nbytes() == (60 if shared else 12 * batches) * buffer.next_frames[0].numel()
+
+
+def test_a_resume_holds_the_images_once_in_ram_while_it_restores_them(tmp_path, monkeypatch):
+    """load_buffer reads the buffer file as pages of the file (torch.load mmap), so while it copies
+    them into the buffer, the process's anonymous memory grows by the buffer, not twice that (a
+    resume at 400k images would otherwise need 13 GB)."""
+    from fishrl.resume import load_buffer, save_buffer
+
+    def anon_bytes() -> int:
+        status = dict(line.split(":", 1) for line in Path("/proc/self/status").read_text().splitlines())
+        return int(status["RssAnon"].split()[0]) * 1024
+
+    image = (1, 128, 128)
+    fish, steps = 8, 25
+    g = torch.Generator().manual_seed(0)
+    frames = torch.randint(0, 255, (fish, steps + 1, *image), dtype=torch.uint8, generator=g)
+    batch = {"pixels": frames[:, :-1], "action": torch.zeros(fish, steps, 2), "next": {"pixels": frames[:, 1:]}}
+    buffer = FrameOnceBuffer(1000)  # kept alive: no freed memory for the restore to reuse
+    for _ in range(6):  # 1,200 of 1,000 slots: the ring wrapped, full
+        buffer.extend(TensorDict(batch, [fish, steps]).clone())
+    save_buffer(tmp_path, buffer, 7)
+    restored = FrameOnceBuffer(1000)
+    grew: list[int] = []
+    copy_in = restored.load_state_dict
+    monkeypatch.setattr(restored, "load_state_dict", lambda state: (copy_in(state), grew.append(anon_bytes() - start)))
+    start = anon_bytes()
+    assert load_buffer(tmp_path, restored, 7)
+    images = 1000 * frames[0, 0].numel()  # 16 MB
+    assert grew[0] < 1.5 * images  # ~1.05x: the buffer's own images (2.05x without mmap, alone)
 
 
 def test_the_training_collector_s_batches_link_step_to_step_and_read_back_exactly(tmp_path):

@@ -47,12 +47,15 @@ def atomic_save(obj: Any, path: str | Path) -> Path:
     return path
 
 
-def safe_load(path: str | Path, expected_format: str) -> dict:
+def safe_load(path: str | Path, expected_format: str, mmap: bool = False) -> dict:
+    """The checkpoint at `path`, checked to be a tensors-only `expected_format` file. `mmap`: its
+    tensors stay pages of the file (what a replay buffer's restore copies from, so a resume does
+    not hold the buffer twice in RAM)."""
     path = Path(path)
     if not path.is_file():
         raise CheckpointError(f"checkpoint {path} does not exist; give the path of a {expected_format} file.")
     try:
-        data = torch.load(path, map_location="cpu", weights_only=True)
+        data = torch.load(path, map_location="cpu", weights_only=True, mmap=mmap)
     except Exception as err:  # noqa: BLE001 - any unpickling failure means a bad file
         # torch's message ends in advice to retry with weights_only=False, i.e. to run the file's code
         reason = next((line for line in str(err).splitlines() if line.strip()), type(err).__name__)
