@@ -28,14 +28,6 @@ from fishrl.replay import FrameOnceBuffer
 from fishrl.train import keep_freed_memory
 
 
-def rss_bytes() -> int:
-    with open("/proc/self/status") as f:
-        for line in f:
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1]) * 1024
-    raise RuntimeError("no VmRSS in /proc/self/status")
-
-
 def status_bytes(key: str) -> int:
     """A /proc/self/status line in bytes: VmHWM (peak RSS), RssAnon (anonymous memory), ..."""
     with open("/proc/self/status") as f:
@@ -122,7 +114,7 @@ def main() -> None:
         parser.error("--capacity must be >= --frames, and --checkpoint measures the frame-once buffer only")
     torch.set_num_threads(1)
     keep_freed_memory()  # as fishrl-train does: a draw's 2 MB of images reuses freed memory
-    before = rss_bytes()
+    before = status_bytes("VmRSS")
     if args.kind == "frame_once":
         buffer = FrameOnceBuffer(capacity)
         extend = buffer.extend
@@ -136,7 +128,7 @@ def main() -> None:
     for data in batches(args.frames):
         extend(data)
     fill_s = time.perf_counter() - t0
-    after = rss_bytes()
+    after = status_bytes("VmRSS")
     buffer.sample(128)
     t0 = time.perf_counter()
     for _ in range(200):
