@@ -110,8 +110,11 @@ def resume_in_place(argv: list[str]) -> list[str]:
         target = target.parent.parent
     if not (target / "checkpoints").is_dir():
         return argv  # auto, or a path the job will refuse with its own message
-    if any(a.startswith("hydra.run.dir=") for a in argv):
-        print(f"resume: continuing {target} into the hydra.run.dir given, a separate folder", file=sys.stderr)
+    run_dirs = [Path(a.split("=", 1)[1]) for a in argv if a.startswith("hydra.run.dir=")]
+    if run_dirs:
+        same = run_dirs[-1].resolve() == target.resolve()
+        where = "in place" if same else "into the hydra.run.dir given, a separate folder"
+        print(f"resume: continuing {target} {where}", file=sys.stderr)
         return argv
     print(f"resume: continuing {target} in place", file=sys.stderr)
     return [a for a in argv if not a.startswith("resume=")] + ["resume=auto", f"hydra.run.dir={target}"]

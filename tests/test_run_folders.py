@@ -258,6 +258,21 @@ def test_resume_of_a_run_folder_continues_in_that_folder(tmp_path):
     assert _state_frames(run) == 320
 
 
+def test_resume_in_place_says_in_place_when_the_run_dir_given_is_the_run_itself(tmp_path, capsys):
+    from fishrl.cli import resume_in_place
+
+    run = tmp_path / "run"
+    (run / "checkpoints").mkdir(parents=True)
+    assert resume_in_place([f"resume={run}"]) == ["resume=auto", f"hydra.run.dir={run}"]
+    assert f"continuing {run} in place" in capsys.readouterr().err
+    same = [f"resume={run}", f"hydra.run.dir={tmp_path}/./run/"]  # the same folder, spelt otherwise
+    assert resume_in_place(same) == same
+    assert f"continuing {run} in place" in capsys.readouterr().err
+    other = [f"resume={run}", f"hydra.run.dir={tmp_path / 'copy'}"]
+    assert resume_in_place(other) == other
+    assert "a separate folder" in capsys.readouterr().err
+
+
 # ------------------------------------------------------------------ issue 31 items 6 and 11
 def test_the_gym_env_survives_pickle_and_deepcopy_and_the_copy_steps_as_the_original():
     import copy
