@@ -31,6 +31,7 @@ NEW_ABLATIONS = (
     "agent_commanded_distilled_pixels_fast",
     "agent_commanded_pixels_fast",
     "hold_pixels_fast_wide",
+    "hold_pixels_1m",
 )
 """Studies added to conf/experiment/ablations/ since: they never had a name at the top level."""
 

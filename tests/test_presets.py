@@ -49,6 +49,19 @@ def test_the_recommended_preset_is_the_hold_study_with_the_weight_8_term():
     assert hold == study
 
 
+def test_the_long_pixel_study_is_the_command_its_shipped_seeds_ran():
+    """`ablations/hold_pixels_1m` is hold_pixels with the keys the seeds in docs/runs/pixels_ddpg/
+    had on the command line (their cards' overrides), so its header's "the same config" holds."""
+    study = _composed("experiment=ablations/hold_pixels_1m")
+    card = json.loads((ROOT / "docs/runs/pixels_ddpg/hold_pixels_val72_seed1/card.json").read_text())
+    keys = [
+        o for o in card["overrides"] if o.split("=")[0] not in ("experiment", "seed", "torch_threads", "progress_bar")
+    ]
+    ran = _composed("experiment=hold_pixels", *keys, "collector.total_frames=1000000")
+    assert study.pop("name") == "hold_pixels_1m" and ran.pop("name") == "hold_pixels"
+    assert study == ran
+
+
 def test_the_fast_pixel_route_is_the_wide_head_over_twenty_rounds():
     """`hold_pixels_distilled` is ablations/hold_pixels_fast_wide over 20 rounds, kept by the
     72-target validation ranked by hold and swing (the earlier seeds in docs/runs/pixels_fast/
