@@ -2,7 +2,11 @@
 validation grids, to see which validation keeps the round that tests best (docs/reproduction.md,
 "Which round to keep"):
 
-    python sweeps/score_rounds.py RUN_DIR [RUN_DIR ...]     # -> RUN_DIR/rounds.csv, one row a round
+    python sweeps/score_rounds.py RUN_DIR [RUN_DIR ...]     # -> RUN_DIR/rounds.csv, one row a round,
+                                                            #    and rounds.png (test grid per round)
+
+A round already in RUN_DIR/rounds.csv with the same policy file (its sha1) is not scored again, so
+the script can follow a run as it trains; `--fresh` scores every round anew.
 
 Grids: `test` (fishrl-eval eval=yaw_grid: -170..180 deg at 10 deg steps), `val36` (the default
 validation: -175..175 at 10) and `val72` (hold_pixels_distilled's: -177.5..177.5 at 5), 60 s each,
@@ -12,6 +16,7 @@ run's twenty in one, ~5 s a round on one thread."""
 
 from __future__ import annotations
 
+import hashlib
 import sys
 from pathlib import Path
 
@@ -33,7 +38,13 @@ GRIDS = {"test": (10.0, 0.0), "val36": (10.0, 5.0), "val72": (5.0, 2.5)}  # (ste
 KEYS = ("settled", "held_5deg_last", "sse_within_5deg", "median_swing_deg", "mean_last_abs_max_deg")
 
 
-def score_run(run: Path) -> pd.DataFrame:
+def file_sha1(path: Path) -> str:
+    return hashlib.sha1(path.read_bytes()).hexdigest()
+
+
+def score_run(run: Path, known: pd.DataFrame | None = None) -> pd.DataFrame:
+    """One row a validated round; rows of `known` (an earlier rounds.csv) whose policy file is
+    unchanged and whose grids are these are reused."""
     overrides_file, validated = run / ".hydra" / "overrides.yaml", run / "checkpoints" / "validated"
     policies = sorted(validated.glob("policy_*.pt"))
     if not overrides_file.is_file() or not policies:
@@ -42,11 +53,19 @@ def score_run(run: Path) -> pd.DataFrame:
     overrides = [o for o in yaml.safe_load(overrides_file.read_text()) if not o.startswith("hydra")]
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
         cfg = typed(compose("train", overrides=overrides), "fishrl-train")
-    rows: list[dict[str, float]] = []
+    columns = {f"{name}/{k}" for name in GRIDS for k in KEYS}
+    reuse = {}
+    if known is not None and "sha1" in known and columns <= set(known.columns):
+        reuse = {r["sha1"]: r for r in known.to_dict("records")}
+    rows: list[dict] = []
     for path in tqdm(policies, desc=run.name, unit="round"):
+        sha1 = file_sha1(path)
+        if sha1 in reuse:
+            rows.append(reuse[sha1] | {"round": len(rows) + 1})
+            continue
         actor, _, meta = load_policy(path)
         policy = actor_policy(actor, speed_command_of(cfg.task))
-        row = {"round": len(rows) + 1, "frames": meta["frames"]}
+        row = {"round": len(rows) + 1, "frames": meta["frames"], "sha1": sha1}
         for name, (step, offset) in GRIDS.items():
             table, _ = yaw_grid(
                 policy, cfg.obs, cfg.fish, cfg.sim, 60.0, step, cfg.task.threshold_deg, offset_deg=offset
@@ -56,10 +75,38 @@ def score_run(run: Path) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def plot_rounds(rounds: pd.DataFrame, kept_frames: float | None, path: Path) -> None:
+    """Each round's test-grid hold and swing against frames, the hold targets dashed and the round
+    the validation kept (policy_best.pt) marked: where a run converges, and how much rounds vary."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (held, swing) = plt.subplots(2, 1, sharex=True, figsize=(7, 4.5), constrained_layout=True)
+    held.plot(rounds.frames, rounds["test/held_5deg_last"], ".-", lw=0.8)
+    held.axhline(34, ls="--", c="grey", lw=0.8)
+    held.set(ylabel="held within 5 deg,\nlast 30 s (of 36)", ylim=(-1, 37), title=path.parent.name)
+    swing.plot(rounds.frames, rounds["test/median_swing_deg"], ".-", lw=0.8)
+    swing.axhline(10, ls="--", c="grey", lw=0.8)
+    swing.set(ylabel="median swing (deg)", xlabel="frames", ylim=(0, 30))
+    if kept_frames is not None:
+        for ax in (held, swing):
+            ax.axvline(kept_frames, c="tab:red", lw=0.8, label="kept (policy_best.pt)")
+        held.legend(loc="lower right", fontsize=8)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 if __name__ == "__main__":
-    if len(sys.argv) < 2:
+    args = [a for a in sys.argv[1:] if a != "--fresh"]
+    if not args:
         sys.exit(__doc__)
     torch.set_num_threads(1)
-    for run_dir in map(Path, sys.argv[1:]):
-        score_run(run_dir).to_csv(run_dir / "rounds.csv", index=False, float_format="%.4f")
-        print(f"{run_dir / 'rounds.csv'}")
+    for run_dir in map(Path, args):
+        out, best = run_dir / "rounds.csv", run_dir / "checkpoints" / "policy_best.pt"
+        known = pd.read_csv(out) if out.is_file() and "--fresh" not in sys.argv else None
+        rounds = score_run(run_dir, known)
+        rounds.to_csv(out, index=False, float_format="%.4f")
+        plot_rounds(rounds, load_policy(best)[2]["frames"] if best.is_file() else None, out.with_suffix(".png"))
+        print(f"{out}, {out.with_suffix('.png')}")

@@ -4,7 +4,7 @@
 #   bash sweeps/ship_run.sh outputs/train/fast_yaw_pixels/<run> fast_yaw_pixels
 # A shipped run is never replaced silently: an existing docs/runs/<name>/card.json stops it unless
 # REPLACE=1 (move the old run elsewhere first if a doc still cites it). Also copies the run's
-# rounds.csv (each validated round scored on other grids) when there is one.
+# rounds.csv (each validated round scored on other grids) and rounds.png when there are.
 set -euo pipefail
 run="${1:?usage: ship_run.sh RUN_DIR NAME}"; name="${2:?usage: ship_run.sh RUN_DIR NAME}"
 [ -f "$run/card.json" ] || { echo "error: $run has no card.json (not a finished fishrl-train run)" >&2; exit 2; }
@@ -13,7 +13,7 @@ if [ -f "$dest/card.json" ] && [ "${REPLACE:-0}" != 1 ]; then
   echo "error: $dest already holds a shipped run; move it first or rerun with REPLACE=1 to replace it" >&2; exit 2
 fi
 mkdir -p "$dest/checkpoints"
-for f in card.json config.yaml command.txt final_metrics.json metrics.csv learning_curve.png rounds.csv; do
+for f in card.json config.yaml command.txt final_metrics.json metrics.csv learning_curve.png rounds.csv rounds.png; do
   [ -f "$run/$f" ] && cp "$run/$f" "$dest/"
 done
 for f in policy.pt policy_best.pt; do

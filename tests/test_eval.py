@@ -949,3 +949,12 @@ def test_score_rounds_scores_every_kept_round_as_fishrl_eval_and_the_validation_
         for grid, expected in (("test", yaw_grid_summary(tested)), ("val", load_policy(policy)[2]["validation"])):
             got = {k.removeprefix(f"{grid}/"): v for k, v in row.items() if k.startswith(f"{grid}/")}
             assert len(got) == 5 and got == pytest.approx({k: expected[k] for k in got}, nan_ok=True)
+    # a second pass reuses the rows of unchanged policy files and scores only a changed one
+    scored = []
+    grid = script["score_run"].__globals__["yaw_grid"]
+    monkeypatch.setitem(script["score_run"].__globals__, "yaw_grid", lambda *a, **k: scored.append(1) or grid(*a, **k))
+    known = pd.DataFrame(rounds)
+    assert script["score_run"](run, known).to_dict("records") == rounds and not scored
+    torch.save(torch.load(kept[0], weights_only=False) | {"changed": 1}, kept[0])
+    again = script["score_run"](run, known).to_dict("records")
+    assert len(scored) == 2 and again[1] == rounds[1] and again[0]["sha1"] != rounds[0]["sha1"]
