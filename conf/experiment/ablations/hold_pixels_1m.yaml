@@ -1,14 +1,14 @@
 # @package _global_
 # hold_pixels trained twice as long: 1M frames (248k updates at one per four) instead of 500k
-# (issue 29 item 1; docs/reproduction.md, "Twice the frames"). Why: no validated actor of two
-# straight 500k seeds held more than 21 of 36 on the test grid, so the 500k runs stop before DDPG
-# from pixels has converged to a hold. Validated on 72 targets (-177.5..177.5 deg at 5 deg), ranked
-# by hold + swing, every validated actor kept (rounds.csv); the buffer is checkpointed every 50k
-# frames, so a run of two sittings (~4.5 h of a core) resumes with it.
+# (issue 29 item 1). Why: no validated actor of two straight 500k seeds held more than 21 of 36 on
+# the test grid (docs/reproduction.md, "Straight runs, kept by the 72-target validation"), so the
+# 500k runs stop before DDPG from pixels has converged to a hold. Validated on 72 targets
+# (-177.5..177.5 deg at 5 deg), ranked by hold + swing, every validated actor kept (rounds.csv:
+# sweeps/score_rounds.py); the buffer is checkpointed every 50k frames, so a run of two sittings
+# (~4.5 h of a core) resumes with it: the same command again.
 #   fishrl-train experiment=ablations/hold_pixels_1m seed=0 torch_threads=1
-# (the shipped seeds ran as experiment=hold_pixels with these keys on the command line, the first
-# 500k frames as docs/runs/pixels_ddpg/hold_pixels_val72_seed*, then resumed with
-# collector.total_frames=1000000: the same config)
+# The first 500k frames are the command of docs/runs/pixels_ddpg/hold_pixels_val72_seed* (the same
+# keys, given there on the command line; tests/test_presets.py holds them equal).
 defaults:
   - /experiment/hold_pixels
 name: hold_pixels_1m
