@@ -5,8 +5,9 @@ validation grids, to see which validation keeps the round that tests best (docs/
     python sweeps/score_rounds.py RUN_DIR [RUN_DIR ...]     # -> RUN_DIR/rounds.csv, one row a round,
                                                             #    and rounds.png (test grid per round)
 
-A round already in RUN_DIR/rounds.csv with the same policy file (its sha1) is not scored again, so
-the script can follow a run as it trains; `--fresh` scores every round anew.
+A round already in RUN_DIR/rounds.csv with the same policy file (its sha1) and the same grids
+(their steps and offsets, the `grids` column) is not scored again, so the script can follow a run
+as it trains; `--fresh` scores every round anew.
 
 Grids: `test` (fishrl-eval eval=yaw_grid: -170..180 deg at 10 deg steps), `val36` (the default
 validation: -175..175 at 10) and `val72` (hold_pixels_distilled's: -177.5..177.5 at 5), 60 s each,
@@ -16,6 +17,7 @@ run's twenty in one, ~5 s a round on one thread."""
 
 from __future__ import annotations
 
+import argparse
 import hashlib
 import sys
 from pathlib import Path
@@ -42,21 +44,31 @@ def file_sha1(path: Path) -> str:
     return hashlib.sha1(path.read_bytes()).hexdigest()
 
 
-def score_run(run: Path, known: pd.DataFrame | None = None) -> pd.DataFrame:
-    """One row a validated round; rows of `known` (an earlier rounds.csv) whose policy file is
-    unchanged and whose grids are these are reused."""
+def grids_key() -> str:
+    """The grids a row was scored on, names with step and offset: a change to either rescores."""
+    return " ".join(f"{name}:{step:g}+{offset:g}" for name, (step, offset) in GRIDS.items())
+
+
+def check_run(run: Path) -> tuple[Path, list[Path]]:
+    """The run's overrides file and validated policies, or exit naming what is missing."""
     overrides_file, validated = run / ".hydra" / "overrides.yaml", run / "checkpoints" / "validated"
     policies = sorted(validated.glob("policy_*.pt"))
     if not overrides_file.is_file() or not policies:
         need = f"{overrides_file} and {validated}/policy_*.pt"
         sys.exit(f"{run}: needs {need} (a fishrl-train run with validation.keep_each=true)")
+    return overrides_file, policies
+
+
+def score_run(run: Path, known: pd.DataFrame | None = None) -> pd.DataFrame:
+    """One row a validated round; rows of `known` (an earlier rounds.csv) whose policy file is
+    unchanged and that were scored on these grids are reused."""
+    overrides_file, policies = check_run(run)
     overrides = [o for o in yaml.safe_load(overrides_file.read_text()) if not o.startswith("hydra")]
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
         cfg = typed(compose("train", overrides=overrides), "fishrl-train")
-    columns = {f"{name}/{k}" for name in GRIDS for k in KEYS}
-    reuse = {}
-    if known is not None and "sha1" in known and columns <= set(known.columns):
-        reuse = {r["sha1"]: r for r in known.to_dict("records")}
+    grids, reuse = grids_key(), {}
+    if known is not None and {"sha1", "grids"} <= set(known.columns):
+        reuse = {r["sha1"]: r for r in known.to_dict("records") if r["grids"] == grids}
     rows: list[dict] = []
     for path in tqdm(policies, desc=run.name, unit="round"):
         sha1 = file_sha1(path)
@@ -65,7 +77,7 @@ def score_run(run: Path, known: pd.DataFrame | None = None) -> pd.DataFrame:
             continue
         actor, _, meta = load_policy(path)
         policy = actor_policy(actor, speed_command_of(cfg.task))
-        row = {"round": len(rows) + 1, "frames": meta["frames"], "sha1": sha1}
+        row = {"round": len(rows) + 1, "frames": meta["frames"], "sha1": sha1, "grids": grids}
         for name, (step, offset) in GRIDS.items():
             table, _ = yaw_grid(
                 policy, cfg.obs, cfg.fish, cfg.sim, 60.0, step, cfg.task.threshold_deg, offset_deg=offset
@@ -99,13 +111,16 @@ def plot_rounds(rounds: pd.DataFrame, kept_frames: float | None, path: Path) -> 
 
 
 if __name__ == "__main__":
-    args = [a for a in sys.argv[1:] if a != "--fresh"]
-    if not args:
-        sys.exit(__doc__)
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("runs", nargs="+", type=Path, metavar="RUN_DIR", help="fishrl-train run folders")
+    parser.add_argument("--fresh", action="store_true", help="score every round anew, reusing no row")
+    args = parser.parse_args()
+    for run_dir in args.runs:  # every folder checked before any is scored
+        check_run(run_dir)
     torch.set_num_threads(1)
-    for run_dir in map(Path, args):
+    for run_dir in args.runs:
         out, best = run_dir / "rounds.csv", run_dir / "checkpoints" / "policy_best.pt"
-        known = pd.read_csv(out) if out.is_file() and "--fresh" not in sys.argv else None
+        known = pd.read_csv(out) if out.is_file() and not args.fresh else None
         rounds = score_run(run_dir, known)
         rounds.to_csv(out, index=False, float_format="%.4f")
         plot_rounds(rounds, load_policy(best)[2]["frames"] if best.is_file() else None, out.with_suffix(".png"))

@@ -958,3 +958,24 @@ def test_score_rounds_scores_every_kept_round_as_fishrl_eval_and_the_validation_
     torch.save(torch.load(kept[0], weights_only=False) | {"changed": 1}, kept[0])
     again = script["score_run"](run, known).to_dict("records")
     assert len(scored) == 2 and again[1] == rounds[1] and again[0]["sha1"] != rounds[0]["sha1"]
+    # a grid's step changed under the same name rescores every round
+    scored.clear()
+    monkeypatch.setitem(script["score_run"].__globals__, "GRIDS", {"test": (120.0, 0.0), "val": (10.0, 5.0)})
+    assert script["score_run"](run, pd.DataFrame(again))["grids"].tolist() == ["test:120+0 val:10+5"] * 2
+    assert len(scored) == 2 * 2
+
+
+def test_score_rounds_checks_every_run_folder_before_scoring_any(tmp_path):
+    """A folder that is not a keep_each run stops the script naming it, before the good one before it
+    is scored (no rounds.csv written)."""
+    good, bad = tmp_path / "good", tmp_path / "bad"
+    (good / ".hydra").mkdir(parents=True)
+    (good / ".hydra" / "overrides.yaml").write_text("- experiment=debug\n")
+    (good / "checkpoints" / "validated").mkdir(parents=True)
+    (good / "checkpoints" / "validated" / "policy_000000000016.pt").write_bytes(b"")
+    bad.mkdir()
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "sweeps" / "score_rounds.py"), str(good), str(bad)], capture_output=True, text=True
+    )
+    assert done.returncode != 0 and f"{bad}: needs" in done.stderr and "keep_each=true" in done.stderr
+    assert not (good / "rounds.csv").exists()
