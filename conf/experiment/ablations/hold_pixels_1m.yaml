@@ -9,8 +9,9 @@
 #   fishrl-train experiment=ablations/hold_pixels_1m seed=0 torch_threads=1
 # The first 500k frames are the command of docs/runs/pixels_ddpg/hold_pixels_val72_seed* (the same
 # keys, given there on the command line; tests/test_presets.py holds them equal).
-# Result so far: seeds 0 and 1 each hold 36/36 within 5 deg on the test grid (swing 7.3 and 8.3 deg),
-# every validated round >= 34 from 631k-691k frames (docs/reproduction.md, "Twice the frames").
+# Result: seeds 0-2 each settle 36/36 and hold 36/36 within 5 deg on the test grid (swing 7.3,
+# 8.3 and 5.6 deg; seed 2 ran on two threads, ~2.3 h), so the mean meets every hold target of
+# issue 29 (docs/reproduction.md, "Twice the frames").
 defaults:
   - /experiment/hold_pixels
 name: hold_pixels_1m
