@@ -362,9 +362,10 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
         return before + time.perf_counter() - t_start
 
     def checkpoint() -> None:
-        save_policy(ckpt_dir / "policy.pt", actor, spec, {"frames": counters["frames"], "run_dir": str(run_dir)})
         need = tensor_bytes(t for c in data.chunks for t in c.values()) + (64 << 20)
         require_space(ckpt_dir, need, f"the distillation checkpoint at round {counters['iteration']}")
+        save_policy(ckpt_dir / "policy.pt", actor, spec, {"frames": counters["frames"], "run_dir": str(run_dir)})
+        now = wall_s()  # one reading: the state's seconds and its sitting's record agree exactly
         save_generation(
             ckpt_dir / STATE_FILE,
             {
@@ -374,7 +375,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 "data": data.state_dict(),
                 "counters": dict(counters),
                 "validation_best": dict(best),
-                "wall_s": wall_s(),
+                "wall_s": now,
                 "round_losses": list(round_losses),
                 "round_stats": dict(round_stats),
                 "round_aux_losses": list(round_aux),
@@ -382,7 +383,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 "rng": rng_state(),
                 "generator": g.get_state(),
                 "env_rng": env.get_rng_state(),
-                "sittings": record.end_sitting(wall_s()),
+                "sittings": record.end_sitting(now),
             },
         )
 

@@ -167,18 +167,28 @@ def save_buffer(ckpt_dir: Path, buffer, frames: int) -> Path:
 
 
 def save_checkpoint(
-    ckpt_dir: Path, agent: Agent, env, buffer, buffer_cfg: BufferConfig, state: dict, reserve: int = 0
+    ckpt_dir: Path,
+    agent: Agent,
+    env,
+    buffer,
+    buffer_cfg: BufferConfig,
+    state: dict,
+    reserve: int = 0,
+    policy_meta: dict | None = None,
 ) -> None:
-    """One generation: the buffer's file, then the training state naming it (the switch), then the
-    files neither the new nor the previous state names are deleted. `state`: counters, best,
-    signature, loop. Free space is checked first (`reserve` more bytes are kept free, e.g. for a
-    memmap buffer still growing): a full disk stops the run with the last checkpoint intact."""
+    """One generation: `policy.pt` (with `policy_meta`), the buffer's file, then the training state
+    naming it (the switch), then the files neither the new nor the previous state names are deleted.
+    `state`: counters, best, signature, loop. Free space is checked before any of it is written
+    (`reserve` more bytes are kept free, e.g. for a memmap buffer still growing): a full disk stops
+    the run with the last generation whole, its policy.pt among it."""
     frames = int(state["counters"]["frames"])
     with_buffer = buffer_cfg.checkpoint and buffer_cfg.storage == "memory" and len(buffer) > 0
-    need = 4 * tensor_bytes(agent.loss.state_dict().values())  # nets, targets, Adam's two moments
+    need = 5 * tensor_bytes(agent.loss.state_dict().values())  # nets, targets, Adam's two moments, policy.pt
     if with_buffer:
         need += len(buffer) * transition_bytes(buffer)
     require_space(ckpt_dir, need + reserve, f"the checkpoint at {frames} frames")
+    if policy_meta is not None:
+        save_policy(ckpt_dir / "policy.pt", agent.actor, agent.spec, policy_meta)
     name = save_buffer(ckpt_dir, buffer, frames).name if with_buffer else None
     save_training_state(
         ckpt_dir / STATE_FILE, agent, env, state["counters"], state["best"], state["signature"], state["loop"], name
@@ -430,11 +440,11 @@ class Checkpointer:
     def save(self, state: TrainState, wall_s: float) -> None:
         buffer, cfg = self.buffer, self.cfg
         reserve = (cfg.buffer.size - len(buffer)) * self.per_transition if self.memmap else 0  # a memmap still growing
-        save_policy(self.ckpt_dir / "policy.pt", self.agent.actor, self.agent.spec, self.policy_meta(state))
         saved = {
             "counters": state.counters,
             "best": state.best,
             "signature": self.signature,
             "loop": state.loop(wall_s),
         }
-        save_checkpoint(self.ckpt_dir, self.agent, self.env, buffer, cfg.buffer, saved, reserve)
+        meta = self.policy_meta(state)
+        save_checkpoint(self.ckpt_dir, self.agent, self.env, buffer, cfg.buffer, saved, reserve, meta)

@@ -68,18 +68,19 @@ class TrainState:
                 "buffer_rows_at_start": int(buffer_rows),
                 "torch_threads": int(torch_threads),
                 "device": device,
-                "wall_s_before": round(self.wall_s, 1),
+                "wall_s_before": self.wall_s,
             }
         )
 
     def end_sitting(self, wall_s: float) -> list[dict]:
-        """`sittings` with this sitting's end (frames, time, its own wall seconds) brought up to now."""
+        """`sittings` with this sitting's end (frames, time, its own wall seconds) brought up to now. The
+        seconds are kept unrounded: a short sitting on a fast machine is still more than zero."""
         if self.sittings and "started" in self.sittings[-1]:
             now = self.sittings[-1]
             now.update(
                 ended=time.strftime("%Y-%m-%d %H:%M:%S"),
                 frames_at_end=int(self.counters["frames"]),
-                wall_s=round(wall_s - now["wall_s_before"], 1),
+                wall_s=wall_s - now["wall_s_before"],
             )
         return self.sittings
 

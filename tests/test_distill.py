@@ -112,7 +112,12 @@ def test_a_stopped_distillation_resumed_ends_where_a_straight_one_does(tmp_path,
     # stop mid-round came after round 2's collection)
     sittings, stop = json.loads((tmp_path / "split" / "card.json").read_text())["sittings"], 8 if at == 5 else 16
     frames = [(s["frames_at_start"], s["frames_at_end"], s["buffer_rows_at_start"]) for s in sittings]
-    assert frames == [(0, stop, 0), (stop, 24, stop)] and sittings[1]["wall_s_before"] > 0
+    assert frames == [(0, stop, 0), (stop, 24, stop)]
+    # the second sitting began with the first one's seconds, exactly (unrounded: a short sitting on
+    # a fast machine is still more than zero), and the card's total is both sittings'
+    assert sittings[1]["wall_s_before"] == sittings[0]["wall_s"] > 0
+    card = json.loads((tmp_path / "split" / "card.json").read_text())
+    assert card["wall_s"] == pytest.approx(sittings[0]["wall_s"] + sittings[1]["wall_s"], abs=0.051)
     assert len(json.loads((tmp_path / "straight" / "card.json").read_text())["sittings"]) == 1
 
 

@@ -696,6 +696,8 @@ def test_a_full_disk_is_refused_before_the_write_and_the_last_checkpoint_stays(t
         _run_job(lambda c, d: train(c, d), cfg, run, hc, multirun=False)
     assert read_status(run)["status"] == "failed" and "DiskFullError" in (run / "error.txt").read_text()
     assert load_resume_state("auto", run)[0]["counters"]["frames"] == 16
+    policy = torch.load(run / "checkpoints" / "policy.pt", weights_only=True)
+    assert policy["meta"]["frames"] == 16  # one generation: the policy was not written ahead of the state
     with pytest.raises(DiskFullError, match="buffer.storage=memmap with buffer.size=1000 needs"):
         train(compose_cfg("train", *over, "buffer=memmap", "buffer.size=1000"), tmp_path / "memmap")
     assert not (tmp_path / "memmap" / "metrics.csv").exists()

@@ -185,7 +185,8 @@ def test_a_resumed_runs_wall_time_counts_every_sitting(tmp_path):
     first = train(train_cfg("experiment=debug", "collector.total_frames=48", "buffer.checkpoint=false"), tmp_path)
     path = tmp_path / "checkpoints" / "training_state.pt"
     state = torch.load(path, weights_only=False)
-    assert 0 < state["loop"]["wall_s"] <= first["wall_s"]
+    checkpointed_s = state["loop"]["wall_s"]
+    assert 0 < checkpointed_s <= first["wall_s"]
     state["loop"]["wall_s"] = 1000.0
     torch.save(state, path)
     t = time.perf_counter()
@@ -198,7 +199,8 @@ def test_a_resumed_runs_wall_time_counts_every_sitting(tmp_path):
     assert (first_sitting["frames_at_start"], first_sitting["frames_at_end"]) == (0, 48)
     assert (second["frames_at_start"], second["frames_at_end"]) == (48, resumed["frames"])
     assert first_sitting["buffer_rows_at_start"] == 0 and second["buffer_rows_at_start"] == 0  # none was saved
-    assert first_sitting["wall_s"] == pytest.approx(first["wall_s"], abs=0.1) and second["wall_s_before"] == 1000.0
+    # the first sitting as its last checkpoint recorded it, to the second (unrounded)
+    assert first_sitting["wall_s"] == checkpointed_s and second["wall_s_before"] == 1000.0
     assert 0 < second["wall_s"] < time.perf_counter() - t and second["commit"] == card["commit"]
     assert card["device"] == first_sitting["device"] == second["device"] == "cpu"
     # a checkpoint from before sittings were kept: the card says the earlier ones are unknown
