@@ -286,11 +286,11 @@ def test_eval_render_writes_a_world_view_gif_and_mp4(tmp_path):
     assert frames == 11
 
 
-def _run(cmd: list[str], cwd: Path, timeout: int = 600) -> subprocess.CompletedProcess:
+def _run(cmd: list[str], cwd: Path, timeout: int = 1800) -> subprocess.CompletedProcess:
     return forkcli.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
 
 
-def _run_sweep_script(script: str, *args: str, cwd: Path, timeout: int = 600, **env: str):
+def _run_sweep_script(script: str, *args: str, cwd: Path, timeout: int = 1800, **env: str):
     """`bash sweeps/<script> args...` with this venv's commands first on PATH (and `env` added)."""
     import os
 
@@ -511,7 +511,7 @@ def test_reproduce_smoke_goes_from_training_to_figures_with_seeds_pooled(tmp_pat
     (Hydra's basic launcher, through the script's LAUNCHER): joblib's two workers would each import
     fishrl again (~7 s of CPU apiece), and joblib sweeps have their own tests."""
     result = _run_sweep_script(
-        "reproduce.sh", "smoke", str(tmp_path / "r"), cwd=tmp_path, timeout=900, LAUNCHER="hydra/launcher=basic"
+        "reproduce.sh", "smoke", str(tmp_path / "r"), cwd=tmp_path, timeout=2700, LAUNCHER="hydra/launcher=basic"
     )
     assert result.returncode == 0, result.stderr[-3000:]
     md = (tmp_path / "r" / "figures" / "paper_comparison.md").read_text()

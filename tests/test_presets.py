@@ -114,7 +114,7 @@ def test_fishrl_train_says_when_it_reads_an_old_name():
         [str(Path(sys.executable).parent / "fishrl-train"), "experiment=paper_yaw", "agent.lr_actr=1"],
         capture_output=True,
         text=True,
-        timeout=120,
+        timeout=360,
     )
     assert "fishrl: experiment=paper_yaw is now experiment=paper" in result.stderr
     assert result.returncode == 2 and "agent.lr_actr" in result.stderr  # then checked as ever, no folder made

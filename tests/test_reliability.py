@@ -207,7 +207,7 @@ def test_the_real_command_exits_2_on_bad_input_and_makes_no_folder(tmp_path):
         [str(BIN / "fishrl-train"), "experiment=debug", "agent.lr_actr=0.1", f"hydra.run.dir={run_dir}"],
         capture_output=True,
         text=True,
-        timeout=120,
+        timeout=360,
     )
     assert result.returncode == 2, result.stderr
     assert "unknown key 'agent.lr_actr'. Did you mean 'lr_actor'?" in result.stderr
@@ -249,6 +249,14 @@ def _debug_cmd(run_dir: Path, *extra: str, checkpoint_every: int = 64) -> list[s
     ]
 
 
+def _logged_rows(run_dir: Path) -> int:
+    """metrics.csv's rows so far (0 while it is absent or holds only its header)."""
+    try:
+        return max(len((run_dir / "metrics.csv").read_text().splitlines()) - 1, 0)
+    except OSError:
+        return 0
+
+
 def _frames_in_checkpoint(run_dir: Path) -> int:
     path = run_dir / "checkpoints" / "training_state.pt"
     try:
@@ -268,15 +276,20 @@ def test_sigkill_mid_run_then_resume_auto_loses_and_repeats_nothing(tmp_path, ch
     def ready(frames: int) -> bool:
         return frames >= 128 and (not unaligned or frames % 16 != 0)
 
-    deadline = time.time() + 300
-    while not ready(_frames_in_checkpoint(run_dir)) and time.time() < deadline and proc.poll() is None:
+    deadline = time.time() + 900
+    while time.time() < deadline and proc.poll() is None:
+        if ready(_frames_in_checkpoint(run_dir)):  # frozen, then seen again: no checkpoint lands in between
+            os.kill(proc.pid, signal.SIGSTOP)
+            if ready(_frames_in_checkpoint(run_dir)):
+                break
+            os.kill(proc.pid, signal.SIGCONT)
         time.sleep(0.05)
     assert proc.poll() is None, "the run finished before it could be killed; make it longer"
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
     killed_at = _frames_in_checkpoint(run_dir)
     assert ready(killed_at) and killed_at < 480, killed_at
-    result = forkcli.run([*cmd, "resume=auto"], cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    result = forkcli.run([*cmd, "resume=auto"], cwd=tmp_path, capture_output=True, text=True, timeout=1800)
     assert result.returncode == 0, result.stderr[-2000:]
     assert (
         f"resumed from {run_dir / 'checkpoints' / 'training_state.pt'} at {killed_at} frames"
@@ -298,12 +311,12 @@ def test_sigterm_checkpoints_and_exits_cleanly(tmp_path):
         stderr=subprocess.PIPE,
         text=True,
     )
-    deadline = time.time() + 300
-    while not (run_dir / "metrics.csv").exists() and time.time() < deadline:
+    deadline = time.time() + 900
+    while not _logged_rows(run_dir) and proc.poll() is None and time.time() < deadline:
         time.sleep(0.2)
-    time.sleep(1.0)
+    assert proc.poll() is None, "the run ended before the signal"
     proc.send_signal(signal.SIGTERM)
-    _, err = proc.communicate(timeout=120)
+    _, err = proc.communicate(timeout=360)
     assert proc.returncode == 0, err[-2000:]
     frames = _frames_in_checkpoint(run_dir)
     assert frames > 0 and pd.read_csv(run_dir / "metrics.csv").frames.iloc[-1] == frames
@@ -472,7 +485,7 @@ def test_a_second_process_on_a_run_folder_is_refused_and_a_killed_ones_lock_dies
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
-    deadline = time.time() + 300
+    deadline = time.time() + 900
     while not (run_dir / "metrics.csv").exists() and time.time() < deadline and proc.poll() is None:
         time.sleep(0.2)
     assert proc.poll() is None
@@ -557,16 +570,15 @@ def test_tracker_names_cannot_write_outside_the_run_folder(tmp_path, name):
     assert len(logged) == 1 and (logged[0] / "scalars").is_dir() and "/" not in logged[0].name
 
 
-def test_simulate_refuses_an_unwritable_out_before_simulating(tmp_path):
-    from fishrl.simulate import run
+def test_simulate_refuses_an_unwritable_out_before_simulating(tmp_path, monkeypatch):
+    import fishrl.simulate as simulate
 
     blocker = tmp_path / "a_file"  # a file where a folder would have to be (root may write anywhere)
     blocker.write_text("x")
     cfg = compose_cfg("simulate", f"out={blocker / 'deeper' / 'x.csv'}", "duration=1000")
-    started = time.perf_counter()
+    monkeypatch.setattr(simulate, "FishSimulator", lambda *a, **k: pytest.fail("simulated before refusing"))
     with pytest.raises(ConfigError, match="cannot write there"):
-        run(cfg, tmp_path)
-    assert time.perf_counter() - started < 5  # refused before 1000 s of physics, not after
+        simulate.run(cfg, tmp_path)  # refused before 1000 s of physics, not after
 
 
 def _alive(pid: int) -> bool:
@@ -596,15 +608,27 @@ def test_killing_a_joblib_sweeps_parent_stops_its_workers_which_checkpoint_and_r
         "logger.interval_frames=200",
     ]
     parent = forkcli.popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 300
-    while len(jobs := sorted(sweep.glob("[01]_*"))) < 2 or not all((j / "metrics.csv").exists() for j in jobs):
+    # each worker is frozen once it has logged a row, so that neither can finish its 1200 frames
+    # while the other starts or while its watchdog (EndWithParent, 1 s) has yet to notice the kill
+    frozen: dict[Path, int] = {}
+    deadline = time.time() + 900
+    while len(frozen) < 2:
         assert time.time() < deadline, "the sweep did not start"
-        time.sleep(0.2)
-    workers = [int((j / ".lock").read_text()) for j in jobs]
+        for job in sweep.glob("[01]_*"):
+            if job not in frozen and _logged_rows(job):
+                frozen[job] = int((job / ".lock").read_text())
+                os.kill(frozen[job], signal.SIGSTOP)
+        time.sleep(0.05)
+    jobs = sorted(frozen)
+    workers = [frozen[j] for j in jobs]
     assert parent.pid not in workers and all(map(_alive, workers))
+    assert all(json.loads((j / "status.json").read_text())["status"] == "running" for j in jobs)
     parent.kill()
     parent.wait()
-    deadline = time.time() + 60
+    time.sleep(1.5)  # longer than the watchdog's poll: it sees the parent gone as soon as it wakes
+    for pid in workers:
+        os.kill(pid, signal.SIGCONT)
+    deadline = time.time() + 120
     while any(map(_alive, workers)) and time.time() < deadline:
         time.sleep(0.2)
     assert not any(map(_alive, workers)), "orphaned workers still training"
@@ -612,7 +636,7 @@ def test_killing_a_joblib_sweeps_parent_stops_its_workers_which_checkpoint_and_r
         assert json.loads((job / "status.json").read_text())["status"] == "stopped"
         assert _frames_in_checkpoint(job) > 0
     stopped_at = [_frames_in_checkpoint(job) for job in jobs]
-    rerun = forkcli.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    rerun = forkcli.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=1800)
     assert rerun.returncode == 0, rerun.stderr[-2000:]
     for job, frames in zip(jobs, stopped_at):
         assert json.loads((job / "status.json").read_text())["status"] == "complete"

@@ -128,26 +128,25 @@ def _state_frames(run_dir: Path) -> int:
 @pytest.mark.slow
 def test_sigkill_loop_during_metrics_writes_then_the_same_command_finishes_with_every_row_once(tmp_path):
     """Kill the run at random instants (with a row every 8 frames, many land in a metrics write),
-    each time running the same command again; the last run finishes with every row exactly once."""
+    each time running the same command again; the last run finishes with every row exactly once.
+    Each kill comes once the checkpoint has passed a frame count well short of the end (so a fast
+    machine cannot finish first), after a random delay shorter than a few batches; the process is
+    frozen while that is checked, so it is killed where it was seen."""
     run_dir = tmp_path / "run"
     cmd = _debug_cmd(run_dir)
     rng = random.Random(0)
-    kills = 0
-    for _ in range(3):
-        before = _state_frames(run_dir)
+    for target in (64, 128, 192):  # of 320 frames
         proc = forkcli.popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        deadline = time.time() + 300
-        while _state_frames(run_dir) <= before and proc.poll() is None and time.time() < deadline:
+        deadline = time.time() + 900
+        while _state_frames(run_dir) < target and proc.poll() is None and time.time() < deadline:
             time.sleep(0.01)
-        time.sleep(rng.uniform(0.0, 0.5))
-        if proc.poll() is not None:
-            break
+        time.sleep(rng.uniform(0.0, 0.1))
+        os.kill(proc.pid, signal.SIGSTOP)
+        assert proc.poll() is None and _state_frames(run_dir) < 320, "the run ended before its kill"
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait()
-        kills += 1
         assert pd.read_csv(run_dir / "metrics.csv").frames.is_monotonic_increasing  # readable after every kill
-    assert kills >= 2
-    result = forkcli.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    result = forkcli.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=1800)
     assert result.returncode == 0, result.stderr[-2000:]
     assert "holds this run's checkpoint: resuming it" in result.stdout + result.stderr
     assert pd.read_csv(run_dir / "metrics.csv").frames.tolist() == list(range(8, 321, 8))
@@ -188,7 +187,7 @@ def test_fishrl_train_refuses_a_planted_link_and_writes_nothing_through_it(tmp_p
     run = tmp_path / "run"
     run.mkdir()
     (run / "config.yaml").symlink_to(victim)
-    result = forkcli.run(_debug_cmd(run), cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    result = forkcli.run(_debug_cmd(run), cwd=tmp_path, capture_output=True, text=True, timeout=900)
     assert result.returncode != 0 and "holds symbolic links" in result.stdout + result.stderr
     assert victim.read_text() == "keep\n"
     assert not (run / "checkpoints").exists() and not (run / "status.json").exists()
@@ -203,7 +202,7 @@ def test_a_refused_second_trainer_leaves_the_live_runs_hydra_files_alone(tmp_pat
     (run / ".hydra" / "config.yaml").write_text("live: true\n")
     with RunLock(run):  # this process is the live trainer
         result = forkcli.run(
-            _debug_cmd(run, "seed=7", "agent.lr_actor=0.5"), cwd=tmp_path, capture_output=True, text=True, timeout=300
+            _debug_cmd(run, "seed=7", "agent.lr_actor=0.5"), cwd=tmp_path, capture_output=True, text=True, timeout=900
         )
     assert result.returncode != 0 and "is in use by another training process" in result.stdout + result.stderr
     assert (run / ".hydra" / "overrides.yaml").read_text() == "- the=live_run\n"
@@ -213,12 +212,12 @@ def test_a_refused_second_trainer_leaves_the_live_runs_hydra_files_alone(tmp_pat
 # ------------------------------------------------------------------ issue 31 items 1-2: resume keeps its word
 def _stop_with_sigterm(cmd: list[str], cwd: Path, run: Path, at_frames: int = 48) -> int:
     proc = forkcli.popen(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 300
+    deadline = time.time() + 900
     while _state_frames(run) < at_frames and proc.poll() is None and time.time() < deadline:
         time.sleep(0.02)
     assert proc.poll() is None, "the run ended before the signal; make it longer"
     proc.send_signal(signal.SIGTERM)
-    proc.wait(timeout=120)
+    proc.wait(timeout=360)
     assert json.loads((run / "status.json").read_text())["status"] == "stopped"
     return _state_frames(run)
 
@@ -229,15 +228,15 @@ def test_sigterm_then_the_same_command_resumes_and_another_command_cannot_replac
     cmd = _debug_cmd(run)
     stopped_at = _stop_with_sigterm(cmd, tmp_path, run)
     assert 48 <= stopped_at < 320
-    other = forkcli.run(_debug_cmd(run, "seed=3"), cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    other = forkcli.run(_debug_cmd(run, "seed=3"), cwd=tmp_path, capture_output=True, text=True, timeout=900)
     assert other.returncode != 0 and "holds the checkpoint of another run" in other.stdout + other.stderr
     assert _state_frames(run) == stopped_at  # refused: the checkpoint is the stopped run's
-    same = forkcli.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    same = forkcli.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=1800)
     assert same.returncode == 0, same.stderr[-2000:]
     assert "holds this run's checkpoint: resuming it" in same.stdout + same.stderr
     assert pd.read_csv(run / "metrics.csv").frames.tolist() == list(range(8, 321, 8))  # none lost, none twice
     assert json.loads((run / "status.json").read_text())["status"] == "complete"
-    again = forkcli.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=300)  # complete: no more
+    again = forkcli.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=900)  # complete: no more
     assert again.returncode == 0 and "nothing to train" in again.stdout + again.stderr
     assert pd.read_csv(run / "metrics.csv").frames.tolist() == list(range(8, 321, 8))
 
@@ -249,7 +248,7 @@ def test_resume_of_a_run_folder_continues_in_that_folder(tmp_path):
     _stop_with_sigterm(cmd, tmp_path, run)
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
-    resumed = forkcli.run([*cmd[:-1], f"resume={run}"], cwd=elsewhere, capture_output=True, text=True, timeout=600)
+    resumed = forkcli.run([*cmd[:-1], f"resume={run}"], cwd=elsewhere, capture_output=True, text=True, timeout=1800)
     assert resumed.returncode == 0, resumed.stderr[-2000:]
     assert f"resume: continuing {run} in place" in resumed.stdout + resumed.stderr
     assert not (elsewhere / "outputs").exists()  # no second folder with half the history

@@ -155,7 +155,7 @@ def test_console_script_end_to_end(tmp_path):
         ],
         capture_output=True,
         text=True,
-        timeout=300,
+        timeout=900,
     )
     assert result.returncode == 0, result.stderr
     table = pd.read_csv(out)

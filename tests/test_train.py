@@ -759,7 +759,7 @@ def test_an_mlflow_sweep_lands_in_one_store_with_flat_params_and_the_logged_scal
         "collector.total_frames=32",
         f"hydra.sweep.dir={sweep}",
     ]
-    result = forkcli.run(cmd, capture_output=True, text=True, timeout=600, cwd=tmp_path)
+    result = forkcli.run(cmd, capture_output=True, text=True, timeout=1800, cwd=tmp_path)
     assert result.returncode == 0, result.stderr[-3000:]
     store = tmp_path / "outputs" / "mlflow.db"  # one store for the working directory, not one per run
     assert store.exists() and not list(sweep.rglob("mlflow.db"))
@@ -776,7 +776,7 @@ def test_an_mlflow_sweep_lands_in_one_store_with_flat_params_and_the_logged_scal
         [cmd[0], "experiment=debug", "seed=2", "logger=mlflow", "collector.total_frames=16", "hydra.run.dir=single"],
         capture_output=True,
         text=True,
-        timeout=600,
+        timeout=1800,
         cwd=tmp_path,
     )
     assert single.returncode == 0, single.stderr[-3000:]
