@@ -50,6 +50,7 @@ from fishrl.resume import (
     load_resume_state,
     require_space,
     rng_state,
+    run_problem,
     save_generation,
     seed_everything,
     tensor_bytes,
@@ -370,6 +371,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             ckpt_dir / STATE_FILE,
             {
                 "format": DISTILL_FORMAT,
+                "problem": run_problem(cfg),
                 "student": student.state_dict(),
                 "optimizer": optimizer.state_dict(),
                 "data": data.state_dict(),

@@ -78,12 +78,35 @@ def model_signature(cfg: TrainConfig) -> dict:
     return json.loads(json.dumps(sig))
 
 
+def run_problem(cfg: TrainConfig) -> dict:
+    """What a run learns to solve, which a resume must not change: the fish and its simulation, the
+    reward, what the policy sees, the task and the episodes (their length and randomisation). A
+    checkpoint records it (`problem`) so that a resume with other values is refused (the buffer
+    would mix rewards, and config.yaml and card.json would describe the whole run so)."""
+    problem = {k: dataclasses.asdict(getattr(cfg, k)) for k in ("fish", "sim", "reward", "obs", "task")}
+    problem["env"] = {"t_total": cfg.env.t_total, "randomize": dict(cfg.env.randomize)}
+    return json.loads(json.dumps(problem))
+
+
+def problem_changes(saved: dict, now: dict, prefix: str = "") -> list[str]:
+    """The dotted keys where two `run_problem` records differ, as `key: saved -> now`."""
+    changes = []
+    for key in sorted(set(saved) | set(now)):
+        a, b = saved.get(key), now.get(key)
+        if isinstance(a, dict) and isinstance(b, dict):
+            changes += problem_changes(a, b, f"{prefix}{key}.")
+        elif a != b:
+            changes.append(f"{prefix}{key}: {a!r} -> {b!r}")
+    return changes
+
+
 def load_resume_state(resume: str, run_dir: Path, fmt: str = STATE_FORMAT) -> tuple[dict, Path] | None:
     """The training state to resume from: `resume=auto` takes the latest good checkpoint in this run
-    directory (none: a fresh start); a path (run directory or file) must hold a good one. Corrupt
-    or partial files are reported and skipped, never loaded. `fmt`: the state's format tag (RL's, or
-    fishrl.distill's)."""
-    auto = str(resume) == "auto"
+    directory (none at all: a fresh start); a path (run directory or file) must hold a good one. A
+    corrupt or partial file is reported and skipped for the previous generation, never loaded; when
+    every generation is unreadable the resume is refused (a fresh start would rewrite the run's
+    log). `fmt`: the state's format tag (RL's, or fishrl.distill's)."""
+    auto = str(resume) == "auto"  # with no checkpoint there at all: None, a fresh start
     base = run_dir if auto else Path(resume)
     if base.is_dir():
         candidates = [base / "checkpoints" / STATE_FILE, base / "checkpoints" / PREVIOUS_FILE]
@@ -98,12 +121,18 @@ def load_resume_state(resume: str, run_dir: Path, fmt: str = STATE_FORMAT) -> tu
         except CheckpointError as err:
             log.warning("skipping checkpoint: %s", err)
             errors.append(str(err))
+    if errors:  # every generation there is unreadable: refused, never overwritten by a fresh start
+        raise CheckpointError(
+            f"cannot resume from {resume!r}: no readable training state in {candidates[0].parent} ("
+            + "; ".join(errors)
+            + "). Nothing was changed. Restore the files from a copy, or train into another folder "
+            "(hydra.run.dir=...) to start again."
+        )
     if auto:
-        if errors:
-            log.warning("resume=auto: no good checkpoint in %s; starting afresh", run_dir)
         return None
-    detail = "; ".join(errors) if errors else f"no {STATE_FILE} at {base}"
-    raise CheckpointError(f"cannot resume from {resume!r}: {detail}. Give a run directory or a {STATE_FILE}.")
+    raise CheckpointError(
+        f"cannot resume from {resume!r}: no {STATE_FILE} at {base}. Give a run directory or a {STATE_FILE}."
+    )
 
 
 def save_training_state(
@@ -115,17 +144,20 @@ def save_training_state(
     signature: dict,
     loop: dict | None = None,
     buffer_name: str | None = None,
+    problem: dict | None = None,
 ) -> None:
     """Atomically write the training state; the one it replaces becomes `training_state.prev.pt`.
     `loop`: the loop's own bookkeeping (statistics not yet logged, when it last logged and validated,
     the fractional update debt), so a resumed run logs the same rows as a straight one;
-    `buffer_name`: the replay buffer file of this generation (None: the buffer is not saved)."""
+    `buffer_name`: the replay buffer file of this generation (None: the buffer is not saved);
+    `problem`: `run_problem`'s record, which a resume must match."""
     save_generation(
         path,
         {
             "format": STATE_FORMAT,
             "buffer_file": buffer_name or "",
             "signature": signature,
+            "problem": dict(problem or {}),
             "loss": agent.loss.state_dict(),
             "optimizers": {name: optim.state_dict() for name, optim in agent.optimizers.items()},
             "noise": agent.noise.state_dict() if agent.noise is not None else {},
@@ -178,7 +210,7 @@ def save_checkpoint(
 ) -> None:
     """One generation: `policy.pt` (with `policy_meta`), the buffer's file, then the training state
     naming it (the switch), then the files neither the new nor the previous state names are deleted.
-    `state`: counters, best, signature, loop. Free space is checked before any of it is written
+    `state`: counters, best, signature, loop, problem. Free space is checked before any of it is written
     (`reserve` more bytes are kept free, e.g. for a memmap buffer still growing): a full disk stops
     the run with the last generation whole, its policy.pt among it."""
     frames = int(state["counters"]["frames"])
@@ -191,7 +223,15 @@ def save_checkpoint(
         save_policy(ckpt_dir / "policy.pt", agent.actor, agent.spec, policy_meta)
     name = save_buffer(ckpt_dir, buffer, frames).name if with_buffer else None
     save_training_state(
-        ckpt_dir / STATE_FILE, agent, env, state["counters"], state["best"], state["signature"], state["loop"], name
+        ckpt_dir / STATE_FILE,
+        agent,
+        env,
+        state["counters"],
+        state["best"],
+        state["signature"],
+        state["loop"],
+        name,
+        state.get("problem"),
     )
     keep = {name} | {_named_buffer(ckpt_dir / PREVIOUS_FILE)}
     for old in ckpt_dir.glob("buffer-*.pt"):
@@ -444,6 +484,7 @@ class Checkpointer:
             "counters": state.counters,
             "best": state.best,
             "signature": self.signature,
+            "problem": run_problem(cfg),
             "loop": state.loop(wall_s),
         }
         meta = self.policy_meta(state)

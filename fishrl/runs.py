@@ -90,24 +90,30 @@ def free_bytes(path: Path) -> tuple[Path, int]:
     return folder, shutil.disk_usage(folder).free
 
 
-def hydra_job(fn: Callable[[DictConfig, Path], Any]) -> Callable[[DictConfig], Any]:
-    """Wrap `fn(cfg, job_dir)` for a `@hydra.main`: status, crash capture, skip finished jobs."""
+Preflight = Callable[[DictConfig, Path], None]
 
-    @functools.wraps(fn)
-    def wrapper(cfg: DictConfig) -> Any:
-        from hydra.core.hydra_config import HydraConfig
-        from hydra.types import RunMode
 
-        hc = HydraConfig.get()
-        job_dir = Path(hc.runtime.output_dir)
-        multirun = hc.mode == RunMode.MULTIRUN
-        in_worker = multirun and "joblib" in str(hc.launcher.get("_target_", ""))
-        refuse_links(job_dir)
-        with RunLock(job_dir), EndWithParent(enabled=in_worker):
-            save_hydra_files(cfg, hc, job_dir)  # only once the folder is this process's
-            return _run_job(fn, cfg, job_dir, hc, multirun)
+def hydra_job(fn: Callable[[DictConfig, Path], Any] | None = None, *, preflight: Preflight | None = None) -> Any:
+    """Wrap `fn(cfg, job_dir)` for a `@hydra.main`: status, crash capture, skip finished jobs.
+    `preflight(cfg, job_dir)` runs before the job writes anything into its folder (`fishrl.preflight`)."""
 
-    return wrapper
+    def decorate(fn: Callable[[DictConfig, Path], Any]) -> Callable[[DictConfig], Any]:
+        @functools.wraps(fn)
+        def wrapper(cfg: DictConfig) -> Any:
+            from hydra.core.hydra_config import HydraConfig
+            from hydra.types import RunMode
+
+            hc = HydraConfig.get()
+            job_dir = Path(hc.runtime.output_dir)
+            multirun = hc.mode == RunMode.MULTIRUN
+            in_worker = multirun and "joblib" in str(hc.launcher.get("_target_", ""))
+            refuse_links(job_dir)
+            with RunLock(job_dir), EndWithParent(enabled=in_worker):
+                return _run_job(fn, cfg, job_dir, hc, multirun, preflight, hydra_files=True)
+
+        return wrapper
+
+    return decorate(fn) if fn is not None else decorate
 
 
 def refuse_links(job_dir: Path) -> None:
@@ -151,8 +157,12 @@ def save_hydra_files(cfg: DictConfig, hc, job_dir: Path) -> None:
     OmegaConf.save(OmegaConf.create(list(hc.overrides.task)), out / "overrides.yaml")
 
 
-def _run_job(fn, cfg: DictConfig, job_dir: Path, hc, multirun: bool) -> Any:
-    """The job, with its status and crash capture (the wrapper holds the folder's lock)."""
+def _run_job(
+    fn, cfg: DictConfig, job_dir: Path, hc, multirun: bool, preflight: Preflight | None = None, hydra_files=False
+) -> Any:
+    """The job, with its status and crash capture (the wrapper holds the folder's lock). What to do
+    with the folder (skip, refuse, resume) and the preflight are decided before anything in it is
+    written; then `.hydra/` (with `hydra_files`) and status.json."""
     overrides = list(hc.overrides.task)
     done = read_status(job_dir)
     checkpointed = "resume" in cfg and has_training_state(job_dir)  # a training folder, not an evaluation's
@@ -190,6 +200,21 @@ def _run_job(fn, cfg: DictConfig, job_dir: Path, hc, multirun: bool) -> Any:
         log.warning("%s holds this run's checkpoint: resuming it (as resume=auto)", job_dir)
         with open_dict(cfg):  # the same command again goes on from its checkpoint, never over it
             cfg.resume = "auto"
+    if preflight is not None:
+        from fishrl.agents.checkpoint import CheckpointError
+        from fishrl.errors import ConfigError, RunFileError
+
+        try:
+            preflight(cfg, job_dir)
+        except ConfigError:  # a bad value, not the folder: the job raises it again, recorded as failed
+            pass
+        except (CheckpointError, RunFileError) as refusal:
+            if not multirun:
+                raise
+            log.error("job not run, its folder left as it was: %s", refusal)  # the sweep goes on
+            return None
+    if hydra_files:
+        save_hydra_files(cfg, hc, job_dir)  # only once the folder is this process's and the job will run
     write_status(job_dir, "running", overrides=overrides)
     try:
         result = fn(cfg, job_dir)

@@ -34,6 +34,7 @@ from fishrl.collect import Collection, make_train_env
 from fishrl.config import TrainConfig, device_name, resolve_device, typed
 from fishrl.eval.metrics import validation_score
 from fishrl.eval.validation import validate_policy
+from fishrl.preflight import check_train
 from fishrl.replay import make_replay_buffer, store
 from fishrl.resume import Checkpointer, seed_everything
 from fishrl.runs import JobStopped, RunLock, StopOnSignal, git_commit, hydra_job, to_json, write_card
@@ -47,6 +48,7 @@ def train(cfg: TrainConfig | DictConfig, run_dir: str | Path) -> dict[str, Any]:
     """Train `cfg.agent.algorithm` per `cfg` into `run_dir` (one process per folder) -> the final metrics."""
     cfg = cfg if isinstance(cfg, TrainConfig) else typed(cfg, "train")  # every check, before any work
     with RunLock(Path(run_dir)):
+        check_train(cfg, Path(run_dir))  # before config.yaml: a refused resume leaves the run as it was
         if cfg.distill.teacher is not None:  # the fast pixel route: DAgger on a state policy's actions
             from fishrl.distill import distill
 
@@ -202,7 +204,7 @@ def log_row(pending: dict[str, list[float]], counters: dict, timers: dict, fps: 
     return row
 
 
-@hydra_job
+@hydra_job(preflight=check_train)
 def train_job(cfg: DictConfig, job_dir: Path) -> float:
     """One Hydra job; returns what a sweeper minimizes: minus the best validation's score (the yaw
     grid's: its average abs(theta_e) in deg, with `validation.score=hold` its last 30 s' worst),

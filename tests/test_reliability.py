@@ -452,8 +452,9 @@ def test_resume_reads_tensors_only_and_a_buffer_only_from_its_own_timeline(tmp_p
     assert "replay buffer not restored" in caplog.text and len(crafted) == 0 and not marker.exists()
     with pytest.raises(CheckpointError, match="no good checkpoint|corrupt or partial"):
         train(compose_cfg("train", *over, f"resume={run}"), tmp_path / "other")
-    final = train(compose_cfg("train", *over, "resume=auto"), run)  # nothing good: a fresh start
-    assert final["frames"] == 48 and not marker.exists()
+    with pytest.raises(CheckpointError, match="no readable training state"):  # never a fresh start over it
+        train(compose_cfg("train", *over, "resume=auto"), run)
+    assert not marker.exists()
 
 
 @pytest.mark.slow

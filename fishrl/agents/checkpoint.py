@@ -61,9 +61,9 @@ def safe_load(path: str | Path, expected_format: str, mmap: bool = False) -> dic
         reason = next((line for line in str(err).splitlines() if line.strip()), type(err).__name__)
         if "weights_only" in reason:
             reason = "not a torch file of tensors and plain data; anything else is never unpickled"
-        raise CheckpointError(
-            f"checkpoint {path} is corrupt or partial ({type(err).__name__}: {reason}). Delete it; resume=auto "
-            "falls back to the previous training state."
+        raise CheckpointError(  # no advice to delete: the path may be any file (a run's metrics.csv)
+            f"checkpoint {path} is corrupt or partial, or not a checkpoint ({type(err).__name__}: {reason}); it "
+            f"was not loaded. Give the path of a {expected_format} file."
         ) from err
     if not isinstance(data, dict) or data.get("format") != expected_format:
         found = data.get("format") if isinstance(data, dict) else type(data).__name__

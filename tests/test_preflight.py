@@ -1,0 +1,93 @@
+"""fishrl.preflight: a resume that cannot go on is refused before the run folder is touched."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import forkcli
+import pandas as pd
+import pytest
+import torch
+from conftest import compose_config as compose_cfg
+
+from fishrl.agents.checkpoint import CheckpointError
+from fishrl.preflight import check_train
+from fishrl.train import train
+
+BIN = Path(sys.executable).parent
+DEBUG = ("experiment=debug", "obs=state", "collector.total_frames=64", "checkpoint.interval_frames=32")
+
+
+def _files(run: Path) -> dict[str, bytes]:
+    """Every file of a run folder and its bytes, but the lock (its holder's pid) and Hydra's log."""
+    return {
+        str(p.relative_to(run)): p.read_bytes()
+        for p in sorted(run.rglob("*"))
+        if p.is_file() and p.name not in (".lock", "train.log")
+    }
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory) -> Path:
+    """A finished debug run made by the CLI (its .hydra files, status, card and checkpoints)."""
+    run = tmp_path_factory.mktemp("finished") / "run"
+    cmd = [str(BIN / "fishrl-train"), *DEBUG, f"hydra.run.dir={run}"]
+    result = forkcli.run(cmd, capture_output=True, text=True, timeout=900, cwd=run.parent)
+    assert result.returncode == 0, result.stderr[-2000:]
+    return run
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "change, said",
+    [
+        ("agent=td3", "another model/obs config"),
+        ("agent.actor.hidden=[16,16]", "another model/obs config"),
+        ("fish.J_z=0.02", "fish.J_z"),
+        ("reward=paper_text", "reward."),
+        ("task.terminate_on_target=false", "task.terminate_on_target"),
+    ],
+)
+def test_a_refused_resume_leaves_the_run_byte_for_byte_and_its_own_command_still_works(finished, change, said):
+    before = _files(finished)
+    cmd = [str(BIN / "fishrl-train"), *DEBUG, change, f"resume={finished}"]
+    refused = forkcli.run(cmd, capture_output=True, text=True, timeout=900, cwd=finished.parent)
+    out = refused.stdout + refused.stderr
+    assert refused.returncode != 0 and said in out and "Nothing was changed" in out, out[-2000:]
+    assert _files(finished) == before  # config.yaml, command.txt, .hydra/, status.json, card: untouched
+    # the run's own command is still its own: it resumes (complete: nothing to train), not "another run"
+    own = [str(BIN / "fishrl-train"), *DEBUG, f"resume={finished}"]
+    again = forkcli.run(own, capture_output=True, text=True, timeout=900, cwd=finished.parent)
+    assert again.returncode == 0 and "nothing to train" in again.stdout + again.stderr, again.stderr[-2000:]
+    assert json.loads((finished / "status.json").read_text())["status"] == "complete"
+
+
+@pytest.mark.slow
+def test_a_run_whose_every_checkpoint_is_torn_is_refused_and_its_log_kept(tmp_path):
+    train(compose_cfg("train", *DEBUG), tmp_path)
+    rows = len(pd.read_csv(tmp_path / "metrics.csv"))
+    ckpt = tmp_path / "checkpoints"
+    for name in ("training_state.pt", "training_state.prev.pt"):
+        (ckpt / name).write_bytes((ckpt / name).read_bytes()[:500])
+    with pytest.raises(CheckpointError, match=r"no readable training state in .*checkpoints.*Nothing was changed"):
+        train(compose_cfg("train", *DEBUG, "collector.total_frames=96", "resume=auto"), tmp_path)
+    assert len(pd.read_csv(tmp_path / "metrics.csv")) == rows > 0  # never restarted in place
+
+
+def test_no_checkpoint_at_all_is_a_fresh_start_and_a_missing_path_is_refused(tmp_path):
+    check_train(compose_cfg("train", *DEBUG, "resume=auto"), tmp_path)  # nothing there yet: nothing to refuse
+    with pytest.raises(CheckpointError, match="no training_state.pt at /nonexistent"):
+        check_train(compose_cfg("train", *DEBUG, "resume=/nonexistent"), tmp_path)
+
+
+@pytest.mark.slow
+def test_a_checkpoint_records_its_problem_and_one_without_the_record_is_still_resumed(tmp_path):
+    train(compose_cfg("train", *DEBUG), tmp_path)
+    path = tmp_path / "checkpoints" / "training_state.pt"
+    state = torch.load(path, weights_only=True)
+    assert state["problem"]["fish"]["J_z"] > 0 and state["problem"]["reward"]["Q"]
+    del state["problem"]  # as written before the record was kept
+    torch.save(state, path)
+    check_train(compose_cfg("train", *DEBUG, "fish.J_z=0.02", "resume=auto"), tmp_path)  # nothing to compare
