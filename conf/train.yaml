@@ -80,7 +80,7 @@ hydra:
       device=cpu|cuda|auto, seed=N, resume=auto|<run dir>. Sweeps: fishrl-train -m seed=0,1,2
       hydra/launcher=joblib|submitit_local|submitit_slurm. Docs: README.md, docs/reproduction.md.
   run:
-    dir: outputs/train/${name}/${now:%Y-%m-%d_%H-%M-%S}
+    dir: outputs/train/${path_safe:${name}}/${now:%Y-%m-%d_%H-%M-%S}   # name=../../X stays in outputs/train
   sweep:
     dir: multirun/train/${now:%Y-%m-%d_%H-%M-%S}
     subdir: ${hydra.job.num}_${hydra.job.override_dirname}

@@ -23,7 +23,9 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from omegaconf import DictConfig  # noqa: E402
 
-from fishrl.errors import ConfigError  # noqa: E402
+from fishrl.config.evaluate import EVAL_SUITES  # noqa: E402
+from fishrl.errors import ConfigError, RunFileError  # noqa: E402
+from fishrl.paths import path_safe  # noqa: E402
 from fishrl.tables import comparison_table, configuration, robustness_table  # noqa: E402
 
 log = logging.getLogger(__name__)
@@ -44,26 +46,44 @@ def load_results(dirs: list[str | Path]) -> dict[str, dict[str, dict]]:
         meta_path = d / "eval_meta.json"
         if not meta_path.exists():
             raise ConfigError(f"{d} is not a fishrl-eval result folder (no eval_meta.json); run fishrl-eval first.")
-        meta = json.loads(meta_path.read_text())
-        suite, label = meta["suite"], meta["policy"]
-        out.setdefault(suite, {})[label] = {
-            "table": pd.read_csv(d / f"{suite}.csv"),
-            "traj": pd.read_csv(d / f"{suite}_trajectories.csv"),
-            "dir": d,
-        }
+        try:
+            meta = json.loads(meta_path.read_text())
+            suite, label = meta["suite"], meta["policy"]
+            if suite not in EVAL_SUITES or not isinstance(label, str):
+                raise ValueError(f"suite {suite!r} (one of {EVAL_SUITES}) and policy {label!r} (a name)")
+            result = {
+                "table": pd.read_csv(d / f"{suite}.csv"),
+                "traj": pd.read_csv(d / f"{suite}_trajectories.csv"),
+                "dir": d,
+            }
+        except (OSError, ValueError, KeyError, TypeError) as err:  # pandas' parse errors are ValueErrors
+            raise RunFileError(
+                f"{d} is not a readable fishrl-eval result ({type(err).__name__}: {err}); run fishrl-eval into "
+                "it again, or leave it out of results=. Nothing was drawn."
+            ) from None
+        out.setdefault(suite, {})[label] = result
     return out
 
 
 def _save(fig, out: Path, name: str, formats=("png", "pdf")) -> list[Path]:
+    """The figure as `<name>.<fmt>` in `out`, each written whole or not at all (a full disk left a
+    0-byte PNG where the last good one was)."""
     paths = []
     fig.tight_layout()
-    for fmt in formats:
-        p = out / f"{name}.{fmt}"
-        # no creation date in the PDF: the same inputs give the same bytes (make figures on a clone)
-        meta = {"CreationDate": None} if fmt == "pdf" else {}
-        fig.savefig(p, dpi=130, bbox_inches="tight", metadata=meta)
-        paths.append(p)
-    plt.close(fig)
+    try:
+        for fmt in formats:
+            p = out / f"{name}.{fmt}"
+            tmp = p.with_name(f".{p.name}.tmp")
+            # no creation date in the PDF: the same inputs give the same bytes (make figures on a clone)
+            meta = {"CreationDate": None} if fmt == "pdf" else {}
+            try:
+                fig.savefig(tmp, dpi=130, bbox_inches="tight", metadata=meta, format=fmt)
+                tmp.replace(p)
+            finally:
+                tmp.unlink(missing_ok=True)
+            paths.append(p)
+    finally:
+        plt.close(fig)
     return paths
 
 
@@ -355,7 +375,7 @@ def make_figures(
     tables.mkdir(exist_ok=True)
     for suite, by_label in res.items():
         for label, r in by_label.items():
-            path = tables / f"{label}_{suite}.csv"
+            path = tables / f"{path_safe(label)}_{suite}.csv"  # a label is a result file's word: never a path
             r["table"].to_csv(path, index=False)
             written.append(path)
     return written

@@ -13,6 +13,7 @@ import pandas as pd
 
 from fishrl.config import LoggerConfig, TrainConfig
 from fishrl.errors import RunFileError
+from fishrl.paths import path_safe
 from fishrl.runs import run_tags
 
 log = logging.getLogger(__name__)
@@ -32,15 +33,6 @@ def plain_torchrl_logs(stream=None) -> None:
         handler.setFormatter(plain)
 
 
-def safe_name(name: str) -> str:
-    """A tracker experiment name that cannot point outside the run folder (`name=../../X`,
-    `name=${oc.env:HOME}`): path separators and leading dots become underscores."""
-    import re
-
-    cleaned = re.sub(r"[^A-Za-z0-9_.+-]", "_", str(name)).lstrip(".")
-    return cleaned or "fishrl"
-
-
 MLFLOW_STORE = Path("outputs") / "mlflow.db"
 """MLflow's default store, relative to the working directory (where the default run folders,
 outputs/train/..., live): every run and sweep started there lands in one store to compare them
@@ -55,7 +47,7 @@ def make_torchrl_logger(cfg: LoggerConfig, run_dir: Path, exp_name: str):
     is `MLFLOW_STORE`."""
     from torchrl.record.loggers import get_logger
 
-    exp_name = safe_name(exp_name)
+    exp_name = path_safe(exp_name)  # name=../../X and name=${oc.env:HOME} stay in the run folder
     if cfg.backend == "none":
         return None
     if cfg.backend == "csv":

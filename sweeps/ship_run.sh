@@ -7,6 +7,9 @@
 # rounds.csv (each validated round scored on other grids) and rounds.png when there are.
 set -euo pipefail
 run="${1:?usage: ship_run.sh RUN_DIR NAME}"; name="${2:?usage: ship_run.sh RUN_DIR NAME}"
+case "/$name/" in  # a name under docs/runs (agent/<run> is one), never a path out of it
+  //*|*/../*|*/./*|*//*) echo "error: NAME '$name' must be a relative name under docs/runs (no '..', '.' or leading '/')" >&2; exit 2 ;;
+esac
 [ -f "$run/card.json" ] || { echo "error: $run has no card.json (not a finished fishrl-train run)" >&2; exit 2; }
 dest="docs/runs/$name"
 if [ -f "$dest/card.json" ] && [ "${REPLACE:-0}" != 1 ]; then

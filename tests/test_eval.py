@@ -922,6 +922,12 @@ def test_ship_run_never_replaces_a_shipped_run_silently(tmp_path):
     assert ship("taken", REPLACE="1").returncode == 0 and (shipped / "checkpoints" / "policy.pt").read_text() == "new"
     assert ship("fresh").returncode == 0
     assert (tmp_path / "docs" / "runs" / "fresh" / "rounds.csv").read_text() == "frames\n8\n"
+    assert ship("agent/nested").returncode == 0  # a name under docs/runs may have folders
+    before = sorted(str(p) for p in tmp_path.rglob("*"))
+    for outside in ("../../X", "/tmp/X", "a/../../../X", "./X"):  # never a path out of docs/runs
+        escaped = ship(outside)
+        assert escaped.returncode == 2 and "relative name under docs/runs" in escaped.stderr, outside
+    assert sorted(str(p) for p in tmp_path.rglob("*")) == before and not Path("/tmp/X").exists()
 
 
 @pytest.mark.slow

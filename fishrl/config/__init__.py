@@ -135,9 +135,14 @@ SCHEMAS.update(
 
 def register_configs() -> None:
     """Put the schemas in Hydra's ConfigStore: the CLIs' top-level configs name `<cli>_schema`
-    first in their defaults list, each task and eval file names `/schema/<group>/<name>`."""
+    first in their defaults list, each task and eval file names `/schema/<group>/<name>`; and the
+    `path_safe` resolver, which names the run folder."""
     from hydra.core.config_store import ConfigStore
+    from omegaconf import OmegaConf
 
+    from fishrl.paths import path_safe
+
+    OmegaConf.register_new_resolver("path_safe", path_safe, replace=True)  # conf/train.yaml's run folder
     cs = ConfigStore.instance()
     cs.store(name="train_schema", node=TrainConfig)
     cs.store(name="evaluate_schema", node=EvalConfig)

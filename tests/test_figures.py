@@ -1,0 +1,80 @@
+"""fishrl.figures: what a result folder says never becomes a path, a bad one is named, and a
+figure is written whole or not at all."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import matplotlib.figure
+import pytest
+from conftest import compose_config
+
+from fishrl.errors import RunFileError
+from fishrl.eval_cli import run_eval
+from fishrl.figures import load_results, make_figures
+
+
+@pytest.fixture(scope="module")
+def result(tmp_path_factory) -> Path:
+    """The baseline's yaw manoeuvre, as fishrl-eval writes it (a few seconds)."""
+    d = tmp_path_factory.mktemp("result") / "man"
+    run_eval(compose_config("evaluate", "policy=baseline", "eval=yaw_manoeuvre", "eval.duration_s=20"), d)
+    return d
+
+
+def _copy(result: Path, to: Path) -> Path:
+    to.mkdir(parents=True)
+    for f in result.iterdir():
+        if f.is_file():
+            (to / f.name).write_bytes(f.read_bytes())
+    return to
+
+
+def test_a_label_that_reads_as_a_path_names_a_table_inside_the_output_folder(result, tmp_path):
+    crafted = _copy(result, tmp_path / "crafted")
+    meta = json.loads((crafted / "eval_meta.json").read_text())
+    (crafted / "eval_meta.json").write_text(json.dumps({**meta, "policy": "../../../escaped"}))
+    out = tmp_path / "deep" / "er" / "figs"
+    written = make_figures([crafted], out)
+    tables = [p for p in written if p.suffix == ".csv"]
+    assert [p.parent for p in tables] == [out / "tables"] and tables[0].name == "_.._.._escaped_yaw_manoeuvre.csv"
+    assert [p for p in tmp_path.rglob("*escaped*")] == tables  # nothing anywhere else
+
+
+@pytest.mark.parametrize(
+    "damage, said",
+    [
+        (lambda d: (d / "eval_meta.json").write_text("[]"), "TypeError"),
+        (lambda d: (d / "eval_meta.json").write_text('{"policy": "x"}'), "KeyError"),
+        (lambda d: (d / "eval_meta.json").write_text('{"suite": "yaw_'), "JSONDecodeError"),
+        (
+            lambda d: (d / "eval_meta.json").write_text('{"suite": "../../x", "policy": "x"}'),
+            "ValueError: suite '../../x'",
+        ),
+        (lambda d: (d / "yaw_manoeuvre.csv").write_text(""), "EmptyDataError"),
+        (lambda d: ((d / "yaw_manoeuvre.csv").unlink(), (d / "yaw_manoeuvre.csv").mkdir()), "IsADirectoryError"),
+    ],
+    ids=["a_list", "no_suite", "torn", "a_suite_path", "empty_csv", "a_folder_for_the_csv"],
+)
+def test_a_bad_result_folder_is_named_not_a_traceback(result, tmp_path, damage, said):
+    bad = _copy(result, tmp_path / "bad")
+    damage(bad)
+    with pytest.raises(RunFileError, match=rf"{bad} is not a readable fishrl-eval result \({said}"):
+        load_results([bad])
+
+
+def test_a_figure_that_fails_to_write_leaves_the_last_good_one_and_no_partial_file(result, tmp_path, monkeypatch):
+    out = tmp_path / "figs"
+    make_figures([result], out)
+    good = (out / "fig7_yaw_manoeuvre.png").read_bytes()
+
+    def full_disk(self, path, **kwargs):
+        Path(path).write_bytes(b"\x89PNG partial")
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", full_disk)
+    with pytest.raises(OSError, match="No space left"):
+        make_figures([result], out)
+    assert (out / "fig7_yaw_manoeuvre.png").read_bytes() == good
+    assert not [p for p in out.iterdir() if p.name.endswith(".tmp")]
