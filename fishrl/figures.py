@@ -8,6 +8,7 @@ from different policies are drawn together. Also writes `paper_comparison.md`.
 
 from __future__ import annotations
 
+import functools
 import json
 import logging
 import math
@@ -25,7 +26,7 @@ from omegaconf import DictConfig  # noqa: E402
 
 from fishrl.config.evaluate import EVAL_SUITES  # noqa: E402
 from fishrl.errors import ConfigError, RunFileError  # noqa: E402
-from fishrl.paths import path_safe  # noqa: E402
+from fishrl.files import atomic_write, atomic_write_text, path_safe  # noqa: E402
 from fishrl.tables import comparison_table, configuration, robustness_table  # noqa: E402
 
 log = logging.getLogger(__name__)
@@ -72,16 +73,10 @@ def _save(fig, out: Path, name: str, formats=("png", "pdf")) -> list[Path]:
     fig.tight_layout()
     try:
         for fmt in formats:
-            p = out / f"{name}.{fmt}"
-            tmp = p.with_name(f".{p.name}.tmp")
             # no creation date in the PDF: the same inputs give the same bytes (make figures on a clone)
             meta = {"CreationDate": None} if fmt == "pdf" else {}
-            try:
-                fig.savefig(tmp, dpi=130, bbox_inches="tight", metadata=meta, format=fmt)
-                tmp.replace(p)
-            finally:
-                tmp.unlink(missing_ok=True)
-            paths.append(p)
+            save = functools.partial(fig.savefig, format=fmt, dpi=130, bbox_inches="tight", metadata=meta)
+            paths.append(atomic_write(out / f"{name}.{fmt}", save))
     finally:
         plt.close(fig)
     return paths
@@ -376,8 +371,7 @@ def make_figures(
     for suite, by_label in res.items():
         for label, r in by_label.items():
             path = tables / f"{path_safe(label)}_{suite}.csv"  # a label is a result file's word: never a path
-            r["table"].to_csv(path, index=False)
-            written.append(path)
+            written.append(atomic_write_text(path, r["table"].to_csv(index=False)))
     return written
 
 

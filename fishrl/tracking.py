@@ -13,7 +13,7 @@ import pandas as pd
 
 from fishrl.config import LoggerConfig, TrainConfig
 from fishrl.errors import RunFileError
-from fishrl.paths import path_safe
+from fishrl.files import atomic_write_text, path_safe
 from fishrl.runs import run_tags
 
 log = logging.getLogger(__name__)
@@ -177,21 +177,6 @@ def read_metrics(path: Path) -> pd.DataFrame:
             "move it aside to train in this folder."
         )
     return df
-
-
-def atomic_write_text(path: Path, text: str) -> None:
-    """`text` to `path` by a temporary file in the same folder and a rename (POSIX-atomic)."""
-    import os
-    import tempfile
-
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
 
 
 class CurvePlotter:

@@ -69,12 +69,12 @@ def test_a_figure_that_fails_to_write_leaves_the_last_good_one_and_no_partial_fi
     make_figures([result], out)
     good = (out / "fig7_yaw_manoeuvre.png").read_bytes()
 
-    def full_disk(self, path, **kwargs):
-        Path(path).write_bytes(b"\x89PNG partial")
+    def full_disk(self, f, **kwargs):
+        f.write(b"\x89PNG partial")
         raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(matplotlib.figure.Figure, "savefig", full_disk)
-    with pytest.raises(OSError, match="No space left"):
+    with pytest.raises(OSError, match="no space left on the device for .*fig7_yaw_manoeuvre.png"):
         make_figures([result], out)
     assert (out / "fig7_yaw_manoeuvre.png").read_bytes() == good
     assert not [p for p in out.iterdir() if p.name.endswith(".tmp")]

@@ -6,9 +6,6 @@ Both are written atomically (to a temporary file, then renamed) and read with
 
 from __future__ import annotations
 
-import errno
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -16,6 +13,7 @@ import torch
 from tensordict.nn import TensorDictModule
 
 from fishrl.agents.networks import PolicySpec, fish_core, make_actor, render_settings
+from fishrl.files import atomic_write
 
 POLICY_FORMAT = "fishrl-policy-v1"
 STATE_FORMAT = "fishrl-training-state-v1"
@@ -26,25 +24,8 @@ class CheckpointError(RuntimeError):
 
 
 def atomic_save(obj: Any, path: str | Path) -> Path:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        with open(tmp, "wb") as f:  # through a Python file, a full disk is OSError(ENOSPC), not torch's riddle
-            torch.save(obj, f)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600 files; checkpoints are shared
-        os.replace(tmp, path)
-    except OSError as err:
-        if err.errno != errno.ENOSPC:
-            raise
-        raise OSError(errno.ENOSPC, f"no space left on the device for {path} (the file it replaces is intact)") from err
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-    return path
+    """`torch.save(obj)` to `path`, whole or not at all (`fishrl.files.atomic_write`)."""
+    return atomic_write(path, lambda f: torch.save(obj, f))
 
 
 def safe_load(path: str | Path, expected_format: str, mmap: bool = False) -> dict:
