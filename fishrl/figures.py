@@ -40,7 +40,8 @@ PAPER = {
 
 
 def load_results(dirs: list[str | Path]) -> dict[str, dict[str, dict]]:
-    """{suite: {policy label: {"table": DataFrame, "traj": DataFrame, "dir": Path}}}."""
+    """{suite: {policy label: {"table": DataFrame, "traj": DataFrame, "dir": Path, "checkpoint": str}}};
+    two results of one suite with the same label are refused (never merged)."""
     out: dict[str, dict[str, dict]] = {}
     for d in dirs:
         d = Path(d)
@@ -62,7 +63,14 @@ def load_results(dirs: list[str | Path]) -> dict[str, dict[str, dict]]:
                 f"{d} is not a readable fishrl-eval result ({type(err).__name__}: {err}); run fishrl-eval into "
                 "it again, or leave it out of results=. Nothing was drawn."
             ) from None
-        out.setdefault(suite, {})[label] = result
+        same = out.setdefault(suite, {}).get(label)
+        if same is not None:  # one would silently replace the other in every table and figure
+            raise RunFileError(
+                f"two {suite} results are labelled {label!r}: {same['dir']} ({same['checkpoint']}) and {d} "
+                f"({meta.get('checkpoint')}). Evaluate them with a label each (label=<name>, or label=card, which "
+                "names the experiment, algorithm and seed). Nothing was drawn."
+            )
+        out[suite][label] = {**result, "checkpoint": meta.get("checkpoint")}
     return out
 
 

@@ -445,10 +445,11 @@ def teacher_card(policy_path: str) -> dict:
 
 
 def card_label(run_dir: Path) -> str:
-    """A run's label from its card.json, `<experiment>[_<obs>]_<reward>_<term|hold>_seed<N>` (term:
-    early termination on reaching the target; the observation only where the experiment's name does
-    not say it, never for obs=state): `fishrl-eval label=card`, and what reproduce.sh gives each run,
-    so that fishrl-figures pools labels that differ only in their _seed<N>."""
+    """A run's label from its card.json, `<experiment>[_<obs>][_<algorithm>]_<reward>_<term|hold>_seed<N>`
+    (term: early termination on reaching the target; the observation only where the experiment's
+    name does not say it, never for obs=state; the algorithm only for TD3 and SAC): `fishrl-eval
+    label=card`, and what reproduce.sh gives each run, so that fishrl-figures pools labels that
+    differ only in their _seed<N>."""
     from fishrl.errors import RunFileError
 
     path = Path(run_dir) / CARD
@@ -463,6 +464,9 @@ def card_label(run_dir: Path) -> str:
         ) from None
     if obs != "state" and obs not in experiment:
         experiment += f"_{obs}"
+    algorithm = card.get("algorithm") or "ddpg"
+    if algorithm not in ("ddpg", "distill") and algorithm not in experiment:  # td3, sac: never pooled with DDPG
+        experiment += f"_{algorithm}"
     return f"{experiment}_{reward}_{term}_seed{seed}"
 
 

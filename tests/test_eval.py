@@ -188,6 +188,11 @@ def test_label_card_names_a_policy_from_its_runs_card_and_refuses_a_run_without_
     assert card_label(run) == "debug_paper_hold_seed3"
     (run / "card.json").write_text(json.dumps(card | {"experiment": "fast_yaw_pixels"}))
     assert card_label(run) == "fast_yaw_pixels_paper_term_seed3"
+    for algorithm, label in (("td3", "debug_td3_paper_hold_seed3"), ("ddpg", "debug_paper_hold_seed3")):
+        (run / "card.json").write_text(
+            json.dumps(card | {"obs": "state", "terminate_on_target": False, "algorithm": algorithm})
+        )
+        assert card_label(run) == label  # TD3's seeds are never pooled with DDPG's
     (run / "card.json").unlink()
     (run / "checkpoints" / "policy.pt").write_bytes(b"not a checkpoint")
     with pytest.raises(RunFileError, match=r"label=card reads the run's .*card\.json.*label=<name>"):

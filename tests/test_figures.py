@@ -78,3 +78,15 @@ def test_a_figure_that_fails_to_write_leaves_the_last_good_one_and_no_partial_fi
         make_figures([result], out)
     assert (out / "fig7_yaw_manoeuvre.png").read_bytes() == good
     assert not [p for p in out.iterdir() if p.name.endswith(".tmp")]
+
+
+def test_two_results_with_one_label_are_refused_naming_both_never_merged(result, tmp_path):
+    """policy=<run> and policy=<run>/checkpoints/policy_best.pt get one default label: both folders
+    and the checkpoint each evaluated are named, and nothing is drawn."""
+    meta = json.loads((result / "eval_meta.json").read_text())
+    assert "checkpoint" in meta  # which file was evaluated (None for the baseline)
+    other = _copy(result, tmp_path / "other")
+    (other / "eval_meta.json").write_text(json.dumps({**meta, "checkpoint": "run/checkpoints/policy_best.pt"}))
+    with pytest.raises(RunFileError, match=rf"two yaw_manoeuvre results are labelled 'baseline': {result} .*{other}"):
+        make_figures([result, other], tmp_path / "figs")
+    assert not (tmp_path / "figs").exists()

@@ -262,7 +262,9 @@ def evaluate(
         write_world_videos(suite, roll, names, out_dir / suite, kwargs.get("task"))
     if suite == "robustness":
         robustness_summary(table).to_csv(out_dir / "robustness_summary.csv", index=False)
-    meta = {"suite": suite, "policy": label, "obs_mode": obs_mode, "kwargs": kwargs}
+    checkpoint = getattr(policy, "path", None)  # which file was evaluated (policy.pt or policy_best.pt)
+    meta = {"suite": suite, "policy": label, "checkpoint": str(checkpoint) if checkpoint else None}
+    meta.update(obs_mode=obs_mode, kwargs=kwargs)
     (out_dir / "eval_meta.json").write_text(to_json(meta, indent=2))
     return table
 
