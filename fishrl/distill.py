@@ -50,7 +50,6 @@ from fishrl.resume import (
     load_resume_state,
     require_space,
     rng_state,
-    run_problem,
     save_generation,
     seed_everything,
     tensor_bytes,
@@ -326,10 +325,6 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     round_losses: list[float] = []  # the round in progress: its steps' losses and its collection's
     round_stats: dict[str, float] = {}  # statistics (both saved when a signal stops it mid-round)
     round_aux: list[float] = []
-    (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.structured(cfg)))
-    (run_dir / "command.txt").write_text(" ".join(sys.argv) + "\n")
-    metrics_log = MetricsLog(run_dir, None)
-    plot_curve = CurvePlotter(run_dir, cfg.logger.plot_interval_s)
     loaded = load_resume_state(cfg.resume, run_dir, DISTILL_FORMAT) if cfg.resume else None
     if loaded is not None:
         state, path = loaded
@@ -349,6 +344,10 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
         except (KeyError, RuntimeError, ValueError, TypeError) as err:
             raise CheckpointError(f"{path} is not a distillation state of this model ({err}).") from err
         log.info("resumed distilling at round %d (%d frames): %s", counters["iteration"], counters["frames"], path)
+    (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.structured(cfg)))  # once the resume holds
+    (run_dir / "command.txt").write_text(" ".join(sys.argv) + "\n")
+    metrics_log = MetricsLog(run_dir, None)
+    plot_curve = CurvePlotter(run_dir, cfg.logger.plot_interval_s)
     if loaded is not None or metrics_log.path.exists():
         metrics_log.truncate(counters["frames"])
     # card.json's `sittings` (TrainState's record, the DDPG loop's): each process that distilled this run
@@ -371,7 +370,6 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             ckpt_dir / STATE_FILE,
             {
                 "format": DISTILL_FORMAT,
-                "problem": run_problem(cfg),
                 "student": student.state_dict(),
                 "optimizer": optimizer.state_dict(),
                 "data": data.state_dict(),

@@ -16,6 +16,10 @@ class RunFileError(ValueError):
     folder); the message names the file and what to do with it. Nothing is overwritten."""
 
 
+class CheckpointError(RuntimeError):
+    """A checkpoint is missing, corrupt, or from another model configuration."""
+
+
 class PhysicsError(FloatingPointError):
     """The simulation produced a non-finite or exploding state. `trajectory`: what was simulated up
     to it (the simulator attaches it, so `fishrl-simulate` writes the rows before the fault)."""

@@ -1,5 +1,6 @@
 """Checks made before a run folder is touched: what a command asks of the files it reads (the
-checkpoint it resumes), as opposed to the config schemas' checks of the values alone.
+checkpoint it resumes) and of the sweep it runs in, as opposed to the config schemas' checks of
+the values alone.
 
 One step, called by the Hydra job wrapper before it writes the folder's `.hydra/` files and
 `status.json`, and by `train()` before `config.yaml`: a refused command leaves every file of the
@@ -12,24 +13,54 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
-from fishrl.config import TrainConfig, typed
+from fishrl.config import TrainConfig, run_problem, typed
+from fishrl.errors import CheckpointError, ConfigError
 
 
 def check_train(cfg: TrainConfig | DictConfig, run_dir: Path) -> None:
-    """Refuse a training whose resume cannot go on: every checkpoint generation unreadable, another
-    model (obs, networks, algorithm), or another problem (fish, simulation, reward, obs, task,
-    episodes) than the one the checkpoint was trained on. Raises `CheckpointError`."""
-    cfg = cfg if isinstance(cfg, TrainConfig) else typed(cfg, "train")
+    """Refuse a training that cannot give what its command asks: a sweeper that optimises the run's
+    return value with validation off (`check_objective`), or a resume that cannot go on
+    (`check_resumable`). A value the schema refuses is left to the job, which records it as its
+    failure (a sweep's table then shows the job failed, and why)."""
+    if not isinstance(cfg, TrainConfig):
+        try:
+            cfg = typed(cfg, "train")
+        except ConfigError:
+            return
+    check_objective(cfg)
+    check_resumable(cfg, Path(run_dir))
+
+
+def check_objective(cfg: TrainConfig) -> None:
+    """An Optuna sweep minimises what each job returns, the best validation's score; with validation
+    off every trial would train and then return NaN, which Optuna refuses. ConfigError before that."""
+    try:
+        from hydra.core.hydra_config import HydraConfig
+
+        sweeper = str(HydraConfig.get().sweeper.get("_target_", ""))
+    except (ImportError, ValueError):  # not a Hydra job
+        return
+    if "optuna" in sweeper.lower() and not cfg.validation.interval_frames:
+        raise ConfigError(
+            "an Optuna sweep minimises each trial's best validation score, and validation.interval_frames = 0 "
+            "validates nothing: set validation.interval_frames (e.g. validation.interval_frames=48 "
+            "validation.duration_s=10 for a quick try on experiment=debug)."
+        )
+
+
+def check_resumable(cfg: TrainConfig, run_dir: Path) -> None:
+    """Refuse `cfg.resume` before the run folder is touched: every checkpoint generation unreadable,
+    counters that are not counts, another model (obs, networks, algorithm), or another problem
+    (`run_problem`: fish, simulation, reward, obs, task, episodes) than the checkpoint's.
+    Distillation states record neither, and are checked for readability and counters only."""
     if not cfg.resume:
         return
-    from fishrl.agents.checkpoint import STATE_FORMAT, CheckpointError
-    from fishrl.resume import check_counters, load_resume_state, model_signature, problem_changes, run_problem
+    from fishrl.agents.checkpoint import STATE_FORMAT
+    from fishrl.distill import DISTILL_FORMAT
+    from fishrl.resume import check_counters, check_problem, check_signature, load_resume_state, model_signature
 
     distilled = cfg.distill.teacher is not None
-    if distilled:
-        from fishrl.distill import DISTILL_FORMAT
-    fmt = DISTILL_FORMAT if distilled else STATE_FORMAT
-    loaded = load_resume_state(cfg.resume, Path(run_dir), fmt)
+    loaded = load_resume_state(cfg.resume, run_dir, DISTILL_FORMAT if distilled else STATE_FORMAT)
     if loaded is None:  # resume=auto with no checkpoint yet: a fresh start
         return
     state, path = loaded
@@ -37,19 +68,6 @@ def check_train(cfg: TrainConfig | DictConfig, run_dir: Path) -> None:
         check_counters(dict(state["counters"]), path)
     except (KeyError, TypeError, ValueError) as err:
         raise CheckpointError(f"{path} has the training-state format tag but no counters ({err!r}).") from None
-    if not distilled and state.get("signature") != model_signature(cfg):
-        raise CheckpointError(
-            f"{path} was trained with another model/obs config:\n  saved: {state.get('signature')}\n"
-            f"  now:   {model_signature(cfg)}\nResume with the same obs and agent settings, or train into "
-            "another folder (hydra.run.dir=...). Nothing was changed."
-        )
-    saved = state.get("problem")
-    if isinstance(saved, dict) and saved:  # checkpoints written before the record was kept have none
-        changes = problem_changes(saved, run_problem(cfg))
-        if changes:
-            shown = "; ".join(changes[:6]) + (f"; and {len(changes) - 6} more" if len(changes) > 6 else "")
-            raise CheckpointError(
-                f"{path} was trained on another problem than this command describes ({shown}). A resume "
-                "goes on with the checkpoint's fish, simulation, reward, observation, task and episodes: "
-                "drop those overrides, or train into another folder (hydra.run.dir=...). Nothing was changed."
-            )
+    if not distilled:
+        check_signature(state, path, model_signature(cfg))
+        check_problem(state, path, run_problem(cfg))

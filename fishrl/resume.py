@@ -24,7 +24,7 @@ from tensordict import TensorDict
 
 from fishrl.agents.base import Agent, noise_scale_buffers
 from fishrl.agents.checkpoint import STATE_FORMAT, CheckpointError, atomic_save, safe_load, save_policy, validated_path
-from fishrl.config import AgentConfig, BufferConfig, TrainConfig
+from fishrl.config import AgentConfig, BufferConfig, TrainConfig, problem_changes, run_problem
 from fishrl.replay import FrameOnceBuffer
 from fishrl.runs import free_bytes
 from fishrl.train_state import TrainState
@@ -78,26 +78,27 @@ def model_signature(cfg: TrainConfig) -> dict:
     return json.loads(json.dumps(sig))
 
 
-def run_problem(cfg: TrainConfig) -> dict:
-    """What a run learns to solve, which a resume must not change: the fish and its simulation, the
-    reward, what the policy sees, the task and the episodes (their length and randomisation). A
-    checkpoint records it (`problem`) so that a resume with other values is refused (the buffer
-    would mix rewards, and config.yaml and card.json would describe the whole run so)."""
-    problem = {k: dataclasses.asdict(getattr(cfg, k)) for k in ("fish", "sim", "reward", "obs", "task")}
-    problem["env"] = {"t_total": cfg.env.t_total, "randomize": dict(cfg.env.randomize)}
-    return json.loads(json.dumps(problem))
+def check_signature(state: dict, path: Path, signature: dict) -> None:
+    if state.get("signature") != signature:
+        raise CheckpointError(
+            f"{path} was trained with another model/obs config:\n  saved: {state.get('signature')}\n"
+            f"  now:   {signature}\nResume with the same obs and agent settings, or train into another folder "
+            "(hydra.run.dir=...). Nothing was changed."
+        )
 
 
-def problem_changes(saved: dict, now: dict, prefix: str = "") -> list[str]:
-    """The dotted keys where two `run_problem` records differ, as `key: saved -> now`."""
-    changes = []
-    for key in sorted(set(saved) | set(now)):
-        a, b = saved.get(key), now.get(key)
-        if isinstance(a, dict) and isinstance(b, dict):
-            changes += problem_changes(a, b, f"{prefix}{key}.")
-        elif a != b:
-            changes.append(f"{prefix}{key}: {a!r} -> {b!r}")
-    return changes
+def check_problem(state: dict, path: Path, problem: dict) -> None:
+    """The checkpoint's `problem` against this command's (checkpoints written before the record was
+    kept have none, and are not compared)."""
+    saved = state.get("problem")
+    changes = problem_changes(saved, problem) if isinstance(saved, dict) and saved else []
+    if changes:
+        shown = "; ".join(changes[:6]) + (f"; and {len(changes) - 6} more" if len(changes) > 6 else "")
+        raise CheckpointError(
+            f"{path} was trained on another problem than this command describes ({shown}). A resume goes on "
+            "with the checkpoint's fish, simulation, reward, observation, task and episodes: drop those "
+            "overrides, or train into another folder (hydra.run.dir=...). Nothing was changed."
+        )
 
 
 def load_resume_state(resume: str, run_dir: Path, fmt: str = STATE_FORMAT) -> tuple[dict, Path] | None:
@@ -369,14 +370,16 @@ def restore_training_state(
     buffer_cfg: BufferConfig,
     signature: dict,
     agent_cfg: AgentConfig | None = None,
+    problem: dict | None = None,
 ) -> tuple[dict, dict, dict]:
     """Put a loaded training state back into the agent, RNGs, env and buffer -> (counters, best,
     the loop's bookkeeping); with `agent_cfg`, the command line's optimizer and noise settings are
-    applied on top (`apply_settings`). A file with the right format tag but torn or crafted
+    applied on top (`apply_settings`); with `problem`, the checkpoint's must be the same. A file
+    with the right format tag but torn or crafted
     contents (a missing field, a counter that is not a count) is a `CheckpointError` naming it."""
     state, path = loaded
     try:
-        return _restore(state, path, agent, env, buffer, buffer_cfg, signature, agent_cfg)
+        return _restore(state, path, agent, env, buffer, buffer_cfg, signature, agent_cfg, problem)
     except CheckpointError:
         raise
     except (KeyError, TypeError, AttributeError, ValueError, IndexError, RuntimeError) as err:
@@ -399,13 +402,11 @@ def check_counters(counters: dict, path: Path) -> dict:
     return dict(counters)
 
 
-def _restore(state, path, agent, env, buffer, buffer_cfg, signature, agent_cfg) -> tuple[dict, dict, dict]:
+def _restore(state, path, agent, env, buffer, buffer_cfg, signature, agent_cfg, problem) -> tuple[dict, dict, dict]:
     counters = check_counters(dict(state["counters"]), path)
-    if state["signature"] != signature:
-        raise CheckpointError(
-            f"{path} was trained with another model/obs config:\n  saved: {state['signature']}\n"
-            f"  now:   {signature}\nResume with the same obs and agent settings."
-        )
+    check_signature(state, path, signature)
+    if problem is not None:
+        check_problem(state, path, problem)
     agent.loss.load_state_dict(state["loss"])
     saved = state.get("optimizers") or {"actor": state["optim_actor"], "critic": state["optim_critic"]}  # or older
     for name, optim in agent.optimizers.items():
@@ -453,7 +454,7 @@ class Checkpointer:
         if loaded is None:
             return TrainState.resumed(TrainState().counters, {}, {})
         counters, best, loop = restore_training_state(
-            loaded, self.agent, self.env, self.buffer, cfg.buffer, self.signature, cfg.agent
+            loaded, self.agent, self.env, self.buffer, cfg.buffer, self.signature, cfg.agent, run_problem(cfg)
         )
         self.resumed = True
         return TrainState.resumed(counters, best, loop)

@@ -24,6 +24,8 @@ from typing import Any
 
 from omegaconf import DictConfig
 
+from fishrl.errors import CheckpointError, ConfigError, RunFileError
+
 log = logging.getLogger(__name__)
 
 STATUS = "status.json"
@@ -134,8 +136,6 @@ def refuse_links(job_dir: Path) -> None:
         if name and Path(name).is_symlink():
             root_logger.removeHandler(handler)
             handler.close()
-    from fishrl.errors import RunFileError
-
     shown = ", ".join(str(p) for p in links[:3]) + (f" and {len(links) - 3} more" if len(links) > 3 else "")
     raise RunFileError(
         f"{job_dir} holds symbolic links ({shown}); this tool writes and deletes files in a run folder, "
@@ -178,18 +178,13 @@ def _run_job(
                 overrides,
             )
     same_job = not done or same_overrides(done.get("overrides"), overrides)
-    if checkpointed and cfg.resume is None:
-        if not same_job:  # never start over on top of another run's checkpoint
-            from fishrl.errors import RunFileError
-
-            refusal = RunFileError(
-                f"{job_dir} holds the checkpoint of another run (overrides {done.get('overrides')}, not {overrides}). "
-                "Continue that run with resume=auto, or train into another folder (hydra.run.dir=...)."
-            )
-            if not multirun:
-                raise refusal
-            log.error("job not run, its folder left as it was: %s", refusal)  # the sweep goes on
-            return None
+    refusal: Exception | None = None
+    if checkpointed and cfg.resume is None and not same_job:  # never start over on another run's checkpoint
+        refusal = RunFileError(
+            f"{job_dir} holds the checkpoint of another run (overrides {done.get('overrides')}, not {overrides}). "
+            "Continue that run with resume=auto, or train into another folder (hydra.run.dir=...)."
+        )
+    elif checkpointed and cfg.resume is None:
         if not multirun and done.get("status") == "complete" and cfg.get("skip_completed", True):
             log.info(
                 "%s is complete with the same overrides: nothing to train (start again in another folder)", job_dir
@@ -200,19 +195,16 @@ def _run_job(
         log.warning("%s holds this run's checkpoint: resuming it (as resume=auto)", job_dir)
         with open_dict(cfg):  # the same command again goes on from its checkpoint, never over it
             cfg.resume = "auto"
-    if preflight is not None:
-        from fishrl.agents.checkpoint import CheckpointError
-        from fishrl.errors import ConfigError, RunFileError
-
+    if refusal is None and preflight is not None:
         try:
             preflight(cfg, job_dir)
-        except ConfigError:  # a bad value, not the folder: the job raises it again, recorded as failed
-            pass
-        except (CheckpointError, RunFileError) as refusal:
-            if not multirun:
-                raise
-            log.error("job not run, its folder left as it was: %s", refusal)  # the sweep goes on
-            return None
+        except (CheckpointError, ConfigError, RunFileError) as err:
+            refusal = err
+    if refusal is not None:
+        if not multirun:
+            raise refusal
+        log.error("job not run, its folder left as it was: %s", refusal)  # the sweep goes on
+        return None
     if hydra_files:
         save_hydra_files(cfg, hc, job_dir)  # only once the folder is this process's and the job will run
     write_status(job_dir, "running", overrides=overrides)
@@ -356,8 +348,6 @@ class RunLock:
         try:  # never through a link: the lock file would be written wherever it points
             fd = os.open(self.path, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW, 0o644)
         except OSError as err:
-            from fishrl.errors import RunFileError
-
             raise RunFileError(f"{self.path} is a symbolic link ({err.strerror}); remove it.") from None
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
@@ -450,8 +440,6 @@ def card_label(run_dir: Path) -> str:
     name does not say it, never for obs=state; the algorithm only for TD3 and SAC): `fishrl-eval
     label=card`, and what reproduce.sh gives each run, so that fishrl-figures pools labels that
     differ only in their _seed<N>."""
-    from fishrl.errors import RunFileError
-
     path = Path(run_dir) / CARD
     try:
         card = json.loads(path.read_text())

@@ -48,7 +48,6 @@ def train(cfg: TrainConfig | DictConfig, run_dir: str | Path) -> dict[str, Any]:
     """Train `cfg.agent.algorithm` per `cfg` into `run_dir` (one process per folder) -> the final metrics."""
     cfg = cfg if isinstance(cfg, TrainConfig) else typed(cfg, "train")  # every check, before any work
     with RunLock(Path(run_dir)):
-        check_train(cfg, Path(run_dir))  # before config.yaml: a refused resume leaves the run as it was
         if cfg.distill.teacher is not None:  # the fast pixel route: DAgger on a state policy's actions
             from fishrl.distill import distill
 
@@ -79,9 +78,6 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     plain_torchrl_logs()
     torch.set_num_threads(cfg.torch_threads)
     keep_freed_memory()
-    (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.structured(cfg)))
-    (run_dir / "command.txt").write_text(" ".join(sys.argv) + "\n")
-
     seed_everything(cfg.seed)
     env = make_train_env(cfg)
     env.set_seed(cfg.seed)
@@ -90,7 +86,9 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     buffer = make_replay_buffer(cfg.buffer, run_dir, device, pixels="pixels" in env.observation_spec.keys())
     collection = Collection(cfg.collector, env, agent, device, buffer.storage.device)  # batches where the buffer is
     checkpointer = Checkpointer(cfg, run_dir, agent, env, buffer, collection.keys)
-    state = checkpointer.restore()
+    state = checkpointer.restore()  # a refused resume raises here, before the run's files are written
+    (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.structured(cfg)))
+    (run_dir / "command.txt").write_text(" ".join(sys.argv) + "\n")
     state.start_sitting(git_commit(), len(buffer), cfg.torch_threads, device_name(device))
     counters, last, timers = state.counters, state.last, state.timers  # updated in place below
     metrics_log = MetricsLog(run_dir, None)
@@ -141,8 +139,11 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 anneal_lr(counters["frames"])
             collection.sync_weights()
             timers["update"] += time.perf_counter() - t1
+            enough = cfg.collector.total_episodes is not None and counters["episodes"] >= cfg.collector.total_episodes
+            done = counters["frames"] >= cfg.collector.total_frames or enough  # the end, not a stop
             interval = cfg.validation.interval_frames
-            if interval and counters["updates"] and counters["frames"] - last["val"] >= interval:
+            due = counters["frames"] - last["val"] >= interval or (done and last["val"] < counters["frames"])
+            if interval and counters["updates"] and due:  # the last policy too: policy_best is chosen among all
                 t2 = time.perf_counter()
                 summary = validate_policy(agent.actor, cfg)
                 timers["eval"] += time.perf_counter() - t2
@@ -160,8 +161,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             fps = (counters["frames"] - start_frames) / max(elapsed, 1e-9)
             bar.update(data.numel())
             bar.set_postfix(fps=f"{fps:.0f}", ep_reward=f"{latest_reward:.3g}", updates=counters["updates"])
-            enough = cfg.collector.total_episodes is not None and counters["episodes"] >= cfg.collector.total_episodes
-            finished = counters["frames"] >= cfg.collector.total_frames or enough or stop.requested
+            finished = done or stop.requested
             if counters["frames"] - last["log"] >= cfg.logger.interval_frames or finished:
                 metrics_log.log(log_row(state.pending, counters, timers, fps), counters["frames"])
                 state.pending, last["log"] = {}, counters["frames"]

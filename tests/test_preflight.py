@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import sys
 from pathlib import Path
@@ -91,3 +92,14 @@ def test_a_checkpoint_records_its_problem_and_one_without_the_record_is_still_re
     del state["problem"]  # as written before the record was kept
     torch.save(state, path)
     check_train(compose_cfg("train", *DEBUG, "fish.J_z=0.02", "resume=auto"), tmp_path)  # nothing to compare
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not importlib.util.find_spec("hydra_plugins.hydra_optuna_sweeper"), reason="the [optuna] extra")
+def test_an_optuna_sweep_with_validation_off_is_refused_before_any_trial_trains(tmp_path):
+    sweep = tmp_path / "tune"
+    cmd = [str(BIN / "fishrl-train"), "-m", "experiment=debug", "+tune=yaw_hold", "hydra.sweeper.n_trials=2"]
+    result = forkcli.run([*cmd, f"hydra.sweep.dir={sweep}"], capture_output=True, text=True, timeout=900, cwd=tmp_path)
+    out = result.stdout + result.stderr
+    assert result.returncode != 0 and "validation.interval_frames = 0 validates nothing" in out, out[-3000:]
+    assert "objective function returned nan" not in out and not list(sweep.glob("*/metrics.csv"))

@@ -114,6 +114,21 @@ def test_a_policy_trained_with_the_temperatures_is_evaluated_with_them_and_refus
 
 
 @pytest.mark.slow
+def test_the_policy_a_run_ends_with_is_validated_too(tmp_path, monkeypatch):
+    """56 frames, a validation every 24: at 24 and 48 as the interval says, and at 56, the end, so
+    the last policy is among those policy_best.pt is chosen from."""
+    import fishrl.train as train_module
+
+    at: list[int] = []
+    monkeypatch.setattr(train_module, "validate_policy", lambda *_: at.append(0) or {"mean_abs_error_deg": -len(at)})
+    over = ("experiment=debug", "obs=state", "collector.total_frames=56", "validation.interval_frames=24")
+    final = train(train_cfg(*over, "validation.keep_each=true"), tmp_path)
+    assert len(at) == 3 and final["validation_best"]["frames"] == 56  # the last one scored best here
+    kept = sorted(p.name for p in (tmp_path / "checkpoints" / "validated").iterdir())
+    assert kept == ["policy_000000024.pt", "policy_000000048.pt", "policy_000000056.pt"]
+
+
+@pytest.mark.slow
 @pytest.mark.parametrize(("score", "kept"), [("mean_abs_error", 0), ("hold", 1)])
 def test_policy_best_is_chosen_by_the_configured_score(tmp_path, monkeypatch, score, kept):
     """Three validations, the first best over the whole run and the second over the last 30 s:

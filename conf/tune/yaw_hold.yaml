@@ -1,7 +1,8 @@
 # @package _global_
 # Optuna over three knobs of the hold preset (an optional extra: pip install -e '.[optuna]'):
 #   fishrl-train -m experiment=ablations/yaw_hold +tune=yaw_hold                      # 16 trials, 2 at a time
-#   fishrl-train -m experiment=debug +tune=yaw_hold hydra.sweeper.n_trials=2 # a 1-minute try
+#   fishrl-train -m experiment=debug +tune=yaw_hold hydra.sweeper.n_trials=2 \
+#     validation.interval_frames=48 validation.duration_s=10                # a 1-minute try
 # Each trial is one training run; its objective is what fishrl-train returns: minus the best
 # validation's score (on the yaw grid, its average abs(theta_e) in deg: lower is better).
 # Optuna's TPE sampler, seeded; trials in multirun/<date>/<time>/<n>_*/ as usual, and the best in

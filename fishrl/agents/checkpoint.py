@@ -13,14 +13,11 @@ import torch
 from tensordict.nn import TensorDictModule
 
 from fishrl.agents.networks import PolicySpec, fish_core, make_actor, render_settings
+from fishrl.errors import CheckpointError
 from fishrl.files import atomic_write
 
 POLICY_FORMAT = "fishrl-policy-v1"
 STATE_FORMAT = "fishrl-training-state-v1"
-
-
-class CheckpointError(RuntimeError):
-    """A checkpoint is missing, corrupt, or from another model configuration."""
 
 
 def atomic_save(obj: Any, path: str | Path) -> Path:

@@ -116,8 +116,10 @@ from fishrl.config.train import (  # noqa: F401
     ValidationConfig,
     check_memory,
     device_name,
+    problem_changes,
     resolve_device,
     run_device,
+    run_problem,
     train_memory_bytes,
 )
 from fishrl.errors import ConfigError  # noqa: F401 - where the config errors came from before

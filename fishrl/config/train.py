@@ -3,7 +3,8 @@ checkpoint, validation, distill), with the run's memory estimate."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import json
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -389,6 +390,28 @@ class TrainConfig:
             gpu = {k: parts.pop(k) for k in list(parts) if k.startswith("replay")}
             check_memory(gpu, "fishrl-train", gpu_memory_bytes(device), f"GPU memory ({device})", "the GPU's")
         check_memory(parts, "fishrl-train")
+
+
+def run_problem(cfg: TrainConfig) -> dict:
+    """What a run learns to solve, which a resume must not change: the fish and its simulation, the
+    reward, what the policy sees, the task and the episodes (their length and randomisation). A
+    checkpoint records it (`problem`) so that a resume with other values is refused (the buffer
+    would mix rewards, and config.yaml and card.json would describe the whole run so)."""
+    problem = {k: asdict(getattr(cfg, k)) for k in ("fish", "sim", "reward", "obs", "task")}
+    problem["env"] = {"t_total": cfg.env.t_total, "randomize": dict(cfg.env.randomize)}
+    return json.loads(json.dumps(problem))
+
+
+def problem_changes(saved: dict, now: dict, prefix: str = "") -> list[str]:
+    """The dotted keys where two `run_problem` records differ, as `key: saved -> now`."""
+    changes = []
+    for key in sorted(set(saved) | set(now)):
+        a, b = saved.get(key), now.get(key)
+        if isinstance(a, dict) and isinstance(b, dict):
+            changes += problem_changes(a, b, f"{prefix}{key}.")
+        elif a != b:
+            changes.append(f"{prefix}{key}: {a!r} -> {b!r}")
+    return changes
 
 
 MAX_EVAL_S = 86_400.0  # an evaluation is recorded step by step in RAM: a day of swimming is plenty

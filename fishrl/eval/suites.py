@@ -263,7 +263,7 @@ def evaluate(
     if suite == "robustness":
         robustness_summary(table).to_csv(out_dir / "robustness_summary.csv", index=False)
     checkpoint = getattr(policy, "path", None)  # which file was evaluated (policy.pt or policy_best.pt)
-    meta = {"suite": suite, "policy": label, "checkpoint": str(checkpoint) if checkpoint else None}
+    meta: dict = {"suite": suite, "policy": label, "checkpoint": str(checkpoint) if checkpoint else None}
     meta.update(obs_mode=obs_mode, kwargs=kwargs)
     (out_dir / "eval_meta.json").write_text(to_json(meta, indent=2))
     return table
