@@ -158,3 +158,45 @@ def test_a_world_views_header_names_what_each_number_is():
 
     assert frame_label("", 60.0, 2.4) == "t  60.0 s  theta_e   +2.4 deg"
     assert frame_label("target -170 deg", 1.5, -12.25) == "target -170 deg  t   1.5 s  theta_e  -12.2 deg"
+
+
+@pytest.mark.parametrize("rho", [1e30, 1e25, 1e20, 1e-30, 0.0, 129.0])
+def test_a_scale_that_cannot_draw_a_fish_is_refused_by_the_render_config(rho):
+    """obs.rho = 1e30 crashed the rasteriser (exit 139); 1e20 drew images all fish, 1e-30 empty ones."""
+    with pytest.raises(
+        ConfigError, match=r"obs.rho = .* must be a number of pixels per cm in \[0.01, obs.size = 128\]"
+    ):
+        RenderConfig(rho=rho)
+
+
+def test_the_fish_must_fit_its_image_and_span_enough_pixels_at_exactly_the_bounds_said():
+    """Link 2 is centred: Table 1's straight fish reaches 7.5 + 0.9 cm (its nose), so obs.size=128
+    fits rho <= 64/8.4; and it spans 16.5 cm (nose and tail fin), so rho >= 8/16.5 gives 8 pixels."""
+    from fishrl.config import check_fish_drawn
+
+    low, high = 8 / 16.5, 64 / 8.4
+    for rho in (low, 5.0, 0.99 * high, high):
+        check_fish_drawn(RenderConfig(rho=rho), 5.0, 5.0, 5.0)
+        masks = BodyRenderer(RenderConfig(rho=rho)).masks(np.zeros(1), np.zeros(1))
+        assert masks.sum() >= 8 and (rho == high or not masks[0, :, [0, -1]].any())  # whole: not cut at the sides
+    for rho in (0.99 * low, 1.01 * high):
+        with pytest.raises(ConfigError, match=r"does not draw the fish .* Choose obs.rho in \[0.485, 7.62\]"):
+            check_fish_drawn(RenderConfig(rho=rho), 5.0, 5.0, 5.0)
+    with pytest.raises(ConfigError, match="does not draw the fish"):  # a longer head link reaches further
+        check_fish_drawn(RenderConfig(rho=5.0), 15.0, 5.0, 5.0)
+
+
+def test_a_crafted_pixel_policy_drawing_no_fish_is_refused_not_a_crash(tmp_path):
+    from conftest import compose_config
+
+    from fishrl.eval_cli import run_eval
+    from fishrl.train import train
+
+    train(compose_config("train", "experiment=debug", "collector.total_frames=16"), tmp_path / "run")
+    policy = torch.load(tmp_path / "run" / "checkpoints" / "policy.pt", weights_only=True)
+    policy["spec"]["render"]["rho"] = 1e25
+    crafted = tmp_path / "crafted.pt"
+    torch.save(policy, crafted)
+    cfg = compose_config("evaluate", f"policy={crafted}", "eval=yaw_manoeuvre", "eval.duration_s=2")
+    with pytest.raises(ConfigError, match="obs.rho = 1e\\+25 must be"):
+        run_eval(cfg, tmp_path / "eval")

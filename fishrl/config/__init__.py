@@ -72,6 +72,7 @@ from fishrl.config.observation import (  # noqa: F401
     ObsConfig,
     RenderConfig,
     RewardConfig,
+    check_fish_drawn,
     obs_of,
 )
 from fishrl.config.physics import (  # noqa: F401

@@ -104,8 +104,11 @@ class RenderConfig:
     def __post_init__(self) -> None:
         if not isinstance(self.size, int) or self.size < 16:
             raise ConfigError(f"render.size = {self.size!r} must be an integer >= 16 pixels.")
-        if not (_finite(self.rho) and self.rho > 0):
-            raise ConfigError(f"obs.rho = {self.rho!r} must be a finite number > 0 pixels per cm.")
+        if not (_finite(self.rho) and MIN_RHO <= self.rho <= self.size):  # beyond: no fish, or an overflow
+            raise ConfigError(
+                f"obs.rho = {self.rho!r} must be a number of pixels per cm in [{MIN_RHO}, obs.size = {self.size}] "
+                "(Table 1: 5); the whole fish must be drawn in the image (check_fish_drawn)."
+            )
         for f in fields(self.shape):
             value = getattr(self.shape, f.name)
             if f.name == "points":
@@ -115,6 +118,29 @@ class RenderConfig:
                 raise ConfigError(f"obs.shape.{f.name} = {value!r} must be a finite number >= 0 cm.")
         if self.filler not in FILLERS:
             raise ConfigError(f"render.filler = {self.filler!r} is unknown; choose one of {FILLERS}.")
+
+
+MIN_RHO = 0.01  # pixels per cm: a 15 cm fish is then a fraction of a pixel
+MIN_FISH_PX = 8  # the fewest pixels a straight fish may span in its image
+
+
+def check_fish_drawn(render: RenderConfig, l1: float, l2: float, l3: float) -> None:
+    """Refuse images that cannot show the fish: link 2 is centred in the image, so a straight fish
+    reaches `l2 / 2 + max(l1 + nose, l3 + tail_fin)` cm from the centre, which must fit in half the
+    image, and the fish must span at least MIN_FISH_PX pixels (obs.rho = 1e-30 trained on empty
+    images, 1e20 on images all fish)."""
+    shape = render.shape
+    reach_cm = l2 / 2 + max(l1 + shape.nose, l3 + shape.tail_fin)
+    length_cm = l1 + l2 + l3 + shape.nose + shape.tail_fin
+    reach_px, length_px = render.rho * reach_cm, render.rho * length_cm
+    if reach_px > render.size / 2 or length_px < MIN_FISH_PX:
+        largest = render.size / 2 / reach_cm
+        raise ConfigError(
+            f"obs.rho = {render.rho:g} px/cm with obs.size = {render.size} does not draw the fish "
+            f"(l1, l2, l3 = {l1:g}, {l2:g}, {l3:g} cm): it would span {length_px:.3g} px and reach {reach_px:.3g} px "
+            f"from the centre of a {render.size}-px image. Choose obs.rho in [{MIN_FISH_PX / length_cm:.3g}, "
+            f"{largest:.3g}] (Table 1: 5), or a larger obs.size."
+        )
 
 
 OBS_MODES = ("pixels", "state")

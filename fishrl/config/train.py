@@ -12,7 +12,7 @@ from omegaconf import MISSING
 
 from fishrl.config.agent import AgentConfig
 from fishrl.config.checks import MAX_SEED, MAX_TORCH_THREADS, _finite, _require_numbers, _require_poses
-from fishrl.config.observation import EnvConfig, ObsConfig, RewardConfig
+from fishrl.config.observation import EnvConfig, ObsConfig, RewardConfig, check_fish_drawn
 from fishrl.config.physics import FishParams, SimConfig
 from fishrl.config.task import TaskConfig
 from fishrl.errors import ConfigError
@@ -354,6 +354,8 @@ class TrainConfig:
                 )
         if not isinstance(self.task, TaskConfig):
             raise ConfigError(f"task = {self.task!r} must be a task config; choose task=yaw|waypoints|line.")
+        if self.obs.mode == "pixels":
+            check_fish_drawn(self.obs.render, self.fish.l1, self.fish.l2, self.fish.l3)
         if not 1 <= self.torch_threads <= MAX_TORCH_THREADS:
             raise ConfigError(f"torch_threads = {self.torch_threads!r} must be an integer in [1, {MAX_TORCH_THREADS}].")
         if self.seed < 0:

@@ -8,7 +8,16 @@ from typing import Any
 
 import torch
 
-from fishrl.config import EnvConfig, FishParams, ObsConfig, RewardConfig, SimConfig, TaskConfig, from_mapping
+from fishrl.config import (
+    EnvConfig,
+    FishParams,
+    ObsConfig,
+    RewardConfig,
+    SimConfig,
+    TaskConfig,
+    check_fish_drawn,
+    from_mapping,
+)
 from fishrl.envs.core import FishCore
 from fishrl.reward import LQRReward
 from fishrl.tasks import make_task
@@ -31,12 +40,16 @@ def make_core(
 ) -> FishCore:
     """The batched env logic; `fish` may also be a `(B, P)` per-fish parameter table."""
     batching: EnvConfig = as_config(EnvConfig, env, "env")
+    fish = fish if isinstance(fish, torch.Tensor) else as_config(FishParams, fish, "fish")
+    seen: ObsConfig = as_config(ObsConfig, obs, "obs")
+    if seen.mode == "pixels" and isinstance(fish, FishParams):  # a checkpoint's images, or a notebook's
+        check_fish_drawn(seen.render, fish.l1, fish.l2, fish.l3)
     return FishCore(
         task=make_task(task, batching.num_envs),
         reward=LQRReward(as_config(RewardConfig, reward, "reward")),
-        fish=fish if isinstance(fish, torch.Tensor) else as_config(FishParams, fish, "fish"),
+        fish=fish,
         sim=as_config(SimConfig, sim, "sim"),
-        obs=as_config(ObsConfig, obs, "obs"),
+        obs=seen,
         env=batching,
     )
 

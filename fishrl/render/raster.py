@@ -27,16 +27,16 @@ def _fill_one(poly, rho, out, winding):
         direction = 1 if yb > ya else -1
         lo, hi = (ya, yb) if ya < yb else (yb, ya)
         # rows whose centre y_c lies in [lo, hi): y_c = (h/2 - i - 0.5) / rho
-        i_first = max(0, int(math.floor(h / 2 - 0.5 - hi * rho)))
-        i_last = min(h - 1, int(math.ceil(h / 2 - 0.5 - lo * rho)))
+        # clamped as floats first: a float beyond int64 has no integer, and numba's cast is undefined
+        i_first = max(0, int(math.floor(min(max(h / 2 - 0.5 - hi * rho, -1.0), float(h)))))
+        i_last = min(h - 1, int(math.ceil(min(max(h / 2 - 0.5 - lo * rho, -1.0), float(h)))))
         for i in range(i_first, i_last + 1):
             yc = (h / 2 - i - 0.5) / rho
             if yc < lo or yc >= hi:
                 continue
             x = xa + (yc - ya) * (xb - xa) / (yb - ya)
             # first column whose centre is at or right of the crossing
-            j = int(math.ceil(x * rho + w / 2 - 0.5))
-            j = min(max(j, 0), w)
+            j = int(math.ceil(min(max(x * rho + w / 2 - 0.5, 0.0), float(w))))
             winding[i, j] += direction
     for i in range(h):
         acc = 0
