@@ -88,6 +88,22 @@ def test_gymnasium_reset_options_are_honoured_and_unknown_ones_refused():
         yaw.reset(options={"speed": 1.0})
 
 
+def test_gymnasium_reset_poses_are_wrapped_and_bounded_so_the_first_step_is_finite():
+    """theta = 1e300 rad gave a NaN observation and a physics fault on the first step."""
+    yaw = gym.make("fishrl/FishYaw-v0", obs="state")
+    obs, info = yaw.reset(seed=0, options={"theta": 1e300, "theta_star": -1e300})
+    assert np.isfinite(obs).all() and -np.pi <= info["theta"] <= np.pi
+    obs, *_, info = yaw.step(np.zeros(2, dtype=np.float32))
+    assert np.isfinite(obs).all() and not info["physics_fault"]
+    assert yaw.reset(options={"theta": 2 * np.pi + 1.0})[1]["theta"] == pytest.approx(1.0, abs=1e-6)  # a heading
+    for bad in ({"theta": float("inf")}, {"theta_star": float("nan")}):
+        with pytest.raises(ValueError, match="must be a finite angle in radians"):
+            yaw.reset(options=bad)
+    line = gym.make("fishrl/FishLine-v0", obs="state")
+    with pytest.raises(ValueError, match=r"x and y must be finite cm within \+-100000"):
+        line.reset(options={"pose": [1e300, 0.0, 0.0]})
+
+
 @pytest.mark.parametrize("obs", OBS)
 def test_gymnasium_render_is_a_colour_world_view_beside_the_observation(obs):
     env = gym.make("fishrl/FishWaypoints-v0", obs=obs, render_mode="rgb_array")

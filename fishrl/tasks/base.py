@@ -17,10 +17,25 @@ from fishrl.registry import Registry
 TASKS: Registry[type[Task]] = Registry("task.name", "task=yaw|waypoints|line", stamp="name")  # @TASKS.add
 
 
+MAX_POSITION_CM = 1e5  # a start a kilometre out: beyond it float32 positions lose the fish's scale
+
+
+def heading_deg(name: str, theta) -> float:
+    """A reset option's heading (rad), wrapped to [-180, 180] deg: any finite angle is a heading
+    (1e300 rad, unwrapped, became a NaN observation and a physics fault on the first step)."""
+    value = float(theta)
+    if not math.isfinite(value):
+        raise ValueError(f"reset option {name} = {theta!r} must be a finite angle in radians.")
+    return math.degrees(math.remainder(value, 2 * math.pi))
+
+
 def pose_deg(pose) -> list[float]:
-    """A reset option's (x, y, theta in rad) as the config's [x, y, theta in deg]."""
+    """A reset option's (x, y, theta in rad) as the config's [x, y, theta in deg], the heading
+    wrapped and the position within MAX_POSITION_CM of the origin."""
     x, y, theta = (float(v) for v in pose)
-    return [x, y, math.degrees(theta)]
+    if not all(math.isfinite(v) and abs(v) <= MAX_POSITION_CM for v in (x, y)):
+        raise ValueError(f"reset option pose = {list(pose)!r}: x and y must be finite cm within +-{MAX_POSITION_CM:g}.")
+    return [x, y, heading_deg("pose[2]", theta)]
 
 
 def wrap_angle(angle: torch.Tensor) -> torch.Tensor:

@@ -14,7 +14,7 @@ import math
 import torch
 
 from fishrl.config import YawConfig
-from fishrl.tasks.base import TASKS, Task
+from fishrl.tasks.base import TASKS, Task, heading_deg
 
 
 @TASKS.add("yaw")
@@ -25,9 +25,9 @@ class YawTask(Task):
     def config_changes(options: dict) -> dict:
         changes: dict = {}
         if "theta" in options:
-            changes["init_theta_deg"] = [math.degrees(float(options["theta"]))]
+            changes["init_theta_deg"] = [heading_deg("theta", options["theta"])]
         if "theta_star" in options:
-            changes["target_deg"], changes["targets_deg"] = math.degrees(float(options["theta_star"])), None
+            changes["target_deg"], changes["targets_deg"] = heading_deg("theta_star", options["theta_star"]), None
         return changes
 
     def __init__(self, batch_size: int, cfg: YawConfig | None = None) -> None:
