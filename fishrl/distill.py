@@ -40,6 +40,7 @@ from tqdm import tqdm
 
 from fishrl.agents.checkpoint import CheckpointError, load_policy, save_policy, validated_path
 from fishrl.agents.networks import make_actor, policy_spec_for, speed_command_of
+from fishrl.cards import git_commit, run_folder_of, write_card
 from fishrl.collect import make_train_env
 from fishrl.config import TrainConfig
 from fishrl.config.observation import STATE_EXTRA_FIELDS, VECTOR_FIELDS
@@ -55,7 +56,7 @@ from fishrl.resume import (
     tensor_bytes,
 )
 from fishrl.resume import set_rng_state as restore_rng
-from fishrl.runs import StopOnSignal, git_commit, run_folder_of, to_json, write_card
+from fishrl.runs import StopOnSignal, to_json
 from fishrl.tracking import CurvePlotter, MetricsLog, close_tracker, make_tracker
 from fishrl.train_state import TrainState, plain_sittings
 

@@ -17,11 +17,12 @@ import torch
 from omegaconf import DictConfig
 
 from fishrl.agents.checkpoint import CheckpointError
+from fishrl.cards import card_label, run_folder_of
 from fishrl.config import EvalConfig, typed
 from fishrl.errors import ConfigError
 from fishrl.eval.policies import baseline_policy, policy_from_checkpoint
 from fishrl.eval.suites import evaluate
-from fishrl.runs import card_label, hydra_job, run_folder_of
+from fishrl.runs import hydra_job
 from fishrl.tracking import plain_torchrl_logs
 
 log = logging.getLogger(__name__)

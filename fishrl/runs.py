@@ -11,6 +11,7 @@ checkpoint it did not write.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import json
 import logging
@@ -298,13 +299,29 @@ class EndWithParent:
             os._exit(0)
 
 
+class StopRequested(Exception):
+    """A stop signal arrived inside `StopOnSignal.interruptible()`: what was running is abandoned."""
+
+
 class StopOnSignal:
     """SIGTERM/SIGINT/SIGHUP (a closed terminal or ssh session): finish the current iteration,
-    checkpoint, and exit cleanly, status "stopped"."""
+    checkpoint, and exit cleanly, status "stopped". Inside `interruptible()` (a validation, which
+    may swim a simulated day) the signal ends the work at once instead (`StopRequested`)."""
 
     def __init__(self) -> None:
         self.requested = False
+        self._interruptible = False
         self._old: dict[signal.Signals, Any] = {}
+
+    @contextlib.contextmanager
+    def interruptible(self):
+        if self.requested:
+            raise StopRequested("a stop was asked before it began")
+        self._interruptible = True
+        try:
+            yield
+        finally:
+            self._interruptible = False
 
     def __enter__(self):
         for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
@@ -317,6 +334,9 @@ class StopOnSignal:
     def _handler(self, signum, frame):
         self.requested = True
         log.warning("received signal %s: checkpointing and stopping after this iteration", signum)
+        if self._interruptible:
+            self._interruptible = False  # raised once, however many signals follow
+            raise StopRequested(f"signal {signum}")
 
     def __exit__(self, *exc):
         for sig, old in self._old.items():
@@ -371,125 +391,3 @@ class RunLock:
             RunLock._held.discard(self.path)
             os.close(self._fd)  # closing releases the lock
             self._fd = None
-
-
-CARD = "card.json"
-
-
-def git_commit(path: Path | None = None) -> str | None:
-    """The commit of the code that ran (suffixed '+dirty' when the tree had changes); None outside git."""
-    import subprocess
-
-    where = str(path or Path(__file__).resolve().parent)
-    try:
-        head = subprocess.run(
-            ["git", "-C", where, "rev-parse", "HEAD"], capture_output=True, text=True, timeout=10, check=True
-        ).stdout.strip()
-        dirty = subprocess.run(
-            ["git", "-C", where, "status", "--porcelain", "--untracked-files=no", "--", ":(top)fishrl", ":(top)conf"],
-            capture_output=True,
-            text=True,
-            timeout=10,
-        ).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        return None
-    return head + ("+dirty" if dirty else "")
-
-
-def run_tags(cfg, run_dir: Path) -> dict:
-    """What names a run in a tracker's store: the preset (experiment=...), the seed and the run folder
-    (`make_tracker` names the run `<experiment>_seed<seed>` from them). `cfg` is a `TrainConfig`."""
-    experiment = hydra_choices()[0].get("experiment") or cfg.name
-    return {"experiment": experiment, "seed": int(cfg.seed), "run_dir": str(Path(run_dir).resolve())}
-
-
-def hydra_choices() -> tuple[dict, list[str]]:
-    """(group -> chosen option, the command-line overrides) of the running Hydra job; empty outside one."""
-    try:
-        from hydra.core.hydra_config import HydraConfig
-
-        hc = HydraConfig.get()
-    except (ImportError, ValueError):
-        return {}, []
-    return dict(hc.runtime.choices), list(hc.overrides.task)
-
-
-def run_folder_of(policy_path: str | Path) -> Path:
-    """The fishrl-train run folder a checkpoint sits in (<run>/checkpoints/<policy>.pt), where its
-    card.json and config.yaml are."""
-    return Path(policy_path).resolve().parent.parent
-
-
-def teacher_card(policy_path: str) -> dict:
-    """What a distilled run's card records of its teacher: the checkpoint, and from the teacher's own
-    card (beside its checkpoints/ folder, when there is one) its experiment, seed, frames and wall_s."""
-    out: dict = {"policy": str(policy_path)}
-    card = run_folder_of(policy_path) / CARD
-    try:
-        data = json.loads(card.read_text())
-    except (OSError, ValueError):
-        return out
-    if isinstance(data, dict):
-        out.update({k: data.get(k) for k in ("experiment", "obs", "seed", "frames", "wall_s", "commit")})
-    return out
-
-
-def card_label(run_dir: Path) -> str:
-    """A run's label from its card.json, `<experiment>[_<obs>][_<algorithm>]_<reward>_<term|hold>_seed<N>`
-    (term: early termination on reaching the target; the observation only where the experiment's
-    name does not say it, never for obs=state; the algorithm only for TD3 and SAC): `fishrl-eval
-    label=card`, and what reproduce.sh gives each run, so that fishrl-figures pools labels that
-    differ only in their _seed<N>."""
-    path = Path(run_dir) / CARD
-    try:
-        card = json.loads(path.read_text())
-        experiment, obs, reward, seed = (card[k] for k in ("experiment", "obs", "reward", "seed"))
-        term = "term" if card["terminate_on_target"] else "hold"
-    except (OSError, ValueError, KeyError, TypeError) as err:
-        raise RunFileError(
-            f"label=card reads the run's {path}, which is missing or incomplete ({err!r}); name the policy "
-            "yourself with label=<name>."
-        ) from None
-    if obs != "state" and obs not in experiment:
-        experiment += f"_{obs}"
-    algorithm = card.get("algorithm") or "ddpg"
-    if algorithm not in ("ddpg", "distill") and algorithm not in experiment:  # td3, sac: never pooled with DDPG
-        experiment += f"_{algorithm}"
-    return f"{experiment}_{reward}_{term}_seed{seed}"
-
-
-def write_card(run_dir: Path, cfg, final: dict) -> dict:
-    """`card.json`: what a shipped run is (experiment, obs, algorithm, reward, seed, frames, wall_s,
-    device, commit, overrides), so a figure drawn from it names where it came from. `cfg` is a
-    `TrainConfig`."""
-    choices, overrides = hydra_choices()
-    sittings = final.get("sittings") or []  # each process that trained it, its device among the rest
-    devices = sorted({str(s.get("device", "unknown")) for s in sittings})  # unknown: recorded before devices were
-    card = {
-        "experiment": choices.get("experiment") or cfg.name,
-        "name": cfg.name,
-        "obs": cfg.obs.key,
-        "algorithm": "distill" if cfg.distill.teacher else cfg.agent.algorithm,
-        "reward": choices.get("reward"),
-        "reward_Q": list(cfg.reward.Q),
-        "terminate_on_target": bool(cfg.task.terminate_on_target),
-        "seed": int(cfg.seed),
-        "frames": int(final.get("frames", 0)),
-        "updates": int(final.get("updates", 0)),
-        "episodes": int(final.get("episodes", 0)),
-        "wall_s": round(float(final.get("wall_s", 0.0)), 1),
-        "torch_threads": int(cfg.torch_threads),
-        "device": " + ".join(devices) or None,
-        "commit": git_commit(),
-        "overrides": overrides,
-        "validation_best": final.get("validation_best"),
-        "finished": time.strftime("%Y-%m-%d %H:%M:%S"),
-    }
-    if sittings:  # each process that trained it: start, commit, frames, device, buffer, seconds
-        card["sittings"] = sittings
-    if cfg.distill.teacher:  # the teacher's own training is counted apart from this run's wall_s
-        card["teacher"] = teacher_card(cfg.distill.teacher)
-        if cfg.distill.hold_teacher:  # it labels the hold episodes, `teacher` the go episodes
-            card["hold_teacher"] = teacher_card(cfg.distill.hold_teacher)
-    (run_dir / CARD).write_text(to_json(card, indent=2) + "\n")
-    return card

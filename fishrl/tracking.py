@@ -11,10 +11,10 @@ from pathlib import Path
 
 import pandas as pd
 
+from fishrl.cards import run_tags
 from fishrl.config import LoggerConfig, TrainConfig
 from fishrl.errors import RunFileError
 from fishrl.files import atomic_write_text, path_safe
-from fishrl.runs import run_tags
 
 log = logging.getLogger(__name__)
 
@@ -89,7 +89,7 @@ def make_tracker(train_cfg: TrainConfig, run_dir: Path):
     """The TorchRL logger of `train_cfg.logger` with the run's config recorded, flattened, as its
     hyper-parameters (None for logger=csv: metrics.csv is written by `MetricsLog` anyway).
 
-    Its tags (`runs.run_tags`: the preset, the seed, the run folder) name the run in MLflow,
+    Its tags (`cards.run_tags`: the preset, the seed, the run folder) name the run in MLflow,
     `<experiment>_seed<seed>` (it would pick a random name), and go into the hyper-parameters
     elsewhere. TensorBoard's hyper-parameters are written into the run's own event file, so its
     HParams table shows them beside the run's scalars (`SummaryWriter.add_hparams`, which TorchRL

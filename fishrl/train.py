@@ -30,6 +30,7 @@ from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from fishrl.agents import make_agent
+from fishrl.cards import git_commit, write_card
 from fishrl.collect import Collection, make_train_env
 from fishrl.config import TrainConfig, device_name, resolve_device, typed
 from fishrl.eval.metrics import validation_score
@@ -37,7 +38,7 @@ from fishrl.eval.validation import validate_policy
 from fishrl.preflight import check_train
 from fishrl.replay import make_replay_buffer, store
 from fishrl.resume import Checkpointer, seed_everything
-from fishrl.runs import JobStopped, RunLock, StopOnSignal, git_commit, hydra_job, to_json, write_card
+from fishrl.runs import JobStopped, RunLock, StopOnSignal, StopRequested, hydra_job, to_json
 from fishrl.tracking import CurvePlotter, MetricsLog, close_tracker, make_tracker, plain_torchrl_logs
 from fishrl.update import lr_annealer, make_update, update
 
@@ -143,10 +144,16 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             done = counters["frames"] >= cfg.collector.total_frames or enough  # the end, not a stop
             interval = cfg.validation.interval_frames
             due = counters["frames"] - last["val"] >= interval or (done and last["val"] < counters["frames"])
+            summary = None
             if interval and counters["updates"] and due:  # the last policy too: policy_best is chosen among all
                 t2 = time.perf_counter()
-                summary = validate_policy(agent.actor, cfg)
+                try:
+                    with stop.interruptible():  # a stop ends a validation, however long it swims
+                        summary = validate_policy(agent.actor, cfg)
+                except StopRequested:
+                    log.warning("validation at %d frames abandoned: stopping", counters["frames"])
                 timers["eval"] += time.perf_counter() - t2
+            if summary is not None:
                 for k, v in summary.items():
                     state.pending.setdefault(f"eval/{k}", []).append(v)
                 score = (cfg.validation.score, cfg.validation.line_tolerance_cm)

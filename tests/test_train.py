@@ -20,7 +20,7 @@ from fishrl.agents import CheckpointError, load_policy, make_agent
 from fishrl.agents.ddpg import make_ddpg_agent
 from fishrl.agents.networks import ActorNet
 from fishrl.collect import make_collector, make_replay_buffer, make_train_env, policy_weight_sync, transition_keys
-from fishrl.config import ActorConfig, TrainConfig, typed
+from fishrl.config import ActorConfig, ConfigError, TrainConfig, typed
 from fishrl.evaluate import actor_policy, validation_score, yaw_grid, yaw_grid_summary
 from fishrl.train import train
 from fishrl.update import lr_annealer, make_update
@@ -126,6 +126,34 @@ def test_the_policy_a_run_ends_with_is_validated_too(tmp_path, monkeypatch):
     assert len(at) == 3 and final["validation_best"]["frames"] == 56  # the last one scored best here
     kept = sorted(p.name for p in (tmp_path / "checkpoints" / "validated").iterdir())
     assert kept == ["policy_000000024.pt", "policy_000000048.pt", "policy_000000056.pt"]
+
+
+def test_a_stop_signal_ends_a_validation_at_once_and_the_run_checkpoints(tmp_path, monkeypatch):
+    """validation.interval_frames=16 validation.duration_s=1e12 stayed in validation and logged
+    SIGTERM without acting on it: the duration is bounded as eval.duration_s is, and a signal
+    during a validation (here one that would never end) abandons it and stops the run."""
+    import os
+    import signal
+    import time
+
+    import fishrl.train as train_module
+
+    with pytest.raises(ConfigError, match=r"validation.duration_s = 1e\+12 must be <= 86400 s"):
+        typed(train_cfg("experiment=debug", "validation.interval_frames=16", "validation.duration_s=1e12"), "train")
+
+    def endless(*_) -> dict:
+        os.kill(os.getpid(), signal.SIGTERM)
+        deadline = time.monotonic() + 20
+        while time.monotonic() < deadline:
+            time.sleep(0.01)
+        raise AssertionError("the stop signal did not end the validation")
+
+    monkeypatch.setattr(train_module, "validate_policy", endless)
+    over = ("experiment=debug", "obs=state", "collector.total_frames=4000", "validation.interval_frames=16")
+    final = train(train_cfg(*over), tmp_path)
+    assert final["stopped_early"] and final["frames"] < 4000 and "validation_best" not in final
+    state = torch.load(tmp_path / "checkpoints" / "training_state.pt", weights_only=True)
+    assert state["counters"]["frames"] == final["frames"]  # checkpointed where it stopped
 
 
 @pytest.mark.slow

@@ -257,6 +257,11 @@ class ValidationConfig:
             raise ConfigError("validation.waypoints_duration_s and validation.line_duration_s must be > 0 s.")
         for key in ("offset_deg", "step_deg", "duration_s", "waypoints_duration_s", "line_duration_s"):
             _require_numbers(f"validation.{key}", getattr(self, key))
+        for key in ("duration_s", "waypoints_duration_s", "line_duration_s"):  # as eval.duration_s is
+            if getattr(self, key) > MAX_EVAL_S:
+                raise ConfigError(
+                    f"validation.{key} = {getattr(self, key):g} must be <= {MAX_EVAL_S:g} s (a day of swimming)."
+                )
         if not (_finite(self.line_tolerance_cm) and 0.0 <= self.line_tolerance_cm < 10.0):
             raise ConfigError(
                 f"validation.line_tolerance_cm = {self.line_tolerance_cm!r} must be in [0, 10) cm (0: every mm counts)."
