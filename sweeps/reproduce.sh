@@ -19,7 +19,7 @@ mode=${1:-smoke}; root=${2:-multirun/reproduce_$mode}; shift $(( $# > 2 ? 2 : $#
 case "$mode" in
   smoke) train=(experiment=debug obs=state collector.total_frames=64 validation.interval_frames=32
                 validation.duration_s=10 'reward=paper,hold' 'seed=0,1')
-         pixels=(experiment=debug obs=pixels obs.size=64 collector.total_frames=64 validation.interval_frames=0
+         pixels=(experiment=debug obs=pixels obs.size=64 obs.rho=2.5 collector.total_frames=64 validation.interval_frames=0
                  seed=0)
          suite=(eval.duration_s=10) ;;
   full)  train=('seed=0,1,2,3,4' 'experiment=fast_yaw,ablations/fast_yaw_hold' 'reward=paper,paper_text,no_alpha')

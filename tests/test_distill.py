@@ -23,6 +23,7 @@ TINY = (
     "env.num_envs=2",
     "collector.frames_per_batch=2",
     "obs.size=32",
+    "obs.rho=1.5",  # the whole fish in 32 px
     "torch_threads=1",
     "progress_bar=false",
     "distill.frames_per_iteration=8",

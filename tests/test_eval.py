@@ -710,7 +710,7 @@ def test_a_pixel_policy_is_validated_and_evaluated_on_the_images_it_was_trained_
     from fishrl.envs.factory import make_env
     from fishrl.evaluate import evaluate, policy_from_checkpoint, validate_policy
 
-    obs = ObsConfig(mode="pixels", size=64)
+    obs = ObsConfig(mode="pixels", size=64, rho=2.5)  # the whole fish in 64 px
     spec = policy_spec_for(make_env(obs=obs), ActorConfig())
     actor = make_actor(spec)
     sizes: set[tuple[int, int]] = set()
@@ -757,15 +757,18 @@ def test_a_pixel_checkpoint_records_how_its_images_were_drawn_and_evaluation_dra
     assert torch.equal(eval_env.reset()["pixels"], train_env.reset()["pixels"])  # the same fish, the same image
     check_policy_fits(policy.spec, eval_env)
     check_policy_fits(policy.spec, make_env(obs=dataclasses.replace(trained, filler="numba")))  # same outline
-    with pytest.raises(CheckpointError, match=r"obs.rho=2.5 but this env draws obs.rho=5.0"):
-        check_policy_fits(policy.spec, make_env(obs=ObsConfig(mode="pixels", size=64, shape=BodyShape(nose=1.5))))
+    with pytest.raises(CheckpointError, match=r"obs.rho=2.5 but this env draws obs.rho=3.0"):
+        check_policy_fits(
+            policy.spec, make_env(obs=ObsConfig(mode="pixels", size=64, rho=3.0, shape=BodyShape(nose=1.5)))
+        )
     with pytest.raises(CheckpointError, match=r"obs.shape=.*'nose': 1.5.* but this env draws obs.shape=.*'nose': 0.9"):
         check_policy_fits(policy.spec, make_env(obs=ObsConfig(mode="pixels", size=64, rho=2.5)))
 
     old = dataclasses.replace(spec, render=None)  # saved before renders were recorded: the defaults
     old_policy = type("OldPolicy", (), {"spec": old})()
     assert observation_for(old_policy, "pixels") == {"mode": "pixels", "temperatures": False, "size": 64}
-    check_policy_fits(old, make_env(obs=ObsConfig(mode="pixels", size=64)))
+    with pytest.raises(ConfigError, match="obs.rho = 5 px/cm with obs.size = 64 does not draw the fish"):
+        make_env(obs=observation_for(old_policy, "pixels"))  # Table 1's rho clips a fish in 64 px: refused
 
 
 def _grid_folder(root: Path, label: str, sse: float) -> Path:

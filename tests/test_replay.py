@@ -156,7 +156,7 @@ def test_the_training_collector_s_batches_link_step_to_step_and_read_back_exactl
     from fishrl.collect import make_collector, make_replay_buffer, make_train_env
     from fishrl.config import typed
 
-    cfg = typed(compose_config("train", "experiment=debug", "obs.size=16", "env.num_envs=4"), "train")
+    cfg = typed(compose_config("train", "experiment=debug", "obs.size=16", "obs.rho=0.9", "env.num_envs=4"), "train")
     env = make_train_env(cfg)
     buffer = make_replay_buffer(cfg.buffer, tmp_path, pixels=True)
     assert isinstance(buffer, FrameOnceBuffer)

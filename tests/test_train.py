@@ -128,6 +128,23 @@ def test_the_policy_a_run_ends_with_is_validated_too(tmp_path, monkeypatch):
     assert kept == ["policy_000000024.pt", "policy_000000048.pt", "policy_000000056.pt"]
 
 
+@pytest.mark.parametrize(
+    "over, said",
+    [
+        (("agent.batch_size=900", "buffer.size=1000"), "agent.batch_size = 900 is more than the 96 transitions"),
+        (("collector.total_frames=8",), "collector.init_random_frames = 16 is more than the run's 8 frames"),
+        (("agent.batch_size=100", "buffer.size=100", "collector.total_frames=200"), None),  # 100 held: it updates
+    ],
+)
+def test_a_run_that_could_never_update_is_refused_before_it_starts(over, said):
+    """agent.batch_size=900 buffer.size=1000 with 96 frames ended "complete" with 0 updates."""
+    if said is None:
+        typed(train_cfg("experiment=debug", *over), "train")
+        return
+    with pytest.raises(ConfigError, match=rf"{said} .*no update would ever run"):
+        typed(train_cfg("experiment=debug", *over), "train")
+
+
 def test_a_stop_signal_ends_a_validation_at_once_and_the_run_checkpoints(tmp_path, monkeypatch):
     """validation.interval_frames=16 validation.duration_s=1e12 stayed in validation and logged
     SIGTERM without acting on it: the duration is bounded as eval.duration_s is, and a signal
@@ -431,6 +448,7 @@ def test_the_buffer_draws_what_torchrls_storage_draws(tmp_path, storage, monkeyp
             "experiment=debug",
             "obs=pixels",
             "obs.size=16",
+            "obs.rho=0.9",  # the whole fish in 16 px
             f"buffer={storage}",
             "buffer.size=12",
             "agent.batch_size=4",

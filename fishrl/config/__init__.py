@@ -10,9 +10,10 @@ No torch, numpy or TorchRL here: the CLIs import this module to answer `--help` 
 fast, and everything heavier imports it.
 
 One module per concept: `physics` (fish, sim), `task`, `observation` (reward, obs, env), `agent`,
-`train` (the training loop's groups and `TrainConfig`), `evaluate` (suites, controller, `EvalConfig`),
-`simulate`; `checks` holds the shared checks and `convert` the conversion (`typed`, `explain`). Import
-from here (`from fishrl.config import TrainConfig`); `fishrl.configs` re-exports the same names.
+`train` (the training loop's groups and `TrainConfig`), `machine` (the device and memory a run
+asks of the machine), `evaluate` (suites, controller, `EvalConfig`), `simulate`; `checks` holds the
+shared checks and `convert` the conversion (`typed`, `explain`). Import from here
+(`from fishrl.config import TrainConfig`); `fishrl.configs` re-exports the same names.
 """
 
 from __future__ import annotations
@@ -57,6 +58,14 @@ from fishrl.config.evaluate import (  # noqa: F401
     YawGridSuite,
     YawManoeuvreSuite,
 )
+from fishrl.config.machine import (  # noqa: F401
+    DEVICES,
+    check_memory,
+    device_name,
+    resolve_device,
+    run_device,
+    train_memory_bytes,
+)
 from fishrl.config.observation import (  # noqa: F401
     EFFORT_ON,
     FILLERS,
@@ -100,7 +109,6 @@ from fishrl.config.task import (  # noqa: F401
     YawConfig,
 )
 from fishrl.config.train import (  # noqa: F401
-    DEVICES,
     LOGGER_BACKENDS,
     MAX_EVAL_S,
     MIN_GRID_STEP_DEG,
@@ -115,13 +123,8 @@ from fishrl.config.train import (  # noqa: F401
     LoggerConfig,
     TrainConfig,
     ValidationConfig,
-    check_memory,
-    device_name,
     problem_changes,
-    resolve_device,
-    run_device,
     run_problem,
-    train_memory_bytes,
 )
 from fishrl.errors import ConfigError  # noqa: F401 - where the config errors came from before
 

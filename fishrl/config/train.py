@@ -1,5 +1,5 @@
 """`fishrl-train`'s top-level schema and the training loop's groups (collector, buffer, logger,
-checkpoint, validation, distill), with the run's memory estimate."""
+checkpoint, validation, distill), and the problem record a resume must match (`run_problem`)."""
 
 from __future__ import annotations
 
@@ -12,6 +12,14 @@ from omegaconf import MISSING
 
 from fishrl.config.agent import AgentConfig
 from fishrl.config.checks import MAX_SEED, MAX_TORCH_THREADS, _finite, _require_numbers, _require_poses
+from fishrl.config.machine import (
+    DEVICES,
+    check_memory,
+    gpu_memory_bytes,
+    resolve_device,
+    run_device,
+    train_memory_bytes,
+)
 from fishrl.config.observation import EnvConfig, ObsConfig, RewardConfig, check_fish_drawn
 from fishrl.config.physics import FishParams, SimConfig
 from fishrl.config.task import TaskConfig
@@ -274,47 +282,6 @@ class ValidationConfig:
             _require_poses("validation.line_poses", self.line_poses)
 
 
-DEVICES = ("cpu", "cuda", "auto")
-
-
-def resolve_device(name: str) -> str:
-    """`auto` -> cuda when torch sees a GPU, else cpu; `cuda` without one, or `cuda:N` past the
-    last GPU, is refused."""
-    import torch
-
-    if name == "auto":
-        return "cuda" if torch.cuda.is_available() else "cpu"
-    if name.startswith("cuda") and not torch.cuda.is_available():
-        raise ConfigError(f"device = {name!r} but torch sees no CUDA GPU here; use device=cpu or device=auto.")
-    if name.startswith("cuda") and cuda_index(name) >= torch.cuda.device_count():
-        gpus = torch.cuda.device_count()
-        raise ConfigError(f"device = {name!r} but torch sees {gpus} GPU(s) here: cuda:0 to cuda:{gpus - 1}.")
-    return name
-
-
-def cuda_index(device: str) -> int:
-    """The GPU a CUDA device name means: `cuda:N` -> N, `cuda` -> the current one."""
-    import torch
-
-    index = torch.device(device).index
-    return torch.cuda.current_device() if index is None else index
-
-
-def run_device(cfg: TrainConfig) -> str:
-    """The device a training run uses: `resolve_device(cfg.device)`; distillation's is the CPU."""
-    return "cpu" if cfg.distill.teacher is not None else resolve_device(cfg.device)
-
-
-def device_name(device: str) -> str:
-    """A resolved device as a run card records it: `cpu`, or `cuda:0 (NVIDIA H100 80GB HBM3)`."""
-    if not device.startswith("cuda"):
-        return device
-    import torch
-
-    index = cuda_index(device)
-    return f"cuda:{index} ({torch.cuda.get_device_name(index)})"
-
-
 @dataclass
 class TrainConfig:
     """`fishrl-train` (conf/train.yaml): every group, and the run's own settings."""
@@ -373,6 +340,13 @@ class TrainConfig:
                 "no update could ever run. Make the buffer larger."
             )
         self.collector.check_fits(self.env.num_envs)
+        never = _never_updates(self) if self.distill.teacher is None else None
+        if never:  # it would end "complete" having learned nothing
+            raise ConfigError(
+                f"{never} (collector.total_frames = {self.collector.total_frames}, buffer.size = {self.buffer.size}): "
+                "no update would ever run. Train for more frames, or lower agent.batch_size or "
+                "collector.init_random_frames."
+            )
         if self.distill.teacher is not None and self.distill.aux_weight > 0 and self.obs.mode != "pixels":
             raise ConfigError(
                 f"distill.aux_weight = {self.distill.aux_weight:g} trains a head on the CNN's features, and "
@@ -399,6 +373,19 @@ class TrainConfig:
         check_memory(parts, "fishrl-train")
 
 
+def _never_updates(cfg: TrainConfig) -> str | None:
+    """Why a run's settings leave it without a single update (the buffer never holds a batch, or
+    the random frames outlast the run), or None."""
+    c = cfg.collector
+    end = -(-c.total_frames // c.frames_per_batch) * c.frames_per_batch  # collected in whole batches
+    if end < c.init_random_frames:
+        return f"collector.init_random_frames = {c.init_random_frames} is more than the run's {end} frames"
+    if min(end, cfg.buffer.size) < cfg.agent.batch_size:
+        held = min(end, cfg.buffer.size)
+        return f"agent.batch_size = {cfg.agent.batch_size} is more than the {held} transitions the buffer ever holds"
+    return None
+
+
 def run_problem(cfg: TrainConfig) -> dict:
     """What a run learns to solve, which a resume must not change: the fish and its simulation, the
     reward, what the policy sees, the task and the episodes (their length and randomisation). A
@@ -423,59 +410,3 @@ def problem_changes(saved: dict, now: dict, prefix: str = "") -> list[str]:
 
 MAX_EVAL_S = 86_400.0  # an evaluation is recorded step by step in RAM: a day of swimming is plenty
 MIN_GRID_STEP_DEG = 0.1  # a grid finer than this (3,600 fish) is a typo: 1e-7 deg asked for 26.8 GiB
-
-
-def train_memory_bytes(cfg: TrainConfig, buffer_on_gpu: bool = False) -> dict[str, int]:
-    """What a run holds in memory at most, by its largest parts (bytes): the replay buffer (memory
-    storage, filled to min(size, total_frames) transitions; a pixel transition holds its image and
-    the next; on a GPU all `size` of them, since a GPU commits what the buffer allocates at its
-    first batch where the host's untouched pages cost nothing), one collected batch, and the env's
-    images (the frame, the previous mask and the overlay per fish)."""
-    pixels = cfg.obs.mode == "pixels"
-    image = cfg.obs.size**2 if pixels else 0
-    transition = 2 * image + 2 * 4 * 32  # uint8 images, float32 vectors and the privileged state
-    frame = transition + 4 * 32  # a collected frame also carries its info entries
-    held = cfg.buffer.size if buffer_on_gpu else min(cfg.buffer.size, cfg.collector.total_frames)
-    if cfg.distill.teacher is not None:  # no replay buffer: the aggregate of labelled frames instead
-        d = cfg.distill
-        kept = min(d.dataset_size, d.iterations * d.frames_per_iteration)
-        return {
-            "distillation data (distill.dataset_size)": kept * (image + 4 * 32),
-            "collected round (distill.frames_per_iteration)": d.frames_per_iteration * (image + 4 * 32),
-            "env images (env.num_envs x obs.size^2)": cfg.env.num_envs * 4 * image,
-        }
-    return {
-        "replay buffer (buffer.size)": held * transition if cfg.buffer.storage == "memory" else 0,
-        "collected batch (collector.frames_per_batch)": cfg.collector.frames_per_batch * frame,
-        "env images (env.num_envs x obs.size^2)": cfg.env.num_envs * 4 * image,
-    }
-
-
-def gpu_memory_bytes(device: str) -> int:
-    """The total memory of a CUDA device."""
-    import torch
-
-    return int(torch.cuda.get_device_properties(cuda_index(device)).total_memory)
-
-
-def check_memory(
-    parts: dict[str, int], command: str, capacity: int | None = None, where: str = "RAM", whose: str = "this machine's"
-) -> None:
-    """Refuse a run whose estimate exceeds this machine's physical memory (or the `capacity` bytes
-    of `where`: a GPU's), with the figures (as the disk is checked before a write), instead of failing
-    in the allocator after the run folder exists."""
-    import os
-
-    if capacity is None:
-        try:
-            capacity = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
-        except (ValueError, OSError, AttributeError):  # not a POSIX system: nothing to compare with
-            return
-    total = sum(parts.values())
-    if total > capacity:
-        largest = max(parts, key=lambda k: parts[k])
-        raise ConfigError(
-            f"{command} would need ~{total / 2**30:.1f} GiB of {where}, more than {whose} {capacity / 2**30:.1f} GiB "
-            f"(the largest part: {largest}, ~{parts[largest] / 2**30:.1f} GiB). Make {largest.split('(')[-1][:-1]} "
-            "smaller" + (" or use buffer=memmap (on disk)." if largest.startswith("replay") else ".")
-        )
