@@ -12,6 +12,7 @@ checkpoint it did not write.
 from __future__ import annotations
 
 import contextlib
+import errno
 import functools
 import json
 import logging
@@ -210,7 +211,8 @@ def _run_job(
         save_hydra_files(cfg, hc, job_dir)  # only once the folder is this process's and the job will run
     write_status(job_dir, "running", overrides=overrides)
     try:
-        result = fn(cfg, job_dir)
+        with signals_stop_the_job():
+            result = fn(cfg, job_dir)
     except JobStopped as stopped:
         write_status(job_dir, "stopped", overrides=overrides, reason=str(stopped))
         log.warning("job %s stopped before its end (%s); run it again to resume", job_dir, stopped)
@@ -231,7 +233,30 @@ def _run_job(
         overrides=overrides,
         result=result if isinstance(result, (int, float, str, dict)) else None,
     )
+    (job_dir / "error.txt").unlink(missing_ok=True)  # an earlier attempt's, which this one outlived
     return result
+
+
+@contextlib.contextmanager
+def signals_stop_the_job():
+    """SIGTERM and SIGHUP raise `JobStopped` in the job (status "stopped", not a "running" left by a
+    killed process), unless the job installs its own handlers (training's `StopOnSignal`, which
+    checkpoints first). Off the main thread signals cannot be caught: nothing is changed."""
+
+    def stop(signum, frame):
+        raise JobStopped(f"signal {signal.Signals(signum).name}")
+
+    old = {}
+    try:
+        for sig in (signal.SIGTERM, signal.SIGHUP):
+            old[sig] = signal.signal(sig, stop)
+    except ValueError:  # not the main thread
+        pass
+    try:
+        yield
+    finally:
+        for sig, handler in old.items():
+            signal.signal(sig, handler)
 
 
 def same_overrides(a: list[str] | None, b: list[str]) -> bool:
@@ -364,11 +389,16 @@ class RunLock:
 
         if self.path in RunLock._held:
             return self
-        self.path.parent.mkdir(parents=True, exist_ok=True)
         try:  # never through a link: the lock file would be written wherever it points
+            self.path.parent.mkdir(parents=True, exist_ok=True)
             fd = os.open(self.path, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW, 0o644)
         except OSError as err:
-            raise RunFileError(f"{self.path} is a symbolic link ({err.strerror}); remove it.") from None
+            if err.errno == errno.ELOOP:
+                raise RunFileError(f"{self.path} is a symbolic link ({err.strerror}); remove it.") from None
+            raise RunFileError(  # a full disk, a read-only or foreign folder: said before any work
+                f"cannot make the run folder's lock {self.path} ({err.strerror}): free some space or fix the "
+                "folder's permissions, or run in another folder (hydra.run.dir=...). Nothing was written."
+            ) from None
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
@@ -378,8 +408,15 @@ class RunLock:
                 f"{self.path.parent} is in use by another training process (pid {holder}); wait for it, stop it, "
                 "or train into another folder (hydra.run.dir=...)."
             ) from None
-        os.ftruncate(fd, 0)
-        os.write(fd, str(os.getpid()).encode())
+        try:
+            os.ftruncate(fd, 0)
+            os.write(fd, str(os.getpid()).encode())
+        except OSError as err:
+            os.close(fd)
+            raise RunFileError(
+                f"cannot write the run folder's lock {self.path} ({err.strerror}): free some space, or run in "
+                "another folder (hydra.run.dir=...). Nothing was written."
+            ) from None
         self._fd = fd
         RunLock._held.add(self.path)
         return self

@@ -395,10 +395,10 @@ def test_the_gym_env_refuses_non_finite_targets_and_poses_instead_of_returning_n
     with pytest.raises(ConfigError, match=r"task.target_deg = nan"):
         gym.make("fishrl/FishYaw-v0", obs="state", task={"target_deg": float("nan")})
     env = gym.make("fishrl/FishYaw-v0", obs="state")
-    with pytest.raises(ConfigError, match=r"task.target_deg = inf"):
+    with pytest.raises(ConfigError, match=r"reset option theta_star = inf must be a finite angle"):
         env.reset(options={"theta_star": float("inf")})
     way = gym.make("fishrl/FishWaypoints-v0", obs="state")
-    with pytest.raises(ConfigError, match=r"task.init_pose = \[nan"):
+    with pytest.raises(ConfigError, match=r"reset option pose = \[nan, 0.0, 0.0\]: x and y must be finite"):
         way.reset(options={"pose": [float("nan"), 0.0, 0.0]})
 
 
@@ -500,3 +500,49 @@ def test_torchrls_coloured_console_lines_are_plain_when_stdout_is_not_a_terminal
     record = logging.LogRecord("torchrl", logging.INFO, __file__, 1, "Initialized storage", None, None)
     plain_torchrl_logs(io.StringIO())  # a file, not a terminal
     assert all("\x1b" not in h.format(record) for h in handlers)
+
+
+def test_a_run_lock_on_a_full_disk_is_a_clear_refusal_not_a_raw_oserror(tmp_path, monkeypatch):
+    """On a full disk at the start the lock raised a bare `OSError: [Errno 28]`, and no status."""
+    import errno
+
+    real_write = os.write
+
+    def full(fd, data):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(os, "write", full)
+    with pytest.raises(RunFileError, match=r"cannot write the run folder's lock .*\.lock \(No space left on device\)"):
+        RunLock(tmp_path / "run").__enter__()
+    monkeypatch.setattr(os, "write", real_write)
+    with RunLock(tmp_path / "run"):  # the refused one held nothing: the folder can be locked at once
+        pass
+
+    def no_inode(*args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(os, "open", no_inode)
+    with pytest.raises(RunFileError, match=r"cannot make the run folder's lock .*free some space"):
+        RunLock(tmp_path / "other").__enter__()
+
+
+@pytest.mark.slow
+def test_fishrl_eval_stopped_by_sigterm_says_stopped_and_a_complete_rerun_drops_the_old_error(tmp_path):
+    """fishrl-eval killed by SIGTERM left status.json "running"; a rerun that completes left the
+    failed attempt's error.txt beside status "complete"."""
+    out = tmp_path / "eval"
+    cmd = [str(BIN / "fishrl-eval"), "policy=baseline", "eval=yaw_grid", "eval.duration_s=3600", f"hydra.run.dir={out}"]
+    proc = forkcli.popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 900
+    while not (out / "status.json").exists() and proc.poll() is None and time.time() < deadline:
+        time.sleep(0.05)
+    assert proc.poll() is None, "the evaluation ended before the signal"
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=360)
+    status = json.loads((out / "status.json").read_text())
+    assert status["status"] == "stopped" and "SIGTERM" in status["reason"], err[-2000:]
+    (out / "error.txt").write_text("an earlier attempt's traceback\n")
+    short = [*cmd[:-2], "eval.duration_s=2", f"hydra.run.dir={out}"]
+    again = forkcli.run(short, cwd=tmp_path, capture_output=True, text=True, timeout=900)
+    assert again.returncode == 0, again.stderr[-2000:]
+    assert json.loads((out / "status.json").read_text())["status"] == "complete" and not (out / "error.txt").exists()

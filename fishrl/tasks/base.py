@@ -12,6 +12,7 @@ import math
 import torch
 
 from fishrl.config import TargetOutputs
+from fishrl.errors import ConfigError
 from fishrl.registry import Registry
 
 TASKS: Registry[type[Task]] = Registry("task.name", "task=yaw|waypoints|line", stamp="name")  # @TASKS.add
@@ -25,7 +26,7 @@ def heading_deg(name: str, theta) -> float:
     (1e300 rad, unwrapped, became a NaN observation and a physics fault on the first step)."""
     value = float(theta)
     if not math.isfinite(value):
-        raise ValueError(f"reset option {name} = {theta!r} must be a finite angle in radians.")
+        raise ConfigError(f"reset option {name} = {theta!r} must be a finite angle in radians.")
     return math.degrees(math.remainder(value, 2 * math.pi))
 
 
@@ -34,7 +35,9 @@ def pose_deg(pose) -> list[float]:
     wrapped and the position within MAX_POSITION_CM of the origin."""
     x, y, theta = (float(v) for v in pose)
     if not all(math.isfinite(v) and abs(v) <= MAX_POSITION_CM for v in (x, y)):
-        raise ValueError(f"reset option pose = {list(pose)!r}: x and y must be finite cm within +-{MAX_POSITION_CM:g}.")
+        raise ConfigError(
+            f"reset option pose = {list(pose)!r}: x and y must be finite cm within +-{MAX_POSITION_CM:g}."
+        )
     return [x, y, heading_deg("pose[2]", theta)]
 
 
