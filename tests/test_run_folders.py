@@ -340,23 +340,47 @@ def _policy_file(tmp_path: Path) -> Path:
     return path
 
 
-@pytest.mark.parametrize("craft", ["spec_missing_a_key", "spec_not_a_dict", "huge_hidden", "no_state_dict"])
+CRAFTED_SPECS = {  # a spec field edited -> what the refusal says
+    "pool_0": (("actor", "pool"), 0, "agent.actor.pool = 0 must be an integer >= 1"),
+    "stride_0": (("actor", "stride"), 0, "agent.actor.stride = 0 must be an integer >= 1"),
+    "v_max_text": (("v_max",), "abc", "spec.v_max = 'abc' must be a number of volts"),
+    "head_xx": (("head",), "xx", "spec.head = 'xx'"),
+    "vector_dim_2e8": (("vector_dim",), 200_000_000, "spec.vector_dim = 200000000 must be an integer in"),
+    "kernel_1000": (("image_size",), 128, None),  # with the kernel below: a pixel spec whose CNN has no cell
+}
+
+
+@pytest.mark.parametrize(
+    "craft", ["spec_missing_a_key", "spec_not_a_dict", "huge_hidden", "no_state_dict", *CRAFTED_SPECS]
+)
 def test_a_policy_file_with_the_right_tag_but_crafted_contents_is_a_checkpoint_error_naming_it(tmp_path, craft):
+    """Each refused before anything is built from it (pool=0 and stride=0 divided by zero, v_max
+    "abc" was a TypeError, vector_dim=2e8 asked for 25.6 GB)."""
     from fishrl.agents import CheckpointError, load_policy
 
     path = _policy_file(tmp_path)
     load_policy(path)  # the file as written loads
     data = torch.load(path, weights_only=True)
+    said = "not a policy's contents"
     if craft == "spec_missing_a_key":
         del data["spec"]["vector_dim"]
     elif craft == "spec_not_a_dict":
         data["spec"] = [1, 2]
     elif craft == "huge_hidden":
         data["spec"]["actor"]["hidden"] = [70000, 70000]
-    else:
+        said = "declares a layer of width 70,000"
+    elif craft == "no_state_dict":
         del data["state_dict"]
+    else:
+        keys, value, said = CRAFTED_SPECS[craft]
+        node = data["spec"]
+        for key in keys[:-1]:
+            node = node[key]
+        node[keys[-1]] = value
+        if craft == "kernel_1000":
+            data["spec"]["obs_mode"], data["spec"]["actor"]["kernel"] = "pixels", 1000
+            said = "obs.size = 128 is too small for the actor's agent.actor.kernel = 1000"
     torch.save(data, path)
-    said = "declares a layer of width 70,000" if craft == "huge_hidden" else "not a policy's contents"
     with pytest.raises(CheckpointError, match=rf"{path}.*{said}"):  # refused before allocating, not after
         load_policy(path)
 

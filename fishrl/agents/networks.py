@@ -21,7 +21,7 @@ from torch import nn
 from torch.nn import functional as F
 from torchrl.modules import MLP, NormalParamExtractor
 
-from fishrl.config import ActorConfig, CriticConfig, ObsConfig
+from fishrl.config import OBS_KEYS, ActorConfig, CriticConfig, ObsConfig, cnn_cells
 
 HEADS = ("deterministic", "tanh_normal")
 
@@ -102,12 +102,7 @@ class ActorNet(nn.Module):
             # channels_last: oneDNN's backward for a 1-channel 8x8 convolution is ~5x faster in it
             self.cnn.to(memory_format=torch.channels_last)  # type: ignore[call-overload]  # Module.to takes it
             self.pool = cfg.pool
-            pooled = ((image_size - cfg.kernel) // cfg.stride + 1) // cfg.pool
-            if pooled < 1:
-                raise ValueError(
-                    f"obs.size={image_size} is too small for the actor's kernel {cfg.kernel}, stride {cfg.stride} "
-                    f"and pool {cfg.pool}: raise obs.size or lower agent.actor.kernel/pool"
-                )
+            pooled = cnn_cells(image_size, cfg)
             self.crop = (pooled * cfg.pool - 1) * cfg.stride + cfg.kernel
             features = cfg.conv_channels * pooled * pooled
         self.feature_dim = features
@@ -177,6 +172,15 @@ class CriticNet(nn.Module):
         return self.mlp(torch.cat([state, action], -1))
 
 
+HEADS = ("deterministic", "tanh_normal")
+MAX_VECTOR_DIM = 4096  # the actor's vector holds 7 to 15 numbers
+MAX_IMAGE_SIZE = 4096
+
+
+def _count(value, most: int) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool) and 1 <= value <= most
+
+
 @dataclass
 class PolicySpec:
     """Everything needed to rebuild the actor without Hydra (saved in policy checkpoints)."""
@@ -195,6 +199,25 @@ class PolicySpec:
     speed_command: dict | None = None
     """{"hold": v*, "go": v*} (cm/s) of a policy trained on commanded speeds (`task.speed_command`):
     the yaw suites ask it for `hold`, the path suites for `go`; None: every suite's own v*."""
+
+    def __post_init__(self) -> None:
+        """A crafted checkpoint's spec is refused before anything is built from it (ValueError,
+        which `load_policy` names as the file's): stride=0 divided by zero, vector_dim=2e8 asked
+        for 25.6 GB."""
+        if not _count(self.vector_dim, MAX_VECTOR_DIM):
+            raise ValueError(f"spec.vector_dim = {self.vector_dim!r} must be an integer in [1, {MAX_VECTOR_DIM}]")
+        if self.image_size is not None and not _count(self.image_size, MAX_IMAGE_SIZE):
+            raise ValueError(
+                f"spec.image_size = {self.image_size!r} must be null or an integer in [1, {MAX_IMAGE_SIZE}]"
+            )
+        if isinstance(self.v_max, bool) or not isinstance(self.v_max, (int, float)) or not 0 < self.v_max < 1e6:
+            raise ValueError(f"spec.v_max = {self.v_max!r} must be a number of volts > 0")
+        if self.head not in HEADS or self.obs_mode not in OBS_KEYS:
+            raise ValueError(
+                f"spec.head = {self.head!r} (one of {HEADS}), spec.obs_mode = {self.obs_mode!r} ({OBS_KEYS})"
+            )
+        if self.image_size is not None:
+            cnn_cells(self.image_size, self.actor)
 
     def to_dict(self) -> dict:
         return {

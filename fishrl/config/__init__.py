@@ -33,6 +33,7 @@ from fishrl.config.agent import (  # noqa: F401
     ExplorationConfig,
     SACConfig,
     TD3Config,
+    cnn_cells,
 )
 from fishrl.config.checks import (  # noqa: F401
     MAX_SEED,

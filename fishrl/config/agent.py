@@ -23,6 +23,26 @@ class ActorConfig:
     """Max-pooling window after the convolution."""
     hidden: list[int] = field(default_factory=lambda: [300, 400])
 
+    def __post_init__(self) -> None:  # a crafted checkpoint's actor too (PolicySpec builds one)
+        if not all(isinstance(h, int) and not isinstance(h, bool) and h >= 1 for h in self.hidden):
+            raise ConfigError(f"agent.actor.hidden = {list(self.hidden)} must be layer sizes, integers >= 1.")
+        for key in ("conv_channels", "kernel", "stride", "pool"):
+            value = getattr(self, key)
+            if not isinstance(value, int) or isinstance(value, bool) or value < 1:
+                raise ConfigError(f"agent.actor.{key} = {value!r} must be an integer >= 1.")
+
+
+def cnn_cells(image_size: int, actor: ActorConfig) -> int:
+    """Cells per side of the actor's CNN output: ((size - kernel) // stride + 1) // pool; below 1
+    the image is too small for the kernel, stride and pool (ConfigError, naming the keys)."""
+    cells = ((image_size - actor.kernel) // actor.stride + 1) // actor.pool
+    if cells < 1:
+        raise ConfigError(
+            f"obs.size = {image_size} is too small for the actor's agent.actor.kernel = {actor.kernel}, stride "
+            f"{actor.stride} and pool {actor.pool}: raise obs.size or lower agent.actor.kernel/stride/pool."
+        )
+    return cells
+
 
 @dataclass
 class CriticConfig:
@@ -122,14 +142,9 @@ class AgentConfig:
                 raise ConfigError(
                     f"agent.{key} = {getattr(self, key)!r} must be <= 1 (Adam's step size; the paper's is 1e-4)."
                 )
-        for net in ("actor", "critic"):
-            hidden = getattr(self, net).hidden
-            if not all(isinstance(h, int) and h >= 1 for h in hidden):
-                raise ConfigError(f"agent.{net}.hidden = {list(hidden)} must be layer sizes, integers >= 1.")
-        for key in ("conv_channels", "kernel", "stride", "pool"):
-            value = getattr(self.actor, key)
-            if not isinstance(value, int) or value < 1:
-                raise ConfigError(f"agent.actor.{key} = {value!r} must be an integer >= 1.")
+        hidden = self.critic.hidden
+        if not all(isinstance(h, int) and h >= 1 for h in hidden):
+            raise ConfigError(f"agent.critic.hidden = {list(hidden)} must be layer sizes, integers >= 1.")
         if not self.tau <= 1:
             raise ConfigError(f"agent.tau = {self.tau} must be in (0, 1] (the share of the online network per update).")
         if not 0 < self.gamma <= 1:

@@ -10,7 +10,7 @@ from typing import Any
 
 from omegaconf import MISSING
 
-from fishrl.config.agent import AgentConfig
+from fishrl.config.agent import AgentConfig, cnn_cells
 from fishrl.config.checks import MAX_SEED, MAX_TORCH_THREADS, _finite, _require_numbers, _require_poses
 from fishrl.config.machine import (
     DEVICES,
@@ -328,6 +328,7 @@ class TrainConfig:
             raise ConfigError(f"task = {self.task!r} must be a task config; choose task=yaw|waypoints|line.")
         if self.obs.mode == "pixels":
             check_fish_drawn(self.obs.render, self.fish.l1, self.fish.l2, self.fish.l3)
+            cnn_cells(self.obs.size, self.agent.actor)  # agent.actor.kernel=1000: refused now, not in the net
         if not 1 <= self.torch_threads <= MAX_TORCH_THREADS:
             raise ConfigError(f"torch_threads = {self.torch_threads!r} must be an integer in [1, {MAX_TORCH_THREADS}].")
         if self.seed < 0:
