@@ -43,21 +43,50 @@ def load_config(name: str, overrides: Sequence[str] = ()) -> tuple[DictConfig, A
 def check_before_run(name: str, argv: Sequence[str] | None = None) -> None:
     """Refuse a bad command line before Hydra makes a run folder (exit code 2, one message).
 
-    Left to Hydra: flags (`--help`, `-m`, `--cfg`, ...), whose sweeps each job checks itself.
+    A sweep (`-m`) is checked with the first value of each swept key, so a misspelt key or a bad
+    value is said once, before any job starts (each job checks its own values again); with
+    `--config-name X` the config is X. Left to Hydra: its other flags (`--cfg`, `--info`, ...).
     """
     args = list(sys.argv[1:] if argv is None else argv)
     if args in (["--help"], ["-h"]):
         print_help(name)
         raise SystemExit(0)
-    if any(a.startswith("-") for a in args):
+    for flag in ("--config-name", "-cn"):
+        if flag in args and args.index(flag) + 1 < len(args):
+            at = args.index(flag)
+            name, args = args[at + 1], args[:at] + args[at + 2 :]
+    flags = {a for a in args if a.startswith("-")}
+    if flags - {"-m", "--multirun"}:
         return
+    overrides = [a for a in args if not a.startswith("-")]
     try:
-        load_config(name, args)
+        if flags:
+            overrides = first_of_each_sweep(overrides)
+        load_config(name, overrides)
     except ConfigError as err:
         print(f"Error: {err}", file=sys.stderr)
         raise SystemExit(2) from None
     except Exception:  # noqa: BLE001 - anything else: Hydra reports it as it always has
         return
+
+
+def first_of_each_sweep(overrides: list[str]) -> list[str]:
+    """A sweep's overrides with each swept key at its first value (`seed=0,1` -> `seed=0`); a key
+    swept over an interval (Optuna's) is left to the sweeper."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    first = []
+    for parsed, text in zip(OverridesParser.create().parse_overrides(overrides), overrides):
+        if not parsed.is_sweep_override():
+            first.append(text)
+            continue
+        try:
+            value = next(iter(parsed.sweep_string_iterator()))
+        except (StopIteration, ValueError, TypeError):  # an interval: nothing to enumerate
+            continue
+        prefix = "++" if text.startswith("++") else "+" if text.startswith("+") else "~" if text.startswith("~") else ""
+        first.append(f"{prefix}{parsed.key_or_group}={value}")
+    return first
 
 
 def print_help(name: str) -> None:

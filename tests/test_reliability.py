@@ -216,6 +216,30 @@ def test_the_real_command_exits_2_on_bad_input_and_makes_no_folder(tmp_path):
     assert not run_dir.exists()
 
 
+@pytest.mark.parametrize(
+    "args, said",
+    [
+        (
+            ["-m", "seed=0,1", "+collector.total_frame=10"],
+            "unknown key 'collector.total_frame'. Did you mean 'total_frames'",
+        ),
+        (["--multirun", "seed=0,1", "agent.actor.kernel=1000"], "agent.actor.kernel = 1000"),
+        (["--config-name", "train", "fish.J_z=0"], "fish.J_z = 0.0"),
+    ],
+    ids=["multirun_typo", "multirun_bad_value", "config_name"],
+)
+def test_a_sweep_or_a_named_config_is_checked_before_hydra_too(tmp_path, capsys, args, said):
+    """A typo under -m gave Hydra's raw error, advising +collector.total_frame=10; any argument
+    starting with '-' skipped the whole check. A sweep is checked at each key's first value."""
+    from fishrl.cli import check_before_run
+
+    sweep = tmp_path / "sweep"
+    with pytest.raises(SystemExit) as stop:
+        check_before_run("train", ["experiment=debug", *args, f"hydra.sweep.dir={sweep}"])
+    assert stop.value.code == 2 and said in capsys.readouterr().err and not sweep.exists()
+    check_before_run("train", ["-m", "experiment=debug", "seed=0,1", "fish.J_z=0.0035,-1.0"])  # jobs check the rest
+
+
 def test_the_learner_refuses_nan_losses_and_says_where_from():
     cfg = typed(compose_cfg("train", "experiment=debug", "obs=state"), "train")
     env = make_train_env(cfg)
