@@ -17,6 +17,7 @@ import json
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from fishrl.errors import ConfigError
 from fishrl.runs import read_status
 
 if TYPE_CHECKING:
@@ -162,14 +163,14 @@ def plot(summary: pd.DataFrame, metric: str, path: Path) -> Path | None:
     if summary.empty or f"{metric}:mean" not in summary:
         return None
     label_cols = [c for c in summary.columns if ":" not in c]
-    labels = summary[label_cols].astype(str).agg(" ".join, axis=1)
+    labels = summary[label_cols].astype(str).apply(lambda row: " ".join(f"{k}={v}" for k, v in row.items()), axis=1)
     fig, ax = plt.subplots(figsize=(max(5, 1.2 * len(summary)), 4))
     ax.bar(range(len(summary)), summary[f"{metric}:mean"], yerr=summary[f"{metric}:std"].fillna(0), capsize=4)
     ax.set_xticks(range(len(summary)), labels, rotation=30, ha="right", fontsize=8)
     ax.set_ylabel(f"{metric} (mean +- std over seeds)")
     ax.grid(alpha=0.3, axis="y")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, bbox_inches="tight")  # the whole y label and the tick labels
     plt.close(fig)
     return path
 
@@ -178,6 +179,9 @@ def report(sweep_dir: str | Path, metric: str | None = None) -> tuple[pd.DataFra
     sweep_dir = Path(sweep_dir)
     jobs = collect(sweep_dir)
     summary = aggregate(jobs)
+    if metric is not None and not summary.empty and f"{metric}:mean" not in summary:  # before any file is written
+        known = sorted(c.removesuffix(":mean") for c in summary.columns if c.endswith(":mean"))
+        raise ConfigError(f"--metric {metric!r} is none of the sweep's metrics: {', '.join(known)}.")
     jobs.to_csv(sweep_dir / "report_jobs.csv", index=False)
     summary.to_csv(sweep_dir / "report.csv", index=False)
     if metric is None:
@@ -198,7 +202,10 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     import pandas as pd
 
-    jobs, summary = report(args.sweep_dir, args.metric)
+    try:
+        jobs, summary = report(args.sweep_dir, args.metric)
+    except ConfigError as err:
+        parser.exit(2, f"Error: {err}\n")
     with pd.option_context("display.width", 200, "display.max_columns", 30):
         if args.wide:
             print(jobs[[c for c in jobs.columns if c != "error" or jobs[c].astype(bool).any()]].to_string(index=False))

@@ -447,6 +447,11 @@ def test_report_cli(tmp_path):
     summary = pd.read_csv(tmp_path / "report.csv")
     assert math.isclose(summary["train/episode_reward:mean"].iloc[0], -2.0)
     assert math.isclose(summary["validation_best/mean_abs_error_deg:mean"].iloc[0], 10.5)  # nested dicts flattened
+    # a metric the sweep lacks: exit 2 naming the ones it has, and nothing (report.png) rewritten
+    before = {p.name: p.stat().st_mtime_ns for p in tmp_path.glob("report*")}
+    bad = _run([str(BIN / "fishrl-report"), str(tmp_path), "--metric", "nosuch"], tmp_path)
+    assert bad.returncode == 2 and "--metric 'nosuch' is none of the sweep's metrics: frames," in bad.stderr
+    assert {p.name: p.stat().st_mtime_ns for p in tmp_path.glob("report*")} == before
 
 
 def test_seeds_of_one_configuration_are_pooled_with_a_confidence_interval(tmp_path):
