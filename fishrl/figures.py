@@ -40,7 +40,7 @@ PAPER = {
 
 
 def load_results(dirs: list[str | Path]) -> dict[str, dict[str, dict]]:
-    """{suite: {policy label: {"table": DataFrame, "traj": DataFrame, "dir": Path, "checkpoint": str}}};
+    """{suite: {policy label: {"table", "traj" (DataFrames), "dir", "checkpoint", "duration_s"}}};
     two results of one suite with the same label are refused (never merged)."""
     out: dict[str, dict[str, dict]] = {}
     for d in dirs:
@@ -70,7 +70,8 @@ def load_results(dirs: list[str | Path]) -> dict[str, dict[str, dict]]:
                 f"({meta.get('checkpoint')}). Evaluate them with a label each (label=<name>, or label=card, which "
                 "names the experiment, algorithm and seed). Nothing was drawn."
             )
-        out[suite][label] = {**result, "checkpoint": meta.get("checkpoint")}
+        kwargs = meta.get("kwargs") if isinstance(meta.get("kwargs"), dict) else {}
+        out[suite][label] = {**result, "checkpoint": meta.get("checkpoint"), "duration_s": kwargs.get("duration_s")}
     return out
 
 

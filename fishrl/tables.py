@@ -113,7 +113,9 @@ def comparison_table(res: dict[str, dict[str, dict]]) -> str:
         "~13",
         lambda lb: res["yaw_manoeuvre"][lb]["table"].settling_time_s.iloc[0],
     )
-    row("Fig 8: targets settled within 60 s", "36 / 36 (all plotted)", lambda lb: grid(lb).settled.sum(), **count)
+    durations = {r.get("duration_s") for r in res.get("yaw_grid", {}).values()}  # as each was evaluated
+    within = f"{durations.pop():g} s" if len(durations) == 1 and None not in durations else "the evaluation"
+    row(f"Fig 8: targets settled within {within}", "36 / 36 (all plotted)", lambda lb: grid(lb).settled.sum(), **count)
     row(
         "Fig 8: settling time at 180 deg (s)",
         "~20",

@@ -237,7 +237,8 @@ def test_figures_from_a_small_results_folder(tmp_path):
         r.split(" | ")[0].lstrip("| "): r.split(" | ")[2].rstrip(" |") for r in md.splitlines() if r.startswith("| Fig")
     }
     assert rows["Fig 7: time to target from -178 deg (s)"] == f"{man.settling_time_s.iloc[0]:.1f}"
-    assert rows["Fig 8: targets settled within 60 s"] == f"{int(grid.settled.sum())}"
+    # the grid was evaluated for 30 s, and the row says so
+    assert rows["Fig 8: targets settled within 30 s"] == f"{int(grid.settled.sum())}"
     assert rows["Fig 9: max abs(mean SSE) over targets (deg)"] == f"{grid.sse_mean_deg.abs().max():.1f}"
     held = int((grid.last_abs_max_deg <= 5).sum())
     assert rows["Fig 9: targets within 5 deg throughout the last 30 s"] == f"{held}"

@@ -4,7 +4,8 @@
 #   fishrl-train -m experiment=debug +tune=yaw_hold hydra.sweeper.n_trials=2 \
 #     validation.interval_frames=48 validation.duration_s=10                # a 1-minute try
 # Each trial is one training run; its objective is what fishrl-train returns: minus the best
-# validation's score (on the yaw grid, its average abs(theta_e) in deg: lower is better).
+# validation's score by validation.score (by default the yaw grid's average abs(theta_e) in deg,
+# with validation.score=hold its last 30 s' worst: lower is better either way).
 # Optuna's TPE sampler, seeded; trials in multirun/<date>/<time>/<n>_*/ as usual, and the best in
 # optimization_results.yaml beside them. The study lives in memory (storage: null): a stopped study
 # starts again from its first trial.
