@@ -22,6 +22,7 @@ afresh, so a resumed run collects what a straight one does.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import json
 import logging
@@ -423,7 +424,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             summary = validate_policy(actor, cfg)
             timers["eval"] += time.perf_counter() - t2
             score = (cfg.validation.score, cfg.validation.line_tolerance_cm)
-            meta = {"frames": counters["frames"], "run_dir": str(run_dir)}
+            meta = {"frames": counters["frames"], "fish": dataclasses.asdict(cfg.fish), "run_dir": str(run_dir)}
             if not best or validation_score(summary, *score) > validation_score(best, *score):
                 best = {**summary, "frames": float(counters["frames"])}
                 save_policy(ckpt_dir / "policy_best.pt", actor, spec, {**meta, "validation": best})

@@ -20,7 +20,7 @@ from fishrl.agents.checkpoint import CheckpointError
 from fishrl.cards import card_label, run_folder_of
 from fishrl.config import EvalConfig, typed
 from fishrl.errors import ConfigError
-from fishrl.eval.policies import baseline_policy, policy_from_checkpoint
+from fishrl.eval.policies import baseline_policy, check_trained_fish, policy_from_checkpoint
 from fishrl.eval.suites import evaluate
 from fishrl.runs import hydra_job
 from fishrl.tracking import plain_torchrl_logs
@@ -51,6 +51,8 @@ def run_eval(cfg: EvalConfig | DictConfig, out_dir: str | Path) -> pd.DataFrame:
         policy, obs_mode = policy_from_checkpoint(path)
         if cfg.obs_mode and cfg.obs_mode != obs_mode:
             raise ConfigError(f"obs_mode = {cfg.obs_mode!r} but the policy at {path} was trained with obs={obs_mode}.")
+        if not cfg.other_fish:
+            check_trained_fish(policy, cfg.fish)
     suite = cfg.eval.suite
     table = evaluate(
         suite, policy, obs_mode, out_dir, label, fish=cfg.fish, sim=cfg.sim, render=cfg.render, **cfg.eval.kwargs()

@@ -460,10 +460,11 @@ class Checkpointer:
         return TrainState.resumed(counters, best, loop)
 
     def policy_meta(self, state: TrainState) -> dict:
-        """What a policy checkpoint records of the run: its frames, task and folder."""
+        """What a policy checkpoint records of the run: its frames, task, fish and folder."""
         return {
             "frames": state.counters["frames"],
             "task": dataclasses.asdict(self.cfg.task),
+            "fish": dataclasses.asdict(self.cfg.fish),  # fishrl-eval refuses another fish unless asked
             "run_dir": str(self.run_dir),
         }
 

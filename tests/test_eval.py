@@ -999,3 +999,24 @@ def test_score_rounds_checks_every_run_folder_before_scoring_any(tmp_path):
     )
     assert done.returncode != 0 and f"{bad}: needs" in done.stderr and "keep_each=true" in done.stderr
     assert not (good / "rounds.csv").exists()
+
+
+@pytest.mark.slow
+def test_a_policy_is_evaluated_on_its_own_fish_unless_asked_and_the_fish_is_recorded(tmp_path):
+    """A policy trained with fish=twitchy_damped was evaluated on Table 1's fish without a word,
+    and eval_meta.json did not say which fish."""
+    from fishrl.train import train
+
+    over = ("experiment=debug", "obs=state", "collector.total_frames=16", "fish=twitchy_damped")
+    train(compose_config("train", *over), tmp_path / "run")
+    policy = tmp_path / "run" / "checkpoints" / "policy.pt"
+    suite = ("eval=yaw_manoeuvre", "eval.duration_s=2")
+    with pytest.raises(ConfigError, match=r"was trained on another fish \(fish\.\w+: trained .*other_fish=true"):
+        run_eval(eval_cfg(f"policy={policy}", *suite), tmp_path / "table1")
+    assert not (tmp_path / "table1").exists()
+    run_eval(eval_cfg(f"policy={policy}", *suite, "fish=twitchy_damped"), tmp_path / "own")
+    own = json.loads((tmp_path / "own" / "eval_meta.json").read_text())
+    trained = torch.load(policy, weights_only=True)["meta"]["fish"]
+    assert own["fish"] == trained and own["checkpoint"] == str(policy)
+    run_eval(eval_cfg(f"policy={policy}", *suite, "other_fish=true"), tmp_path / "asked")
+    assert json.loads((tmp_path / "asked" / "eval_meta.json").read_text())["fish"] != trained

@@ -187,6 +187,9 @@ class EvalConfig:
     skip_completed: bool = True
     render: bool = False
     """Also write <suite>.gif and <suite>.mp4: world views of the suite's first four cases."""
+    other_fish: bool = False
+    """Evaluate on the `fish` given even where the policy's checkpoint records another fish that it
+    was trained on (false: such a mismatch is refused, naming the parameters)."""
 
     def __post_init__(self) -> None:
         if not isinstance(self.eval, SuiteConfig):

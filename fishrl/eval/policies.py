@@ -36,8 +36,9 @@ class ActorPolicy:
     spec against their env). `speed_command` ({"hold": v, "go": v}, from the spec unless given) is
     what a policy trained on commanded speeds is asked for on each suite."""
 
-    def __init__(self, actor, spec=None, path=None, speed_command: dict | None = None) -> None:
+    def __init__(self, actor, spec=None, path=None, speed_command: dict | None = None, fish: dict | None = None):
         self.actor, self.spec, self.path = actor, spec, path
+        self.fish = fish  # the fish it was trained on, where its checkpoint records it
         self.speed_command = speed_command if speed_command is not None else getattr(spec, "speed_command", None)
         self.device = next(actor.parameters()).device  # the env's tensors are on the CPU
 
@@ -60,5 +61,28 @@ def policy_from_checkpoint(path) -> tuple[Policy, str]:
     path = Path(path)
     if path.is_dir():
         path = path / "checkpoints" / "policy.pt"
-    actor, spec, _ = load_policy(path)
-    return ActorPolicy(actor, spec, path), spec.obs_mode
+    actor, spec, meta = load_policy(path)
+    fish = meta.get("fish") if isinstance(meta.get("fish"), dict) else None
+    return ActorPolicy(actor, spec, path, fish=fish), spec.obs_mode
+
+
+def check_trained_fish(policy: Policy, fish) -> None:
+    """Refuse to evaluate a policy on another fish than the one its checkpoint says it was trained
+    on (a policy trained with fish=twitchy_damped was scored on Table 1's fish without a word)."""
+    import dataclasses
+    import json
+
+    from fishrl.errors import ConfigError
+
+    trained = getattr(policy, "fish", None)
+    given = json.loads(json.dumps(dataclasses.asdict(fish)))
+    changed = (
+        [f"fish.{k}: trained {trained.get(k)!r}, given {v!r}" for k, v in given.items() if trained.get(k) != v]
+        if trained
+        else []
+    )
+    if changed:
+        raise ConfigError(
+            f"the policy at {getattr(policy, 'path', '?')} was trained on another fish ({'; '.join(changed[:4])}): "
+            "give its fish (fish=<its preset> or those fish.* values), or other_fish=true to evaluate it on this one."
+        )

@@ -20,7 +20,7 @@ import pandas as pd
 import torch
 
 from fishrl.agents.checkpoint import check_policy_fits
-from fishrl.config import LineConfig, ObsConfig, TaskConfig, WaypointsConfig, obs_of
+from fishrl.config import FishParams, LineConfig, ObsConfig, TaskConfig, WaypointsConfig, obs_of
 from fishrl.eval.metrics import grid_rows, grid_targets_deg, robustness_summary, settling_metrics
 from fishrl.eval.rollout import Policy, Rollout, run_policy
 from fishrl.registry import Registry
@@ -130,7 +130,6 @@ def robustness(
     """The yaw grid on scaled fish: one row per (group, factor, target); `groups` are lists of
     parameters scaled together, named "J_z+K_M". Every case is one fish of one batch, its own row
     of the parameter table (`fish` with each parameter of the group times the factor)."""
-    from fishrl.config import FishParams
     from fishrl.physics.params import stack_params
 
     base = fish or FishParams()
@@ -264,7 +263,9 @@ def evaluate(
         robustness_summary(table).to_csv(out_dir / "robustness_summary.csv", index=False)
     checkpoint = getattr(policy, "path", None)  # which file was evaluated (policy.pt or policy_best.pt)
     meta: dict = {"suite": suite, "policy": label, "checkpoint": str(checkpoint) if checkpoint else None}
-    meta.update(obs_mode=obs_mode, kwargs=kwargs)
+    fish_used = dataclasses.asdict(fish) if isinstance(fish, FishParams) else None  # None: a per-fish table
+    meta.update(obs_mode=obs_mode, fish=fish_used)
+    meta["kwargs"] = kwargs
     (out_dir / "eval_meta.json").write_text(to_json(meta, indent=2))
     return table
 
