@@ -1020,3 +1020,16 @@ def test_a_policy_is_evaluated_on_its_own_fish_unless_asked_and_the_fish_is_reco
     assert own["fish"] == trained and own["checkpoint"] == str(policy)
     run_eval(eval_cfg(f"policy={policy}", *suite, "other_fish=true"), tmp_path / "asked")
     assert json.loads((tmp_path / "asked" / "eval_meta.json").read_text())["fish"] != trained
+
+
+def test_an_evaluation_into_a_folder_with_an_earlier_render_removes_that_render(tmp_path, caplog):
+    """The old yaw_manoeuvre.gif/.mp4 (another policy's) stayed beside the new tables."""
+    out = tmp_path / "eval"
+    out.mkdir()
+    for ext in ("gif", "mp4"):
+        (out / f"yaw_manoeuvre.{ext}").write_bytes(b"another policy's video")
+    (out / "yaw_grid.gif").write_bytes(b"another suite's video")
+    with caplog.at_level("WARNING"):
+        run_eval(eval_cfg("policy=baseline", "eval=yaw_manoeuvre", "eval.duration_s=2"), out)
+    assert not (out / "yaw_manoeuvre.gif").exists() and not (out / "yaw_manoeuvre.mp4").exists()
+    assert (out / "yaw_grid.gif").exists() and "showed the earlier evaluation" in caplog.text  # another suite's stays

@@ -11,6 +11,7 @@
 from __future__ import annotations
 
 import dataclasses
+import logging
 import math
 from collections.abc import Callable
 from typing import TypeVar
@@ -26,6 +27,7 @@ from fishrl.eval.rollout import Policy, Rollout, run_policy
 from fishrl.registry import Registry
 from fishrl.tasks import make_task, task_config
 
+log = logging.getLogger(__name__)
 T = TypeVar("T", WaypointsConfig, LineConfig)
 SUITES: Registry[Callable[..., tuple[pd.DataFrame, Rollout]]] = Registry("eval.suite", "eval=yaw_grid|...")  # below
 
@@ -259,6 +261,11 @@ def evaluate(
     traj.to_parquet(out_dir / f"{suite}_trajectories.parquet", engine="pyarrow")
     if render:
         write_world_videos(suite, roll, names, out_dir / suite, kwargs.get("task"))
+    else:  # an earlier evaluation's videos would sit beside these tables as if they showed them
+        for stale in (out_dir / f"{suite}.gif", out_dir / f"{suite}.mp4"):
+            if stale.exists():
+                stale.unlink()
+                log.warning("removed %s: it showed the earlier evaluation in this folder, not this one", stale)
     if suite == "robustness":
         robustness_summary(table).to_csv(out_dir / "robustness_summary.csv", index=False)
     checkpoint = getattr(policy, "path", None)  # which file was evaluated (policy.pt or policy_best.pt)
