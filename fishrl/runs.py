@@ -1,8 +1,9 @@
 """Run bookkeeping shared by the CLIs: a status file per job, crash capture, skipping finished jobs.
 
 In a Hydra multirun one failing job must not stop (or corrupt) the rest of the sweep: the wrapper
-writes the traceback to `<job>/error.txt` and `status.json` = failed, and lets the launcher go on.
-A single run still exits non-zero. A job whose `status.json` says complete, with the same
+writes the traceback to `<job>/error.txt` and `status.json` = failed and raises; the launcher records
+the job as failed and goes on, and the sweep exits non-zero at its end; Ctrl-C stops the sweep.
+A job whose `status.json` says complete, with the same
 overrides, is skipped when the sweep is run again (`skip_completed=true`, the default). A folder
 that holds a training checkpoint is resumed by a job with the same overrides (`resume=` aside) and
 refused to any other (a rerun with other values in the same sweep folder): no command trains over a
@@ -202,11 +203,10 @@ def _run_job(
             preflight(cfg, job_dir)
         except (CheckpointError, ConfigError, RunFileError) as err:
             refusal = err
-    if refusal is not None:
-        if not multirun:
-            raise refusal
-        log.error("job not run, its folder left as it was: %s", refusal)  # the sweep goes on
-        return None
+    if refusal is not None:  # in a multirun the launcher records the job failed and goes on, and the
+        if multirun:  # sweep exits non-zero at its end (Hydra raises the first failure then)
+            log.error("job not run, its folder left as it was: %s", refusal)
+        raise refusal
     if hydra_files:
         save_hydra_files(cfg, hc, job_dir)  # only once the folder is this process's and the job will run
     write_status(job_dir, "running", overrides=overrides)
@@ -216,6 +216,8 @@ def _run_job(
     except JobStopped as stopped:
         write_status(job_dir, "stopped", overrides=overrides, reason=str(stopped))
         log.warning("job %s stopped before its end (%s); run it again to resume", job_dir, stopped)
+        if multirun and StopOnSignal.last == signal.SIGINT:  # Ctrl-C stops the sweep, not this job alone
+            raise KeyboardInterrupt from None
         return None
     except BaseException as err:  # noqa: BLE001 - recorded, then re-raised or contained
         try:
@@ -224,9 +226,7 @@ def _run_job(
             log.error("could not write %s (%s)", job_dir / "error.txt", disk)
         write_status(job_dir, "failed", error=f"{type(err).__name__}: {err}", overrides=overrides)
         log.error("job %s failed: %s: %s (traceback in %s)", job_dir, type(err).__name__, err, job_dir / "error.txt")
-        if not multirun or isinstance(err, KeyboardInterrupt):
-            raise
-        return None
+        raise  # a multirun's launcher records it and goes on; the sweep then exits non-zero
     write_status(
         job_dir,
         "complete",
@@ -333,6 +333,8 @@ class StopOnSignal:
     checkpoint, and exit cleanly, status "stopped". Inside `interruptible()` (a validation, which
     may swim a simulated day) the signal ends the work at once instead (`StopRequested`)."""
 
+    last: signal.Signals | None = None  # the last signal any stop received (Ctrl-C ends a whole sweep)
+
     def __init__(self) -> None:
         self.requested = False
         self._interruptible = False
@@ -358,6 +360,7 @@ class StopOnSignal:
 
     def _handler(self, signum, frame):
         self.requested = True
+        StopOnSignal.last = signal.Signals(signum)
         log.warning("received signal %s: checkpointing and stopping after this iteration", signum)
         if self._interruptible:
             self._interruptible = False  # raised once, however many signals follow

@@ -400,7 +400,7 @@ def test_a_failing_job_does_not_stop_the_sweep_and_reruns_skip_finished_jobs(tmp
         f"hydra.sweep.dir={sweep}",
     ]
     first = _run(cmd, tmp_path)
-    assert first.returncode == 0, first.stderr[-3000:]
+    assert first.returncode != 0, first.stderr[-3000:]  # the sweep ran both jobs, and says one failed
     jobs, _ = report(sweep)
     status = dict(zip(jobs["fish.J_z"], jobs.status))
     assert status == {"0.0035": "complete", "-1.0": "failed"}
@@ -409,14 +409,14 @@ def test_a_failing_job_does_not_stop_the_sweep_and_reruns_skip_finished_jobs(tmp
     done_dir = sweep / jobs.loc[jobs.status == "complete", "job"].iloc[0]
     stamp = (done_dir / "final_metrics.json").stat().st_mtime
     second = _run(cmd, tmp_path)
-    assert second.returncode == 0
+    assert second.returncode != 0  # the failing job failed again
     assert (done_dir / "final_metrics.json").stat().st_mtime == stamp  # skipped, not rerun
     assert "skipping" in second.stderr + second.stdout
     # the same folders with another seed (seed is not in the folder name): job 0 is another job now,
     # whose folder holds the first job's checkpoint; it is refused, never trained over (issue 31
     # item 1), and the sweep goes on
     third = _run([*cmd, "seed=7"], tmp_path)
-    assert third.returncode == 0 and "skipping" not in third.stderr + third.stdout
+    assert third.returncode != 0 and "skipping" not in third.stderr + third.stdout  # refused: not a success
     assert "holds the checkpoint of another run" in third.stderr + third.stdout
     kept = json.loads((done_dir / "status.json").read_text())
     assert kept["status"] == "complete" and "seed=7" not in kept["overrides"]

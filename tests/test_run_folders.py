@@ -570,3 +570,23 @@ def test_fishrl_eval_stopped_by_sigterm_says_stopped_and_a_complete_rerun_drops_
     again = forkcli.run(short, cwd=tmp_path, capture_output=True, text=True, timeout=900)
     assert again.returncode == 0, again.stderr[-2000:]
     assert json.loads((out / "status.json").read_text())["status"] == "complete" and not (out / "error.txt").exists()
+
+
+@pytest.mark.slow
+def test_ctrl_c_stops_a_whole_multirun_and_the_stopped_job_says_so(tmp_path):
+    """Ctrl-C stopped only the current job (training checkpoints and stops on SIGINT), and Hydra
+    started the next one."""
+    sweep = tmp_path / "sweep"
+    cmd = [str(BIN / "fishrl-train"), "-m", "experiment=debug", "obs=state", "seed=0,1"]
+    cmd += ["collector.total_frames=100000", "progress_bar=false", f"hydra.sweep.dir={sweep}"]
+    proc = forkcli.popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 900
+    while not list(sweep.glob("0_*/metrics.csv")) and proc.poll() is None and time.time() < deadline:
+        time.sleep(0.05)
+    assert proc.poll() is None, "the sweep ended before the signal"
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=360)
+    assert proc.returncode != 0, err[-2000:]
+    (first,) = sweep.glob("0_*")
+    assert json.loads((first / "status.json").read_text())["status"] == "stopped"  # a rerun resumes it
+    assert not list(sweep.glob("1_*")), "the next job was started after Ctrl-C"
