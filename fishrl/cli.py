@@ -135,6 +135,12 @@ def resume_in_place(argv: list[str]) -> list[str]:
     if not resumes or "-m" in argv or "--multirun" in argv:
         return argv
     target = Path(resumes[-1].split("=", 1)[1])
+    if str(target) not in ("auto", "null", "None") and not target.exists():  # before Hydra makes a folder
+        print(
+            f"Error: resume = {str(target)!r} does not exist; give a run folder or its training_state.pt.",
+            file=sys.stderr,
+        )
+        raise SystemExit(2)
     if target.is_file() and target.parent.name == "checkpoints":
         target = target.parent.parent
     if not (target / "checkpoints").is_dir():

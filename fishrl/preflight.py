@@ -3,8 +3,9 @@ checkpoint it resumes) and of the sweep it runs in, as opposed to the config sch
 the values alone.
 
 One step, called by the Hydra job wrapper before it writes the folder's `.hydra/` files and
-`status.json`, and by `train()` before `config.yaml`: a refused command leaves every file of the
-run it names as it was (its own log line aside), so the run's original command still resumes it.
+`status.json` (a programmatic `train()` refuses the same checkpoints at its restore, before it
+writes `config.yaml`): a refused command leaves every file of the run it names as it was (its own
+log line aside), so the run's original command still resumes it.
 """
 
 from __future__ import annotations

@@ -351,6 +351,7 @@ class StopOnSignal:
             self._interruptible = False
 
     def __enter__(self):
+        StopOnSignal.last = None  # this job's signal, not an earlier job's in the same process
         for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
             try:
                 self._old[sig] = signal.signal(sig, self._handler)

@@ -103,3 +103,13 @@ def test_an_optuna_sweep_with_validation_off_is_refused_before_any_trial_trains(
     out = result.stdout + result.stderr
     assert result.returncode != 0 and "validation.interval_frames = 0 validates nothing" in out, out[-3000:]
     assert "objective function returned nan" not in out and not list(sweep.glob("*/metrics.csv"))
+
+
+def test_a_resume_path_that_does_not_exist_is_refused_before_hydra_makes_a_folder(tmp_path, capsys, monkeypatch):
+    from fishrl.cli import resume_in_place
+
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as stop:
+        resume_in_place(["experiment=debug", "resume=/nonexistent"])
+    assert stop.value.code == 2 and "resume = '/nonexistent' does not exist" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == [] and resume_in_place(["resume=auto"]) == ["resume=auto"]
