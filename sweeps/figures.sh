@@ -32,7 +32,7 @@ fi
 # set -e: a fishrl-eval that exits non-zero stops the script here. A failed job inside its
 # multirun does not make it exit non-zero (the sweep goes on; its status.json says failed), so look:
 # the committed figures are not redrawn without a run; the evaluations that worked stay in $root.
-for pid in "${pids[@]}"; do wait "$pid"; done
+for pid in "${pids[@]}"; do wait "$pid" || true; done  # a failed job exits its sweep non-zero: said below, by name
 if ! failed=$(python "$(dirname "$0")/failed_jobs.py" "$root"); then
   echo "figures.sh: $(echo "$failed" | wc -l) evaluation(s) failed, so $out was not redrawn:" >&2
   echo "$failed" >&2

@@ -42,9 +42,9 @@ policies+=(baseline)
 # one process for every evaluation (each fresh fishrl-eval costs ~6 s of imports); label=card names
 # each policy from its run's card.json, as run_label.py does
 fishrl-eval -m "policy=$(IFS=,; echo "${policies[*]}")" label=card eval=yaw_grid,yaw_manoeuvre \
-  "${suite[@]}" hydra.sweep.dir="$root/eval" hydra/job_logging=disabled
-# a failed job inside that multirun does not make fishrl-eval exit non-zero (the sweep goes on),
-# so look before drawing: no figures from a partial set of policies
+  "${suite[@]}" hydra.sweep.dir="$root/eval" hydra/job_logging=disabled || true
+# a failed job inside that multirun makes fishrl-eval exit non-zero once the others have run; the
+# check below names it: no figures from a partial set of policies
 if ! failed=$(python "$(dirname "$0")/failed_jobs.py" "$root/eval"); then
   echo "reproduce.sh: $(echo "$failed" | wc -l) evaluation(s) failed, so no figures were drawn:" >&2
   echo "$failed" >&2
