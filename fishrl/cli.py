@@ -62,7 +62,11 @@ def check_before_run(name: str, argv: Sequence[str] | None = None) -> None:
     try:
         if flags:
             overrides = first_of_each_sweep(overrides)
-        load_config(name, overrides)
+        _, typed_cfg = load_config(name, overrides)
+        if name == "train":  # the files it reads (a teacher policy) too, before Hydra makes a folder
+            from fishrl.preflight import check_teachers
+
+            check_teachers(typed_cfg)
     except ConfigError as err:
         print(f"Error: {err}", file=sys.stderr)
         raise SystemExit(2) from None

@@ -29,7 +29,24 @@ def check_train(cfg: TrainConfig | DictConfig, run_dir: Path) -> None:
         except ConfigError:
             return
     check_objective(cfg)
+    check_teachers(cfg)
     check_resumable(cfg, Path(run_dir))
+
+
+def check_teachers(cfg: TrainConfig) -> None:
+    """`distill.teacher` and `distill.hold_teacher` must be policy checkpoints (any file passed the
+    schema's check that it exists: `distill.teacher=/etc/passwd` failed after the run folder was
+    made). ConfigError naming the key; reads the files only when distillation is asked for."""
+    paths = {k: getattr(cfg.distill, k) for k in ("teacher", "hold_teacher") if getattr(cfg.distill, k)}
+    if not paths:
+        return
+    from fishrl.agents.checkpoint import POLICY_FORMAT, safe_load
+
+    for key, path in paths.items():
+        try:
+            safe_load(path, POLICY_FORMAT)
+        except CheckpointError as err:
+            raise ConfigError(f"distill.{key} = {path!r}: {err}") from None
 
 
 def check_objective(cfg: TrainConfig) -> None:

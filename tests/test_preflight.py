@@ -113,3 +113,20 @@ def test_a_resume_path_that_does_not_exist_is_refused_before_hydra_makes_a_folde
         resume_in_place(["experiment=debug", "resume=/nonexistent"])
     assert stop.value.code == 2 and "resume = '/nonexistent' does not exist" in capsys.readouterr().err
     assert list(tmp_path.iterdir()) == [] and resume_in_place(["resume=auto"]) == ["resume=auto"]
+
+
+def test_a_teacher_that_is_not_a_policy_is_refused_before_hydra_makes_a_folder(tmp_path, capsys):
+    """distill.teacher=/etc/passwd passed the check that the file exists, failed after the run folder
+    was made, and its message advised deleting the file."""
+    from fishrl.cli import check_before_run
+
+    not_a_policy = tmp_path / "passwd"
+    not_a_policy.write_text("root:x:0:0:root:/root:/bin/bash\n")
+    run = tmp_path / "run"
+    with pytest.raises(SystemExit) as stop:
+        check_before_run(
+            "train", ["experiment=hold_pixels_distilled", f"distill.teacher={not_a_policy}", f"hydra.run.dir={run}"]
+        )
+    err = capsys.readouterr().err
+    assert stop.value.code == 2 and f"distill.teacher = '{not_a_policy}'" in err and "not a checkpoint" in err
+    assert "Delete" not in err and not run.exists() and not_a_policy.exists()
