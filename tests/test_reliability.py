@@ -125,7 +125,10 @@ BAD_TRAIN = [
     # issue 32 item 9: memory estimated before work, refused with the figure
     ("validation.step_deg=1e-7", ["validation.step_deg = 1e-07 gives 3.6e+09 targets"]),
     ("obs.size=100000", ["would need ~", "GiB of RAM"]),
-    ("collector.frames_per_batch=100000000", ["would need ~", "collected batch (collector.frames_per_batch)"]),
+    ("agent.actor.hidden=[60000,60000]", ["would need ~", "Make agent.actor.hidden or agent.actor.conv_channels"]),
+    ("agent.actor.conv_channels=100000", ["would need ~", "agent.actor.conv_channels smaller"]),
+    ("agent.utd_ratio=1000000", ["would need ~", "the update's draw (agent.utd_ratio x collector.frames_per_batch)"]),
+    ("collector.frames_per_batch=100000000", ["would need ~", "Make agent.utd_ratio x collector.frames_per_batch"]),
     ("buffer.size=1000000000000 collector.total_frames=1000000000000", ["would need ~", "use buffer=memmap"]),
     ("distill.teacher=nowhere.pt", ["distill.teacher = 'nowhere.pt' is not a file", "obs=state policy"]),
     ("distill.beta_decay=2", ["distill.beta_decay = 2.0 must be in [0, 1]"]),

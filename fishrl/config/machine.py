@@ -71,10 +71,41 @@ def train_memory_bytes(cfg: TrainConfig, buffer_on_gpu: bool = False) -> dict[st
             "collected round (distill.frames_per_iteration)": d.frames_per_iteration * (image + 4 * 32),
             "env images (env.num_envs x obs.size^2)": cfg.env.num_envs * 4 * image,
         }
+    a = cfg.agent
+    draws = -(-cfg.collector.frames_per_batch * a.utd_ratio // 1)  # updates drawn at once (train.py)
     return {
         "replay buffer (buffer.size)": held * transition if cfg.buffer.storage == "memory" else 0,
         "collected batch (collector.frames_per_batch)": cfg.collector.frames_per_batch * frame,
         "env images (env.num_envs x obs.size^2)": cfg.env.num_envs * 4 * image,
+        **network_bytes(cfg),
+        "the update's draw (agent.utd_ratio x collector.frames_per_batch)": int(draws * a.batch_size * transition),
+    }
+
+
+def network_bytes(cfg: TrainConfig) -> dict[str, int]:
+    """The networks as their configs size them (float32: weights, target copies, gradients and Adam's
+    two moments, 5 copies), and one pixel batch's CNN activations (forward and backward): what
+    agent.actor.hidden=[60000,60000] or agent.actor.conv_channels=100000 ask for before any allocation."""
+    a, vector, state, actions = cfg.agent, 16, 32, 2  # upper bounds of the vectors' widths
+    features = 0
+    conv = 0
+    if cfg.obs.mode == "pixels":
+        side = max((cfg.obs.size - a.actor.kernel) // a.actor.stride + 1, 0)
+        cells = side // a.actor.pool
+        features = a.actor.conv_channels * cells * cells
+        conv = a.batch_size * a.actor.conv_channels * side * side * 4 * 3  # output, its gradient, the pooling
+
+    def mlp(width: int, hidden, out: int) -> int:
+        sizes = [width, *hidden, out]
+        return sum(i * o + o for i, o in zip(sizes, sizes[1:]))
+
+    actor = mlp(vector + features, a.actor.hidden, actions) + a.actor.conv_channels * a.actor.kernel**2
+    critics = 1 if a.algorithm == "ddpg" else 2  # TD3 and SAC learn two
+    critic = critics * mlp(state + actions, a.critic.hidden, 1)
+    return {
+        "actor network, targets and Adam (agent.actor.hidden or agent.actor.conv_channels)": 5 * 4 * actor,
+        "critic networks, targets and Adam (agent.critic.hidden)": 5 * 4 * critic,
+        "CNN activations of an update (agent.batch_size or agent.actor.conv_channels)": conv,
     }
 
 
