@@ -68,6 +68,8 @@ def main() -> None:
     parser.add_argument("--gaits", type=int, default=1500)
     parser.add_argument("--out", default=None, help="a CSV of every gait")
     args = parser.parse_args()
+    if args.gaits < 1:
+        parser.error(f"--gaits {args.gaits}: give a number of gaits >= 1")
     torch.set_num_threads(1)
     front = gait_front(args.gaits)
     steady = torch.isfinite(front["swing_deg"]) & (front["turn_deg_s"].abs() < 2.0)

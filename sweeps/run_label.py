@@ -4,13 +4,19 @@ nothing, for a job whose status.json does not say complete (a job stopped by a s
     python sweeps/run_label.py RUN_DIR
 """
 
-import sys
+import argparse
 from pathlib import Path
 
 from fishrl.cards import card_label
+from fishrl.errors import RunFileError
 from fishrl.runs import read_status
 
-run = Path(sys.argv[1])
+parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+parser.add_argument("run_dir", type=Path, help="a fishrl-train run folder (with card.json and status.json)")
+run = parser.parse_args().run_dir
 if read_status(run).get("status") != "complete":
-    sys.exit(1)
-print(card_label(run))
+    raise SystemExit(1)
+try:
+    print(card_label(run))
+except RunFileError as err:
+    parser.exit(2, f"Error: {err}\n")

@@ -301,6 +301,8 @@ def main() -> None:
     LEAVES = args.leaves
     quiet = args.quiet
     PACKAGE = args.package.resolve()
+    if not (PACKAGE / "cli.py").is_file():
+        parser.error(f"--package {args.package}: not a fishrl/ package folder (no cli.py in it)")
     got = trace(args.run) if args.run is not None else count()
     print(
         f"{len(got['entries'])} module entries into {len(got['modules'])} modules, "
