@@ -85,12 +85,12 @@ def collect(sweep_dir: str | Path) -> pd.DataFrame:
     for hydra_dir in sorted(sweep_dir.rglob(".hydra")):
         job = hydra_dir.parent
         status = read_status(job)
-        row = {
-            "job": str(job.relative_to(sweep_dir)),
-            **_overrides(job),
-            "status": status.get("status", "unknown"),
-            "error": status.get("error", ""),
-        }
+        row = {"job": str(job.relative_to(sweep_dir))}
+        try:
+            row.update(_overrides(job))
+        except Exception as err:  # noqa: BLE001 - a torn or crafted overrides.yaml: this row says so
+            row["error"] = f"unreadable .hydra/overrides.yaml ({type(err).__name__})"
+        row.update(status=status.get("status", "unknown"), error=row.get("error") or status.get("error", ""))
         final = job / "final_metrics.json"
         try:
             results = json.loads(final.read_text()) if final.exists() else {}
@@ -103,7 +103,10 @@ def collect(sweep_dir: str | Path) -> pd.DataFrame:
                     row.update({f"{k}/{kk}": vv for kk, vv in v.items() if isinstance(vv, (int, float))})
                 elif isinstance(v, (int, float)):
                     row[k] = v
-        row.update(_eval_summary(job))
+        try:
+            row.update(_eval_summary(job))
+        except (OSError, ValueError, KeyError, TypeError, AttributeError) as err:  # one bad job, not the report
+            row["error"] = row["error"] or f"unreadable evaluation result ({type(err).__name__}: {err})"
         rows.append(row)
     if not rows:
         raise FileNotFoundError(f"{sweep_dir} holds no Hydra job folders (.hydra/); is it a multirun directory?")
@@ -204,7 +207,7 @@ def main(argv: list[str] | None = None) -> None:
 
     try:
         jobs, summary = report(args.sweep_dir, args.metric)
-    except ConfigError as err:
+    except (ConfigError, FileNotFoundError) as err:
         parser.exit(2, f"Error: {err}\n")
     with pd.option_context("display.width", 200, "display.max_columns", 30):
         if args.wide:
