@@ -110,7 +110,11 @@ def run_hydra(config_name: str, job: Callable[[DictConfig], Any]) -> Any:
 
     import fishrl.config  # noqa: F401 - registers the schemas (train_schema, ...) in Hydra's ConfigStore
 
-    return hydra.main(version_base="1.3", config_path="conf", config_name=config_name)(job)()
+    try:
+        return hydra.main(version_base="1.3", config_path="conf", config_name=config_name)(job)()
+    except KeyboardInterrupt:  # Ctrl-C: said in a line (the job's status says "stopped"), no traceback
+        print("fishrl: interrupted (Ctrl-C); run the same command again to go on", file=sys.stderr)
+        raise SystemExit(130) from None
 
 
 def _train(cfg: DictConfig) -> float | None:

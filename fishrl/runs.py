@@ -219,6 +219,10 @@ def _run_job(
         if multirun and StopOnSignal.last == signal.SIGINT:  # Ctrl-C stops the sweep, not this job alone
             raise KeyboardInterrupt from None
         return None
+    except KeyboardInterrupt:  # Ctrl-C: stopped by its user, not failed (a rerun runs it again)
+        write_status(job_dir, "stopped", overrides=overrides, reason="interrupted (Ctrl-C)")
+        log.warning("job %s interrupted (Ctrl-C); run it again to resume", job_dir)
+        raise
     except BaseException as err:  # noqa: BLE001 - recorded, then re-raised or contained
         try:
             (job_dir / "error.txt").write_text(traceback.format_exc())

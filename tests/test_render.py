@@ -200,3 +200,23 @@ def test_a_crafted_pixel_policy_drawing_no_fish_is_refused_not_a_crash(tmp_path)
     cfg = compose_config("evaluate", f"policy={crafted}", "eval=yaw_manoeuvre", "eval.duration_s=2")
     with pytest.raises(ConfigError, match="obs.rho = 1e\\+25 must be"):
         run_eval(cfg, tmp_path / "eval")
+
+
+@pytest.mark.parametrize("suffix", [".gif", ".mp4"])
+def test_an_interrupted_video_write_leaves_no_partial_file(tmp_path, monkeypatch, suffix):
+    """Ctrl-C during an evaluation's render left a partial GIF."""
+    import fishrl.render.animation as animation
+
+    frames = np.zeros((3, 16, 16, 3), dtype=np.uint8)
+    path = animation.write_video(frames, tmp_path / f"yaw_grid{suffix}")
+    assert path.stat().st_size > 0 and [p.name for p in tmp_path.iterdir()] == [path.name]
+    old = path.read_bytes()
+
+    def interrupted(frames, partial, fps):
+        partial.write_bytes(b"half a video")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(animation, "_write_video", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        animation.write_video(frames, path)
+    assert path.read_bytes() == old and [p.name for p in tmp_path.iterdir()] == [path.name]

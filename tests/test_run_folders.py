@@ -590,3 +590,18 @@ def test_ctrl_c_stops_a_whole_multirun_and_the_stopped_job_says_so(tmp_path):
     (first,) = sweep.glob("0_*")
     assert json.loads((first / "status.json").read_text())["status"] == "stopped"  # a rerun resumes it
     assert not list(sweep.glob("1_*")), "the next job was started after Ctrl-C"
+
+
+@pytest.mark.slow
+def test_ctrl_c_during_an_evaluation_is_a_line_and_status_stopped_not_a_traceback(tmp_path):
+    out = tmp_path / "eval"
+    cmd = [str(BIN / "fishrl-eval"), "policy=baseline", "eval=yaw_grid", "eval.duration_s=3600", f"hydra.run.dir={out}"]
+    proc = forkcli.popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 900
+    while not (out / "status.json").exists() and proc.poll() is None and time.time() < deadline:
+        time.sleep(0.05)
+    assert proc.poll() is None, "the evaluation ended before the signal"
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=360)
+    assert proc.returncode == 130 and "interrupted (Ctrl-C)" in err and "Traceback" not in err, err[-2000:]
+    assert json.loads((out / "status.json").read_text())["status"] == "stopped"

@@ -176,13 +176,24 @@ if __name__ == "__main__":
 
 def write_video(frames: np.ndarray, path: str | Path, fps: float = 8.0) -> Path:
     """RGB frames `(T, H, W, 3)` as a GIF (imageio) or an MP4 (OpenCV's writer; both declared
-    dependencies, no system ffmpeg needed), by the suffix of `path`."""
+    dependencies, no system ffmpeg needed), by the suffix of `path`. Written beside it and renamed,
+    so an interrupted write (Ctrl-C) leaves no partial video."""
     path = Path(path)
+    partial = path.with_name(f".{path.stem}.partial{path.suffix}")  # the writers pick the format by suffix
+    try:
+        _write_video(frames, partial, fps)
+        partial.replace(path)
+    finally:
+        partial.unlink(missing_ok=True)
+    return path
+
+
+def _write_video(frames: np.ndarray, path: Path, fps: float) -> None:
     if path.suffix.lower() == ".gif":
         import imageio.v3 as iio
 
         iio.imwrite(path, frames, duration=1000.0 / fps, loop=0)
-        return path
+        return
     h, w = frames.shape[1:3]
     fourcc = cv2.VideoWriter_fourcc(*"mp4v")  # type: ignore[attr-defined]  # in cv2, not in its stubs
     writer = cv2.VideoWriter(str(path), fourcc, fps, (w, h))
@@ -191,7 +202,6 @@ def write_video(frames: np.ndarray, path: str | Path, fps: float = 8.0) -> Path:
     for frame in frames:
         writer.write(np.ascontiguousarray(frame[..., ::-1]))
     writer.release()
-    return path
 
 
 def frame_label(case: str, t: float, theta_error_deg: float) -> str:
