@@ -15,7 +15,7 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from fishrl.errors import ConfigError
 from fishrl.runs import read_status
@@ -85,7 +85,7 @@ def collect(sweep_dir: str | Path) -> pd.DataFrame:
     for hydra_dir in sorted(sweep_dir.rglob(".hydra")):
         job = hydra_dir.parent
         status = read_status(job)
-        row = {"job": str(job.relative_to(sweep_dir))}
+        row: dict[str, Any] = {"job": str(job.relative_to(sweep_dir))}
         try:
             row.update(_overrides(job))
         except Exception as err:  # noqa: BLE001 - a torn or crafted overrides.yaml: this row says so

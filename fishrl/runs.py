@@ -209,9 +209,9 @@ def _run_job(
         raise refusal
     if hydra_files:
         save_hydra_files(cfg, hc, job_dir)  # only once the folder is this process's and the job will run
-    write_status(job_dir, "running", overrides=overrides)
     try:
-        with signals_stop_the_job():
+        with signals_stop_the_job():  # first: a signal that finds the job "running" is caught
+            write_status(job_dir, "running", overrides=overrides)
             result = fn(cfg, job_dir)
     except JobStopped as stopped:
         write_status(job_dir, "stopped", overrides=overrides, reason=str(stopped))
@@ -241,24 +241,45 @@ def _run_job(
     return result
 
 
-@contextlib.contextmanager
-def signals_stop_the_job():
-    """SIGTERM and SIGHUP raise `JobStopped` in the job (status "stopped", not a "running" left by a
-    killed process), unless the job installs its own handlers (training's `StopOnSignal`, which
-    checkpoints first). Off the main thread signals cannot be caught: nothing is changed."""
+_pending: list[int] = []  # stop signals the job has not acted on yet (see `signals_stop_the_job`)
 
-    def stop(signum, frame):
+
+def stop_if_asked() -> None:
+    """Raise for a stop signal the job received (`JobStopped`; `KeyboardInterrupt` for SIGINT). The
+    handler only notes it: an exception raised from a signal handler lands in whatever runs then,
+    and code that turns any exception into its own error (a config's conversion), or C callbacks
+    (numba's compiler, through ctypes) that swallow it, lose or corrupt it. Long loops (an
+    evaluation's rollout) call this at each step; training's `StopOnSignal` takes a pending one."""
+    if _pending:
+        signum = _pending[-1]
+        _pending.clear()
+        if signum == signal.SIGINT:
+            raise KeyboardInterrupt
         raise JobStopped(f"signal {signal.Signals(signum).name}")
 
+
+@contextlib.contextmanager
+def signals_stop_the_job():
+    """SIGTERM, SIGHUP and SIGINT are noted (`stop_if_asked` acts on them at the job's next safe
+    point: status "stopped", never a "running" left by a killed process) unless the job installs
+    its own handlers (training's `StopOnSignal`, which checkpoints first). Off the main thread
+    signals cannot be caught: nothing is changed."""
+
+    def note(signum, frame):
+        _pending.append(signum)
+        log.warning("received signal %s: stopping at the next step", signal.Signals(signum).name)
+
     old = {}
+    _pending.clear()
     try:
-        for sig in (signal.SIGTERM, signal.SIGHUP):
-            old[sig] = signal.signal(sig, stop)
+        for sig in (signal.SIGTERM, signal.SIGHUP, signal.SIGINT):
+            old[sig] = signal.signal(sig, note)
     except ValueError:  # not the main thread
         pass
     try:
         yield
     finally:
+        _pending.clear()
         for sig, handler in old.items():
             signal.signal(sig, handler)
 
@@ -279,9 +300,10 @@ def has_training_state(job_dir: Path) -> bool:
     return any((ckpt / name).exists() for name in ("training_state.pt", "training_state.prev.pt"))
 
 
-class JobStopped(Exception):
+class JobStopped(BaseException):
     """The job checkpointed and stopped before its end (a signal): status "stopped", so a rerun of
-    the sweep resumes it instead of skipping it as complete."""
+    the sweep resumes it instead of skipping it as complete. A BaseException, as KeyboardInterrupt
+    is: code that turns any Exception into its own error (a config's conversion) must let it pass."""
 
 
 class EndWithParent:
@@ -356,6 +378,9 @@ class StopOnSignal:
 
     def __enter__(self):
         StopOnSignal.last = None  # this job's signal, not an earlier job's in the same process
+        if _pending:  # a signal before the loop began (`signals_stop_the_job` noted it): stop at once
+            self.requested, StopOnSignal.last = True, signal.Signals(_pending[-1])
+            _pending.clear()
         for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
             try:
                 self._old[sig] = signal.signal(sig, self._handler)
