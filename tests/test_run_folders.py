@@ -550,19 +550,27 @@ def test_a_run_lock_on_a_full_disk_is_a_clear_refusal_not_a_raw_oserror(tmp_path
         RunLock(tmp_path / "other").__enter__()
 
 
+def _signal_a_long_evaluation(out: Path, sig: signal.Signals, returncode: int | None = None) -> tuple[list, str]:
+    """An hour-long fishrl-eval into `out`, sent `sig` once its status says running -> (its command,
+    its stderr); with `returncode`, the exit code it must end with."""
+    cmd = [str(BIN / "fishrl-eval"), "policy=baseline", "eval=yaw_grid", "eval.duration_s=3600", f"hydra.run.dir={out}"]
+    proc = forkcli.popen(cmd, cwd=out.parent, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 900
+    while not (out / "status.json").exists() and proc.poll() is None and time.time() < deadline:
+        time.sleep(0.05)
+    assert proc.poll() is None, "the evaluation ended before the signal"
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=360)
+    assert returncode is None or proc.returncode == returncode, err[-2000:]
+    return cmd, err
+
+
 @pytest.mark.slow
 def test_fishrl_eval_stopped_by_sigterm_says_stopped_and_a_complete_rerun_drops_the_old_error(tmp_path):
     """fishrl-eval killed by SIGTERM left status.json "running"; a rerun that completes left the
     failed attempt's error.txt beside status "complete"."""
     out = tmp_path / "eval"
-    cmd = [str(BIN / "fishrl-eval"), "policy=baseline", "eval=yaw_grid", "eval.duration_s=3600", f"hydra.run.dir={out}"]
-    proc = forkcli.popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 900
-    while not (out / "status.json").exists() and proc.poll() is None and time.time() < deadline:
-        time.sleep(0.05)
-    assert proc.poll() is None, "the evaluation ended before the signal"
-    proc.send_signal(signal.SIGTERM)
-    _, err = proc.communicate(timeout=360)
+    cmd, err = _signal_a_long_evaluation(out, signal.SIGTERM)
     status = json.loads((out / "status.json").read_text())
     assert status["status"] == "stopped" and "SIGTERM" in status["reason"], err[-2000:]
     (out / "error.txt").write_text("an earlier attempt's traceback\n")
@@ -595,13 +603,6 @@ def test_ctrl_c_stops_a_whole_multirun_and_the_stopped_job_says_so(tmp_path):
 @pytest.mark.slow
 def test_ctrl_c_during_an_evaluation_is_a_line_and_status_stopped_not_a_traceback(tmp_path):
     out = tmp_path / "eval"
-    cmd = [str(BIN / "fishrl-eval"), "policy=baseline", "eval=yaw_grid", "eval.duration_s=3600", f"hydra.run.dir={out}"]
-    proc = forkcli.popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 900
-    while not (out / "status.json").exists() and proc.poll() is None and time.time() < deadline:
-        time.sleep(0.05)
-    assert proc.poll() is None, "the evaluation ended before the signal"
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=360)
-    assert proc.returncode == 130 and "interrupted (Ctrl-C)" in err and "Traceback" not in err, err[-2000:]
+    _, err = _signal_a_long_evaluation(out, signal.SIGINT, returncode=130)
+    assert "interrupted (Ctrl-C)" in err and "Traceback" not in err, err[-2000:]
     assert json.loads((out / "status.json").read_text())["status"] == "stopped"
