@@ -12,11 +12,12 @@ defaults:
 
 policy: baseline          # 'baseline' or a policy.pt / training run directory
 label: null               # name in tables and figures (default: 'baseline' or the run's folder name;
-                          # card: <experiment>[_<obs>]_<reward>_<term|hold>_seed<N> from the run's card.json)
+                          # card: <experiment>[_<obs>][_<algorithm>]_<reward>_<term|hold>_seed<N> from card.json)
 obs_mode: null            # pixels | state for the baseline (default: state); a checkpoint brings its own
 torch_threads: 1
 render: false            # true: also <suite>.gif and <suite>.mp4, world views of the first four cases
 skip_completed: true   # a multirun job whose status.json says complete is not run again
+other_fish: false      # true: evaluate on this fish even where the checkpoint records another it was trained on
 
 hydra:
   output_subdir: null   # .hydra/ is written by the job once it holds the folder's lock (fishrl/runs.py)
@@ -40,8 +41,10 @@ hydra:
         fish: paper | twitchy_damped   sim: default   controller: stroke | stroke_fast (the baseline)
 
       label=<name> names the policy in tables and figures; label=card takes it from the run's
-      card.json (<experiment>[_<obs>]_<reward>_<term|hold>_seed<N>; fishrl-figures pools the seeds), so
-      that one multirun evaluates many runs: fishrl-eval -m policy=<run>,<run> label=card eval=yaw_grid
+      card.json (<experiment>[_<obs>][_<algorithm>]_<reward>_<term|hold>_seed<N>; fishrl-figures
+      pools the seeds), so that one multirun evaluates many runs: fishrl-eval -m policy=<run>,<run>
+      label=card eval=yaw_grid. A policy whose checkpoint records its fish is evaluated on that fish:
+      another is refused unless other_fish=true.
 
       Any key: key=value (--cfg job prints them all). All suites at once:
       fishrl-eval -m policy=baseline eval=yaw_grid,yaw_manoeuvre,waypoints,line
