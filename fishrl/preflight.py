@@ -75,7 +75,7 @@ def check_resumable(cfg: TrainConfig, run_dir: Path) -> None:
         return
     from fishrl.agents.checkpoint import STATE_FORMAT
     from fishrl.distill import DISTILL_FORMAT
-    from fishrl.resume import check_counters, check_problem, check_signature, load_resume_state, model_signature
+    from fishrl.resume import check_counters, check_state, load_resume_state, model_signature
 
     distilled = cfg.distill.teacher is not None
     loaded = load_resume_state(cfg.resume, run_dir, DISTILL_FORMAT if distilled else STATE_FORMAT)
@@ -83,9 +83,9 @@ def check_resumable(cfg: TrainConfig, run_dir: Path) -> None:
         return
     state, path = loaded
     try:
-        check_counters(dict(state["counters"]), path)
-    except (KeyError, TypeError, ValueError) as err:
-        raise CheckpointError(f"{path} has the training-state format tag but no counters ({err!r}).") from None
-    if not distilled:
-        check_signature(state, path, model_signature(cfg))
-        check_problem(state, path, run_problem(cfg))
+        if distilled:
+            check_counters(dict(state["counters"]), path)
+        else:
+            check_state(state, path, model_signature(cfg), run_problem(cfg))
+    except (KeyError, TypeError, ValueError) as err:  # as the restore names a torn state
+        raise CheckpointError(f"{path} has the training-state format tag but not its contents ({err!r}).") from None

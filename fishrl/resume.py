@@ -402,11 +402,18 @@ def check_counters(counters: dict, path: Path) -> dict:
     return dict(counters)
 
 
-def _restore(state, path, agent, env, buffer, buffer_cfg, signature, agent_cfg, problem) -> tuple[dict, dict, dict]:
+def check_state(state: dict, path: Path, signature: dict, problem: dict | None = None) -> dict:
+    """What an RL training state must hold to be resumed by this command -> its counters: counts,
+    this model's signature and (with `problem`) this problem; a missing field raises as it is."""
     counters = check_counters(dict(state["counters"]), path)
     check_signature(state, path, signature)
     if problem is not None:
         check_problem(state, path, problem)
+    return counters
+
+
+def _restore(state, path, agent, env, buffer, buffer_cfg, signature, agent_cfg, problem) -> tuple[dict, dict, dict]:
+    counters = check_state(state, path, signature, problem)
     agent.loss.load_state_dict(state["loss"])
     saved = state.get("optimizers") or {"actor": state["optim_actor"], "critic": state["optim_critic"]}  # or older
     for name, optim in agent.optimizers.items():

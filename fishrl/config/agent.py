@@ -24,8 +24,7 @@ class ActorConfig:
     hidden: list[int] = field(default_factory=lambda: [300, 400])
 
     def __post_init__(self) -> None:  # a crafted checkpoint's actor too (PolicySpec builds one)
-        if not all(isinstance(h, int) and not isinstance(h, bool) and h >= 1 for h in self.hidden):
-            raise ConfigError(f"agent.actor.hidden = {list(self.hidden)} must be layer sizes, integers >= 1.")
+        _require_layer_sizes("agent.actor.hidden", self.hidden)
         for key in ("conv_channels", "kernel", "stride", "pool"):
             value = getattr(self, key)
             if not isinstance(value, int) or isinstance(value, bool) or value < 1:
@@ -44,11 +43,19 @@ def cnn_cells(image_size: int, actor: ActorConfig) -> int:
     return cells
 
 
+def _require_layer_sizes(key: str, hidden) -> None:
+    if not all(isinstance(h, int) and not isinstance(h, bool) and h >= 1 for h in hidden):
+        raise ConfigError(f"{key} = {list(hidden)} must be layer sizes, integers >= 1.")
+
+
 @dataclass
 class CriticConfig:
     hidden: list[int] = field(default_factory=lambda: [300, 400])
     input: str = "state"
     """'state' (privileged physical state, default) or 'observation' (the actor's vector)."""
+
+    def __post_init__(self) -> None:
+        _require_layer_sizes("agent.critic.hidden", self.hidden)
 
 
 @dataclass
@@ -142,9 +149,6 @@ class AgentConfig:
                 raise ConfigError(
                     f"agent.{key} = {getattr(self, key)!r} must be <= 1 (Adam's step size; the paper's is 1e-4)."
                 )
-        hidden = self.critic.hidden
-        if not all(isinstance(h, int) and h >= 1 for h in hidden):
-            raise ConfigError(f"agent.critic.hidden = {list(hidden)} must be layer sizes, integers >= 1.")
         if not self.tau <= 1:
             raise ConfigError(f"agent.tau = {self.tau} must be in (0, 1] (the share of the online network per update).")
         if not 0 < self.gamma <= 1:

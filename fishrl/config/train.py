@@ -381,8 +381,8 @@ def _never_updates(cfg: TrainConfig) -> str | None:
     end = -(-c.total_frames // c.frames_per_batch) * c.frames_per_batch  # collected in whole batches
     if end < c.init_random_frames:
         return f"collector.init_random_frames = {c.init_random_frames} is more than the run's {end} frames"
-    if min(end, cfg.buffer.size) < cfg.agent.batch_size:
-        held = min(end, cfg.buffer.size)
+    held = min(end, cfg.buffer.size)
+    if held < cfg.agent.batch_size:
         return f"agent.batch_size = {cfg.agent.batch_size} is more than the {held} transitions the buffer ever holds"
     return None
 
