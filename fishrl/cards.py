@@ -34,6 +34,27 @@ def git_commit(path: Path | None = None) -> str | None:
     return head + ("+dirty" if dirty else "")
 
 
+def host_name() -> str:
+    """The machine a run ran on, as a card names it: CPU model, cores this process may use, and the
+    widest vector unit (`AMD EPYC, 2 cores, avx512f`), read from /proc/cpuinfo where there is one."""
+    import os
+    import platform
+
+    model, flags = platform.processor() or platform.machine(), set()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            key, _, value = line.partition(":")
+            if key.strip() == "model name":
+                model = value.strip()
+            elif key.strip() == "flags":
+                flags = set(value.split())
+    except OSError:
+        pass
+    vector = next((f for f in ("avx512f", "avx2", "avx", "neon", "asimd") if f in flags), "")
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    return ", ".join(x for x in (model, f"{cores} cores", vector) if x)
+
+
 def run_tags(cfg, run_dir: Path) -> dict:
     """What names a run in a tracker's store: the preset (experiment=...), the seed and the run folder
     (`make_tracker` names the run `<experiment>_seed<seed>` from them). `cfg` is a `TrainConfig`."""
@@ -118,9 +139,11 @@ def write_card(run_dir: Path, cfg, final: dict) -> dict:
         "wall_s": round(float(final.get("wall_s", 0.0)), 1),
         "torch_threads": int(cfg.torch_threads),
         "device": " + ".join(devices) or None,
+        "host": host_name(),
         "commit": git_commit(),
         "overrides": overrides,
         "validation_best": final.get("validation_best"),
+        "time_to_target": final.get("time_to_target"),
         "finished": time.strftime("%Y-%m-%d %H:%M:%S"),
     }
     if sittings:  # each process that trained it: start, commit, frames, device, buffer, seconds

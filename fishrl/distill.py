@@ -45,8 +45,8 @@ from fishrl.cards import git_commit, run_folder_of, write_card
 from fishrl.collect import make_train_env
 from fishrl.config import TrainConfig
 from fishrl.config.observation import STATE_EXTRA_FIELDS, VECTOR_FIELDS
-from fishrl.eval.metrics import validation_score
-from fishrl.eval.validation import validate_policy
+from fishrl.eval.metrics import targets_met, validation_score
+from fishrl.eval.validation import n_grid_targets, validate_policy
 from fishrl.resume import (
     STATE_FILE,
     load_resume_state,
@@ -59,7 +59,7 @@ from fishrl.resume import (
 from fishrl.resume import set_rng_state as restore_rng
 from fishrl.runs import StopOnSignal, to_json
 from fishrl.tracking import CurvePlotter, MetricsLog, close_tracker, make_tracker
-from fishrl.train_state import TrainState, plain_sittings
+from fishrl.train_state import TrainState, plain_first_met, plain_sittings
 
 log = logging.getLogger(__name__)
 
@@ -354,7 +354,8 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
         metrics_log.truncate(counters["frames"])
     # card.json's `sittings` (TrainState's record, the DDPG loop's): each process that distilled this run
     saved = loaded[0].get("sittings") if loaded is not None else None
-    record = TrainState(counters=counters, wall_s=before, sittings=plain_sittings(saved))
+    first_met = plain_first_met(loaded[0].get("first_met")) if loaded is not None else {}
+    record = TrainState(counters=counters, wall_s=before, sittings=plain_sittings(saved), first_met=first_met)
     record.start_sitting(git_commit(), len(data), cfg.torch_threads, "cpu")  # distillation runs on the CPU
     metrics_log.logger = make_tracker(cfg, run_dir)
     t_start = time.perf_counter()
@@ -386,6 +387,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 "generator": g.get_state(),
                 "env_rng": env.get_rng_state(),
                 "sittings": record.end_sitting(now),
+                "first_met": record.first_met,
             },
         )
 
@@ -430,6 +432,8 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 save_policy(ckpt_dir / "policy_best.pt", actor, spec, {**meta, "validation": best})
             if cfg.validation.keep_each:
                 save_policy(validated_path(ckpt_dir, counters["frames"]), actor, spec, {**meta, "validation": summary})
+            if targets_met(summary, n_grid_targets(cfg.validation)):
+                record.met_targets(wall_s())
             counters["iteration"] += 1
             row = {
                 **round_stats,
@@ -457,6 +461,8 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     final["sittings"] = record.end_sitting(final["wall_s"])
     if best:
         final["validation_best"] = best
+    if record.first_met:
+        final["time_to_target"] = record.first_met
     (run_dir / "final_metrics.json").write_text(to_json(final, indent=2))
     write_card(run_dir, cfg, final)
     close_tracker(metrics_log.logger)

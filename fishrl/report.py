@@ -7,7 +7,8 @@ the summary of an evaluation job). Rows that differ only in `seed` are aggregate
     fishrl-report multirun/train/2026-12-13_10-00-00 [--metric train/episode_reward] [--wide]
 
 Prints a compact table by default (configuration, n, the yaw-grid numbers as mean +- std over
-seeds); `--wide` prints every job and every aggregated column. Both are in report*.csv.
+seeds, and the frames and seconds to the first validation that met the targets, over the seeds
+that met them); `--wide` prints every job and every aggregated column. Both are in report*.csv.
 """
 
 from __future__ import annotations
@@ -35,6 +36,10 @@ COMPACT = {  # column of the aggregated table -> its name in the compact one
     "eval/settling_time_median_s": "median settling (s)",
     "eval/sse_abs_mean_deg": "avg |SSE| (deg)",
     "wall_s": "wall (s)",
+}
+TO_TARGET = {  # time to target (card.json's time_to_target), over the seeds that met the targets
+    "time_to_target/frames": "frames to target",
+    "time_to_target/wall_s": "s to target",
 }
 
 
@@ -146,7 +151,9 @@ def compact(summary: pd.DataFrame) -> pd.DataFrame:
     counts = summary[[c for c in summary.columns if c.endswith(":count")]]
     out = pd.DataFrame(
         {
-            "configuration": summary[settings].astype(str).agg(" ".join, axis=1),
+            "configuration": summary[settings].apply(
+                lambda row: " ".join(f"{k}={v}" for k, v in row.items() if k != "_all") or "all", axis=1
+            ),
             "n": counts.max(axis=1).astype(int),
         }
     )
@@ -154,6 +161,13 @@ def compact(summary: pd.DataFrame) -> pd.DataFrame:
         if f"{column}:mean" in summary:
             mean, std = summary[f"{column}:mean"], summary[f"{column}:std"].fillna(0.0)
             out[name] = [f"{m:.1f} +- {s:.1f}" for m, s in zip(mean, std)]
+    for column, name in TO_TARGET.items():  # "mean +- std (met/n)"; "- (0/n)" where no seed met them
+        if f"{column}:mean" in summary:
+            mean, std = summary[f"{column}:mean"], summary[f"{column}:std"].fillna(0.0)
+            met = summary[f"{column}:count"].astype(int)
+            out[name] = [
+                f"{m:.0f} +- {s:.0f} ({k}/{n})" if k else f"- (0/{n})" for m, s, k, n in zip(mean, std, met, out["n"])
+            ]
     return out
 
 

@@ -33,8 +33,8 @@ from fishrl.agents import make_agent
 from fishrl.cards import git_commit, write_card
 from fishrl.collect import Collection, make_train_env
 from fishrl.config import TrainConfig, device_name, resolve_device, typed
-from fishrl.eval.metrics import validation_score
-from fishrl.eval.validation import validate_policy
+from fishrl.eval.metrics import targets_met, validation_score
+from fishrl.eval.validation import n_grid_targets, validate_policy
 from fishrl.preflight import check_train
 from fishrl.replay import make_replay_buffer, store
 from fishrl.resume import Checkpointer, seed_everything
@@ -162,6 +162,8 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                     checkpointer.save_best(state)
                 if cfg.validation.keep_each:
                     checkpointer.save_validated(state, summary)
+                if targets_met(summary, n_grid_targets(cfg.validation)):
+                    state.met_targets(wall_s())
                 last["val"] = counters["frames"]
             latest_reward = stats.get("train/episode_reward", latest_reward)
             elapsed = time.perf_counter() - t_start
@@ -188,6 +190,8 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
         final.update({k: v for k, v in metrics_log.rows[-1].items() if isinstance(v, float)})
     if state.best:
         final["validation_best"] = state.best
+    if state.first_met:
+        final["time_to_target"] = state.first_met
     (run_dir / "final_metrics.json").write_text(to_json(final, indent=2))
     write_card(run_dir, cfg, final)
     close_tracker(metrics_log.logger)

@@ -13,8 +13,10 @@ class TrainState:
     """The training loop's own state, what a checkpoint holds of it besides the networks, optimizers,
     RNGs and buffer: the counters, the best validation (policy_best.pt's), the statistics gathered
     for the next log row, the frame each hook last ran at, the timers, the fractional update debt,
-    the wall time of the sittings before this one (a resumed run's card counts them all), and a
-    record of each sitting (`start_sitting`), which card.json ships as `sittings`."""
+    the wall time of the sittings before this one (a resumed run's card counts them all), a
+    record of each sitting (`start_sitting`), which card.json ships as `sittings`, and the frames
+    and wall seconds at which a validation first met the targets (`met_targets`; card.json's
+    `time_to_target`)."""
 
     counters: dict[str, int] = dataclasses.field(
         default_factory=lambda: dict.fromkeys(("frames", "updates", "episodes", "iteration"), 0)
@@ -28,6 +30,7 @@ class TrainState:
     update_debt: float = 0.0
     wall_s: float = 0.0
     sittings: list[dict] = dataclasses.field(default_factory=list)
+    first_met: dict[str, float] = dataclasses.field(default_factory=dict)
 
     @classmethod
     def resumed(cls, counters: dict, best: dict, loop: dict) -> TrainState:
@@ -45,14 +48,20 @@ class TrainState:
             update_debt=float(loop.get("update_debt", 0.0)),
             wall_s=float(loop.get("wall_s", 0.0)),
             sittings=plain_sittings(loop.get("sittings")),
+            first_met=plain_first_met(loop.get("first_met")),
         )
 
     def loop(self, wall_s: float) -> dict:
         """The loop bookkeeping a checkpoint stores, with this sitting's record brought up to now
         (`end_sitting`), so a run killed after this checkpoint still says how far that sitting got;
         checkpoints from before `sittings` lack the key (`resumed` reads them as having none)."""
-        keys = ("pending", "last", "timers", "update_debt")
+        keys = ("pending", "last", "timers", "update_debt", "first_met")
         return {**{k: getattr(self, k) for k in keys}, "wall_s": wall_s, "sittings": self.end_sitting(wall_s)}
+
+    def met_targets(self, wall_s: float) -> None:
+        """Note that this validation met the targets (`eval.metrics.targets_met`), if none did before."""
+        if not self.first_met:
+            self.first_met = {"frames": float(self.counters["frames"]), "wall_s": wall_s}
 
     def start_sitting(self, commit: str | None, buffer_rows: int, torch_threads: int, device: str) -> None:
         """Open this process's entry in `sittings`: when, from which commit, at how many frames, on
@@ -96,3 +105,11 @@ def plain_sittings(saved) -> list[dict]:
         for entry in saved
         if isinstance(entry, dict) and all(isinstance(k, str) and isinstance(v, plain) for k, v in entry.items())
     ]
+
+
+def plain_first_met(saved) -> dict[str, float]:
+    """A checkpoint's `first_met` as {frames, wall_s} numbers; anything else is dropped (not met)."""
+    if not isinstance(saved, dict):
+        return {}
+    kept = {k: float(v) for k, v in saved.items() if k in ("frames", "wall_s") and isinstance(v, (int, float))}
+    return kept if len(kept) == 2 else {}

@@ -276,3 +276,19 @@ def test_a_hold_teacher_needs_a_go_teacher_and_commanded_speeds_before_any_work(
     shutil.copy(TEACHER, lone)  # a checkpoint outside its run folder: no config.yaml
     with pytest.raises(CheckpointError, match="its v\\* is read from .*config.yaml"):
         trained_speed(lone)
+
+
+@pytest.mark.slow
+def test_a_distilled_card_records_the_first_round_that_met_the_targets(tmp_path, monkeypatch):
+    """`time_to_target` in a distilled run's card: the frames of the first round whose validation
+    met the hold targets, kept in the checkpoint so a resumed run does not move it."""
+    import fishrl.distill as distill_module
+
+    met = {"settled": 3.0, "sse_within_5deg": 3.0, "held_5deg_last": 3.0, "median_swing_deg": 9.0}
+    summaries = iter([{**met, "held_5deg_last": 2.0}, met, met])
+    monkeypatch.setattr(distill_module, "validate_policy", lambda *_: {"mean_last_abs_max_deg": 3.0, **next(summaries)})
+    first = train(tiny("distill.iterations=2"), tmp_path)
+    assert first["time_to_target"]["frames"] == 16 and 0 < first["time_to_target"]["wall_s"] <= first["wall_s"]
+    final = train(tiny("distill.iterations=3", "resume=auto"), tmp_path)
+    assert json.loads((tmp_path / "card.json").read_text())["time_to_target"] == final["time_to_target"]
+    assert final["time_to_target"] == first["time_to_target"]

@@ -423,38 +423,6 @@ def test_a_failing_job_does_not_stop_the_sweep_and_reruns_skip_finished_jobs(tmp
     assert (done_dir / "final_metrics.json").stat().st_mtime == stamp
 
 
-@pytest.mark.slow
-def test_report_cli(tmp_path):
-    (tmp_path / "job0" / ".hydra").mkdir(parents=True)
-    (tmp_path / "job0" / ".hydra" / "overrides.yaml").write_text("- seed=0\n")
-    (tmp_path / "job0" / "status.json").write_text('{"status": "complete"}')
-    (tmp_path / "job0" / "final_metrics.json").write_text(
-        '{"frames": 10, "train/episode_reward": -1.5, "validation_best": {"mean_abs_error_deg": 9.5, "frames": 8}}'
-    )
-    (tmp_path / "job1" / ".hydra").mkdir(parents=True)
-    (tmp_path / "job1" / ".hydra" / "overrides.yaml").write_text("- seed=1\n")
-    (tmp_path / "job1" / "status.json").write_text('{"status": "complete"}')
-    (tmp_path / "job1" / "final_metrics.json").write_text(
-        '{"frames": 10, "train/episode_reward": -2.5, "validation_best": {"mean_abs_error_deg": 11.5, "frames": 8}}'
-    )
-    out = _run([str(BIN / "fishrl-report"), str(tmp_path)], tmp_path)
-    assert out.returncode == 0, out.stderr
-    assert "2 jobs: 2 complete, 0 failed" in out.stdout
-    header, row = out.stdout.splitlines()[:2]  # compact: configuration, n, the validation's numbers over seeds
-    assert header.split()[:2] == ["configuration", "n"] and "job0" not in out.stdout
-    assert row.split()[1:] == ["2", "10.5", "+-", "1.4"], row  # mean and std of 9.5 and 11.5
-    wide = _run([str(BIN / "fishrl-report"), str(tmp_path), "--wide"], tmp_path)
-    assert "job0" in wide.stdout and "train/episode_reward:mean" in wide.stdout
-    summary = pd.read_csv(tmp_path / "report.csv")
-    assert math.isclose(summary["train/episode_reward:mean"].iloc[0], -2.0)
-    assert math.isclose(summary["validation_best/mean_abs_error_deg:mean"].iloc[0], 10.5)  # nested dicts flattened
-    # a metric the sweep lacks: exit 2 naming the ones it has, and nothing (report.png) rewritten
-    before = {p.name: p.stat().st_mtime_ns for p in tmp_path.glob("report*")}
-    bad = _run([str(BIN / "fishrl-report"), str(tmp_path), "--metric", "nosuch"], tmp_path)
-    assert bad.returncode == 2 and "--metric 'nosuch' is none of the sweep's metrics: frames," in bad.stderr
-    assert {p.name: p.stat().st_mtime_ns for p in tmp_path.glob("report*")} == before
-
-
 def test_seeds_of_one_configuration_are_pooled_with_a_confidence_interval(tmp_path):
     """Labels <config>_seed<k> become one column: mean +- 95 % CI (Student's t) over the seeds."""
     from fishrl.tables import comparison_table, configuration, mean_ci

@@ -204,6 +204,33 @@ def test_policy_best_is_chosen_by_the_configured_score(tmp_path, monkeypatch, sc
 
 
 @pytest.mark.slow
+def test_the_card_records_when_a_validation_first_met_the_targets(tmp_path, monkeypatch):
+    """card.json's `time_to_target`: the frames and wall seconds of the first validation that met
+    the hold targets (the second here, not the third that met them again), kept across a resume;
+    a run whose validations never met them has none."""
+    import fishrl.train as train_module
+
+    met = {"settled": 36.0, "sse_within_5deg": 36.0, "held_5deg_last": 34.0, "median_swing_deg": 9.0}
+    summaries = iter([{**met, "held_5deg_last": 33.0}, met, met, met])
+
+    def validate(*_) -> dict:
+        return {"mean_abs_error_deg": 5.0, "mean_last_abs_max_deg": 3.0, **next(summaries)}
+
+    monkeypatch.setattr(train_module, "validate_policy", validate)
+    over = ("experiment=debug", "obs=state", "validation.interval_frames=16")
+    first = train(train_cfg(*over, "collector.total_frames=48"), tmp_path)
+    assert first["time_to_target"]["frames"] == 32 and 0 < first["time_to_target"]["wall_s"] < first["wall_s"]
+    final = train(train_cfg(*over, "collector.total_frames=64", f"resume={tmp_path}"), tmp_path)
+    card = json.loads((tmp_path / "card.json").read_text())
+    assert card["time_to_target"] == final["time_to_target"] == first["time_to_target"]
+    assert "cores" in card["host"]  # the machine the seconds were measured on
+    monkeypatch.setattr(train_module, "validate_policy", lambda *_: {"mean_abs_error_deg": 5.0, **met, "settled": 35.0})
+    never = train(train_cfg(*over, "collector.total_frames=32"), tmp_path / "never")
+    assert "time_to_target" not in never
+    assert json.loads((tmp_path / "never" / "card.json").read_text())["time_to_target"] is None
+
+
+@pytest.mark.slow
 def test_validation_logs_eval_metrics_and_keeps_the_best_policy(tmp_path):
     """validation.interval_frames: eval/* metrics, policy_best.pt = the best-scoring validation
     (re-validating the saved weights gives the same numbers), remembered across a resume."""

@@ -119,6 +119,29 @@ def paths_summary(visits, lines: pd.DataFrame, n_points: int) -> dict[str, float
     }
 
 
+HOLD_TARGETS = {"settled": 1.0, "sse_within_5deg": 1.0, "held_5deg_last": 34 / 36, "median_swing_deg": 10.0}
+"""The hold targets on a yaw grid: every target settled and its mean steady-state error within 5 deg,
+34 of 36 (its share of another grid) held within 5 deg over the last 30 s, median swing <= 10 deg."""
+PATH_TARGETS = {"waypoints_fewest": 4.0, "line_worst_final_cte_cm": 2.0}
+"""The path targets: every start visits the four waypoints in order; every line start ends within 2 cm."""
+
+
+def targets_met(summary: dict[str, float], n_targets: int) -> bool:
+    """Whether a validation (or test) summary meets the targets of its suite: the hold targets
+    (`HOLD_TARGETS`) where it has a yaw grid of `n_targets` targets, the path targets
+    (`PATH_TARGETS`) where it has waypoints and a line, both for the agent's suite. A summary
+    with neither meets nothing."""
+    checks = []
+    if "held_5deg_last" in summary:
+        counts = ("settled", "sse_within_5deg", "held_5deg_last")
+        checks += [summary[k] >= HOLD_TARGETS[k] * n_targets - 1e-9 for k in counts]
+        checks.append(summary["median_swing_deg"] <= HOLD_TARGETS["median_swing_deg"])  # NaN: not met
+    if "waypoints_fewest" in summary:
+        checks.append(summary["waypoints_fewest"] >= PATH_TARGETS["waypoints_fewest"])
+        checks.append(summary["line_worst_final_cte_cm"] <= PATH_TARGETS["line_worst_final_cte_cm"])
+    return bool(checks) and all(checks)
+
+
 def validation_score(summary: dict[str, float], score: str = "mean_abs_error", line_tolerance_cm: float = 0.0) -> float:
     """Higher is better.
 

@@ -6,7 +6,7 @@ import numpy as np
 
 from fishrl.agents.networks import speed_command_of
 from fishrl.config import TrainConfig
-from fishrl.eval.metrics import paths_summary, yaw_grid_summary
+from fishrl.eval.metrics import grid_targets_deg, paths_summary, yaw_grid_summary
 from fishrl.eval.policies import actor_policy
 from fishrl.eval.suites import line, suite_rollout, yaw_grid
 
@@ -39,3 +39,8 @@ def validate_policy(actor, cfg: TrainConfig) -> dict[str, float]:
         offset_deg=val.offset_deg,
     )
     return {**yaw_grid_summary(table), **summary}
+
+
+def n_grid_targets(val) -> int:
+    """How many targets the validation's yaw grid (`val`, a `ValidationConfig`) holds; 0 for paths."""
+    return 0 if val.suite == "paths" else len(grid_targets_deg(val.step_deg, val.offset_deg))

@@ -1,0 +1,49 @@
+"""fishrl.eval.metrics: the suites' targets."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from fishrl.eval.metrics import targets_met
+
+HELD = {"settled": 36.0, "sse_within_5deg": 36.0, "held_5deg_last": 34.0, "median_swing_deg": 10.0}
+PATHS = {"waypoints_fewest": 4.0, "line_worst_final_cte_cm": 2.0}
+
+
+@pytest.mark.parametrize(
+    ("change", "met"),
+    [
+        ({}, True),
+        ({"settled": 35.0}, False),
+        ({"sse_within_5deg": 35.0}, False),
+        ({"held_5deg_last": 33.0}, False),
+        ({"median_swing_deg": 10.1}, False),
+        ({"median_swing_deg": math.nan}, False),  # no target settled
+    ],
+)
+def test_the_hold_targets_are_each_a_bound(change, met):
+    assert targets_met({**HELD, **change}, 36) is met
+
+
+def test_the_hold_targets_scale_with_the_grid():
+    """34 of 36 is a share: a 72-target grid needs 68 held and every target settled."""
+    grid = {**HELD, "settled": 72.0, "sse_within_5deg": 72.0}
+    assert targets_met({**grid, "held_5deg_last": 68.0}, 72)
+    assert not targets_met({**grid, "held_5deg_last": 67.0}, 72)
+    assert not targets_met({**HELD}, 72)
+
+
+@pytest.mark.parametrize(
+    ("change", "met"),
+    [({}, True), ({"waypoints_fewest": 3.0}, False), ({"line_worst_final_cte_cm": 2.1}, False)],
+)
+def test_the_agents_targets_need_the_hold_and_the_paths(change, met):
+    assert targets_met({**HELD, **PATHS, **change}, 36) is met
+    assert targets_met({**PATHS, **change}, 0) is met
+    assert not targets_met({**HELD, "held_5deg_last": 0.0, **PATHS}, 36)
+
+
+def test_a_summary_with_no_suite_meets_nothing():
+    assert not targets_met({"mean_abs_error_deg": 0.0}, 36)
