@@ -63,10 +63,12 @@ def check_before_run(name: str, argv: Sequence[str] | None = None) -> None:
         if flags:
             overrides = first_of_each_sweep(overrides)
         _, typed_cfg = load_config(name, overrides)
-        if name == "train":  # the files it reads (a teacher policy) too, before Hydra makes a folder
-            from fishrl.preflight import check_teachers
+        from fishrl.preflight import check_eval, check_teachers
 
+        if name == "train":  # the files it reads (a teacher policy) too, before Hydra makes a folder
             check_teachers(typed_cfg)
+        elif name == "evaluate":  # and whether an evaluation's records fit in memory
+            check_eval(typed_cfg)
     except ConfigError as err:
         print(f"Error: {err}", file=sys.stderr)
         raise SystemExit(2) from None

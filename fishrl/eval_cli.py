@@ -22,6 +22,7 @@ from fishrl.config import EvalConfig, typed
 from fishrl.errors import ConfigError
 from fishrl.eval.policies import baseline_policy, check_trained_fish, policy_from_checkpoint
 from fishrl.eval.suites import evaluate
+from fishrl.preflight import check_eval
 from fishrl.runs import hydra_job
 from fishrl.tracking import plain_torchrl_logs
 
@@ -65,7 +66,7 @@ def run_eval(cfg: EvalConfig | DictConfig, out_dir: str | Path) -> pd.DataFrame:
     return table
 
 
-@hydra_job
+@hydra_job(preflight=check_eval)
 def eval_job(cfg: DictConfig, job_dir: Path) -> dict:
     table = run_eval(cfg, job_dir)
     log.info("results in %s", job_dir.resolve())

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
-from fishrl.config import TrainConfig, run_problem, typed
+from fishrl.config import EvalConfig, TrainConfig, check_memory, run_problem, typed
 from fishrl.errors import CheckpointError, ConfigError
 
 
@@ -31,6 +31,25 @@ def check_train(cfg: TrainConfig | DictConfig, run_dir: Path) -> None:
     check_objective(cfg)
     check_teachers(cfg)
     check_resumable(cfg, Path(run_dir))
+
+
+EVAL_BYTES_PER_CASE_STEP = 1024
+"""What an evaluation holds per case and action step: its rollout's records, the long trajectory
+table and its CSV and parquet copies (~860 B measured on a 36-target grid of 6,000 s, rounded up)."""
+
+
+def check_eval(cfg: EvalConfig | DictConfig, run_dir: Path | None = None) -> None:
+    """Refuse an evaluation whose records would not fit in this machine's memory (the suite's cases x
+    its action steps, e.g. `eval.step_deg=0.1 eval.duration_s=86400`: 3,600 fish for a day), before
+    its folder is written; a value the schema refuses is left to the job, as `check_train` does."""
+    if not isinstance(cfg, EvalConfig):
+        try:
+            cfg = typed(cfg, "evaluate")
+        except ConfigError:
+            return
+    steps = int(cfg.eval.duration_s / cfg.sim.t_a) + 1
+    need = cfg.eval.cases() * steps * EVAL_BYTES_PER_CASE_STEP
+    check_memory({"the rollout's records (eval.duration_s or the suite's cases)": need}, "fishrl-eval")
 
 
 def check_teachers(cfg: TrainConfig) -> None:

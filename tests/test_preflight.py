@@ -130,3 +130,49 @@ def test_a_teacher_that_is_not_a_policy_is_refused_before_hydra_makes_a_folder(t
     err = capsys.readouterr().err
     assert stop.value.code == 2 and f"distill.teacher = '{not_a_policy}'" in err and "not a checkpoint" in err
     assert "Delete" not in err and not run.exists() and not_a_policy.exists()
+
+
+@pytest.mark.parametrize(
+    ("overrides", "refused"),
+    [
+        (["eval=yaw_grid"], False),
+        (["eval=yaw_grid", "eval.step_deg=0.1", "eval.duration_s=86400"], True),  # 3,600 fish for a day
+        (["eval=robustness", "eval.step_deg=1", "eval.duration_s=86400"], True),  # 5,400 fish for a day
+        (["eval=line", "eval.duration_s=86400"], False),  # 5 fish
+    ],
+)
+def test_an_evaluation_whose_records_exceed_the_memory_is_refused_before_hydra_makes_a_folder(
+    tmp_path, capsys, overrides, refused
+):
+    from fishrl.cli import check_before_run
+
+    run = tmp_path / "eval"
+    if not refused:
+        check_before_run("evaluate", [*overrides, f"hydra.run.dir={run}"])
+        return
+    with pytest.raises(SystemExit) as stop:
+        check_before_run("evaluate", [*overrides, f"hydra.run.dir={run}"])
+    err = capsys.readouterr().err
+    assert stop.value.code == 2 and "GiB of RAM" in err and "eval.duration_s or the suite's cases" in err
+    assert not run.exists()
+
+
+@pytest.mark.parametrize("suite", ["yaw_grid", "yaw_manoeuvre", "waypoints", "line", "robustness"])
+def test_a_suites_case_count_is_the_batch_it_swims(suite, monkeypatch):
+    """The memory estimate counts the fish each suite rolls at once: the same number the suite asks
+    of the env (recorded here instead of swimming)."""
+    import fishrl.eval.suites as suites
+    from fishrl.config import typed
+    from fishrl.eval.policies import baseline_policy
+
+    cfg = typed(compose_cfg("evaluate", f"eval={suite}", "eval.duration_s=1"), "evaluate")
+    asked = []
+
+    def rollout(policy, obs_mode, fish, sim, task, n, duration_s):
+        asked.append(n)
+        raise RuntimeError("counted")
+
+    monkeypatch.setattr(suites, "suite_rollout", rollout)
+    with pytest.raises(RuntimeError, match="counted"):
+        suites.SUITES.lookup(suite)(baseline_policy(), fish=cfg.fish, sim=cfg.sim, **cfg.eval.kwargs())
+    assert asked == [cfg.eval.cases()]

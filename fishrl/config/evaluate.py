@@ -43,6 +43,10 @@ class SuiteConfig:
         """The suite function's keyword arguments."""
         return {f.name: getattr(self, f.name) for f in fields(self) if f.name != "suite"}
 
+    def cases(self) -> int:
+        """How many fish the suite swims at once, one per case (its rollout records each at every step)."""
+        return 1
+
 
 @SUITE_SCHEMAS.add("yaw_grid")
 @dataclass
@@ -64,6 +68,9 @@ class YawGridSuite(SuiteConfig):
             )
         if not self.step_deg >= MIN_GRID_STEP_DEG:
             raise ConfigError(f"eval.step_deg = {self.step_deg:g} must be >= {MIN_GRID_STEP_DEG} deg (3,600 targets).")
+
+    def cases(self) -> int:
+        return int(360.0 / self.step_deg + 1e-9)  # grid_targets_deg's count, without importing the suites
 
 
 @SUITE_SCHEMAS.add("yaw_manoeuvre")
@@ -106,6 +113,9 @@ class LineSuite(SuiteConfig):
         super().__post_init__()
         from_mapping(LineConfig, self.task, "eval.task")  # unknown keys and bad values, now
 
+    def cases(self) -> int:
+        return len(from_mapping(LineConfig, self.task, "eval.task").init_poses)
+
 
 @SUITE_SCHEMAS.add("robustness")
 @dataclass
@@ -132,6 +142,9 @@ class RobustnessSuite(YawGridSuite):
             if bad or not params:
                 allowed = [n for n in PARAM_NAMES if n not in FIXED_PARAMS]
                 raise ConfigError(f"eval.groups[{i}] = {list(params)}: {bad or 'empty'}; choose from {allowed}.")
+
+    def cases(self) -> int:
+        return super().cases() * len(self.factors) * len(self.groups)
 
 
 EVAL_SUITES = tuple(SUITE_SCHEMAS)  # in the order they are defined
