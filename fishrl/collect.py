@@ -8,6 +8,7 @@ from collections.abc import Callable
 import torch
 from tensordict import TensorDict
 from torchrl.collectors import Collector
+from torchrl.data.postprocs import MultiStep
 from torchrl.envs import Compose, InitTracker, RewardSum, StepCounter, TransformedEnv
 
 from fishrl.agents.base import Agent
@@ -74,12 +75,13 @@ def policy_weight_sync(collector: Collector, policy) -> Callable[[], None]:
     return lambda: collector.update_policy_weights_(TensorDict.from_module(policy))
 
 
-def transition_keys(agent: Agent) -> list:
-    """What the loss reads from a transition; the rest (info, counters) stays out of the buffer."""
+def transition_keys(agent: Agent, n_steps: int = 1) -> list:
+    """What the loss reads from a transition; the rest (info, counters) stays out of the buffer. With
+    n-step returns, also how many rewards its target sums (TorchRL's TD0 discounts by gamma^k)."""
     obs = set(agent.actor.in_keys) | set(k for k in agent.critic.in_keys if k != "action")
     keys = list(obs) + ["action"]
     keys += [("next", k) for k in obs] + [("next", k) for k in ("reward", "done", "terminated")]
-    return keys
+    return keys + (["steps_to_next_obs"] if n_steps > 1 else [])
 
 
 class Collection:
@@ -87,7 +89,8 @@ class Collection:
     from `start(frames_done)`, TorchRL's collector acting with the agent's exploration policy on
     `device`, leaving its batches on `storing_device` (`make_collector`; started after a resume has
     restored the RNGs it draws from), the weight sync
-    to call after updates (`policy_weight_sync`) and a batch's statistics (`batch_stats`)."""
+    to call after updates (`policy_weight_sync`), what the buffer stores of a batch (`transitions`)
+    and a batch's statistics (`batch_stats`)."""
 
     def __init__(
         self,
@@ -96,9 +99,12 @@ class Collection:
         agent: Agent,
         device: str = "cpu",
         storing_device: str | torch.device | None = None,
+        n_steps: int = 1,
+        gamma: float = 0.99,
     ) -> None:
         self.cfg, self.env, self.agent, self.device, self.storing_device = cfg, env, agent, device, storing_device
-        self.keys = transition_keys(agent)
+        self.keys = transition_keys(agent, n_steps)
+        self.multi_step = MultiStep(gamma, n_steps) if n_steps > 1 else None
         self.collector: Collector | None = None
         self.sync_weights: Callable[[], None] = lambda: None
 
@@ -111,6 +117,21 @@ class Collection:
     def __iter__(self):
         assert self.collector is not None, "Collection.start() first"
         return iter(self.collector)
+
+    def transitions(self, data: TensorDict) -> TensorDict:
+        """What the buffer keeps of a collected batch (`keys`); with n-step returns, each reward the
+        discounted sum of up to n and its next observation the one that many steps on (MultiStep, on
+        a copy: the collector refills the same tensordict, and `stats` reads its one-step rewards)."""
+        if self.multi_step is None:
+            return data.select(*self.keys)
+        out = self.multi_step(data.clone())
+        # MultiStep keeps each row's own done flags; the target bootstraps from the step it looks
+        # ahead to, so it must stop where that step's episode terminated
+        last = torch.arange(data.shape[-1]).expand(data.shape) + out["steps_to_next_obs"].reshape(data.shape) - 1
+        for key in ("done", "terminated"):
+            flags = data["next", key]
+            out["next", key] = flags.gather(-2, last.reshape(flags.shape[:-1] + (1,)).expand(flags.shape))
+        return out.select(*self.keys)
 
     @staticmethod
     def stats(data: TensorDict) -> dict[str, float]:

@@ -7,6 +7,9 @@ then `training_state.pt`, which names that file, replaces the last one: the stat
 pointer that switches generations. The previous state is kept as `training_state.prev.pt` with its
 own buffer file, the fallback when the latest is corrupt or was never finished; files no state
 names are deleted. A kill at any stage leaves one whole generation to resume, never a mixture.
+
+Long because it is one file format, written and read: the generation writer, the resume finder,
+the checks a resume must pass and the restore change together whenever the format does.
 """
 
 from __future__ import annotations
@@ -75,6 +78,8 @@ def model_signature(cfg: TrainConfig) -> dict:
     }
     if cfg.agent.algorithm != "ddpg":  # DDPG checkpoints written before TD3 and SAC existed stay resumable
         sig["algorithm"] = cfg.agent.algorithm
+    if cfg.agent.n_steps != 1:  # the buffer's rows sum that many rewards (and say so in a key of their own)
+        sig["n_steps"] = cfg.agent.n_steps
     return json.loads(json.dumps(sig))
 
 
@@ -88,8 +93,7 @@ def check_signature(state: dict, path: Path, signature: dict) -> None:
 
 
 def check_problem(state: dict, path: Path, problem: dict) -> None:
-    """The checkpoint's `problem` against this command's (checkpoints written before the record was
-    kept have none, and are not compared)."""
+    """The checkpoint's `problem` against this command's (older checkpoints have none: not compared)."""
     saved = state.get("problem")
     changes = problem_changes(saved, problem) if isinstance(saved, dict) and saved else []
     if changes:
@@ -105,8 +109,8 @@ def load_resume_state(resume: str, run_dir: Path, fmt: str = STATE_FORMAT) -> tu
     """The training state to resume from: `resume=auto` takes the latest good checkpoint in this run
     directory (none at all: a fresh start); a path (run directory or file) must hold a good one. A
     corrupt or partial file is reported and skipped for the previous generation, never loaded; when
-    every generation is unreadable the resume is refused (a fresh start would rewrite the run's
-    log). `fmt`: the state's format tag (RL's, or fishrl.distill's)."""
+    every generation is unreadable the resume is refused (a fresh start would rewrite the run's log).
+    `fmt`: the state's format tag (RL's, or fishrl.distill's)."""
     auto = str(resume) == "auto"  # with no checkpoint there at all: None, a fresh start
     base = run_dir if auto else Path(resume)
     if base.is_dir():
@@ -447,7 +451,7 @@ class Checkpointer:
         """`keys`: what a stored transition holds (the memmap's size on disk)."""
         self.cfg, self.run_dir, self.agent, self.env, self.buffer = cfg, run_dir, agent, env, buffer
         self.ckpt_dir = run_dir / "checkpoints"
-        per_transition = tensor_bytes(env.fake_tensordict().select(*keys).values(True, True))
+        per_transition = tensor_bytes(env.fake_tensordict().select(*keys, strict=False).values(True, True))
         self.per_transition = per_transition
         self.signature = model_signature(cfg)
         self.memmap = cfg.buffer.storage == "memmap"

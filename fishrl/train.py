@@ -34,7 +34,7 @@ from fishrl.cards import git_commit, write_card
 from fishrl.collect import Collection, make_train_env
 from fishrl.config import TrainConfig, device_name, resolve_device, typed
 from fishrl.eval.metrics import targets_met, validation_score
-from fishrl.eval.validation import n_grid_targets, validate_policy
+from fishrl.eval.validation import validate_policy
 from fishrl.preflight import check_train
 from fishrl.replay import make_replay_buffer, store
 from fishrl.resume import Checkpointer, seed_everything
@@ -85,7 +85,10 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     device = resolve_device(cfg.device)
     agent = make_agent(env, cfg.agent, device)
     buffer = make_replay_buffer(cfg.buffer, run_dir, device, pixels="pixels" in env.observation_spec.keys())
-    collection = Collection(cfg.collector, env, agent, device, buffer.storage.device)  # batches where the buffer is
+    n_steps, gamma = cfg.agent.n_steps, cfg.agent.gamma
+    collection = Collection(
+        cfg.collector, env, agent, device, buffer.storage.device, n_steps, gamma
+    )  # batches where the buffer is
     checkpointer = Checkpointer(cfg, run_dir, agent, env, buffer, collection.keys)
     state = checkpointer.restore()  # a refused resume raises here, before the run's files are written
     (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.structured(cfg)))
@@ -117,7 +120,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     with StopOnSignal() as stop:
         for data in () if done_already else collection:
             timers["collect"] += time.perf_counter() - t0
-            store(buffer, data.select(*collection.keys))
+            store(buffer, collection.transitions(data))
             counters["frames"] += data.numel()
             counters["iteration"] += 1
             stats = collection.stats(data)
@@ -162,7 +165,7 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                     checkpointer.save_best(state)
                 if cfg.validation.keep_each:
                     checkpointer.save_validated(state, summary)
-                if targets_met(summary, n_grid_targets(cfg.validation)):
+                if targets_met(summary):
                     state.met_targets(wall_s())
                 last["val"] = counters["frames"]
             latest_reward = stats.get("train/episode_reward", latest_reward)

@@ -103,6 +103,9 @@ class SACConfig:
     lr_alpha: float = 3.0e-4
 
 
+MAX_N_STEPS = 100  # a target summing more rewards than an episode of the paper's (300 s / 0.5 s = 600) is rare
+
+
 @dataclass
 class AgentConfig:
     """Hyper-parameters (Table 1) and networks (config group `agent`)."""
@@ -124,6 +127,10 @@ class AgentConfig:
     batch_size: int = 128
     utd_ratio: float = 1.0
     """Gradient updates per collected env step (the paper: one per action step)."""
+    n_steps: int = 1
+    """n-step returns: a transition's critic target sums its next n rewards (discounted) and then
+    bootstraps with gamma^n (TorchRL's MultiStep on each collected batch; fewer steps where the
+    episode or the batch ends). 1: the paper's one-step target."""
     loss_function: str = "l2"
     reward_scale: float = 1.0
     """Multiplies rewards inside the loss only (the logged reward is Eq 22 as is)."""
@@ -157,6 +164,10 @@ class AgentConfig:
             raise ConfigError(f"agent.lr_end = {self.lr_end!r} must be in [0, 1] (the learning rates' final share).")
         if self.lr_annealing_frames < 1:
             raise ConfigError(f"agent.lr_annealing_frames = {self.lr_annealing_frames} must be >= 1.")
+        if not 1 <= self.n_steps <= MAX_N_STEPS:
+            raise ConfigError(
+                f"agent.n_steps = {self.n_steps} must be an integer in [1, {MAX_N_STEPS}] (1: one-step targets)."
+            )
         if not (_finite(self.weight_decay) and self.weight_decay >= 0):
             raise ConfigError(f"agent.weight_decay = {self.weight_decay!r} must be a finite number >= 0.")
         if self.loss_function not in LOSS_FUNCTIONS:

@@ -1,5 +1,9 @@
 """`fishrl-train`'s top-level schema and the training loop's groups (collector, buffer, logger,
-checkpoint, validation, distill), and the problem record a resume must match (`run_problem`)."""
+checkpoint, validation, distill), and the problem record a resume must match (`run_problem`).
+
+Long because `TrainConfig` checks values across its groups (the buffer against the batch, n-step
+returns against the collected batch, the image against the network, the run against memory), and
+those checks need every group's schema beside it."""
 
 from __future__ import annotations
 
@@ -341,6 +345,14 @@ class TrainConfig:
                 "no update could ever run. Make the buffer larger."
             )
         self.collector.check_fits(self.env.num_envs)
+        steps = self.collector.frames_per_batch // self.env.num_envs  # each fish's steps in a collected batch
+        if self.agent.n_steps > steps:
+            raise ConfigError(
+                f"agent.n_steps = {self.agent.n_steps} sums rewards within a collected batch, which holds {steps} "
+                f"steps of each fish (collector.frames_per_batch = {self.collector.frames_per_batch} over "
+                f"env.num_envs = {self.env.num_envs}): raise collector.frames_per_batch to at least "
+                f"{self.agent.n_steps * self.env.num_envs}."
+            )
         never = _never_updates(self) if self.distill.teacher is None else None
         if never:  # it would end "complete" having learned nothing
             raise ConfigError(
