@@ -18,6 +18,10 @@ teachers label: that one the hold episodes, `teacher` the go episodes (`Commande
 one actor learns the behaviours that DDPG found only in two policies. A resumed run restores the
 student, Adam, the aggregate, the counters and the RNGs exactly, and every round starts its fish
 afresh, so a resumed run collects what a straight one does.
+
+Long because it still runs its own loop over rounds (logging, checkpoints, the kept policies, the
+card) beside fishrl.train's; the DAgger maths (teachers, collection, aggregation, fitting) is the
+other half.
 """
 
 from __future__ import annotations
@@ -46,7 +50,7 @@ from fishrl.collect import make_train_env
 from fishrl.config import TrainConfig
 from fishrl.config.observation import STATE_EXTRA_FIELDS, VECTOR_FIELDS
 from fishrl.eval.metrics import targets_met, validation_score
-from fishrl.eval.validation import n_grid_targets, validate_policy
+from fishrl.eval.validation import validate_policy
 from fishrl.resume import (
     STATE_FILE,
     load_resume_state,
@@ -432,7 +436,7 @@ def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 save_policy(ckpt_dir / "policy_best.pt", actor, spec, {**meta, "validation": best})
             if cfg.validation.keep_each:
                 save_policy(validated_path(ckpt_dir, counters["frames"]), actor, spec, {**meta, "validation": summary})
-            if targets_met(summary, n_grid_targets(cfg.validation)):
+            if targets_met(summary):
                 record.met_targets(wall_s())
             counters["iteration"] += 1
             row = {

@@ -284,7 +284,7 @@ def test_a_distilled_card_records_the_first_round_that_met_the_targets(tmp_path,
     met the hold targets, kept in the checkpoint so a resumed run does not move it."""
     import fishrl.distill as distill_module
 
-    met = {"settled": 3.0, "sse_within_5deg": 3.0, "held_5deg_last": 3.0, "median_swing_deg": 9.0}
+    met = {"settled": 3.0, "sse_within_5deg": 3.0, "held_5deg_last": 3.0, "median_swing_deg": 9.0, "targets": 3.0}
     summaries = iter([{**met, "held_5deg_last": 2.0}, met, met])
     monkeypatch.setattr(distill_module, "validate_policy", lambda *_: {"mean_last_abs_max_deg": 3.0, **next(summaries)})
     first = train(tiny("distill.iterations=2"), tmp_path)

@@ -47,3 +47,7 @@ def test_the_agents_targets_need_the_hold_and_the_paths(change, met):
 
 def test_a_summary_with_no_suite_meets_nothing():
     assert not targets_met({"mean_abs_error_deg": 0.0}, 36)
+
+
+def test_a_validation_summary_says_how_many_targets_its_grid_holds():
+    assert targets_met({**HELD, "targets": 36.0}) and not targets_met({**HELD, "targets": 72.0})

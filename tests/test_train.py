@@ -210,7 +210,7 @@ def test_the_card_records_when_a_validation_first_met_the_targets(tmp_path, monk
     a run whose validations never met them has none."""
     import fishrl.train as train_module
 
-    met = {"settled": 36.0, "sse_within_5deg": 36.0, "held_5deg_last": 34.0, "median_swing_deg": 9.0}
+    met = {"settled": 36.0, "sse_within_5deg": 36.0, "held_5deg_last": 34.0, "median_swing_deg": 9.0, "targets": 36.0}
     summaries = iter([{**met, "held_5deg_last": 33.0}, met, met, met])
 
     def validate(*_) -> dict:
@@ -246,7 +246,7 @@ def test_validation_logs_eval_metrics_and_keeps_the_best_policy(tmp_path):
     actor, _, meta = load_policy(tmp_path / "checkpoints" / "policy_best.pt")
     assert meta["validation"] == best and meta["frames"] == best["frames"]
     table, _ = yaw_grid(actor_policy(actor), duration_s=10.0, offset_deg=5.0)
-    again = yaw_grid_summary(table)
+    again = {**yaw_grid_summary(table), "targets": float(len(table))}
     assert again == pytest.approx({k: v for k, v in best.items() if k != "frames"}, nan_ok=True)
 
 

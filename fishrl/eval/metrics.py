@@ -126,13 +126,14 @@ PATH_TARGETS = {"waypoints_fewest": 4.0, "line_worst_final_cte_cm": 2.0}
 """The path targets: every start visits the four waypoints in order; every line start ends within 2 cm."""
 
 
-def targets_met(summary: dict[str, float], n_targets: int) -> bool:
+def targets_met(summary: dict[str, float], n_targets: int | None = None) -> bool:
     """Whether a validation (or test) summary meets the targets of its suite: the hold targets
-    (`HOLD_TARGETS`) where it has a yaw grid of `n_targets` targets, the path targets
-    (`PATH_TARGETS`) where it has waypoints and a line, both for the agent's suite. A summary
-    with neither meets nothing."""
+    (`HOLD_TARGETS`) where it has a yaw grid of `n_targets` targets (default: the summary's
+    `targets`, which training's validation records), the path targets (`PATH_TARGETS`) where it
+    has waypoints and a line, both for the agent's suite. A summary with neither meets nothing."""
     checks = []
     if "held_5deg_last" in summary:
+        n_targets = int(summary["targets"]) if n_targets is None else n_targets
         counts = ("settled", "sse_within_5deg", "held_5deg_last")
         checks += [summary[k] >= HOLD_TARGETS[k] * n_targets - 1e-9 for k in counts]
         checks.append(summary["median_swing_deg"] <= HOLD_TARGETS["median_swing_deg"])  # NaN: not met

@@ -6,15 +6,16 @@ import numpy as np
 
 from fishrl.agents.networks import speed_command_of
 from fishrl.config import TrainConfig
-from fishrl.eval.metrics import grid_targets_deg, paths_summary, yaw_grid_summary
+from fishrl.eval.metrics import paths_summary, yaw_grid_summary
 from fishrl.eval.policies import actor_policy
 from fishrl.eval.suites import line, suite_rollout, yaw_grid
 
 
 def validate_policy(actor, cfg: TrainConfig) -> dict[str, float]:
     """Training's validation with the actor (no exploration noise), on the run's own observation
-    (`cfg.obs`: its image size, scale and outline): the yaw grid (`yaw_grid_summary`), or with
-    `validation.suite=paths` the validation square and line starts (`paths_summary`)."""
+    (`cfg.obs`: its image size, scale and outline): the yaw grid (`yaw_grid_summary`, and how many
+    targets it holds), or with `validation.suite=paths` the validation square and line starts
+    (`paths_summary`)."""
     val, obs = cfg.validation, cfg.obs
     policy = actor_policy(actor, speed_command_of(cfg.task))  # the yaw suites ask to hold, paths to go
     summary: dict[str, float] = {}
@@ -38,9 +39,4 @@ def validate_policy(actor, cfg: TrainConfig) -> dict[str, float]:
         threshold_deg=cfg.task.threshold_deg,
         offset_deg=val.offset_deg,
     )
-    return {**yaw_grid_summary(table), **summary}
-
-
-def n_grid_targets(val) -> int:
-    """How many targets the validation's yaw grid (`val`, a `ValidationConfig`) holds; 0 for paths."""
-    return 0 if val.suite == "paths" else len(grid_targets_deg(val.step_deg, val.offset_deg))
+    return {**yaw_grid_summary(table), "targets": float(len(table)), **summary}
