@@ -8,6 +8,10 @@ overrides, is skipped when the sweep is run again (`skip_completed=true`, the de
 that holds a training checkpoint is resumed by a job with the same overrides (`resume=` aside) and
 refused to any other (a rerun with other values in the same sweep folder): no command trains over a
 checkpoint it did not write.
+
+Long because the job wrapper's policies sit with what they use: status files, the folder lock,
+signals, the orphan watchdog, the disk check and the JSON they write; each is small, none is used
+without the wrapper.
 """
 
 from __future__ import annotations

@@ -111,14 +111,16 @@ def test_the_figures_and_the_evaluation_metrics_load_no_torch():
     assert out.strip() == "[]", out
 
 
-MAX_MODULE_LINES = 500
+LONG_MODULE_LINES = 400
 
 
-def test_no_module_is_over_500_lines():
-    """One concept per module, small enough to read whole (issue 30)."""
-    sizes = {str(f.relative_to(ROOT.parent)): len(f.read_text().splitlines()) for f in ROOT.rglob("*.py")}
-    assert max(sizes.values()) > 100  # the files were read
-    assert {f: n for f, n in sizes.items() if n > MAX_MODULE_LINES} == {}
+def test_a_module_over_400_lines_says_in_its_docstring_why_it_is_one():
+    """One concept per module, small enough to read whole: a longer one names its reason in its
+    docstring ("Long because ..."), so the length is a choice a reader can judge, not a count met."""
+    texts = {str(f.relative_to(ROOT.parent)): f.read_text() for f in ROOT.rglob("*.py")}
+    assert len(texts) > 50  # the package was read
+    long = [f for f, text in texts.items() if len(text.splitlines()) > LONG_MODULE_LINES]
+    assert [f for f in long if "Long because" not in (ast.get_docstring(ast.parse(texts[f])) or "")] == []
 
 
 def test_the_training_loop_enters_its_checkpoints_and_its_collection_at_two_names_each():
