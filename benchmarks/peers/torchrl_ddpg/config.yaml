@@ -1,15 +1,16 @@
 # environment and task
 env:
-  name: HalfCheetah-v4
+  name: fishrl/FishYaw-v0  # fishrl: the hold preset's env (../common.py: hold_env), was HalfCheetah-v4
   task: ""
-  library: gymnasium
-  max_episode_steps: 1000
+  library: fishrl          # fishrl: was gymnasium
+  max_episode_steps: 120   # fishrl: 60 s of 0.5 s actions, was 1000
   seed: 42
 
 # collector
 collector:
   total_frames: 1_000_000
-  init_random_frames: 25_000
+  max_seconds: 180         # fishrl: stop after this wall time (the benchmark's budget)
+  init_random_frames: 5_000  # fishrl: fishrl's hold preset's, was 25_000 (more than a 3-minute run collects)
   frames_per_batch: 1000
   init_env_steps: 1000
   reset_at_each_iter: False
@@ -47,14 +48,16 @@ compile:
 
 # logging
 logger:
-  backend: wandb
+  backend: null  # fishrl: no tracker, was wandb
   project_name: torchrl_example_ddpg
   group_name: null
   exp_name: ${env.name}_DDPG
   mode: online
-  eval_iter: 25000
+  eval_iter: 1_000_000_000  # fishrl: the test grid runs after training (../common.py), was 25000
   video: False
   num_eval_envs: 1
+
+result: result.json  # fishrl: frames, wall time and the test grid, written at the end
 
 hydra:
   job:

@@ -12,7 +12,10 @@ The helper functions are coded in the utils.py associated with this script.
 """
 from __future__ import annotations
 
+import sys
+import time
 import warnings
+from pathlib import Path
 
 import hydra
 import numpy as np
@@ -25,6 +28,8 @@ from torchrl._utils import get_available_device, timeit
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 from torchrl.objectives import group_optimizers
 from torchrl.record.loggers import generate_exp_name, get_logger
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # fishrl: ../common.py
+from common import test_grid, write_result  # noqa: E402  (fishrl)
 from utils import (
     dump_video,
     log_metrics,
@@ -143,7 +148,10 @@ def main(cfg: DictConfig):  # noqa: F821
 
     c_iter = iter(collector)
     total_iter = len(collector)
+    t_start = time.perf_counter()  # fishrl: the benchmark's wall-time budget
     for _ in range(total_iter):
+        if time.perf_counter() - t_start >= cfg.collector.max_seconds:  # fishrl
+            break
         timeit.printevery(1000, total_iter, erase=True)
         with timeit("collecting"):
             tensordict = next(c_iter)
@@ -219,6 +227,16 @@ def main(cfg: DictConfig):  # noqa: F821
             metrics_to_log.update(timeit.todict(prefix="time"))
             metrics_to_log["time/speed"] = pbar.format_dict["rate"]
             log_metrics(logger, metrics_to_log, collected_frames)
+
+    wall_s = time.perf_counter() - t_start  # fishrl: the test grid of the deterministic actor
+    actor = model[0]
+
+    def act(obs):
+        td = TensorDict({"observation": torch.as_tensor(obs, device=device)}, batch_size=[len(obs)])
+        with set_exploration_type(ExplorationType.DETERMINISTIC), torch.no_grad():
+            return actor(td)["action"].cpu().numpy()
+
+    write_result(cfg.result, peer="torchrl_ddpg", frames=collected_frames, wall_s=wall_s, **test_grid(act))
 
     collector.shutdown()
     if not eval_env.is_closed:

@@ -26,7 +26,7 @@ from torchrl.envs import (
     StepCounter,
     TransformedEnv,
 )
-from torchrl.envs.libs.gym import GymEnv, set_gym_backend
+from torchrl.envs.libs.gym import GymEnv, GymWrapper, set_gym_backend
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 from torchrl.modules import (
     AdditiveGaussianModule,
@@ -48,6 +48,10 @@ from torchrl.record import VideoRecorder
 
 def env_maker(cfg, device="cpu", from_pixels=False):
     lib = cfg.env.library
+    if lib == "fishrl":  # fishrl: the hold preset's gymnasium env, actions on +-1, rewards x 1e5
+        from common import hold_env  # benchmarks/peers/common.py, on sys.path (ddpg.py)
+
+        return GymWrapper(hold_env(), device=device)
     if lib in ("gym", "gymnasium"):
         with set_gym_backend(lib):
             return GymEnv(
