@@ -15,7 +15,7 @@ label: null               # name in tables and figures (default: 'baseline' or t
                           # card: <experiment>[_<obs>][_<algorithm>]_<reward>_<term|hold>_seed<N> from card.json)
 obs_mode: null            # pixels | state for the baseline (default: state); a checkpoint brings its own
 torch_threads: 1
-render: false            # true: also <suite>.gif and <suite>.mp4, world views of the first four cases
+render: false            # true: also <suite>.gif and <suite>.mp4, world views of four cases spread over the suite
 skip_completed: true   # a multirun job whose status.json says complete is not run again
 other_fish: false      # true: evaluate on this fish even where the checkpoint records another it was trained on
 

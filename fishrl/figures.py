@@ -126,7 +126,7 @@ def _by_configuration(results: dict[str, dict]) -> dict[str, list[pd.DataFrame]]
 def fig8(results: dict[str, dict], out: Path) -> list[Path]:
     """Settling time against target; a configuration with seeds: their mean and min-max band."""
     fig, ax = plt.subplots(figsize=(9, 4.5))
-    for name, tables in _by_configuration(results).items():
+    for i, (name, tables) in enumerate(_by_configuration(results).items()):
         times = pd.concat([t.settling_time_s for t in tables], axis=1)
         targets = times.index.to_numpy()
         label = name if len(tables) == 1 else f"{name} (mean, band: min-max over {len(tables)} seeds)"
@@ -134,10 +134,9 @@ def fig8(results: dict[str, dict], out: Path) -> list[Path]:
         if len(tables) > 1:
             ax.fill_between(targets, times.min(axis=1), times.max(axis=1), color=line.get_color(), alpha=0.2)
         unsettled = times.isna().any(axis=1)
-        if unsettled.any():
-            ax.plot(
-                targets[unsettled], np.full(int(unsettled.sum()), 62.0), "x", color="r", label=f"{name}: not settled"
-            )
+        if unsettled.any():  # in the configuration's colour, each a little higher: none hides another's
+            above = np.full(int(unsettled.sum()), 62.0 + 1.5 * i)
+            ax.plot(targets[unsettled], above, "x", color=line.get_color(), label=f"{name}: not settled")
     # the paper gives one number, ~20 s at +-180 deg: drawn there only, not as a line across the targets
     ax.plot([-180, 180], [PAPER["fig8_settling_180_s"]] * 2, "k*", ms=11, ls="none", label="paper: ~20 s at +-180 deg")
     ax.set(xlabel="target angle (deg)", ylabel="settling time (s)", title="Fig 8: settling time (|theta_e| <= 10 deg)")
@@ -271,22 +270,27 @@ def fig_robustness(results: dict[str, dict], out: Path) -> list[Path]:
 
 def fig_validation_curves(run_dirs: Sequence[str | Path], out: Path) -> list[Path]:
     """Training runs side by side: the validation grid's average abs(theta_e) against the run's
-    own wall time (collection + updates + validation, from metrics.csv), one line per algorithm
-    (card.json; cards from before TD3 and SAC are DDPG's), the mean over its seeds and the min-max
-    band on a common time axis. Which algorithm gets the best grid in the same wall time."""
+    own wall time (collection + updates + validation, from metrics.csv), one line per configuration
+    (its card's label without the seed, `card_label`, which names the algorithm beside DDPG; the
+    folder's name where there is no card), the mean over its seeds and the min-max band on a common
+    time axis: which configuration gets the best grid in the same wall time. Runs of different
+    configurations are never averaged together."""
+    from fishrl.cards import card_label
+
     curves: dict[str, list[pd.Series]] = {}
     for d in map(Path, run_dirs):
-        card = json.loads((d / "card.json").read_text()) if (d / "card.json").exists() else {}
+        try:
+            name = configuration(card_label(d))
+        except RunFileError:  # no card: the folder names the run
+            name = d.name
         m = pd.read_csv(d / "metrics.csv").dropna(subset=["eval/mean_abs_error_deg"])
         wall = (m["time/collect"] + m["time/update"] + m["time/eval"]) / 60.0
-        curves.setdefault(card.get("algorithm", "ddpg"), []).append(
-            pd.Series(m["eval/mean_abs_error_deg"].to_numpy(), index=wall.to_numpy())
-        )
+        curves.setdefault(name, []).append(pd.Series(m["eval/mean_abs_error_deg"].to_numpy(), index=wall.to_numpy()))
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for name, runs in curves.items():
         grid = np.linspace(0, min(r.index.max() for r in runs), 60)
         values = np.stack([np.interp(grid, r.index, r.cummin().to_numpy()) for r in runs])
-        label = f"{name} (best so far; mean of {len(runs)}, band min-max)" if len(runs) > 1 else name
+        label = f"{name} (best so far; mean of {len(runs)} seeds, band min-max)" if len(runs) > 1 else name
         (line,) = ax.plot(grid, values.mean(0), label=label)
         if len(runs) > 1:
             ax.fill_between(grid, values.min(0), values.max(0), color=line.get_color(), alpha=0.2)

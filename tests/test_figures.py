@@ -90,3 +90,64 @@ def test_two_results_with_one_label_are_refused_naming_both_never_merged(result,
     with pytest.raises(RunFileError, match=rf"two yaw_manoeuvre results are labelled 'baseline': {result} .*{other}"):
         make_figures([result, other], tmp_path / "figs")
     assert not (tmp_path / "figs").exists()
+
+
+def test_figures_into_a_named_folder_leave_no_log_folder_and_no_log_among_them(result, tmp_path):
+    """fishrl-figures out=<folder>: the figures there, no figures.log beside them, and no dated
+    outputs/figures/<time>/ folder holding a log of its own."""
+    import sys
+
+    import forkcli
+
+    out = tmp_path / "figs"
+    cmd = [str(Path(sys.executable).parent / "fishrl-figures"), f"results=[{result}]", f"out={out}"]
+    done = forkcli.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert (out / "fig7_yaw_manoeuvre.png").exists() and not list(out.rglob("*.log"))
+    assert not (tmp_path / "outputs").exists()
+
+
+def test_validation_curves_pool_the_seeds_of_a_configuration_and_never_two_configurations(tmp_path, monkeypatch):
+    """validation_vs_wall_time.png: one line per configuration (the card's label without its seed),
+    so two different runs of one algorithm are two lines, not a "mean of 2"."""
+    import pandas as pd
+
+    import fishrl.figures as figures
+
+    card = {"obs": "state", "reward": "hold", "terminate_on_target": False, "algorithm": "ddpg"}
+    runs = []
+    for experiment, seed in (("hold", 0), ("hold", 1), ("agent", 0)):
+        d = tmp_path / f"{experiment}_{seed}"
+        d.mkdir()
+        (d / "card.json").write_text(json.dumps({**card, "experiment": experiment, "seed": seed}))
+        rows = {"eval/mean_abs_error_deg": [9.0, 5.0], "time/collect": [1.0, 2.0], "time/update": [1.0, 2.0]}
+        pd.DataFrame({**rows, "time/eval": [0.1, 0.2]}).to_csv(d / "metrics.csv", index=False)
+        runs.append(d)
+    drawn = {}
+    monkeypatch.setattr(figures, "_save", lambda fig, out, name: drawn.setdefault(name, fig) and [])
+    figures.fig_validation_curves(runs, tmp_path)
+    labels = [t.get_text() for t in drawn["validation_vs_wall_time"].axes[0].get_legend().get_texts()]
+    assert labels == ["hold_hold_hold (best so far; mean of 2 seeds, band min-max)", "agent_hold_hold"]
+
+
+def test_fig8_marks_each_configurations_unsettled_targets_in_its_own_colour(tmp_path, monkeypatch):
+    """Every configuration's "not settled" was the same red x at one height: two configurations'
+    marks could not be told apart, and one hid the other."""
+    import numpy as np
+    import pandas as pd
+
+    import fishrl.figures as figures
+
+    def table(unsettled: list[float]) -> pd.DataFrame:
+        targets = np.arange(-170.0, 190.0, 10.0)
+        times = [np.nan if t in unsettled else 3.0 for t in targets]
+        return pd.DataFrame({"target_deg": targets, "settling_time_s": times})
+
+    results = {"a_seed0": {"table": table([90.0])}, "b_seed0": {"table": table([90.0, 100.0])}}
+    drawn = {}
+    monkeypatch.setattr(figures, "_save", lambda fig, out, name: drawn.setdefault(name, fig) and [])
+    figures.fig8(results, tmp_path)
+    lines = {ln.get_label(): ln for ln in drawn["fig8_settling_time"].axes[0].get_lines()}
+    a, b = lines["a: not settled"], lines["b: not settled"]
+    assert a.get_color() == lines["a"].get_color() != b.get_color() == lines["b"].get_color()
+    assert a.get_ydata()[0] != b.get_ydata()[0]  # at 90 deg both: one above the other

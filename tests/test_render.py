@@ -157,7 +157,7 @@ def test_a_world_views_header_names_what_each_number_is():
     from fishrl.render.animation import frame_label
 
     assert frame_label("", 60.0, 2.4) == "t  60.0 s  theta_e   +2.4 deg"
-    assert frame_label("target -170 deg", 1.5, -12.25) == "target -170 deg  t   1.5 s  theta_e  -12.2 deg"
+    assert frame_label("target -170 deg", 1.5, -12.25) == "target -170 deg\nt   1.5 s  theta_e  -12.2 deg"
 
 
 @pytest.mark.parametrize("rho", [1e30, 1e25, 1e20, 1e-30, 0.0, 129.0])
@@ -220,3 +220,46 @@ def test_an_interrupted_video_write_leaves_no_partial_file(tmp_path, monkeypatch
     with pytest.raises(KeyboardInterrupt):
         animation.write_video(frames, path)
     assert path.read_bytes() == old and [p.name for p in tmp_path.iterdir()] == [path.name]
+
+
+@pytest.mark.parametrize("size", [(16, 16), (15, 21)], ids=["even", "odd"])
+def test_an_mp4_is_h264_in_yuv420p_which_browsers_play(tmp_path, size):
+    """OpenCV's mp4v does not play in browsers; H.264 in yuv420p does (odd sides are padded: the
+    format halves both), and every frame is there."""
+    import cv2
+
+    import fishrl.render.animation as animation
+
+    frames = np.random.default_rng(0).integers(0, 255, (7, *size, 3), dtype=np.uint8)
+    path = animation.write_video(frames, tmp_path / "v.mp4")
+    video = cv2.VideoCapture(str(path))
+    codec = int(video.get(cv2.CAP_PROP_FOURCC)).to_bytes(4, "little").decode()
+    count = 0
+    while video.read()[0]:
+        count += 1
+    assert codec in ("avc1", "h264") and count == 7
+    assert int(video.get(cv2.CAP_PROP_FRAME_HEIGHT)) == size[0] + size[0] % 2
+
+
+def test_a_suites_video_shows_cases_spread_over_it_each_header_inside_its_panel(monkeypatch):
+    """The yaw grid's video showed its first four targets (-170 to -140 deg), and a header with the
+    case and the time ran into the next panel."""
+    import fishrl.render.animation as animation
+    from fishrl.render.animation import PANEL, frame_label, rollout_frames
+
+    b, steps = 36, 3
+    frames = {k: np.zeros((steps, b)) for k in ("x", "y", "theta", "theta_error", "theta_target", "psi1", "psi2")}
+    frames["theta"][:] = np.radians(np.arange(-170, 190, 10))  # each fish faces its own target
+    names = [f"target {t} deg" for t in range(-170, 190, 10)]
+    seen, real = [], animation.world_panel
+
+    def panel(path, pose, *args, **kwargs):
+        seen.append(round(np.degrees(pose[2])))
+        return real(path, pose, *args, **kwargs)
+
+    monkeypatch.setattr(animation, "world_panel", panel)
+    video = rollout_frames(frames, np.arange(steps) * 0.5, names)
+    assert seen[:4] == [-170, -50, 60, 180] and video.shape[2] == 4 * PANEL
+    header = np.zeros((PANEL, PANEL, 3), np.uint8)
+    animation._label(header, frame_label("target -170 deg", 60.0, 1.0))
+    assert header[:, -3:].max() == 0  # nothing drawn at the panel's right edge

@@ -199,7 +199,7 @@ class EvalConfig:
     torch_threads: int = 1
     skip_completed: bool = True
     render: bool = False
-    """Also write <suite>.gif and <suite>.mp4: world views of the suite's first four cases."""
+    """Also write <suite>.gif and <suite>.mp4: world views of four of the suite's cases, spread over it."""
     other_fish: bool = False
     """Evaluate on the `fish` given even where the policy's checkpoint records another fish that it
     was trained on (false: such a mismatch is refused, naming the parameters)."""

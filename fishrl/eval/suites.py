@@ -244,7 +244,7 @@ def evaluate(
     **kwargs,
 ) -> pd.DataFrame:
     """Run one suite and write `<suite>.csv`, its trajectories and `eval_meta.json` into `out_dir`;
-    with `render`, also `<suite>.gif` and `<suite>.mp4`: world views of its first four cases."""
+    with `render`, also `<suite>.gif` and `<suite>.mp4`: world views of four cases spread over it."""
     from pathlib import Path
 
     from fishrl.runs import to_json
@@ -278,8 +278,8 @@ def evaluate(
 
 
 def write_world_videos(suite: str, roll: Rollout, names: list[str], stem, task: dict | None = None) -> list:
-    """`<stem>.gif` and `<stem>.mp4` of the suite's first cases (world view: path, body, heading,
-    target, waypoints or line)."""
+    """`<stem>.gif` and `<stem>.mp4` of four of the suite's cases spread over it (world view: path,
+    body, heading, target, waypoints or line; `rollout_frames`)."""
     from fishrl.render.animation import rollout_frames, write_video
 
     schema = {"waypoints": WaypointsConfig, "line": LineConfig}.get(suite)

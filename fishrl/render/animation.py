@@ -26,7 +26,14 @@ def observation_frames(psi1: np.ndarray, psi2: np.ndarray, renderer: BodyRendere
 
 
 def _label(img: np.ndarray, text: str, org=(6, 18), scale=0.45) -> None:
-    cv2.putText(img, text, org, cv2.FONT_HERSHEY_SIMPLEX, scale, (255, 255, 255), 1, cv2.LINE_AA)
+    """Each line of `text` from `org` down, the font shrunk until the widest line fits the panel:
+    a header never runs into the panel beside it."""
+    font, lines = cv2.FONT_HERSHEY_SIMPLEX, text.split("\n")
+    widest = max(cv2.getTextSize(line, font, scale, 1)[0][0] for line in lines)
+    scale *= min(1.0, (img.shape[1] - 2 * org[0]) / max(widest, 1))
+    for i, line in enumerate(lines):
+        at = (org[0], org[1] + round(i * 40 * scale))
+        cv2.putText(img, line, at, font, scale, (255, 255, 255), 1, cv2.LINE_AA)
 
 
 def world_panel(
@@ -175,9 +182,9 @@ if __name__ == "__main__":
 
 
 def write_video(frames: np.ndarray, path: str | Path, fps: float = 8.0) -> Path:
-    """RGB frames `(T, H, W, 3)` as a GIF (imageio) or an MP4 (OpenCV's writer; both declared
-    dependencies, no system ffmpeg needed), by the suffix of `path`. Written beside it and renamed,
-    so an interrupted write (Ctrl-C) leaves no partial video."""
+    """RGB frames `(T, H, W, 3)` as a GIF (imageio) or an MP4 (H.264, yuv420p: what every browser
+    plays; by the ffmpeg that imageio-ffmpeg ships, so no system ffmpeg is needed), by the suffix of
+    `path`. Written beside it and renamed, so an interrupted write (Ctrl-C) leaves no partial video."""
     path = Path(path)
     partial = path.with_name(f".{path.stem}.partial{path.suffix}")  # the writers pick the format by suffix
     try:
@@ -194,20 +201,23 @@ def _write_video(frames: np.ndarray, path: Path, fps: float) -> None:
 
         iio.imwrite(path, frames, duration=1000.0 / fps, loop=0)
         return
+    import imageio_ffmpeg
+
     h, w = frames.shape[1:3]
-    fourcc = cv2.VideoWriter_fourcc(*"mp4v")  # type: ignore[attr-defined]  # in cv2, not in its stubs
-    writer = cv2.VideoWriter(str(path), fourcc, fps, (w, h))
-    if not writer.isOpened():
-        raise OSError(f"OpenCV cannot write {path}; use a .gif path.")
-    for frame in frames:
-        writer.write(np.ascontiguousarray(frame[..., ::-1]))
-    writer.release()
+    even = np.pad(frames, ((0, 0), (0, h % 2), (0, w % 2), (0, 0)), mode="edge")  # yuv420p halves both sides
+    writer = imageio_ffmpeg.write_frames(
+        str(path), (w + w % 2, h + h % 2), fps=fps, codec="libx264", pix_fmt_out="yuv420p", macro_block_size=2
+    )
+    writer.send(None)  # the generator starts ffmpeg
+    for frame in even:
+        writer.send(np.ascontiguousarray(frame, dtype=np.uint8))
+    writer.close()
 
 
 def frame_label(case: str, t: float, theta_error_deg: float) -> str:
-    """A world view's header: the case (when a video shows several), the time and the heading error,
-    each named with its unit."""
-    prefix = f"{case}  " if case else ""
+    """A world view's header: the case on its own line (when a video shows several), then the time
+    and the heading error, each named with its unit."""
+    prefix = f"{case}\n" if case else ""
     return f"{prefix}t {t:5.1f} s  theta_e {theta_error_deg:+6.1f} deg"
 
 
@@ -220,15 +230,17 @@ def rollout_frames(
     line: tuple[float, float, float] | None = None,
     max_frames: int = 240,
 ) -> np.ndarray:
-    """World views of an evaluation rollout (`evaluate.Rollout.frames`, arrays `(T + 1, B)`), its
-    first `cases` fish side by side: `(T', 256, 256 * cases, 3)` RGB."""
+    """World views of an evaluation rollout (`evaluate.Rollout.frames`, arrays `(T + 1, B)`): `cases`
+    of its fish spread evenly over the batch, first and last among them (a yaw grid's -170, -50, 60
+    and 180 deg rather than its first four), side by side: `(T', 256, 256 * cases, 3)` RGB."""
     renderer = BodyRenderer()
-    n = min(cases, len(names))
+    shown = np.unique(np.linspace(0, len(names) - 1, min(cases, len(names))).round().astype(int))
+    n = len(shown)
     rows = np.arange(len(t))[:: max(1, int(np.ceil(len(t) / max_frames)))]
     out = []
     for k in rows:
         panels = []
-        for b in range(n):
+        for b in shown:
             x, y = frames["x"][:, b], frames["y"][:, b]
             half = max(12.0, 0.5 * max(np.ptp(x), np.ptp(y)) + 6.0)
             bounds = (
