@@ -60,20 +60,26 @@ def check_before_run(name: str, argv: Sequence[str] | None = None) -> None:
         return
     overrides = [a for a in args if not a.startswith("-")]
     try:
-        if flags:
-            overrides = first_of_each_sweep(overrides)
-        _, typed_cfg = load_config(name, overrides)
-        from fishrl.preflight import check_eval, check_teachers
-
-        if name == "train":  # the files it reads (a teacher policy) too, before Hydra makes a folder
-            check_teachers(typed_cfg)
-        elif name == "evaluate":  # and whether an evaluation's records fit in memory
-            check_eval(typed_cfg)
+        checked_config(name, first_of_each_sweep(overrides) if flags else overrides)
     except ConfigError as err:
         print(f"Error: {err}", file=sys.stderr)
         raise SystemExit(2) from None
     except Exception:  # noqa: BLE001 - anything else: Hydra reports it as it always has
         return
+
+
+def checked_config(name: str, overrides: Sequence[str] = ()) -> Any:
+    """The typed config of conf/<name>.yaml with `overrides`, having passed what is checked before a
+    run folder exists: the schema's values, and for training this machine (`check_machine`: its
+    GPU, its memory) and the teachers it reads, for an evaluation its memory. ConfigError if not."""
+    from fishrl.preflight import check_eval, check_run
+
+    _, typed_cfg = load_config(name, overrides)
+    if name == "train":
+        check_run(typed_cfg)
+    elif name == "evaluate":
+        check_eval(typed_cfg)
+    return typed_cfg
 
 
 def first_of_each_sweep(overrides: list[str]) -> list[str]:

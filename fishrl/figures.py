@@ -4,6 +4,9 @@
 
 Each results folder is one `fishrl-eval` run (it holds `eval_meta.json`); folders of the same suite
 from different policies are drawn together. Also writes `paper_comparison.md`.
+
+Long because every figure the results make is here (Figs 7-10, the comparison, robustness and
+validation curves), each a short function sharing the loader, the pooling of seeds and the writer.
 """
 
 from __future__ import annotations

@@ -14,23 +14,111 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
-from fishrl.config import EvalConfig, TrainConfig, check_memory, run_problem, typed
+from fishrl.config import EvalConfig, TrainConfig, run_problem, typed
+from fishrl.config.machine import check_memory, gpu_memory_bytes, resolve_device
 from fishrl.errors import CheckpointError, ConfigError
 
 
 def check_train(cfg: TrainConfig | DictConfig, run_dir: Path) -> None:
-    """Refuse a training that cannot give what its command asks: a sweeper that optimises the run's
-    return value with validation off (`check_objective`), or a resume that cannot go on
-    (`check_resumable`). A value the schema refuses is left to the job, which records it as its
+    """Refuse a training that cannot give what its command asks: one this machine cannot hold
+    (`check_machine`), a sweeper that optimises the run's return value with validation off
+    (`check_objective`), teachers that are not policies (`check_teachers`), or a resume that cannot
+    go on (`check_resumable`). A value the schema refuses is left to the job, which records it as its
     failure (a sweep's table then shows the job failed, and why)."""
     if not isinstance(cfg, TrainConfig):
         try:
             cfg = typed(cfg, "train")
         except ConfigError:
             return
+    check_run(cfg)
     check_objective(cfg)
-    check_teachers(cfg)
     check_resumable(cfg, Path(run_dir))
+
+
+def check_run(cfg: TrainConfig) -> None:
+    """What any training checks before its folder, however it is started (`fishrl-train`, a sweep's
+    job, `fishrl.train.train`): this machine (`check_machine`) and the teachers (`check_teachers`)."""
+    check_machine(cfg)
+    check_teachers(cfg)
+
+
+def check_machine(cfg: TrainConfig) -> None:
+    """Refuse a run this machine cannot hold: a GPU it does not have (`device=cuda` on a CPU node,
+    `cuda:2` where there are two), or a memory estimate (`train_memory_bytes`) beyond its RAM or
+    its GPU's memory (the in-memory replay buffer lives on the GPU). The schema checks values only,
+    so a GPU run's config builds on a login node; this runs where the run is to run, before its
+    folder exists."""
+    if cfg.device.startswith("cuda"):
+        resolve_device(cfg.device)
+    device = run_device(cfg)
+    on_gpu = device.startswith("cuda") and cfg.buffer.storage == "memory"
+    parts = train_memory_bytes(cfg, buffer_on_gpu=on_gpu)
+    if on_gpu:
+        gpu = {k: parts.pop(k) for k in list(parts) if k.startswith("replay")}
+        check_memory(gpu, "fishrl-train", gpu_memory_bytes(device), f"GPU memory ({device})", "the GPU's")
+    check_memory(parts, "fishrl-train")
+
+
+def run_device(cfg: TrainConfig) -> str:
+    """The device a training run uses: `resolve_device(cfg.device)`; distillation's is the CPU."""
+    return "cpu" if cfg.distill.teacher is not None else resolve_device(cfg.device)
+
+
+def train_memory_bytes(cfg: TrainConfig, buffer_on_gpu: bool = False) -> dict[str, int]:
+    """What a run holds in memory at most, by its largest parts (bytes): the replay buffer (memory
+    storage, filled to min(size, total_frames) transitions; a pixel transition holds its image and
+    the next; on a GPU all `size` of them, since a GPU commits what the buffer allocates at its
+    first batch where the host's untouched pages cost nothing), one collected batch, and the env's
+    images (the frame, the previous mask and the overlay per fish)."""
+    pixels = cfg.obs.mode == "pixels"
+    image = cfg.obs.size**2 if pixels else 0
+    transition = 2 * image + 2 * 4 * 32  # uint8 images, float32 vectors and the privileged state
+    frame = transition + 4 * 32  # a collected frame also carries its info entries
+    held = cfg.buffer.size if buffer_on_gpu else min(cfg.buffer.size, cfg.collector.total_frames)
+    if cfg.distill.teacher is not None:  # no replay buffer: the aggregate of labelled frames instead
+        d = cfg.distill
+        kept = min(d.dataset_size, d.iterations * d.frames_per_iteration)
+        return {
+            "distillation data (distill.dataset_size)": kept * (image + 4 * 32),
+            "collected round (distill.frames_per_iteration)": d.frames_per_iteration * (image + 4 * 32),
+            "env images (env.num_envs x obs.size^2)": cfg.env.num_envs * 4 * image,
+        }
+    a = cfg.agent
+    draws = -(-cfg.collector.frames_per_batch * a.utd_ratio // 1)  # updates drawn at once (train.py)
+    return {
+        "replay buffer (buffer.size)": held * transition if cfg.buffer.storage == "memory" else 0,
+        "collected batch (collector.frames_per_batch)": cfg.collector.frames_per_batch * frame,
+        "env images (env.num_envs x obs.size^2)": cfg.env.num_envs * 4 * image,
+        **network_bytes(cfg),
+        "the update's draw (agent.utd_ratio x collector.frames_per_batch)": int(draws * a.batch_size * transition),
+    }
+
+
+def network_bytes(cfg: TrainConfig) -> dict[str, int]:
+    """The networks as their configs size them (float32: weights, target copies, gradients and Adam's
+    two moments, 5 copies), and one pixel batch's CNN activations (forward and backward): what
+    agent.actor.hidden=[60000,60000] or agent.actor.conv_channels=100000 ask for before any allocation."""
+    a, vector, state, actions = cfg.agent, 16, 32, 2  # upper bounds of the vectors' widths
+    features = 0
+    conv = 0
+    if cfg.obs.mode == "pixels":
+        side = max((cfg.obs.size - a.actor.kernel) // a.actor.stride + 1, 0)
+        cells = side // a.actor.pool
+        features = a.actor.conv_channels * cells * cells
+        conv = a.batch_size * a.actor.conv_channels * side * side * 4 * 3  # output, its gradient, the pooling
+
+    def mlp(width: int, hidden, out: int) -> int:
+        sizes = [width, *hidden, out]
+        return sum(i * o + o for i, o in zip(sizes, sizes[1:]))
+
+    actor = mlp(vector + features, a.actor.hidden, actions) + a.actor.conv_channels * a.actor.kernel**2
+    critics = 1 if a.algorithm == "ddpg" else 2  # TD3 and SAC learn two
+    critic = critics * mlp(state + actions, a.critic.hidden, 1)
+    return {
+        "actor network, targets and Adam (agent.actor.hidden or agent.actor.conv_channels)": 5 * 4 * actor,
+        "critic networks, targets and Adam (agent.critic.hidden)": 5 * 4 * critic,
+        "CNN activations of an update (agent.batch_size or agent.actor.conv_channels)": conv,
+    }
 
 
 EVAL_BYTES_PER_CASE_STEP = 1024
@@ -53,15 +141,20 @@ def check_eval(cfg: EvalConfig | DictConfig, run_dir: Path | None = None) -> Non
 
 
 def check_teachers(cfg: TrainConfig) -> None:
-    """`distill.teacher` and `distill.hold_teacher` must be policy checkpoints (any file passed the
-    schema's check that it exists: `distill.teacher=/etc/passwd` failed after the run folder was
-    made). ConfigError naming the key; reads the files only when distillation is asked for."""
+    """`distill.teacher` and `distill.hold_teacher` must be policy checkpoints (a check that the file
+    exists let `distill.teacher=/etc/passwd` fail after the run folder was made). ConfigError naming
+    the key; reads the files only when distillation is asked for."""
     paths = {k: getattr(cfg.distill, k) for k in ("teacher", "hold_teacher") if getattr(cfg.distill, k)}
     if not paths:
         return
     from fishrl.agents.checkpoint import POLICY_FORMAT, safe_load
 
     for key, path in paths.items():
+        if not Path(path).is_file():
+            raise ConfigError(
+                f"distill.{key} = {path!r} is not a file; give an obs=state policy checkpoint, e.g. "
+                "docs/runs/yaw_hold_l1_stronger_seed0/checkpoints/policy_best.pt."
+            )
         try:
             safe_load(path, POLICY_FORMAT)
         except CheckpointError as err:

@@ -35,7 +35,7 @@ from fishrl.collect import Collection, make_train_env
 from fishrl.config import TrainConfig, device_name, resolve_device, typed
 from fishrl.eval.metrics import targets_met, validation_score
 from fishrl.eval.validation import validate_policy
-from fishrl.preflight import check_train
+from fishrl.preflight import check_run, check_train
 from fishrl.replay import make_replay_buffer, store
 from fishrl.resume import Checkpointer, seed_everything
 from fishrl.runs import JobStopped, RunLock, StopOnSignal, StopRequested, hydra_job, to_json
@@ -47,7 +47,8 @@ log = logging.getLogger(__name__)
 
 def train(cfg: TrainConfig | DictConfig, run_dir: str | Path) -> dict[str, Any]:
     """Train `cfg.agent.algorithm` per `cfg` into `run_dir` (one process per folder) -> the final metrics."""
-    cfg = cfg if isinstance(cfg, TrainConfig) else typed(cfg, "train")  # every check, before any work
+    cfg = cfg if isinstance(cfg, TrainConfig) else typed(cfg, "train")  # every value, before any work
+    check_run(cfg)  # and what this machine has (the GPU, the memory), and the teachers it reads
     with RunLock(Path(run_dir)):
         if cfg.distill.teacher is not None:  # the fast pixel route: DAgger on a state policy's actions
             from fishrl.distill import distill

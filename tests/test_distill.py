@@ -12,6 +12,7 @@ from conftest import compose_config
 from fishrl.agents import CheckpointError, load_policy
 from fishrl.config import ConfigError, typed
 from fishrl.distill import Aggregate, fit, load_teacher
+from fishrl.preflight import check_teachers
 from fishrl.runs import StopOnSignal
 from fishrl.train import train
 
@@ -206,7 +207,7 @@ def test_a_pixel_policy_is_refused_as_a_teacher_and_a_missing_one_before_any_wor
     with pytest.raises(CheckpointError, match="must be an obs=state policy"):
         load_teacher(PIXEL_POLICY, 11)
     with pytest.raises(ConfigError, match=r"distill\.teacher = 'nowhere\.pt' is not a file"):
-        tiny("distill.teacher=nowhere.pt")
+        check_teachers(tiny("distill.teacher=nowhere.pt"))  # the preflight's: configs are data
     with pytest.raises(CheckpointError, match="must be an obs=state policy"):
         train(tiny(f"distill.teacher={PIXEL_POLICY}"), tmp_path)
     commanded = ("task.speed_command.enabled=true", "task.terminate_on_speed=false")
@@ -269,7 +270,8 @@ def test_a_hold_teacher_needs_a_go_teacher_and_commanded_speeds_before_any_work(
     with pytest.raises(ConfigError, match="set distill.teacher too"):
         tiny("distill.teacher=null", f"distill.hold_teacher={TEACHER}")
     with pytest.raises(ConfigError, match="distill.hold_teacher = 'nowhere.pt' is not a file"):
-        tiny("distill.hold_teacher=nowhere.pt")
+        commanded = ("task.speed_command.enabled=true", "task.terminate_on_speed=false")
+        check_teachers(tiny(*commanded, "distill.hold_teacher=nowhere.pt"))
     from fishrl.distill import trained_speed
 
     lone = tmp_path / "policy_best.pt"

@@ -18,7 +18,7 @@ from conftest import compose_config
 
 from fishrl.agents import CheckpointError, load_policy
 from fishrl.agents.ddpg import make_ddpg_agent
-from fishrl.cli import check_before_run, load_config
+from fishrl.cli import check_before_run, checked_config
 from fishrl.collect import make_train_env
 from fishrl.config import typed
 from fishrl.errors import ConfigError
@@ -191,7 +191,7 @@ FAST_BAD_TRAIN = 12
 )
 def test_bad_train_inputs_fail_before_any_work(tmp_path, capsys, override, words):
     with pytest.raises(ConfigError) as info:
-        load_config("train", ["experiment=debug", *override.split()])
+        checked_config("train", ["experiment=debug", *override.split()])
     for w in words:
         assert w in str(info.value), str(info.value)
     _refused_before_the_run_folder(capsys, "train", ["experiment=debug", *override.split()], tmp_path / "run", words)
@@ -200,7 +200,7 @@ def test_bad_train_inputs_fail_before_any_work(tmp_path, capsys, override, words
 @pytest.mark.parametrize(("override", "words"), BAD_EVAL, ids=[o for o, _ in BAD_EVAL])
 def test_bad_eval_inputs_fail_before_any_work(tmp_path, capsys, override, words):
     with pytest.raises(ConfigError) as info:
-        load_config("evaluate", ["policy=baseline", *override.split()])
+        checked_config("evaluate", ["policy=baseline", *override.split()])
     for w in words:
         assert w in str(info.value), str(info.value)
     _refused_before_the_run_folder(capsys, "evaluate", ["policy=baseline", *override.split()], tmp_path / "run", words)

@@ -763,6 +763,22 @@ def test_device_cpu_and_auto_train_a_debug_run(tmp_path, device):
     assert next(actor.parameters()).device.type == "cpu"
 
 
+@pytest.mark.skipif(torch.cuda.is_available(), reason="a machine without a GPU")
+def test_a_gpu_runs_config_builds_here_and_the_preflight_refuses_it_before_any_folder(tmp_path, capsys):
+    """Configs are data: the typed config of a GPU run with a GPU-sized buffer (~150 GB of images)
+    builds on this CPU machine (a login node) without error; fishrl-train refuses it at the
+    preflight, before Hydra makes the run folder."""
+    from fishrl.cli import check_before_run
+
+    gpu_run = ["experiment=hold_pixels", "device=cuda", "buffer.size=4500000", "collector.total_frames=5000000"]
+    cfg = typed(train_cfg(*gpu_run), "train")
+    assert cfg.device == "cuda" and cfg.buffer.size == 4_500_000
+    run = tmp_path / "run"
+    with pytest.raises(SystemExit) as stop:
+        check_before_run("train", [*gpu_run, f"hydra.run.dir={run}"])
+    assert stop.value.code == 2 and "torch sees no CUDA GPU here" in capsys.readouterr().err and not run.exists()
+
+
 def test_device_cuda_without_a_gpu_and_unknown_devices_are_refused(tmp_path):
     from fishrl.errors import ConfigError
 
@@ -791,37 +807,39 @@ def test_a_replay_buffer_on_a_gpu_is_held_to_the_gpus_memory_not_the_hosts(monke
     a GPU commits what it allocates), so it is checked against the GPU's memory, before any work,
     and no longer counted against the host's RAM. No GPU here: torch.cuda's answers are stood in for."""
     from fishrl.errors import ConfigError
+    from fishrl.preflight import check_machine
 
     gpu = pretend_gpus(monkeypatch, total_memory=8 * 2**30)
     # ~13 GB of images allocated at the first batch, though the run collects only 100k frames
     big = ["experiment=hold_pixels", "buffer.size=400000", "collector.total_frames=100000"]
     with pytest.raises(ConfigError, match=r"GiB of GPU memory \(cuda\), more than the GPU's 8.0 GiB.*buffer.size"):
-        typed(train_cfg(*big, "device=cuda"), "train")
-    typed(train_cfg(*big, "device=cpu"), "train")  # in RAM only the pages it writes: 100k frames, ~3 GB
+        check_machine(typed(train_cfg(*big, "device=cuda"), "train"))
+    check_machine(typed(train_cfg(*big, "device=cpu"), "train"))  # in RAM only the pages it writes: ~3 GB
     huge = ["experiment=hold_pixels", "buffer.size=100000000", "collector.total_frames=100000000"]  # ~3.3 TB
     with pytest.raises(ConfigError, match="GiB of RAM"):
-        typed(train_cfg(*huge, "device=cpu"), "train")
+        check_machine(typed(train_cfg(*huge, "device=cpu"), "train"))
     gpu.total_memory = 2**50
-    typed(train_cfg(*huge, "device=cuda"), "train")  # on the GPU, not in the host's RAM
+    check_machine(typed(train_cfg(*huge, "device=cuda"), "train"))  # on the GPU, not in the host's RAM
 
 
 def test_a_card_names_the_gpu_a_run_used_and_a_gpu_past_the_last_is_refused(monkeypatch):
     from fishrl.config import device_name
     from fishrl.errors import ConfigError
+    from fishrl.preflight import check_machine
 
     pretend_gpus(monkeypatch, count=2, current=1)
     monkeypatch.setattr(torch.cuda, "get_device_name", lambda i: f"GPU number {i}")
     assert device_name("cuda") == "cuda:1 (GPU number 1)" and device_name("cuda:0") == "cuda:0 (GPU number 0)"
     assert device_name("cpu") == "cpu"
     with pytest.raises(ConfigError, match=r"device = 'cuda:2' but torch sees 2 GPU\(s\) here: cuda:0 to cuda:1"):
-        typed(train_cfg("experiment=debug", "device=cuda:2"), "train")
+        check_machine(typed(train_cfg("experiment=debug", "device=cuda:2"), "train"))
 
 
 def test_distillation_on_a_gpu_is_refused_and_auto_distils_on_the_cpu(monkeypatch):
     """Distillation does not move its networks to a GPU: device=cuda is refused before any work,
     and device=auto on a machine with a GPU distils on the CPU."""
-    from fishrl.config import run_device
     from fishrl.errors import ConfigError
+    from fishrl.preflight import run_device
 
     pretend_gpus(monkeypatch)
     with pytest.raises(ConfigError, match="distillation runs on the CPU"):

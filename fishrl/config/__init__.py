@@ -64,8 +64,6 @@ from fishrl.config.machine import (  # noqa: F401
     check_memory,
     device_name,
     resolve_device,
-    run_device,
-    train_memory_bytes,
 )
 from fishrl.config.observation import (  # noqa: F401
     EFFORT_ON,

@@ -1,15 +1,11 @@
-"""What a training run asks of the machine it runs on: the device (`resolve_device`: `auto`, or a
-GPU that must be there) and the memory (`train_memory_bytes`, refused by `check_memory` when it
-exceeds this machine's RAM or the GPU's). These read torch.cuda and the machine, not the config
-alone; the schema's checks call them before a run folder exists."""
+"""What the machine a run runs on has: the device (`resolve_device`: `auto`, or a GPU that must be
+there, `device_name`), a GPU's memory, and `check_memory`, which refuses an estimate beyond this
+machine's RAM or the GPU's. These read torch.cuda and the machine and take plain values; the
+checks that weigh a whole config against them are `fishrl.preflight`'s."""
 
 from __future__ import annotations
 
-from typing import Any
-
 from fishrl.errors import ConfigError
-
-TrainConfig = Any  # fishrl.config.train's, which imports this module (no import circle)
 
 DEVICES = ("cpu", "cuda", "auto")
 
@@ -37,11 +33,6 @@ def cuda_index(device: str) -> int:
     return torch.cuda.current_device() if index is None else index
 
 
-def run_device(cfg: TrainConfig) -> str:
-    """The device a training run uses: `resolve_device(cfg.device)`; distillation's is the CPU."""
-    return "cpu" if cfg.distill.teacher is not None else resolve_device(cfg.device)
-
-
 def device_name(device: str) -> str:
     """A resolved device as a run card records it: `cpu`, or `cuda:0 (NVIDIA H100 80GB HBM3)`."""
     if not device.startswith("cuda"):
@@ -50,63 +41,6 @@ def device_name(device: str) -> str:
 
     index = cuda_index(device)
     return f"cuda:{index} ({torch.cuda.get_device_name(index)})"
-
-
-def train_memory_bytes(cfg: TrainConfig, buffer_on_gpu: bool = False) -> dict[str, int]:
-    """What a run holds in memory at most, by its largest parts (bytes): the replay buffer (memory
-    storage, filled to min(size, total_frames) transitions; a pixel transition holds its image and
-    the next; on a GPU all `size` of them, since a GPU commits what the buffer allocates at its
-    first batch where the host's untouched pages cost nothing), one collected batch, and the env's
-    images (the frame, the previous mask and the overlay per fish)."""
-    pixels = cfg.obs.mode == "pixels"
-    image = cfg.obs.size**2 if pixels else 0
-    transition = 2 * image + 2 * 4 * 32  # uint8 images, float32 vectors and the privileged state
-    frame = transition + 4 * 32  # a collected frame also carries its info entries
-    held = cfg.buffer.size if buffer_on_gpu else min(cfg.buffer.size, cfg.collector.total_frames)
-    if cfg.distill.teacher is not None:  # no replay buffer: the aggregate of labelled frames instead
-        d = cfg.distill
-        kept = min(d.dataset_size, d.iterations * d.frames_per_iteration)
-        return {
-            "distillation data (distill.dataset_size)": kept * (image + 4 * 32),
-            "collected round (distill.frames_per_iteration)": d.frames_per_iteration * (image + 4 * 32),
-            "env images (env.num_envs x obs.size^2)": cfg.env.num_envs * 4 * image,
-        }
-    a = cfg.agent
-    draws = -(-cfg.collector.frames_per_batch * a.utd_ratio // 1)  # updates drawn at once (train.py)
-    return {
-        "replay buffer (buffer.size)": held * transition if cfg.buffer.storage == "memory" else 0,
-        "collected batch (collector.frames_per_batch)": cfg.collector.frames_per_batch * frame,
-        "env images (env.num_envs x obs.size^2)": cfg.env.num_envs * 4 * image,
-        **network_bytes(cfg),
-        "the update's draw (agent.utd_ratio x collector.frames_per_batch)": int(draws * a.batch_size * transition),
-    }
-
-
-def network_bytes(cfg: TrainConfig) -> dict[str, int]:
-    """The networks as their configs size them (float32: weights, target copies, gradients and Adam's
-    two moments, 5 copies), and one pixel batch's CNN activations (forward and backward): what
-    agent.actor.hidden=[60000,60000] or agent.actor.conv_channels=100000 ask for before any allocation."""
-    a, vector, state, actions = cfg.agent, 16, 32, 2  # upper bounds of the vectors' widths
-    features = 0
-    conv = 0
-    if cfg.obs.mode == "pixels":
-        side = max((cfg.obs.size - a.actor.kernel) // a.actor.stride + 1, 0)
-        cells = side // a.actor.pool
-        features = a.actor.conv_channels * cells * cells
-        conv = a.batch_size * a.actor.conv_channels * side * side * 4 * 3  # output, its gradient, the pooling
-
-    def mlp(width: int, hidden, out: int) -> int:
-        sizes = [width, *hidden, out]
-        return sum(i * o + o for i, o in zip(sizes, sizes[1:]))
-
-    actor = mlp(vector + features, a.actor.hidden, actions) + a.actor.conv_channels * a.actor.kernel**2
-    critics = 1 if a.algorithm == "ddpg" else 2  # TD3 and SAC learn two
-    critic = critics * mlp(state + actions, a.critic.hidden, 1)
-    return {
-        "actor network, targets and Adam (agent.actor.hidden or agent.actor.conv_channels)": 5 * 4 * actor,
-        "critic networks, targets and Adam (agent.critic.hidden)": 5 * 4 * critic,
-        "CNN activations of an update (agent.batch_size or agent.actor.conv_channels)": conv,
-    }
 
 
 def gpu_memory_bytes(device: str) -> int:

@@ -2,28 +2,21 @@
 checkpoint, validation, distill), and the problem record a resume must match (`run_problem`).
 
 Long because `TrainConfig` checks values across its groups (the buffer against the batch, n-step
-returns against the collected batch, the image against the network, the run against memory), and
-those checks need every group's schema beside it."""
+returns against the collected batch, the image against the network), and those checks need every
+group's schema beside it. Values only: what a machine has (its GPU, its memory) is checked by
+`fishrl.preflight.check_machine` where the run is to run, so a GPU run's config builds anywhere."""
 
 from __future__ import annotations
 
 import json
 from dataclasses import asdict, dataclass, field
-from pathlib import Path
 from typing import Any
 
 from omegaconf import MISSING
 
 from fishrl.config.agent import AgentConfig, cnn_cells
 from fishrl.config.checks import MAX_SEED, MAX_TORCH_THREADS, _finite, _require_numbers, _require_poses
-from fishrl.config.machine import (
-    DEVICES,
-    check_memory,
-    gpu_memory_bytes,
-    resolve_device,
-    run_device,
-    train_memory_bytes,
-)
+from fishrl.config.machine import DEVICES
 from fishrl.config.observation import EnvConfig, ObsConfig, RewardConfig, check_fish_drawn
 from fishrl.config.physics import FishParams, SimConfig
 from fishrl.config.task import TaskConfig
@@ -189,13 +182,6 @@ class DistillConfig:
                 f"distill.dataset_size = {self.dataset_size} is smaller than one round "
                 f"(distill.frames_per_iteration = {self.frames_per_iteration}): raise it."
             )
-        for key in ("teacher", "hold_teacher"):
-            path = getattr(self, key)
-            if path is not None and not Path(path).is_file():
-                raise ConfigError(
-                    f"distill.{key} = {path!r} is not a file; give an obs=state policy checkpoint, e.g. "
-                    "docs/runs/yaw_hold_l1_stronger_seed0/checkpoints/policy_best.pt."
-                )
         if self.hold_teacher is not None and self.teacher is None:
             raise ConfigError(
                 "distill.hold_teacher labels the hold episodes and distill.teacher the go episodes: set "
@@ -321,8 +307,7 @@ class TrainConfig:
     def __post_init__(self) -> None:
         if self.device not in DEVICES and not self.device.startswith("cuda:"):
             raise ConfigError(f"device = {self.device!r} is unknown; choose one of {DEVICES} (or cuda:N).")
-        if self.device.startswith("cuda"):
-            resolve_device(self.device)  # refused now, not after the run folder exists
+        if self.device.startswith("cuda"):  # whether this machine has the GPU: fishrl.preflight.check_machine
             if self.distill.teacher is not None:
                 raise ConfigError(
                     f"device = {self.device!r} with distill.teacher: distillation runs on the CPU (its student, "
@@ -377,13 +362,6 @@ class TrainConfig:
                 f"validation.step_deg = {self.validation.step_deg:g} gives {360 / self.validation.step_deg:.3g} "
                 f"targets, one fish each; at least {MIN_GRID_STEP_DEG} deg (3,600 targets)."
             )
-        device = run_device(self)
-        on_gpu = device.startswith("cuda") and self.buffer.storage == "memory"  # the replay buffer lives there
-        parts = train_memory_bytes(self, buffer_on_gpu=on_gpu)
-        if on_gpu:
-            gpu = {k: parts.pop(k) for k in list(parts) if k.startswith("replay")}
-            check_memory(gpu, "fishrl-train", gpu_memory_bytes(device), f"GPU memory ({device})", "the GPU's")
-        check_memory(parts, "fishrl-train")
 
 
 def _never_updates(cfg: TrainConfig) -> str | None:
