@@ -1,5 +1,5 @@
 # fishrl-train: DDPG (or TD3, SAC) on the batched fish env. The defaults list is the table of contents.
-#   fishrl-train experiment=debug | hold | hold_pixels | hold_pixels_distilled | agent | paper | ...
+#   fishrl-train experiment=debug | hold | hold_fast | hold_pixels | hold_pixels_distilled | agent | paper | ...
 defaults:
   - train_schema   # the typed tree (fishrl/configs.py: TrainConfig): wrong keys and types stop here
   - _self_
@@ -43,6 +43,8 @@ hydra:
         debug             seconds: the pixel pipeline end to end on tiny settings (CI)
         hold              recommended: reach any heading and hold it within 5 deg (obs=state, ~15 min
                           here; the hold reward + an abs(theta_e) term of weight 8)
+        hold_fast         hold in 100k frames (~1 min here): higher learning rates, 3-step returns,
+                          validation every 2.5k frames; holds in some seeds, not all
         hold_pixels       hold from the image (the paper's obs=pixels and CNN actor; DDPG, ~2 h here)
         hold_pixels_distilled  the same CNN actor taught by the shipped hold policy of its seed
                           (DAgger on its actions, fishrl/distill.py; 17-21 min here, seeds 0-4)
