@@ -15,7 +15,7 @@ defaults:
   - /experiment/hold
 name: hold_fast
 collector:
-  total_frames: 100000
+  total_frames: 99968       # 781 batches of 128: the collector ends on a whole batch, so 100k would be 100,096
   frames_per_batch: 128
 buffer:
   size: 100000
