@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The training benchmark on a GPU (issue 29 item 4), beside the same machine's CPU, on a machine
+# The training benchmark on a GPU, beside the same machine's CPU, on a machine
 # that has its own CUDA torch and no internet:
 #
 #   python tools/wheelhouse.py --have tools/cuda_image_packages.txt --out .whl   # here: ~5 MiB, 10 s

@@ -1,4 +1,4 @@
-"""The pixel update's arithmetic beside what this machine's cores can do (issue: a fast pixel update).
+"""The pixel update's arithmetic beside what this machine's cores can do.
 
 Counts the floating-point work of one `experiment=paper` (formerly paper_yaw) DDPG update from the
 network shapes (Table 1: an 8x8 stride-2 convolution with 8 filters on 128 x 128, max-pool 4, MLP

@@ -1,4 +1,4 @@
-"""Preset names that changed (2026-12-17, issue 31): `experiment=<old>` on any command line still
+"""Preset names that changed: `experiment=<old>` on any command line still
 works, is rewritten to the new name with a note, and composes the same config (the shipped cards
 and `docs/` name runs by the old ones). Pure Python: the command front reads it before Hydra."""
 

@@ -2,8 +2,6 @@
 
 `make_replay_buffer` picks one from `buffer=`; `store` puts a collected batch in it.
 
-The frame-once buffer (issue 29 item 3).
-
 A pixel transition holds the image before its step and the one after, and the one after step t of
 a fish is the one before its step t + 1, unless an episode started in between. TorchRL's storages
 keep every key of every row, so a pixel buffer costs two images a transition; TorchRL has no

@@ -74,7 +74,7 @@ def check_writable(out: Path) -> None:
 
 # At most, not on average: pandas writes a float64 in <= 24 characters ("-1.2345678901234567e-05")
 # plus its comma, so 21 columns need <= 526 B a row (a 100 s step run averages ~270, a two-channel
-# sine ~335: an average let a run that could not fit start and die with ENOSPC, issue 32 item 5).
+# sine ~335: an average let a run that could not fit start and die with ENOSPC).
 CSV_BYTES_PER_ROW = len(CSV_COLUMNS) * 25 + 1
 CHUNK_ACTIONS = 2000  # action steps simulated and written at a time (20,000 rows at t_s = 0.01 s)
 PLOT_ROWS = 200_000  # beyond this the run streams to disk and the plot reads every k-th row

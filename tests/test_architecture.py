@@ -71,7 +71,7 @@ def test_config_tree_and_command_front_import_no_torch():
 
 
 def test_the_command_front_and_the_sweep_report_import_no_hydra_pandas_or_torchrl():
-    """`fishrl-* --help` (all five) loads neither Hydra, the schemas, pandas nor TorchRL: issue 30
+    """`fishrl-* --help` (all five) loads neither Hydra, the schemas, pandas nor TorchRL:
     measured 2.3 and 3.2 s for fishrl-figures and fishrl-report --help where ~0.4 s is Python's start."""
     heavy = "('hydra', 'fishrl.config', 'pandas', 'torchrl', 'torch')"
     code = f"import sys, fishrl.cli, fishrl.report; print(sorted(m for m in {heavy} if m in sys.modules))"
@@ -104,7 +104,7 @@ def test_each_command_help_names_its_own_presets_and_groups():
 
 def test_the_figures_and_the_evaluation_metrics_load_no_torch():
     """`fishrl-figures` draws from tables: it and `fishrl.eval.metrics` (the summaries it shares
-    with training's validation) load neither torch nor TorchRL (issue 30: ~5 s of `--help` before)."""
+    with training's validation) load neither torch nor TorchRL (~5 s of `--help` when they did)."""
     heavy = "('torch', 'torchrl', 'tensordict')"
     code = f"import sys, fishrl.figures, fishrl.eval.metrics; print(sorted(m for m in {heavy} if m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
@@ -124,7 +124,7 @@ def test_a_module_over_400_lines_says_in_its_docstring_why_it_is_one():
 
 
 def test_the_training_loop_enters_its_checkpoints_and_its_collection_at_two_names_each():
-    """issue 30: train.py reads as the algorithm; resume.py's and collect.py's parts sit behind
+    """train.py reads as the algorithm; resume.py's and collect.py's parts sit behind
     `seed_everything` + `Checkpointer` and `make_train_env` + `Collection` (no more names)."""
     used: dict[str, set[str]] = {}
     for node in ast.walk(ast.parse((ROOT / "train.py").read_text())):
@@ -137,7 +137,7 @@ def test_the_training_loop_enters_its_checkpoints_and_its_collection_at_two_name
 
 
 def test_following_cfg_from_the_train_command_enters_few_modules():
-    """issue 30: `tools/cfg_flow.py` follows the config (the TrainConfig and its nodes, by type)
+    """`tools/cfg_flow.py` follows the config (the TrainConfig and its nodes, by type)
     from fishrl-train's job through every call that passes it on: <= 30 module entries, <= 8 calls
     back up to a higher layer (29 and 10 before the tracker took the TrainConfig whole)."""
     import importlib.util
@@ -170,3 +170,21 @@ def test_the_harness_forks_a_sweep_only_when_its_jobs_run_in_its_own_process():
     conf = ROOT.parent / "conf"
     picks = {p.relative_to(conf).parts[0] for p in conf.rglob("*.yaml") if "override /hydra/launcher" in p.read_text()}
     assert picks == {"tune"}
+
+
+def test_the_code_names_behaviour_not_the_issue_that_asked_for_it():
+    """Code, configs, scripts and tests say what a thing does; an issue number is history a reader
+    of the repository cannot open (the changelog and the docs' records keep it)."""
+    import re
+
+    pattern = re.compile(r"\bissues?[ -]?#?\d+", re.IGNORECASE)
+    tree = ROOT.parent
+    found = [
+        f"{p.relative_to(tree)}:{n}"
+        for folder in ("fishrl", "tests", "conf", "sweeps", "tools", "benchmarks")
+        for p in sorted((tree / folder).rglob("*"))
+        if p.suffix in (".py", ".yaml", ".sh", ".md") and p.is_file() and "torchrl_ddpg" not in p.parts
+        for n, line in enumerate(p.read_text(errors="replace").splitlines(), 1)
+        if pattern.search(line)
+    ]
+    assert found == []

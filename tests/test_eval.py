@@ -413,7 +413,7 @@ def test_a_failing_job_does_not_stop_the_sweep_and_reruns_skip_finished_jobs(tmp
     assert (done_dir / "final_metrics.json").stat().st_mtime == stamp  # skipped, not rerun
     assert "skipping" in second.stderr + second.stdout
     # the same folders with another seed (seed is not in the folder name): job 0 is another job now,
-    # whose folder holds the first job's checkpoint; it is refused, never trained over (issue 31
+    # whose folder holds the first job's checkpoint; it is refused, never trained over (
     # item 1), and the sweep goes on
     third = _run([*cmd, "seed=7"], tmp_path)
     assert third.returncode != 0 and "skipping" not in third.stderr + third.stdout  # refused: not a success
@@ -772,7 +772,7 @@ def _grid_folder(root: Path, label: str, sse: float) -> Path:
 
 
 def test_the_paper_figures_show_the_recommended_configuration_and_the_others_get_their_own_panels(tmp_path):
-    """issue 31 item 8: with `recommended`, Figs 8-9 draw its seeds and the baseline only, and
+    """With `recommended`, Figs 8-9 draw its seeds and the baseline only, and
     comparison_yaw_grid.png every configuration apart; a recommended name no result has is refused."""
     from fishrl.errors import ConfigError
     from fishrl.figures import paper_view

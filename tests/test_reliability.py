@@ -63,7 +63,7 @@ BAD_TRAIN = [
     ("validation.interval_frames=-5", ["validation.interval_frames must be >= 0"]),
     ("+validation.every=5", ["unknown key 'validation.every'", "interval_frames"]),
     ("+lr=0.1", ["unknown key 'train.lr'"]),
-    # right type, out of range (issue 15 item 10): refused before any work, not later
+    # right type, out of range: refused before any work, not later
     ("reward.eta=inf", ["reward: eta = inf", "finite"]),
     ("reward.Q=[nan,0.05,0.0,0.01]", ["Q = [nan, 0.05, 0.0, 0.01]", "finite"]),
     ("agent.exploration.variance=nan", ["agent.exploration.variance = nan", "finite"]),
@@ -80,14 +80,14 @@ BAD_TRAIN = [
     ("checkpoint.interval_frames=-1", ["checkpoint.interval_frames = -1 must be >= 1"]),
     ("logger.interval_frames=0", ["logger.interval_frames = 0 must be >= 1"]),
     ("device=tpu", ["device = 'tpu' is unknown"]),
-    # TD3, SAC and domain randomization (issue 12)
+    # TD3, SAC and domain randomization
     ("agent.algorithm=ppo", ["agent.algorithm = 'ppo' is unknown", "td3"]),
     ("agent=td3 agent.td3.policy_delay=0", ["agent.td3.policy_delay = 0 must be >= 1"]),
     ("agent=sac agent.sac.lr_alpha=0", ["agent.sac.lr_alpha = 0.0", "> 0"]),
     ("agent.exploration.process=pink", ["agent.exploration.process = 'pink' is unknown", "gaussian"]),
     ("+env.randomize.l1=[0.5,2.0]", ["env.randomize.l1 is not a parameter that can be randomized", "J_z"]),
     ("+env.randomize.J_z=[2.0,0.5]", ["env.randomize.J_z = [2.0, 0.5]", "0 < low <= high"]),
-    # path following (issue 12 item 3)
+    # path following
     ("task.retarget_prob=1.5", ["task.retarget_prob = 1.5", "probability in [0, 1]"]),
     ("task.speed_command.go_prob=1.5", ["task.speed_command.go_prob = 1.5", "probability in [0, 1]"]),
     ("task.speed_command.go=-1", ["task.speed_command.go = -1.0", ">= 0 cm/s"]),
@@ -97,7 +97,7 @@ BAD_TRAIN = [
     ),
     ("validation.suite=maze", ["validation.suite = 'maze'", "paths"]),
     ("validation.score=last", ["validation.score = 'last'", "hold"]),
-    # accepted before issue 32 item 8, then failing or silently wrong after the run folder existed
+    # once accepted, then failing or silently wrong after the run folder existed
     ("agent.actor.kernel=0", ["agent.actor.kernel = 0 must be an integer >= 1"]),
     ("agent.actor.stride=0", ["agent.actor.stride = 0 must be an integer >= 1"]),
     ("agent.actor.conv_channels=-8", ["agent.actor.conv_channels = -8"]),
@@ -122,7 +122,7 @@ BAD_TRAIN = [
     ("sim.t_s=1e-9", ["sim.t_s = 1e-09 gives 5e+08 physics steps per action"]),
     ("validation.offset_deg=nan", ["validation.offset_deg = nan"]),
     ("sim.t_a=inf", ["sim.t_a = inf must be a positive, finite number"]),
-    # issue 32 item 9: memory estimated before work, refused with the figure
+    # memory estimated before work, refused with the figure
     ("validation.step_deg=1e-7", ["validation.step_deg = 1e-07 gives 3.6e+09 targets"]),
     ("obs.size=100000", ["would need ~", "GiB of RAM"]),
     ("agent.actor.hidden=[60000,60000]", ["would need ~", "Make agent.actor.hidden or agent.actor.conv_channels"]),

@@ -152,7 +152,7 @@ def test_parallel_filler_matches_the_serial_one_pixel_for_pixel(renderer):
 
 
 def test_a_world_views_header_names_what_each_number_is():
-    """issue 31 item 8: the README GIF's header read '0  t 60.0 s  e 2.4 deg' (a bare case number,
+    """The README GIF's header read '0  t 60.0 s  e 2.4 deg' (a bare case number,
     an unnamed error); one case shows no case name, several show theirs."""
     from fishrl.render.animation import frame_label
 

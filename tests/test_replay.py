@@ -1,4 +1,4 @@
-"""The replay buffer that stores each image once (`fishrl/replay.py`, issue 29 item 3)."""
+"""The replay buffer that stores each image once (`fishrl/replay.py`)."""
 
 from __future__ import annotations
 

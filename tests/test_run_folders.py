@@ -1,4 +1,4 @@
-"""Reliability, round 3 (issue 32 items 1-4, issue 31 items 1-2): a physics fault is never a
+"""Run folders: a physics fault is never a
 success, a kill never empties the log, a run folder is its own, and resume keeps its word."""
 
 from __future__ import annotations
@@ -209,7 +209,7 @@ def test_a_refused_second_trainer_leaves_the_live_runs_hydra_files_alone(tmp_pat
     assert (run / ".hydra" / "config.yaml").read_text() == "live: true\n"
 
 
-# ------------------------------------------------------------------ issue 31 items 1-2: resume keeps its word
+# ------------------------------------------------------------------ resume keeps its word
 def _stop_with_sigterm(cmd: list[str], cwd: Path, run: Path, at_frames: int = 48) -> int:
     proc = forkcli.popen(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 900
@@ -272,7 +272,7 @@ def test_resume_in_place_says_in_place_when_the_run_dir_given_is_the_run_itself(
     assert "a separate folder" in capsys.readouterr().err
 
 
-# ------------------------------------------------------------------ issue 31 items 6 and 11
+# ------------------------------------------------------------------ the gym env: copies and bounds
 def test_the_gym_env_survives_pickle_and_deepcopy_and_the_copy_steps_as_the_original():
     import copy
     import pickle
@@ -301,7 +301,7 @@ def test_an_optional_plugin_whose_namespace_is_absent_counts_as_not_installed(mo
     assert test_eval._installed("hydra_plugins.hydra_ray_launcher") is False
 
 
-# ------------------------------------------------------------------ issue 31 item 4
+# ------------------------------------------------------------------ fishrl-figures with nothing to draw
 def test_fishrl_figures_with_nothing_to_draw_exits_2_and_has_its_own_help(monkeypatch, capsys):
     from fishrl.cli import figures
 
@@ -328,7 +328,7 @@ def test_fishrl_figures_default_output_is_not_the_committed_docs_folder():
     assert OmegaConf.load(Path(__file__).resolve().parents[1] / "conf" / "figures.yaml").out is None
 
 
-# ------------------------------------------------------------------ issue 32 item 6: crafted files
+# ------------------------------------------------------------------ crafted files
 def _policy_file(tmp_path: Path) -> Path:
     from fishrl.agents.checkpoint import save_policy
     from fishrl.agents.networks import PolicySpec, make_actor
@@ -400,7 +400,7 @@ def test_a_training_state_with_counters_that_are_not_counts_is_refused_naming_it
         restore_training_state(({"format": "x"}, tmp_path), None, None, None, None, {})
 
 
-# ------------------------------------------------------------------ issue 32 item 10
+# ------------------------------------------------------------------ signals
 def test_sighup_asks_the_loop_to_checkpoint_and_stop_like_sigterm():
     from fishrl.runs import StopOnSignal
 
@@ -426,7 +426,7 @@ def test_the_gym_env_refuses_non_finite_targets_and_poses_instead_of_returning_n
         way.reset(options={"pose": [float("nan"), 0.0, 0.0]})
 
 
-# ------------------------------------------------------------------ issue 32 item 7
+# ------------------------------------------------------------------ status files and the report
 def test_a_crafted_status_file_reads_as_no_status_and_a_torn_final_metrics_marks_its_report_row(tmp_path):
     from fishrl.report import collect
     from fishrl.runs import read_status
@@ -480,7 +480,7 @@ def test_the_learning_curve_is_redrawn_at_most_every_plot_interval_and_always_wh
     assert len(drawn) == 4
 
 
-# ------------------------------------------------------------------ issue 31 item 5
+# ------------------------------------------------------------------ the saved buffer
 def test_a_partly_filled_buffer_is_saved_as_its_transitions_not_its_whole_storage(tmp_path):
     from fishrl.collect import make_replay_buffer
     from fishrl.config import BufferConfig
@@ -496,7 +496,7 @@ def test_a_partly_filled_buffer_is_saved_as_its_transitions_not_its_whole_storag
     assert torch.equal(again.storage[:10]["pixels"], frames["pixels"])
 
 
-# ------------------------------------------------------------------ issue 32 item 10
+# ------------------------------------------------------------------ resuming a finished run
 def test_resume_auto_of_a_finished_run_trains_nothing_and_logs_no_extra_row(tmp_path):
     from conftest import compose_config
 
@@ -510,7 +510,7 @@ def test_resume_auto_of_a_finished_run_trains_nothing_and_logs_no_extra_row(tmp_
     assert (tmp_path / "metrics.csv").read_text() == rows
 
 
-# ------------------------------------------------------------------ issue 31 item 5: plain logs
+# ------------------------------------------------------------------ plain logs
 def test_torchrls_coloured_console_lines_are_plain_when_stdout_is_not_a_terminal():
     import io
     import logging

@@ -251,7 +251,7 @@ def test_an_output_the_plot_would_overwrite_and_a_nan_pose_are_refused_before_an
 
 def test_the_disk_check_bounds_the_widest_rows_not_the_average(tmp_path, monkeypatch):
     """A two-channel sine writes ~335 B a row; a disk with 320 B a row free must be refused before
-    the run, not filled at t = 852 s of 1000 (issue 32 item 5)."""
+    the run, not filled at t = 852 s of 1000."""
     from fishrl.config import SimConfig
 
     rows = 100_001

@@ -300,7 +300,7 @@ def test_the_env_observes_and_rewards_each_fishs_own_commanded_speed():
 
 
 def test_every_task_and_suite_is_registered_once_where_it_is_defined():
-    """issue 30: a task is its schema and its class, a suite its schema and its function, each
+    """A task is its schema and its class, a suite its schema and its function, each
     added to a registry by a decorator; conf/ names exactly the registered ones."""
     from pathlib import Path
 

@@ -1,4 +1,4 @@
-"""Follow `cfg` from fishrl-train's entry through the package, statically (issue 30's count).
+"""Follow `cfg` from fishrl-train's entry through the package, statically.
 
     python tools/cfg_flow.py            # the counts, then every module entry in call order
     python tools/cfg_flow.py --quiet    # the counts only

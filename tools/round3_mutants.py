@@ -1,4 +1,4 @@
-"""Issue 32 / 31 round-3 mutants: apply one edit that restores the old behaviour, run the test that
+"""Run-folder mutants: apply one edit that restores an old behaviour, run the test that
 holds it (tests/test_run_folders.py), restore the file; prints RED (the test caught it) or GREEN.
     python tools/round3_mutants.py [INDEX ...]
 """

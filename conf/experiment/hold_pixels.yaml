@@ -1,6 +1,6 @@
 # @package _global_
 # The recommended hold preset (hold) with the paper's observation: the 128x128
-# body-curvature image + vector, read by the CNN actor (issue 10's "a pixel variant that holds").
+# body-curvature image + vector, read by the CNN actor.
 #   fishrl-train experiment=hold_pixels     (~2 h on a 2-core CPU)
 # Seeds 0-2 (docs/runs/yaw_hold_pixels, _seed1, _seed2; its name until 2026-12-17): 36/36 settled and
 # abs(mean SSE) <= 5 deg at 36/36 in each, swing 8.3, 10.2, 9.4 deg, held within 5 deg over the last

@@ -1,5 +1,5 @@
 # @package _global_
-# The fast pixel route (issue 29): the paper's CNN actor on the 128x128 image + vector, taught by
+# The fast pixel route: the paper's CNN actor on the 128x128 image + vector, taught by
 # the shipped state policy of its seed (the hold preset's docs/runs/yaw_hold_l1_stronger_seed<N>,
 # ~13 min of its own training, counted apart in the card's `teacher`) by DAgger on its actions,
 # instead of by DDPG from the pixels (hold_pixels, ~2 h here).

@@ -1,5 +1,5 @@
 # @package _global_
-# The one agent with a commanded speed (issue 28; docs/reproduction.md, "One agent"): each training
+# The one agent with a commanded speed (docs/reproduction.md, "One agent"): each training
 # episode asks a fish to hold (v* = 0) or to go (v* = 2 cm/s, the paper's), and the observation's
 # speed_target says which. The yaw suites ask the policy to hold, the waypoint and line suites to go
 # (its checkpoint records both). Why: in this model no gait swims faster than ~0.08 cm/s within a

@@ -1,5 +1,5 @@
 # @package _global_
-# Between ablations/agent_commanded and agent_commanded_cruise (issue 28; docs/reproduction.md,
+# Between ablations/agent_commanded and agent_commanded_cruise (docs/reproduction.md,
 # "One agent"): go episodes at v* = 0.6 cm/s (about the fastest open-loop gait, 0.63 within 30 deg
 # of swing), Q_v = 4: a go fish at rest costs 1.44 a step, against 8 in agent_commanded (whose hold
 # swung 11-15 deg) and 0.36 in agent_commanded_cruise (which held but swam less).

@@ -1,5 +1,5 @@
 # @package _global_
-# ablations/agent_commanded with a go speed the model reaches (issue 28; docs/reproduction.md,
+# ablations/agent_commanded with a go speed the model reaches (docs/reproduction.md,
 # "One agent"): v* = 0.3 cm/s instead of 2 (the fastest open-loop gait within 20 deg of swing is
 # ~0.55 cm/s, the square needs ~0.2), Q_v = 4 so that swimming still pays (0.36 at rest, 0 at
 # cruise). Why: with v* = 2 a go episode's speed term (~6 a step) dwarfs a hold episode's heading

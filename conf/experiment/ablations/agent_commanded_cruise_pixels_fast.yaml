@@ -1,5 +1,5 @@
 # @package _global_
-# ablations/agent_commanded_cruise from the image (issue 28 item 3), by the fast pixel route: the
+# ablations/agent_commanded_cruise from the image, by the fast pixel route: the
 # CNN actor taught by DAgger on the actions of the shipped cruise state policy of the same seed,
 # with its commanded speeds (the teacher must have been trained on them: distill checks).
 #   fishrl-train experiment=ablations/agent_commanded_cruise_pixels_fast seed=0

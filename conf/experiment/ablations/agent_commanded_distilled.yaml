@@ -1,13 +1,13 @@
 # @package _global_
 # The commanded-speed agent (ablations/agent_commanded: hold | go per episode, v* observed) as one
-# actor taught by two teachers (issue 28; docs/reproduction.md, "One agent"): DAgger on the actions
+# actor taught by two teachers (docs/reproduction.md, "One agent"): DAgger on the actions
 # of the hold preset's policy in hold episodes (docs/runs/yaw_hold_l1_stronger_seed*, shown its own
 # v* = 2 cm/s) and of agent_commanded's policy in go episodes (docs/runs/agent/agent_commanded_seed*),
 # both of the same seed. Why: trained by DDPG on both modes, one actor trades its hold for its swim
 # (agent_commanded swims and does not hold, _cruise holds and swims less); each teacher does one.
 #   fishrl-train experiment=ablations/agent_commanded_distilled seed=0
 # Its training is the teachers' (counted apart in the card's `teacher` and `hold_teacher`) plus this.
-# Five seeds (docs/runs/agent/agent_commanded_distilled_seed*): every issue-28 target in 5 of 5 on the
+# Five seeds (docs/runs/agent/agent_commanded_distilled_seed*): every one-agent target in 5 of 5 on the
 # test suites: 36/36 settled, 180 deg in 2.5-3.0 s, swing 8.5-10.0 deg, held 34-36 (mean 35.6),
 # 9-11 waypoints in 600 s, every line start within 1.14 cm.
 defaults:
@@ -32,6 +32,6 @@ distill:
   lr_end: 0.05
   hold_weight: 4.0         # steps within 10 deg of the target count 4x: a hold needs its last degrees exact
 validation:
-  line_tolerance_cm: 2.0   # issue 28's line target: a converged line scores 1, so the hold decides between
+  line_tolerance_cm: 2.0   # the line target (2 cm): a converged line scores 1, so the hold decides between
                            # rounds that swim and converge (seed 0 without it kept round 2 of 20: line 0.28 cm,
                            # swing 12.3 deg, over round 9: 0.56 cm, 8.3 deg)

@@ -1,5 +1,5 @@
 # @package _global_
-# ablations/agent_commanded_distilled from the image (issue 28 item 3): the paper's CNN actor on the
+# ablations/agent_commanded_distilled from the image: the paper's CNN actor on the
 # 128x128 image + vector, taught by DAgger as the state student is, by the same two teachers of its
 # seed (the hold preset's policy in hold episodes, agent_commanded's in go episodes), with
 # hold_pixels_fast's distillation settings (docs/reproduction.md, "A pixel policy in minutes").

@@ -1,5 +1,5 @@
 # @package _global_
-# The commanded-speed agent from the image (issue 28 item 3), by hold_pixels_fast's route: the CNN
+# The commanded-speed agent from the image, by hold_pixels_fast's route: the CNN
 # actor on the 128x128 image + vector, taught by DAgger on the actions of the shipped state policy
 # of the same seed (ablations/agent_commanded), with its tasks, rewards and agent validation.
 #   fishrl-train experiment=ablations/agent_commanded_pixels_fast seed=0

@@ -1,6 +1,6 @@
 # @package _global_
-# hold_pixels trained twice as long: 1M frames (248k updates at one per four) instead of 500k
-# (issue 29 item 1). Why: no validated actor of two straight 500k seeds held more than 21 of 36 on
+# hold_pixels trained twice as long: 1M frames (248k updates at one per four) instead of 500k.
+# Why: no validated actor of two straight 500k seeds held more than 21 of 36 on
 # the test grid (docs/reproduction.md, "Straight runs, kept by the 72-target validation"), so the
 # 500k runs stop before DDPG from pixels has converged to a hold. Validated on 72 targets
 # (-177.5..177.5 deg at 5 deg), ranked by hold + swing, every validated actor kept (rounds.csv:
@@ -10,8 +10,8 @@
 # The first 500k frames are the command of docs/runs/pixels_ddpg/hold_pixels_val72_seed* (the same
 # keys, given there on the command line; tests/test_presets.py holds them equal).
 # Result: seeds 0-2 each settle 36/36 and hold 36/36 within 5 deg on the test grid (swing 7.3,
-# 8.3 and 5.6 deg; seed 2 ran on two threads, ~2.3 h), so the mean meets every hold target of
-# issue 29 (docs/reproduction.md, "Twice the frames").
+# 8.3 and 5.6 deg; seed 2 ran on two threads, ~2.3 h), so the mean meets every hold target
+# (docs/reproduction.md, "Twice the frames").
 defaults:
   - /experiment/hold_pixels
 name: hold_pixels_1m
