@@ -58,7 +58,7 @@ format: $(STAMP)  ## ruff format + autofix
 	$(BIN)/ruff format fishrl tests benchmarks tools
 	$(BIN)/ruff check --fix fishrl tests benchmarks tools
 
-bench: $(STAMP)  ## one report, fishrl beside MuJoCo, SB3 and TorchRL's DDPG on this machine (~12 min; outputs/bench/bench.csv)
+bench: $(STAMP)  ## one report, fishrl beside MuJoCo, SB3 and TorchRL's DDPG on this machine (~5 min; outputs/bench/bench.csv)
 	$(BIN)/python benchmarks/report.py
 
 figures: $(STAMP)  ## Figs 7-10, paper_comparison.md and tables/ from the runs in docs/runs beside the baseline

@@ -1,6 +1,6 @@
 """`make bench`: one report, every ratio measured side by side in this one run, on this machine.
 
-    python benchmarks/report.py                         # ~12 min on a 2-core CPU
+    python benchmarks/report.py                         # ~5 min on a 2-core CPU
     python benchmarks/report.py --quick                 # short timings, no learning race (~2 min)
     python benchmarks/report.py --csv docs/bench.csv --markdown
 

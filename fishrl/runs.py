@@ -32,6 +32,7 @@ from typing import Any
 from omegaconf import DictConfig
 
 from fishrl.errors import CheckpointError, ConfigError, RunFileError
+from fishrl.files import atomic_write_text
 
 log = logging.getLogger(__name__)
 
@@ -73,12 +74,9 @@ def write_status(job_dir: Path, status: str, **extra: Any) -> None:
     (the blocks of the file it replaces are already allocated), so a failure is still recorded."""
     job_dir.mkdir(parents=True, exist_ok=True)
     record = {"status": status, "time": time.strftime("%Y-%m-%d %H:%M:%S"), **extra}
-    tmp = job_dir / (STATUS + ".tmp")
     try:
-        tmp.write_text(to_json(record, indent=2))
-        tmp.replace(job_dir / STATUS)
+        atomic_write_text(job_dir / STATUS, to_json(record, indent=2))
     except OSError:
-        tmp.unlink(missing_ok=True)
         short = json.dumps({"status": status, "error": str(extra.get("error", ""))[:80]})
         with open(job_dir / STATUS, "r+") as f:
             f.write(short)

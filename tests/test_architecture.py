@@ -188,3 +188,11 @@ def test_the_code_names_behaviour_not_the_issue_that_asked_for_it():
         if pattern.search(line)
     ]
     assert found == []
+
+
+def test_the_layout_page_names_every_package_and_top_level_module():
+    """docs/layout.md is a newcomer's map: it must match the tree."""
+    page = (ROOT.parent / "docs" / "layout.md").read_text()
+    packages = [f"`fishrl/{p.parent.name}/`" for p in sorted(ROOT.glob("*/__init__.py"))]
+    modules = [f"`{p.name}`" for p in sorted(ROOT.glob("*.py")) if p.name != "__init__.py"]
+    assert len(packages) >= 8 and [name for name in packages + modules if name not in page] == []

@@ -767,7 +767,12 @@ def test_a_full_disk_is_refused_before_the_write_and_the_last_checkpoint_stays(t
         train(compose_cfg("train", *over, "collector.total_frames=32", "resume=auto"), run)
     monkeypatch.undo()
     assert load_resume_state("auto", run)[0]["counters"]["frames"] == 16
-    monkeypatch.setattr(Path, "write_text", lambda self, text: (_ for _ in ()).throw(OSError(errno.ENOSPC, "full")))
+    import fishrl.runs as runs_module
+
+    def no_space(*_):
+        raise OSError(errno.ENOSPC, "full")
+
+    monkeypatch.setattr(runs_module, "atomic_write_text", no_space)  # the status file's atomic write
     write_status(run, "failed", error="OSError: no space")
     assert read_status(run) == {"status": "failed", "error": "OSError: no space"}
 

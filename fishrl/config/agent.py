@@ -18,10 +18,13 @@ class ActorConfig:
     conv_channels: int = 8
     """Filters of the 8x8 convolution."""
     kernel: int = 8
+    """Side of the convolution's square kernel (pixels; Table 1: 8)."""
     stride: int = 2
+    """Stride of the convolution (pixels; Table 1: 2)."""
     pool: int = 4
     """Max-pooling window after the convolution."""
     hidden: list[int] = field(default_factory=lambda: [300, 400])
+    """Widths of the actor's fully connected layers before the action (Table 1: 300, 400)."""
 
     def __post_init__(self) -> None:  # a crafted checkpoint's actor too (PolicySpec builds one)
         _require_layer_sizes("agent.actor.hidden", self.hidden)
@@ -51,6 +54,7 @@ def _require_layer_sizes(key: str, hidden) -> None:
 @dataclass
 class CriticConfig:
     hidden: list[int] = field(default_factory=lambda: [300, 400])
+    """Widths of the critic's fully connected layers (Table 1: 300, 400)."""
     input: str = "state"
     """'state' (privileged physical state, default) or 'observation' (the actor's vector)."""
 
@@ -72,9 +76,11 @@ class ExplorationConfig:
     dt: float = 1.0
     """OU time step per action step (1: sigma is the per-step standard deviation)."""
     eps_init: float = 1.0
+    """Scale of the noise at the first frame (a share of sigma)."""
     eps_end: float = 1.0
     """Noise scale annealed linearly from eps_init to eps_end over annealing_frames (1.0: none)."""
     annealing_frames: int = 1
+    """Env frames over which the noise scale falls from eps_init to eps_end."""
 
 
 @dataclass
@@ -101,6 +107,7 @@ class SACConfig:
     target_entropy: float | None = None
     """Target entropy (nats, of the action in volts); None: TorchRL's 'auto', -dim(action) = -2."""
     lr_alpha: float = 3.0e-4
+    """Adam's step size for SAC's entropy coefficient."""
 
 
 MAX_N_STEPS = 100  # a target summing more rewards than an episode of the paper's (300 s / 0.5 s = 600) is rare
@@ -116,15 +123,20 @@ class AgentConfig:
     critic: CriticConfig = field(default_factory=CriticConfig)
     exploration: ExplorationConfig = field(default_factory=ExplorationConfig)
     gamma: float = 0.99
+    """Discount per action step (0.5 s; Table 1: 0.99, a ~50 s horizon)."""
     tau: float = 0.001
     """Target smoothing factor zeta (SoftUpdate tau)."""
     lr_actor: float = 1.0e-4
+    """Adam's step size for the actor (Table 1: 1e-4)."""
     lr_critic: float = 1.0e-3
+    """Adam's step size for the critic (Table 1: 1e-3)."""
     lr_end: float = 1.0
     """The actor's and critic's learning rates at the end of `lr_annealing_frames`, as a share of
     lr_actor and lr_critic: they fall linearly from 1 to it (1.0: constant, the paper's)."""
     lr_annealing_frames: int = 1_000_000
+    """Env frames over which both learning rates fall to lr_end of their values."""
     batch_size: int = 128
+    """Transitions per gradient update, drawn uniformly from the replay buffer."""
     utd_ratio: float = 1.0
     """Gradient updates per collected env step (the paper: one per action step)."""
     n_steps: int = 1
@@ -132,9 +144,11 @@ class AgentConfig:
     bootstraps with gamma^n (TorchRL's MultiStep on each collected batch; fewer steps where the
     episode or the batch ends). 1: the paper's one-step target."""
     loss_function: str = "l2"
+    """The critic's TD loss: 'l2' (the paper's mean squared error), 'l1' or 'smooth_l1'."""
     reward_scale: float = 1.0
     """Multiplies rewards inside the loss only (the logged reward is Eq 22 as is)."""
     weight_decay: float = 0.0
+    """Adam's weight decay on both networks (0: none, as Table 1)."""
     compile: bool = False
     """torch.compile the whole update into one graph (~5x updates/s for 64 x 64 nets, ~30 s to compile)."""
     td3: TD3Config = field(default_factory=TD3Config)

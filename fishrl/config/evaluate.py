@@ -24,7 +24,9 @@ class SuiteConfig:
     """What every evaluation suite shares."""
 
     suite: str = MISSING
+    """Which suite: yaw_grid, yaw_manoeuvre, waypoints, line or robustness (set by the eval group)."""
     duration_s: float = 60.0
+    """Seconds each case swims."""
 
     kind = ""  # the suite this schema serves, set by @SUITE_SCHEMAS.add
 
@@ -55,7 +57,9 @@ class YawGridSuite(SuiteConfig):
 
     suite: str = "yaw_grid"
     step_deg: float = 10.0
+    """Spacing of the grid's targets (deg): 10 gives 36, one fish each."""
     threshold_deg: float = 10.0
+    """A target counts as settled once abs(theta_e) <= this (deg)."""
     hold_window_s: float = 30.0
     """`last_abs_max_deg` is the largest abs(theta_e) in the run's last this many seconds."""
 
@@ -80,8 +84,11 @@ class YawManoeuvreSuite(SuiteConfig):
 
     suite: str = "yaw_manoeuvre"
     start_deg: float = -178.0
+    """The fish's start heading (deg)."""
     target_deg: float = 0.0
+    """theta* (deg)."""
     threshold_deg: float = 10.0
+    """Settled once abs(theta_e) <= this (deg)."""
 
 
 @SUITE_SCHEMAS.add("waypoints")
@@ -125,6 +132,7 @@ class RobustnessSuite(YawGridSuite):
 
     suite: str = "robustness"
     factors: list[float] = field(default_factory=lambda: [0.5, 0.71, 1.0, 1.41, 2.0])
+    """Factors each group's parameters are scaled by, one batch of the grid per factor."""
     groups: list[list[str]] = field(default_factory=lambda: [["J_z", "K_M"], ["C_th"], ["K_j1", "K_j2"]])
     """Fish parameters scaled together, one list per group (named "J_z+K_M" in tables); [C_th] is
     the muscle's time constant tau = C_th / lambda. A list: an override replaces it."""
@@ -163,8 +171,11 @@ class StrokeControllerConfig:
     period_steps: int = 4
     """Stroke period in action steps (4 x 0.5 s = 2 s)."""
     v_max: float = 25.0
+    """The voltage limit (V)."""
     theta_error_index: int = 0
+    """Column of theta_e in the observation vector."""
     omega_index: int = 3
+    """Column of the yaw rate in the observation vector."""
 
     def __post_init__(self) -> None:
         for key in ("amplitude", "kp", "kd", "v_max"):
@@ -197,7 +208,9 @@ class EvalConfig:
     """pixels | state (| pixels+temperatures | state+temperatures) for the baseline (default: state);
     a checkpoint brings its own."""
     torch_threads: int = 1
+    """Threads torch may use."""
     skip_completed: bool = True
+    """A multirun job whose status.json says complete is not run again."""
     render: bool = False
     """Also write <suite>.gif and <suite>.mp4: world views of four of the suite's cases, spread over it."""
     other_fish: bool = False

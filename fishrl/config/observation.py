@@ -22,6 +22,7 @@ class RewardConfig:
     R: list[float] = field(default_factory=lambda: [0.001, 0.0, 0.001, 0.0])
     """diag(R) over the voltages [V1..V4] (4 entries) or the inputs [u1, u2] (2 entries)."""
     effort_on: str = "voltages"
+    """What the effort term R penalises: 'voltages' (V1..V4, squared; the paper's reading) or 'inputs' (u1, u2)."""
     heading_abs: float = 0.0
     """Weight of an added -eta * heading_abs * abs(theta_e) (rad) in the heading term; 0: Eq 22 as
     printed. Beyond the paper: near the target theta_e^2 vanishes (3 deg: 0.003 rad^2), so the
@@ -55,12 +56,19 @@ class BodyShape:
     """Half-widths (cm) at the centreline stations from tail tip to head tip, and the caps."""
 
     tail_tip: float = 0.15
+    """Half-width at the tail tip (cm)."""
     tail_mid: float = 0.45
+    """Half-width halfway along the tail link (cm)."""
     tail_joint: float = 1.2
+    """Half-width at the tail joint (cm)."""
     body_mid: float = 1.9
+    """Half-width halfway along the body link (cm)."""
     head_joint: float = 2.1
+    """Half-width at the head joint (cm)."""
     head_mid: float = 1.8
+    """Half-width halfway along the head link (cm)."""
     head_tip: float = 1.1
+    """Half-width at the head tip (cm)."""
     nose: float = 0.9
     """How far the nose extends past the head tip (cm)."""
     tail_fin: float = 0.6
@@ -173,8 +181,11 @@ class ObsConfig:
     """'pixels' (image + vector, the paper) or 'state' (the image replaced by psi1, psi1_dot,
     psi2, psi2_dot: ablations and fast training)."""
     size: int = 128
+    """Image side p = q (pixels; Table 1: 128)."""
     rho: float = 5.0
+    """Pixels per cm of the body image (Eq 19's scale)."""
     filler: str = "numba"
+    """Polygon filler: 'numba' (scanline, exact mirror symmetry) or 'opencv' (cv2.fillPoly)."""
     shape: BodyShape = field(default_factory=BodyShape)
     temperatures: bool = False
     """Append the four muscles' temperatures above ambient (dT1..dT4, in units of 50 degC) to the
@@ -206,9 +217,11 @@ class EnvConfig:
     """Batching and episode length (config group `env`)."""
 
     num_envs: int = 1
+    """Fish simulated side by side in one batched env (one physics kernel call for all)."""
     t_total: float = 300.0
     """Episode length (s); truncation after t_total / t_a action steps."""
     seed: int = 0
+    """Seed of the env's own generator (start headings, targets, randomization); training seeds it from `seed`."""
     randomize: dict[str, list[float]] = field(default_factory=dict)
     """Domain randomization: {fish parameter: [low, high]} factors of the fish group's value, drawn
     log-uniformly per fish at every reset (fishrl/envs/randomization.py; env=randomized). {}: off."""

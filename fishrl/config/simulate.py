@@ -21,14 +21,19 @@ class SimulateConfig:
     input: Any = None
     """An open-loop signal with its `_target_` (conf/input/: step | square | sine | file)."""
     duration: float = 20.0
+    """Seconds to simulate (a whole number of physics steps of sim.t_s)."""
     precision: str = "float32"
+    """The state's storage: 'float32' or 'float64'."""
     pose: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
     """Initial x (cm), y (cm), theta (rad); the fish starts at rest."""
     out: str | None = None
     """CSV path; its PNG is written beside it (default: <run folder>/trajectory.csv)."""
     plot: bool = True
+    """Also draw the trajectory's PNG beside the CSV."""
     render: bool = False
+    """Also write a world-view video of the run."""
     torch_threads: int = 1
+    """Threads torch may use."""
 
     def __post_init__(self) -> None:
         if len(self.pose) != 3:

@@ -17,8 +17,11 @@ class TargetOutputs:
     """y* = [theta*, omega*, alpha*, v*] (rad, rad/s, rad, cm/s); the SPEC's yaw targets."""
 
     omega: float = 0.0
+    """omega*, the target yaw rate (rad/s)."""
     alpha: float = 0.0
+    """alpha*, the target angle of attack (rad)."""
     speed: float = 2.0
+    """v*, the target speed (cm/s); with terminate_on_speed an episode ends on reaching it."""
 
 
 @dataclass
@@ -58,10 +61,13 @@ class TaskConfig:
     """What every task shares: its name (which class), the termination rule and the targets."""
 
     name: str = MISSING
+    """Which task: yaw, waypoints or line (set by the task group)."""
     threshold_deg: float = 10.0
     """Termination band |theta_e| <= threshold (deg)."""
     terminate_on_target: bool = True
+    """End an episode once abs(theta_e) <= threshold_deg (the paper's terminalCondition)."""
     terminate_on_speed: bool = True
+    """End an episode once the speed reaches v* (targets.speed; the paper's terminalCondition)."""
     targets: TargetOutputs = field(default_factory=TargetOutputs)
 
     kind = ""  # the name this schema serves, set by @TASK_SCHEMAS.add
@@ -91,6 +97,7 @@ class YawConfig(TaskConfig):
     init_theta_deg: list[float] | None = None
     """Start headings (deg), cycled over the batch; None samples U[init_range_deg]."""
     init_range_deg: list[float] = field(default_factory=lambda: [-180.0, 180.0])
+    """[low, high] (deg) of the start headings drawn when init_theta_deg is None, and of moving targets."""
     retarget_prob: float = 0.0
     """Moving targets (training for path following): after every action step each fish draws a
     new theta* ~ U[init_range_deg] with this probability (mean 1/p steps between changes), from the
@@ -136,6 +143,7 @@ class WaypointsConfig(TaskConfig):
     radius: float = 1.0
     """A waypoint counts as reached within this distance (cm)."""
     cyclic: bool = True
+    """After the last waypoint, start again from the first."""
     init_pose: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
     """x (cm), y (cm), theta (deg)."""
     init_poses: list[list[float]] | None = None
@@ -169,9 +177,11 @@ class LineConfig(TaskConfig):
     g: list[float] = field(default_factory=lambda: [0.0, 1.0, 0.0])
     """[g1, g2, g3]: the line g1 x + g2 y + g3 = 0 (default: the x axis, followed towards +x)."""
     gain_deg_per_cm: float = 2.0
+    """Eq 23's gain: degrees of heading correction per cm of cross-track error."""
     cte_clip: float = 10.0
     """|CTE| saturation (cm)."""
     correction_sign: float = -1.0
+    """Eq 23's sign of the correction (-1 as printed, which converges)."""
     init_poses: list[list[float]] = field(
         default_factory=lambda: [[0.0, 10.0, 0.0], [0.0, -10.0, 0.0], [0.0, 5.0, -90.0], [0.0, -5.0, 135.0]]
     )

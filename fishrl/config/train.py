@@ -32,6 +32,7 @@ class CollectorConfig:
     frames_per_batch: int = 64
     """Env frames per collector iteration (a multiple of env.num_envs)."""
     total_frames: int = 100_000
+    """Env frames to train for (a frame is one fish's action step); collected in whole batches."""
     init_random_frames: int = 1_000
     """Uniformly random actions before learning starts (and no updates until then)."""
     total_episodes: int | None = None
@@ -57,6 +58,7 @@ class CollectorConfig:
 @dataclass
 class BufferConfig:
     size: int = 1_000_000
+    """Transitions the replay buffer holds; the oldest are overwritten (Table 1: 1e6)."""
     storage: str = "memory"
     """'memory' (LazyTensorStorage) or 'memmap' (LazyMemmapStorage on disk, for image buffers
     larger than RAM: 32.8 KB per pixel transition, so 1,000,000 need ~33 GB)."""
@@ -80,7 +82,9 @@ class BufferConfig:
 @dataclass
 class LoggerConfig:
     backend: str = "csv"
+    """Where metrics go besides metrics.csv: csv (only), tensorboard, mlflow, wandb or none."""
     project: str = "fishrl"
+    """The tracker's project (TensorBoard folder, MLflow experiment, W&B project)."""
     interval_frames: int = 1000
     """Log every this many env frames."""
     plot_interval_s: float = 60.0
@@ -91,6 +95,7 @@ class LoggerConfig:
     """MLflow tracking URI; default: one SQLite store, outputs/mlflow.db under the working directory,
     for every run and sweep started there (runs named <experiment>_seed<seed>, tagged with both)."""
     wandb_mode: str = "offline"
+    """W&B's mode: 'offline' (files only, synced later with `wandb sync`), 'online' or 'disabled'."""
 
     def __post_init__(self) -> None:
         if self.interval_frames < 1:
@@ -133,7 +138,9 @@ class DistillConfig:
     updates_per_iteration: int = 1000
     """Adam steps per round on draws from everything aggregated so far."""
     batch_size: int = 128
+    """Labelled frames per Adam step."""
     lr: float = 1.0e-3
+    """Adam's step size for the student at the first step."""
     lr_end: float = 1.0
     """The learning rate at the last step, as a share of `lr`: it falls linearly over the run's
     iterations x updates_per_iteration steps (1: constant)."""
@@ -152,6 +159,7 @@ class DistillConfig:
     mean). The turns' large errors dominate a plain mean, and a hold needs the student's actions
     exact near the target."""
     hold_deg: float = 10.0
+    """The band (deg of abs(theta_e)) in which `hold_weight` applies."""
     aux_weight: float = 0.0
     """Weight of an auxiliary loss beside the action error: a linear head on the CNN's features
     predicts the joint angles and rates the image draws (psi1, psi1_dot, psi2, psi2_dot, each in
@@ -204,10 +212,12 @@ class ValidationConfig:
     interval_frames: int = 0
     """Every this many env frames once updates have begun; 0: never."""
     step_deg: float = 10.0
+    """Spacing of the validation grid's targets (deg): 10 gives 36 targets, one fish each."""
     offset_deg: float = 5.0
     """Shift of the grid. 5 puts its targets (-175, ..., 175) between the test grid's (-170, ...,
     180; fishrl-eval eval=yaw_grid), so choosing the best policy never looks at the test targets."""
     duration_s: float = 60.0
+    """Seconds each validation fish swims (the test grid's 60)."""
     score: str = "mean_abs_error"
     """How the yaw grid ranks policies (`validation_score`): `mean_abs_error`, abs(theta_e) averaged
     over targets and the whole run (reach and hold in one number, dominated by the turn), or
@@ -228,11 +238,13 @@ class ValidationConfig:
     """`paths`: start poses [x, y, theta (deg)] for the square, one fish each (a visit within 1 cm
     is hit or miss; several starts make the score less so). The test starts at the origin, heading 0."""
     waypoints_duration_s: float = 600.0
+    """`paths`, `agent`: seconds each waypoint start swims."""
     line_poses: list[list[float]] = field(
         default_factory=lambda: [[0.0, 7.0, 45.0], [0.0, -7.0, -45.0], [0.0, 4.0, 180.0], [0.0, -8.0, -90.0]]
     )
     """`paths`: start poses [x, y, theta (deg)] on the x-axis line (the test's are other poses)."""
     line_duration_s: float = 300.0
+    """`paths`, `agent`: seconds each line start swims."""
     line_tolerance_cm: float = 0.0
     """`paths`, `agent`: a worst final abs(CTE) within this scores as a converged line (1), falling
     to 0 at 10 cm; 0: 1 - CTE / 10 cm, every millimetre counts (`validation_score`)."""
@@ -293,11 +305,13 @@ class TrainConfig:
     name: str = "fishrl"
     """Experiment name in the trackers."""
     seed: int = 0
+    """Seeds torch, numpy, Python, the env and the collector; a run is reproducible on the same machine."""
     torch_threads: int = 1
     """On 2-core machines one thread per process is often several times faster."""
     skip_completed: bool = True
     """A multirun job whose status.json says complete is not run again."""
     progress_bar: bool = True
+    """A tqdm bar of frames (or rounds) with the frame rate and the last episode reward."""
     resume: str | None = None
     """auto (latest good checkpoint in the run folder) | a run directory | a training_state.pt."""
     device: str = "cpu"
