@@ -51,6 +51,7 @@ def check_before_run(name: str, argv: Sequence[str] | None = None) -> None:
     if args in (["--help"], ["-h"]):
         print_help(name)
         raise SystemExit(0)
+    print_version_if_asked(name, args)
     for flag in ("--config-name", "-cn"):
         if flag in args and args.index(flag) + 1 < len(args):
             at = args.index(flag)
@@ -99,6 +100,18 @@ def first_of_each_sweep(overrides: list[str]) -> list[str]:
         prefix = "++" if text.startswith("++") else "+" if text.startswith("+") else "~" if text.startswith("~") else ""
         first.append(f"{prefix}{parsed.key_or_group}={value}")
     return first
+
+
+COMMANDS = {"evaluate": "eval"}  # a config's name -> its command's, where they differ
+
+
+def print_version_if_asked(name: str, args: Sequence[str]) -> None:
+    """`fishrl-<command> --version`: the package's version, and exit."""
+    if list(args) == ["--version"]:
+        from fishrl import __version__
+
+        print(f"fishrl-{COMMANDS.get(name, name)} (fishrl) {__version__}")
+        raise SystemExit(0)
 
 
 def print_help(name: str) -> None:
@@ -207,6 +220,7 @@ def figures() -> None:
     if args in (["--help"], ["-h"]):
         print_help("figures")
         raise SystemExit(0)
+    print_version_if_asked("figures", args)
     given = {a.split("=", 1)[0].lstrip("+") for a in args if "=" in a}
     if not given & {"results", "runs"}:
         print(
@@ -238,6 +252,7 @@ def figures_into_out(args: list[str]) -> list[str]:
 
 def report() -> None:
     """`fishrl-report`: a sweep's jobs in one table (fishrl/report.py; argparse, pandas once parsed)."""
+    print_version_if_asked("report", sys.argv[1:])
     from fishrl.report import main
 
     main()
