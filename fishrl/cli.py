@@ -124,13 +124,23 @@ def print_help(name: str) -> None:
     print(conf["hydra"]["help"]["template"])
 
 
+def quiet_sacct_fallback(record) -> bool:
+    """A logging filter for submitit: its SLURM launcher asks `sacct` for each job's state on every
+    poll and, on a cluster that keeps no accounting (no slurmdbd), warns that it falls back to
+    `squeue`, every few seconds of a sweep; that warning alone is dropped."""
+    return "Bypassing sacct error" not in record.getMessage()
+
+
 def run_hydra(config_name: str, job: Callable[[DictConfig], Any]) -> Any:
     """`@hydra.main` around `job` on conf/<config_name>.yaml, built when the command runs (config_path
     is relative to this module, fishrl/conf), with the schemas registered first."""
+    import logging
+
     import hydra
 
     import fishrl.config  # noqa: F401 - registers the schemas (train_schema, ...) in Hydra's ConfigStore
 
+    logging.getLogger("submitit").addFilter(quiet_sacct_fallback)
     try:
         return hydra.main(version_base="1.3", config_path="conf", config_name=config_name)(job)()
     except KeyboardInterrupt:  # Ctrl-C: said in a line (the job's status says "stopped"), no traceback
