@@ -21,6 +21,7 @@ import errno
 import functools
 import json
 import logging
+import os
 import signal
 import threading
 import time
@@ -220,6 +221,7 @@ def _run_job(
         log.warning("job %s stopped before its end (%s); run it again to resume", job_dir, stopped)
         if multirun and StopOnSignal.last == signal.SIGINT:  # Ctrl-C stops the sweep, not this job alone
             raise KeyboardInterrupt from None
+        leave_for_requeue()
         return None
     except KeyboardInterrupt:  # Ctrl-C: stopped by its user, not failed (a rerun runs it again)
         write_status(job_dir, "stopped", overrides=overrides, reason="interrupted (Ctrl-C)")
@@ -300,6 +302,20 @@ def has_training_state(job_dir: Path) -> bool:
     """Whether a training checkpoint (the state file or its previous generation) is in `job_dir`."""
     ckpt = job_dir / "checkpoints"
     return any((ckpt / name).exists() for name in ("training_state.pt", "training_state.prev.pt"))
+
+
+STOPPED_EXIT = 143  # 128 + SIGTERM: what a shell reports for a process a SIGTERM ended
+
+
+def leave_for_requeue() -> None:
+    """A job of submitit's SLURM launcher that a signal stopped leaves without a result. SLURM's
+    requeue (`scontrol requeue`, a preemption) runs it again, it resumes from its checkpoint, and
+    the launcher, which waits for each job's result, collects the resumed run's; a cancelled job
+    has none, so its sweep fails. Returning would hand the launcher a stopped job as a success,
+    and the sweep would end before its job did."""
+    if os.environ.get("SUBMITIT_EXECUTOR") == "slurm":
+        logging.shutdown()
+        os._exit(STOPPED_EXIT)
 
 
 class JobStopped(BaseException):

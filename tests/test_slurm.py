@@ -19,17 +19,14 @@ def _slurm_local(action: str) -> subprocess.CompletedProcess:
 
 
 @pytest.fixture(scope="module")
-def slurm():
-    """The cluster's partition, up (installing Debian's slurm-wlm and munge where missing, as root);
-    the daemons this fixture started are stopped after the module's tests."""
-    was_up = _slurm_local("status").returncode == 0
+def slurm() -> str:
+    """The cluster's partition, up (installing Debian's slurm-wlm and munge where missing, as root).
+    It stays up after the tests, for every worker that uses it: `tools/slurm_local.sh down` stops it."""
     up = _slurm_local("up")
     if up.returncode == 3:  # not root and not installed, or no package source
         pytest.skip(f"no SLURM here and none can be installed: {up.stderr.strip()}")
     assert up.returncode == 0, up.stdout + up.stderr
-    yield "local"
-    if not was_up:
-        _slurm_local("down")
+    return "local"
 
 
 @pytest.mark.slow
@@ -48,3 +45,60 @@ def test_a_two_seed_sweep_runs_as_slurm_jobs_and_is_reported_as_a_local_one(slur
     assert len(logs) == 2
     report = subprocess.run([str(BIN / "fishrl-report"), str(sweep)], capture_output=True, text=True, timeout=300)
     assert report.returncode == 0 and "2 jobs: 2 complete, 0 failed" in report.stdout, report.stderr
+
+
+def _wait_for(what, timeout: float = 300.0, every: float = 0.5):
+    import time
+
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        found = what()
+        if found:
+            return found
+        time.sleep(every)
+    raise AssertionError(f"timed out after {timeout:.0f} s waiting for {what.__doc__}")
+
+
+@pytest.mark.slow
+def test_a_requeued_training_job_resumes_in_its_folder_and_the_sweep_waits_for_it(slurm, tmp_path):
+    """`scontrol requeue` mid-run (as a preemption does): the job checkpoints on SLURM's SIGTERM and
+    leaves no result, SLURM runs it again, it resumes in its folder, and the launcher collects the
+    resumed run's result and exits 0; every metrics row is there once and the card lists both
+    sittings. Before, the stopped job handed the launcher a success and the sweep ended first."""
+    sweep = tmp_path / "sweep"
+    cmd = [str(BIN / "fishrl-train"), "-m", "experiment=debug", "obs=state", "collector.total_frames=20000", "seed=0"]
+    cmd += ["hydra/launcher=submitit_slurm", f"hydra.launcher.partition={slurm}", f"hydra.sweep.dir={sweep}"]
+    sweep_run = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+
+        def logging_rows():
+            """the job's first logged rows"""
+            logs = list(sweep.glob("*/metrics.csv"))
+            return logs[0].parent if logs and len(logs[0].read_text().splitlines()) > 50 else None
+
+        run = _wait_for(logging_rows)
+        (job,) = [p.name for p in (sweep / ".submitit").iterdir() if p.name.isdigit()]
+        subprocess.run(["scontrol", "requeue", job], check=True, timeout=60)
+
+        def stopped():
+            """the job's checkpoint at SLURM's SIGTERM"""
+            return json.loads((run / "status.json").read_text())["status"] == "stopped"
+
+        _wait_for(stopped)
+
+        def pending():
+            """the requeued job back in SLURM's queue"""
+            state = subprocess.run(["squeue", "-h", "-j", job, "-o", "%T"], capture_output=True, text=True, timeout=60)
+            return state.stdout.strip() == "PENDING"
+
+        _wait_for(pending)  # then without SLURM's two-minute requeue delay
+        subprocess.run(["scontrol", "update", f"JobId={job}", "StartTime=now"], check=True, timeout=60)
+        out, _ = sweep_run.communicate(timeout=600)
+    finally:
+        sweep_run.kill()
+    assert sweep_run.returncode == 0, out[-4000:]
+    assert json.loads((run / "status.json").read_text())["status"] == "complete"
+    frames = [int(line.split(",")[0]) for line in (run / "metrics.csv").read_text().splitlines()[1:]]
+    assert frames == sorted(set(frames)) and frames[-1] == 20000  # each row once, to the end
+    sittings = json.loads((run / "card.json").read_text())["sittings"]
+    assert len(sittings) == 2 and 0 < sittings[1]["frames_at_start"] < 20000

@@ -61,7 +61,7 @@ up() {
     chmod 400 /etc/munge/munge.key
     su -s /bin/sh munge -c "munged" 2>/dev/null || munged --force
   fi
-  pgrep -x slurmctld >/dev/null || slurmctld
+  pgrep -x slurmctld >/dev/null || slurmctld -c  # a cold start: no job of an earlier cluster comes back
   pgrep -x slurmd >/dev/null || slurmd
   for _ in $(seq 60); do
     if sinfo -h -o %t 2>/dev/null | grep -qE '^(idle|mix|alloc)'; then
@@ -76,6 +76,7 @@ up() {
 }
 
 down() {
+  scancel --user "$(id -un)" 2>/dev/null || true  # this cluster's jobs end with it
   pkill -x slurmd || true
   pkill -x slurmctld || true
 }
@@ -85,7 +86,7 @@ status() {
 }
 
 case "${1:-}" in
-  up) up ;;
+  up) mkdir -p "$state"; exec 9>"$state/up.lock"; flock 9; up ;;  # concurrent ups (test workers) wait in turn
   down) down ;;
   status) status ;;
   *) echo "usage: slurm_local.sh up|down|status" >&2; exit 2 ;;
