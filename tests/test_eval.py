@@ -413,8 +413,8 @@ def test_a_failing_job_does_not_stop_the_sweep_and_reruns_skip_finished_jobs(tmp
     assert (done_dir / "final_metrics.json").stat().st_mtime == stamp  # skipped, not rerun
     assert "skipping" in second.stderr + second.stdout
     # the same folders with another seed (seed is not in the folder name): job 0 is another job now,
-    # whose folder holds the first job's checkpoint; it is refused, never trained over (
-    # item 1), and the sweep goes on
+    # whose folder holds the first job's checkpoint; it is refused, never trained over, and the
+    # sweep goes on
     third = _run([*cmd, "seed=7"], tmp_path)
     assert third.returncode != 0 and "skipping" not in third.stderr + third.stdout  # refused: not a success
     assert "holds the checkpoint of another run" in third.stderr + third.stdout
