@@ -1,4 +1,5 @@
-"""Evaluation suites, the baseline, figures from a small results folder, sweeps and fishrl-report."""
+"""Evaluation: the suites, the baseline, fishrl-eval's folders and labels, the validation's
+ranking, figures from a small results folder."""
 
 from __future__ import annotations
 
@@ -21,7 +22,6 @@ from fishrl.config import ConfigError, typed
 from fishrl.eval_cli import run_eval
 from fishrl.evaluate import baseline_policy, grid_targets_deg, settling_metrics, yaw_grid, yaw_grid_summary
 from fishrl.figures import make_figures
-from fishrl.report import report
 
 ROOT = Path(__file__).resolve().parents[1]
 CONF = ROOT / "conf"
@@ -296,133 +296,6 @@ def _run(cmd: list[str], cwd: Path, timeout: int = 1800) -> subprocess.Completed
     return forkcli.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
 
 
-def _run_sweep_script(script: str, *args: str, cwd: Path, timeout: int = 1800, **env: str):
-    """`bash sweeps/<script> args...` with this venv's commands first on PATH (and `env` added)."""
-    import os
-
-    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}", **env}
-    cmd = ["bash", str(ROOT / "sweeps" / script), *args]
-    return subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
-
-
-def _installed(module: str) -> bool:
-    import importlib.util
-
-    try:  # find_spec of a submodule imports its parent, which may itself be absent (no hydra_plugins)
-        return importlib.util.find_spec(module) is not None
-    except ModuleNotFoundError:
-        return False
-
-
-RAY = pytest.param(
-    "ray",
-    marks=pytest.mark.skipif(not _installed("hydra_plugins.hydra_ray_launcher"), reason="the optional [ray] extra"),
-)
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("launcher", ["joblib", "submitit_local", RAY])
-def test_sweep_over_two_seeds_runs_and_is_reported(tmp_path, launcher):
-    sweep = tmp_path / "sweep"
-    cmd = [
-        str(BIN / "fishrl-train"),
-        "-m",
-        "experiment=debug",
-        "seed=0,1",
-        f"hydra/launcher={launcher}",
-        f"hydra.sweep.dir={sweep}",
-        "collector.total_frames=32",
-    ]
-    if launcher == "joblib":
-        cmd.append("hydra.launcher.n_jobs=2")
-    if launcher == "ray":  # a local Ray instance of two CPUs, started and stopped by the launcher
-        cmd.append("+hydra.launcher.ray.init.num_cpus=2")
-    result = _run(cmd, tmp_path)
-    assert result.returncode == 0, result.stderr[-3000:]
-    jobs, summary = report(sweep)
-    assert len(jobs) == 2 and (jobs.status == "complete").all()
-    assert sorted(jobs.seed.tolist()) == ["0", "1"]
-    assert int(summary["frames:count"].iloc[0]) == 2 and summary["frames:mean"].iloc[0] == 32
-    assert (sweep / "report.csv").exists() and (sweep / "report.png").exists()
-
-
-def test_the_optuna_presets_knobs_are_keys_of_the_hold_preset_inside_their_ranges():
-    """conf/tune/*.yaml names its knobs as Optuna's strings; each must be a key the hold preset
-    accepts at both ends of its range (checked without the optional plugin installed)."""
-    import re
-
-    import yaml
-
-    from fishrl.cli import load_config
-
-    for preset in sorted((CONF / "tune").glob("*.yaml")):
-        params = yaml.safe_load(preset.read_text())["hydra"]["sweeper"]["params"]
-        assert len(params) >= 2, preset
-        interval = re.compile(r"interval\(([^,]+),([^)]+)\)")
-        ranges = {k: tuple(map(float, interval.search(v).groups())) for k, v in params.items()}
-        for end in (0, 1):  # every knob at its low end, then at its high end
-            _, cfg = load_config(
-                "train", ["experiment=ablations/yaw_hold", *(f"{k}={r[end]}" for k, r in ranges.items())]
-            )
-            for key, r in ranges.items():
-                node = cfg
-                for part in key.split("."):
-                    node = node[int(part)] if part.isdigit() else getattr(node, part)
-                assert node == pytest.approx(r[end]), (preset.name, key)
-
-
-@pytest.mark.slow
-@pytest.mark.skipif(not _installed("hydra_plugins.hydra_optuna_sweeper"), reason="the optional [optuna] extra")
-def test_optuna_preset_minimizes_what_the_training_jobs_return(tmp_path):
-    import yaml
-
-    sweep = tmp_path / "tune"
-    cmd = [str(BIN / "fishrl-train"), "-m", "experiment=debug", "+tune=yaw_hold", "hydra.sweeper.n_trials=2"]
-    cmd += ["validation.interval_frames=48", "validation.duration_s=10", f"hydra.sweep.dir={sweep}"]
-    result = _run(cmd, tmp_path)
-    assert result.returncode == 0, result.stderr[-3000:]
-    trials = [json.loads(f.read_text())["validation_best"] for f in sorted(sweep.glob("*/final_metrics.json"))]
-    assert len(trials) == 2
-    best = yaml.safe_load((sweep / "optimization_results.yaml").read_text())
-    assert best["best_value"] == pytest.approx(min(t["mean_abs_error_deg"] for t in trials))
-    assert set(best["best_params"]) == {"agent.exploration.eps_end", "agent.lr_actor", "reward.Q.1"}
-
-
-@pytest.mark.slow
-def test_a_failing_job_does_not_stop_the_sweep_and_reruns_skip_finished_jobs(tmp_path):
-    sweep = tmp_path / "sweep"
-    cmd = [
-        str(BIN / "fishrl-train"),
-        "-m",
-        "experiment=debug",
-        "collector.total_frames=32",
-        "fish.J_z=0.0035,-1.0",
-        f"hydra.sweep.dir={sweep}",
-    ]
-    first = _run(cmd, tmp_path)
-    assert first.returncode != 0, first.stderr[-3000:]  # the sweep ran both jobs, and says one failed
-    jobs, _ = report(sweep)
-    status = dict(zip(jobs["fish.J_z"], jobs.status))
-    assert status == {"0.0035": "complete", "-1.0": "failed"}
-    failed_dir = sweep / jobs.loc[jobs.status == "failed", "job"].iloc[0]
-    assert "fish.J_z = -1.0 must be > 0" in (failed_dir / "error.txt").read_text()
-    done_dir = sweep / jobs.loc[jobs.status == "complete", "job"].iloc[0]
-    stamp = (done_dir / "final_metrics.json").stat().st_mtime
-    second = _run(cmd, tmp_path)
-    assert second.returncode != 0  # the failing job failed again
-    assert (done_dir / "final_metrics.json").stat().st_mtime == stamp  # skipped, not rerun
-    assert "skipping" in second.stderr + second.stdout
-    # the same folders with another seed (seed is not in the folder name): job 0 is another job now,
-    # whose folder holds the first job's checkpoint; it is refused, never trained over, and the
-    # sweep goes on
-    third = _run([*cmd, "seed=7"], tmp_path)
-    assert third.returncode != 0 and "skipping" not in third.stderr + third.stdout  # refused: not a success
-    assert "holds the checkpoint of another run" in third.stderr + third.stdout
-    kept = json.loads((done_dir / "status.json").read_text())
-    assert kept["status"] == "complete" and "seed=7" not in kept["overrides"]
-    assert (done_dir / "final_metrics.json").stat().st_mtime == stamp
-
-
 def test_seeds_of_one_configuration_are_pooled_with_a_confidence_interval(tmp_path):
     """Labels <config>_seed<k> become one column: mean +- 95 % CI (Student's t) over the seeds."""
     from fishrl.tables import comparison_table, configuration, mean_ci
@@ -452,74 +325,6 @@ def test_seeds_of_one_configuration_are_pooled_with_a_confidence_interval(tmp_pa
     assert "| quantity | paper | hold |" in md
     at_180 = next(r for r in md.splitlines() if r.startswith("| Fig 8: settling time at 180 deg"))
     assert f"4.0 ± {12.706 * math.sqrt(2.0) / math.sqrt(2):.1f} (n = 2)" in at_180
-
-
-@pytest.mark.slow
-def test_a_rerun_sweep_job_resumes_from_its_checkpoint_and_returns_the_sweep_objective(tmp_path):
-    """In a multirun resume=auto is the default: a job that did not complete (killed, requeued)
-    goes on from its checkpoint when the sweep runs again; status.json holds the objective the job
-    returned (the best validation's average abs(theta_e))."""
-    sweep = tmp_path / "sweep"
-    cmd = [
-        str(BIN / "fishrl-train"),
-        "-m",
-        "experiment=debug",
-        "obs=state",
-        "collector.total_frames=64",
-        "validation.interval_frames=32",
-        "validation.duration_s=10",
-        f"hydra.sweep.dir={sweep}",
-    ]
-    assert _run(cmd, tmp_path).returncode == 0
-    (job,) = [d for d in sweep.iterdir() if d.is_dir()]
-    status = json.loads((job / "status.json").read_text())
-    final = json.loads((job / "final_metrics.json").read_text())
-    assert status["result"] == pytest.approx(final["validation_best"]["mean_abs_error_deg"])
-    status["status"] = "running"  # as if it had been killed at its last checkpoint
-    (job / "status.json").write_text(json.dumps(status))
-    again = _run(cmd, tmp_path)
-    assert again.returncode == 0
-    assert "resumed from" in (job / "train.log").read_text()
-
-
-@pytest.mark.slow
-def test_reproduce_smoke_goes_from_training_to_figures_with_seeds_pooled(tmp_path):
-    """make reproduce-smoke's pipeline: 2 configurations x 2 seeds trained and the pixel stage's one
-    job, every policy evaluated, Figs 7-9 and paper_comparison.md with one column per configuration
-    (n = 2, the pixel one n = 1) beside the baseline. The jobs run in the multirun's own process
-    (Hydra's basic launcher, through the script's LAUNCHER): joblib's two workers would each import
-    fishrl again (~7 s of CPU apiece), and joblib sweeps have their own tests."""
-    result = _run_sweep_script(
-        "reproduce.sh", "smoke", str(tmp_path / "r"), cwd=tmp_path, timeout=2700, LAUNCHER="hydra/launcher=basic"
-    )
-    assert result.returncode == 0, result.stderr[-3000:]
-    md = (tmp_path / "r" / "figures" / "paper_comparison.md").read_text()
-    assert "| quantity | paper | baseline | debug_hold_term | debug_paper_term | debug_pixels_paper_term |" in md
-    assert md.count("(n = 2)") >= 10  # two columns pooled over 2 seeds (rows with no settled case show none)
-    for stem in ("fig7_yaw_manoeuvre", "fig8_settling_time", "fig9_steady_state_error"):
-        assert (tmp_path / "r" / "figures" / f"{stem}.png").exists()
-    tables = sorted(p.name for p in (tmp_path / "r" / "figures" / "tables").glob("debug_*_seed*_yaw_grid.csv"))
-    assert len(tables) == 5 and "debug_pixels_paper_term_seed0_yaw_grid.csv" in tables
-
-
-@pytest.mark.slow
-def test_make_figures_stops_and_names_a_run_whose_evaluation_failed(tmp_path):
-    """sweeps/figures.sh: a shipped run whose policy cannot be evaluated fails `make figures` with
-    its name and the error, and the figures are not redrawn without it (fishrl-eval's multirun
-    itself goes on past a failed job and exits 0)."""
-    broken = tmp_path / "runs" / "broken_run"
-    (broken / "checkpoints").mkdir(parents=True)
-    (broken / "card.json").write_text("{}")
-    (broken / "checkpoints" / "policy_best.pt").write_bytes(b"not a checkpoint")
-    out = tmp_path / "figures"
-    result = _run_sweep_script(
-        "figures.sh", str(out), str(tmp_path / "runs"), "yaw_manoeuvre", cwd=tmp_path, FIGURE_JOBS="2"
-    )
-    assert result.returncode == 1, result.stderr[-3000:]
-    assert "1 evaluation(s) failed" in result.stderr and "broken_run" in result.stderr
-    assert "CheckpointError" in result.stderr  # the error itself, not only where to look
-    assert not out.exists()  # nothing drawn from the evaluations that worked (the baseline's)
-    assert list((tmp_path / "outputs" / "figures_eval_runs" / "baseline_yaw").glob("*/eval_meta.json"))
 
 
 def test_hold_validation_ranks_by_the_last_window_not_the_whole_run():
@@ -860,115 +665,6 @@ def test_the_speed_command_travels_in_the_policy_checkpoint(tmp_path):
     assert plain.speed_command is None
 
 
-def test_failed_jobs_names_each_job_whose_status_says_failed_at_any_depth(tmp_path):
-    """sweeps/failed_jobs.py, which figures.sh and reproduce.sh run before drawing: a job rerun to
-    completion after a failure (its old error.txt still there) is not counted; a torn status is."""
-    jobs = {"a/0": {"status": "complete"}, "a/1": {"status": "failed", "error": "CheckpointError: torn"}}
-    for name, status in jobs.items():
-        (tmp_path / name).mkdir(parents=True)
-        (tmp_path / name / "status.json").write_text(json.dumps(status))
-    (tmp_path / "a" / "0" / "error.txt").write_text("an old traceback")
-    script = [sys.executable, str(ROOT / "sweeps" / "failed_jobs.py"), str(tmp_path)]
-    result = subprocess.run(script, capture_output=True, text=True, check=False)
-    assert result.returncode == 1 and result.stdout.splitlines() == [f"  {tmp_path / 'a' / '1'}: CheckpointError: torn"]
-    (tmp_path / "a" / "1" / "status.json").write_text('{"status": "compl')
-    result = subprocess.run(script, capture_output=True, text=True, check=False)
-    assert result.returncode == 1 and "unreadable status.json" in result.stdout
-    (tmp_path / "a" / "1" / "status.json").write_text('{"status": "complete"}')
-    assert subprocess.run(script, capture_output=True, check=False).returncode == 0
-
-
-def test_ship_run_never_replaces_a_shipped_run_silently(tmp_path):
-    """sweeps/ship_run.sh: a second run shipped under a name already in docs/runs/ is refused (the
-    shipped card and policy stay), REPLACE=1 replaces it, and a new name is shipped with rounds.csv."""
-    run = tmp_path / "run"
-    (run / "checkpoints").mkdir(parents=True)
-    for name, text in {"card.json": '{"seed": 1}', "rounds.csv": "frames\n8\n", "checkpoints/policy.pt": "new"}.items():
-        (run / name).write_text(text)
-    shipped = tmp_path / "docs" / "runs" / "taken"
-    (shipped / "checkpoints").mkdir(parents=True)
-    (shipped / "card.json").write_text('{"seed": 0}')
-    (shipped / "checkpoints" / "policy.pt").write_text("old")
-
-    def ship(name: str, **env: str) -> subprocess.CompletedProcess:
-        script = ["bash", str(ROOT / "sweeps" / "ship_run.sh"), str(run), name]
-        return subprocess.run(
-            script, cwd=tmp_path, capture_output=True, text=True, check=False, env={"PATH": "/usr/bin:/bin", **env}
-        )
-
-    refused = ship("taken")
-    assert refused.returncode == 2 and "REPLACE=1" in refused.stderr
-    assert (shipped / "card.json").read_text() == '{"seed": 0}' and (
-        shipped / "checkpoints" / "policy.pt"
-    ).read_text() == "old"
-    assert ship("taken", REPLACE="1").returncode == 0 and (shipped / "checkpoints" / "policy.pt").read_text() == "new"
-    assert ship("fresh").returncode == 0
-    assert (tmp_path / "docs" / "runs" / "fresh" / "rounds.csv").read_text() == "frames\n8\n"
-    assert ship("agent/nested").returncode == 0  # a name under docs/runs may have folders
-    before = sorted(str(p) for p in tmp_path.rglob("*"))
-    for outside in ("../../X", "/tmp/X", "a/../../../X", "./X"):  # never a path out of docs/runs
-        escaped = ship(outside)
-        assert escaped.returncode == 2 and "relative name under docs/runs" in escaped.stderr, outside
-    assert sorted(str(p) for p in tmp_path.rglob("*")) == before and not Path("/tmp/X").exists()
-
-
-@pytest.mark.slow
-def test_score_rounds_scores_every_kept_round_as_fishrl_eval_and_the_validation_did(tmp_path, monkeypatch):
-    """sweeps/score_rounds.py: one rounds.csv row per validated actor (validation.keep_each=true), in
-    training order; its test grid is fishrl-eval's numbers for that actor, its validation grid the
-    training's own validation of it."""
-    import runpy
-
-    from fishrl.agents import load_policy
-    from fishrl.train import train
-
-    run = tmp_path / "run"
-    over = ["experiment=debug", "obs=state", "collector.total_frames=32", "validation.interval_frames=16"]
-    train(compose_config("train", *over, "validation.duration_s=60", "validation.keep_each=true"), run)
-    (run / ".hydra").mkdir()
-    (run / ".hydra" / "overrides.yaml").write_text("".join(f"- {o}\n" for o in [*over, "hydra.run.dir=x"]))
-    script = runpy.run_path(str(ROOT / "sweeps" / "score_rounds.py"))
-    monkeypatch.setitem(script["score_run"].__globals__, "GRIDS", {"test": (90.0, 0.0), "val": (10.0, 5.0)})
-    rounds = script["score_run"](run).to_dict("records")
-    kept = sorted((run / "checkpoints" / "validated").glob("policy_*.pt"))
-    assert [r["frames"] for r in rounds] == [16, 32] and [r["round"] for r in rounds] == [1, 2]
-    for row, policy in zip(rounds, kept, strict=True):
-        tested = run_eval(eval_cfg(f"policy={policy}", "eval=yaw_grid", "eval.step_deg=90"), tmp_path / policy.stem)
-        for grid, expected in (("test", yaw_grid_summary(tested)), ("val", load_policy(policy)[2]["validation"])):
-            got = {k.removeprefix(f"{grid}/"): v for k, v in row.items() if k.startswith(f"{grid}/")}
-            assert len(got) == 5 and got == pytest.approx({k: expected[k] for k in got}, nan_ok=True)
-    # a second pass reuses the rows of unchanged policy files and scores only a changed one
-    scored = []
-    grid = script["score_run"].__globals__["yaw_grid"]
-    monkeypatch.setitem(script["score_run"].__globals__, "yaw_grid", lambda *a, **k: scored.append(1) or grid(*a, **k))
-    known = pd.DataFrame(rounds)
-    assert script["score_run"](run, known).to_dict("records") == rounds and not scored
-    torch.save(torch.load(kept[0], weights_only=False) | {"changed": 1}, kept[0])
-    again = script["score_run"](run, known).to_dict("records")
-    assert len(scored) == 2 and again[1] == rounds[1] and again[0]["sha1"] != rounds[0]["sha1"]
-    # a grid's step changed under the same name rescores every round
-    scored.clear()
-    monkeypatch.setitem(script["score_run"].__globals__, "GRIDS", {"test": (120.0, 0.0), "val": (10.0, 5.0)})
-    assert script["score_run"](run, pd.DataFrame(again))["grids"].tolist() == ["test:120+0 val:10+5"] * 2
-    assert len(scored) == 2 * 2
-
-
-def test_score_rounds_checks_every_run_folder_before_scoring_any(tmp_path):
-    """A folder that is not a keep_each run stops the script naming it, before the good one before it
-    is scored (no rounds.csv written)."""
-    good, bad = tmp_path / "good", tmp_path / "bad"
-    (good / ".hydra").mkdir(parents=True)
-    (good / ".hydra" / "overrides.yaml").write_text("- experiment=debug\n")
-    (good / "checkpoints" / "validated").mkdir(parents=True)
-    (good / "checkpoints" / "validated" / "policy_000000000016.pt").write_bytes(b"")
-    bad.mkdir()
-    done = subprocess.run(
-        [sys.executable, str(ROOT / "sweeps" / "score_rounds.py"), str(good), str(bad)], capture_output=True, text=True
-    )
-    assert done.returncode != 0 and f"{bad}: needs" in done.stderr and "keep_each=true" in done.stderr
-    assert not (good / "rounds.csv").exists()
-
-
 @pytest.mark.slow
 def test_a_policy_is_evaluated_on_its_own_fish_unless_asked_and_the_fish_is_recorded(tmp_path):
     """A policy trained with fish=twitchy_damped was evaluated on Table 1's fish without a word,
@@ -1001,30 +697,3 @@ def test_an_evaluation_into_a_folder_with_an_earlier_render_removes_that_render(
         run_eval(eval_cfg("policy=baseline", "eval=yaw_manoeuvre", "eval.duration_s=2"), out)
     assert not (out / "yaw_manoeuvre.gif").exists() and not (out / "yaw_manoeuvre.mp4").exists()
     assert (out / "yaw_grid.gif").exists() and "showed the earlier evaluation" in caplog.text  # another suite's stays
-
-
-def test_one_bad_job_marks_its_report_row_and_the_report_goes_on(tmp_path):
-    """A torn eval_meta.json, an empty result CSV or a torn overrides.yaml in one job aborted the
-    whole fishrl-report; a folder with no jobs was a raw FileNotFoundError."""
-    from fishrl.report import collect
-
-    for n, damage in enumerate(["good", "torn_meta", "empty_csv", "torn_overrides"]):
-        job = tmp_path / f"{n}_{damage}"
-        (job / ".hydra").mkdir(parents=True)
-        (job / ".hydra" / "overrides.yaml").write_text(
-            "- [unclosed\n" if damage == "torn_overrides" else f"- seed={n}\n"
-        )
-        (job / "status.json").write_text('{"status": "complete"}')
-        (job / "eval_meta.json").write_text(
-            '{"suite": "yaw_' if damage == "torn_meta" else '{"suite": "yaw_manoeuvre"}'
-        )
-        (job / "yaw_manoeuvre.csv").write_text("" if damage == "empty_csv" else "settling_time_s\n12.5\n")
-    jobs = collect(tmp_path).set_index("job")
-    assert jobs.loc["0_good", "eval/settling_time_s"] == 12.5 and jobs.loc["0_good", "error"] == ""
-    assert "unreadable evaluation result (JSONDecodeError" in jobs.loc["1_torn_meta", "error"]
-    assert "unreadable evaluation result (EmptyDataError" in jobs.loc["2_empty_csv", "error"]
-    assert "unreadable .hydra/overrides.yaml" in jobs.loc["3_torn_overrides", "error"]
-    empty = tmp_path / "empty"
-    empty.mkdir()
-    out = _run([str(BIN / "fishrl-report"), str(empty)], tmp_path)
-    assert out.returncode == 2 and "holds no Hydra job folders" in out.stderr and "Traceback" not in out.stderr

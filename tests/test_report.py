@@ -72,3 +72,30 @@ def test_the_compact_table_names_each_setting_and_the_time_to_target_over_seeds(
     assert table.loc["agent.utd_ratio=2", "s to target"] == "40 +- 14 (2/3)"
     assert table.loc["agent.utd_ratio=2", "frames to target"] == "50000 +- 14142 (2/3)"
     assert table.loc["agent.utd_ratio=1", "s to target"] == "- (0/3)"
+
+
+def test_one_bad_job_marks_its_report_row_and_the_report_goes_on(tmp_path):
+    """A torn eval_meta.json, an empty result CSV or a torn overrides.yaml in one job aborted the
+    whole fishrl-report; a folder with no jobs was a raw FileNotFoundError."""
+    from fishrl.report import collect
+
+    for n, damage in enumerate(["good", "torn_meta", "empty_csv", "torn_overrides"]):
+        job = tmp_path / f"{n}_{damage}"
+        (job / ".hydra").mkdir(parents=True)
+        (job / ".hydra" / "overrides.yaml").write_text(
+            "- [unclosed\n" if damage == "torn_overrides" else f"- seed={n}\n"
+        )
+        (job / "status.json").write_text('{"status": "complete"}')
+        (job / "eval_meta.json").write_text(
+            '{"suite": "yaw_' if damage == "torn_meta" else '{"suite": "yaw_manoeuvre"}'
+        )
+        (job / "yaw_manoeuvre.csv").write_text("" if damage == "empty_csv" else "settling_time_s\n12.5\n")
+    jobs = collect(tmp_path).set_index("job")
+    assert jobs.loc["0_good", "eval/settling_time_s"] == 12.5 and jobs.loc["0_good", "error"] == ""
+    assert "unreadable evaluation result (JSONDecodeError" in jobs.loc["1_torn_meta", "error"]
+    assert "unreadable evaluation result (EmptyDataError" in jobs.loc["2_empty_csv", "error"]
+    assert "unreadable .hydra/overrides.yaml" in jobs.loc["3_torn_overrides", "error"]
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    out = _report(empty)
+    assert out.returncode == 2 and "holds no Hydra job folders" in out.stderr and "Traceback" not in out.stderr

@@ -63,7 +63,10 @@ MODULES: dict[str, list[list[str]]] = {
         ],
         ["tests/test_reliability.py", "-k", "sigkill or joblib"],
     ],
-    "fishrl/eval": [["tests/test_eval.py", "-m", "not slow"], ["tests/test_eval.py", "-m", "slow"]],
+    "fishrl/eval": [
+        ["tests/test_eval.py", "tests/test_metrics.py", "-m", "not slow"],
+        ["tests/test_eval.py", "tests/test_sweeps.py", "-m", "slow"],
+    ],
 }
 
 # modules whose mutants run every test of each stage: numba compiles the physics kernels, so

@@ -58,7 +58,7 @@ MUTANTS = [
     ),
     ("fishrl/cli.py", '    if not given & {"results", "runs"}:', "    if False:", "nothing_to_draw"),
     (
-        "tests/test_eval.py",
+        "tests/test_sweeps.py",
         "    except ModuleNotFoundError:\n        return False\n",
         "    except ZeroDivisionError:\n        return False\n",
         "namespace_is_absent",
