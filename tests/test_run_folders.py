@@ -292,13 +292,13 @@ def test_the_gym_env_survives_pickle_and_deepcopy_and_the_copy_steps_as_the_orig
 def test_an_optional_plugin_whose_namespace_is_absent_counts_as_not_installed(monkeypatch):
     import importlib.util
 
-    import test_eval
+    import test_sweeps
 
     def absent(name, *args):
         raise ModuleNotFoundError(f"No module named {name.split('.')[0]!r}")
 
     monkeypatch.setattr(importlib.util, "find_spec", absent)
-    assert test_eval._installed("hydra_plugins.hydra_ray_launcher") is False
+    assert test_sweeps._installed("hydra_plugins.hydra_ray_launcher") is False
 
 
 # ------------------------------------------------------------------ fishrl-figures with nothing to draw

@@ -52,6 +52,8 @@ EOF
 
 up() {
   mkdir -p "$state"
+  if status >/dev/null; then echo "slurm_local: partition local is up"; return; fi
+  [ "$(id -u)" = 0 ] || { echo "slurm_local: starting a cluster needs root" >&2; exit 3; }
   install
   write_conf
   if ! pgrep -x munged >/dev/null; then
