@@ -246,10 +246,10 @@ def figures() -> None:
 
 
 def figures_into_out(args: list[str]) -> list[str]:
-    """With `out=<folder>`, fishrl-figures runs in that folder and logs to the console only: its own
-    dated folder (outputs/figures/<time>) would hold nothing but a log, and the log would be a
-    stray file among the figures of `out=docs/figures`. A `hydra.run.dir` or `hydra/job_logging`
-    given on the command line is kept."""
+    """With `out=<folder>`, fishrl-figures runs in that folder, writes no `.hydra/` there and logs to
+    the console only: its own dated folder (outputs/figures/<time>) would hold nothing but a log,
+    and a log or Hydra's files would be strays among the figures of `out=docs/figures`. A
+    `hydra.run.dir` or `hydra/job_logging` given on the command line is kept."""
     outs = [a.split("=", 1)[1] for a in args if a.startswith("out=")]
     if (
         not outs
@@ -257,7 +257,7 @@ def figures_into_out(args: list[str]) -> list[str]:
         or any(a.startswith(("hydra.run.dir=", "hydra/job_logging=")) for a in args)
     ):
         return args
-    return [*args, f"hydra.run.dir={outs[-1]}", "hydra/job_logging=stdout"]
+    return [*args, f"hydra.run.dir={outs[-1]}", "hydra.output_subdir=null", "hydra/job_logging=stdout"]
 
 
 def report() -> None:

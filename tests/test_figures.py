@@ -104,6 +104,7 @@ def test_figures_into_a_named_folder_leave_no_log_folder_and_no_log_among_them(r
     done = forkcli.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr[-2000:]
     assert (out / "fig7_yaw_manoeuvre.png").exists() and not list(out.rglob("*.log"))
+    assert not (out / ".hydra").exists()  # Hydra's record of the command stays out of the figures
     assert not (tmp_path / "outputs").exists()
 
 
