@@ -22,8 +22,11 @@ from fishrl.envs.factory import make_env
 from fishrl.render import BodyRenderer
 
 
-def timed(fn, min_seconds: float) -> float:
-    fn()  # warm-up / compile
+def timed(fn, min_seconds: float, warm: int = 1) -> float:
+    """Calls of `fn` per second, over at least `min_seconds` and 3 calls, after `warm` untimed ones
+    (warm-up, compilation)."""
+    for _ in range(warm):
+        fn()
     n, start = 0, time.perf_counter()
     while True:
         fn()

@@ -38,7 +38,8 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from flops import update_flops  # benchmarks/ is on sys.path when a script here runs
+from env import timed  # benchmarks/ is on sys.path when a script here runs
+from flops import mlp_macs, update_flops
 from physics import measure as physics_rate
 from physics_flops import fish_step_counts, peak_flops
 
@@ -58,17 +59,6 @@ def row(section: str, quantity: str, fishrl: float, peer_name: str, peer: float,
     )
 
 
-def rate(fn, seconds: float, warm: int = 1) -> float:
-    """Calls of `fn` per second, over at least `seconds` after `warm` untimed calls."""
-    for _ in range(warm):
-        fn()
-    n, start = 0, time.perf_counter()
-    while (elapsed := time.perf_counter() - start) < seconds or n < 3:
-        fn()
-        n += 1
-    return n / elapsed
-
-
 def swimmer_steps_per_s(batch: int, threads: int, seconds: float) -> float:
     """MuJoCo Swimmer-v5's model: `mj_step`s per second, one model (B = 1) or B models stepped 100
     times each by `mujoco.rollout` over `threads` threads."""
@@ -79,7 +69,7 @@ def swimmer_steps_per_s(batch: int, threads: int, seconds: float) -> float:
     model = gym.make("Swimmer-v5").unwrapped.model
     data = mujoco.MjData(model)
     if batch == 1:
-        return 100 * rate(lambda: [mujoco.mj_step(model, data) for _ in range(100)], seconds)
+        return 100 * timed(lambda: [mujoco.mj_step(model, data) for _ in range(100)], seconds)
     kind = mujoco.mjtState.mjSTATE_FULLPHYSICS
     state = np.zeros((batch, mujoco.mj_stateSize(model, kind)))
     for i in range(batch):
@@ -87,7 +77,7 @@ def swimmer_steps_per_s(batch: int, threads: int, seconds: float) -> float:
     control = np.random.default_rng(0).uniform(-1, 1, (batch, 100, model.nu))
     datas = [mujoco.MjData(model) for _ in range(threads)]
     with rollout.Rollout(nthread=threads) as runner:
-        return batch * 100 * rate(lambda: runner.rollout([model] * batch, datas, state, control), seconds)
+        return batch * 100 * timed(lambda: runner.rollout([model] * batch, datas, state, control), seconds)
 
 
 def physics_rows(threads: int, seconds: float) -> list[Row]:
@@ -134,7 +124,7 @@ def env_rows(seconds: float) -> list[Row]:
             if any(env.step(action)[2:4]):
                 env.reset()
 
-        return rate(step, seconds)
+        return timed(step, seconds)
 
     fish, swimmer = gym_rate(gym.make("fishrl/FishYaw-v0", obs="state")), gym_rate(gym.make("Swimmer-v5"))
     rows = [
@@ -152,7 +142,7 @@ def env_rows(seconds: float) -> list[Row]:
             td["action"] = env.action_spec.rand()
             _, td = env.step_and_maybe_reset(td)
 
-        return n * rate(step, seconds)
+        return n * timed(step, seconds)
 
     rows.append(
         row(
@@ -189,9 +179,9 @@ def update_rows(threads: int, seconds: float) -> list[Row]:
             buffer.extend(env.rollout(8, break_when_any_done=False).reshape(-1).select(*transition_keys(agent)))
             batch = buffer.sample(cfg.agent.batch_size).clone()
         step = make_update(agent, cfg.agent.reward_scale, compile=cfg.agent.compile)
-        per_s = rate(lambda step=step, batch=batch: step(batch), seconds, warm=3)
+        per_s = timed(lambda step=step, batch=batch: step(batch), seconds, warm=3)
         a, b = torch.randn(1024, 1024), torch.randn(1024, 1024)
-        sgemm = 2 * 1024**3 * rate(lambda a=a, b=b: a @ b, seconds / 2, warm=2)
+        sgemm = 2 * 1024**3 * timed(lambda a=a, b=b: a @ b, seconds / 2, warm=2)
         if experiment == "paper":
             flops = sum(update_flops(cfg.agent.batch_size).values())
         else:
@@ -217,10 +207,7 @@ def mlp_update_flops(batch: int, obs: int, act: int, actor: list[int], critic: l
     target actor and critic forward, the critic forward + backward, the actor forward, the critic
     on its action forward + backward to the action, the actor backward."""
 
-    def mlp(sizes: list[int]) -> int:
-        return 2 * sum(a * b for a, b in zip(sizes[:-1], sizes[1:]))
-
-    pi, q = mlp([obs, *actor, act]), mlp([obs + act, *critic, 1])
+    pi, q = 2 * mlp_macs([obs, *actor, act]), 2 * mlp_macs([obs + act, *critic, 1])
     return float(batch * (pi + q + 3 * q + pi + 3 * q + 2 * pi))
 
 

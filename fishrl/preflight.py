@@ -48,9 +48,7 @@ def check_machine(cfg: TrainConfig) -> None:
     its GPU's memory (the in-memory replay buffer lives on the GPU). The schema checks values only,
     so a GPU run's config builds on a login node; this runs where the run is to run, before its
     folder exists."""
-    if cfg.device.startswith("cuda"):
-        resolve_device(cfg.device)
-    device = run_device(cfg)
+    device = run_device(cfg)  # refuses a GPU this machine lacks (distillation, on the CPU, asks none)
     on_gpu = device.startswith("cuda") and cfg.buffer.storage == "memory"
     parts = train_memory_bytes(cfg, buffer_on_gpu=on_gpu)
     if on_gpu:

@@ -86,10 +86,9 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     device = resolve_device(cfg.device)
     agent = make_agent(env, cfg.agent, device)
     buffer = make_replay_buffer(cfg.buffer, run_dir, device, pixels="pixels" in env.observation_spec.keys())
-    n_steps, gamma = cfg.agent.n_steps, cfg.agent.gamma
-    collection = Collection(
-        cfg.collector, env, agent, device, buffer.storage.device, n_steps, gamma
-    )  # batches where the buffer is
+    collection = Collection(  # its batches where the buffer is
+        cfg.collector, env, agent, device, buffer.storage.device, cfg.agent.n_steps, cfg.agent.gamma
+    )
     checkpointer = Checkpointer(cfg, run_dir, agent, env, buffer, collection.keys)
     state = checkpointer.restore()  # a refused resume raises here, before the run's files are written
     (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.structured(cfg)))
