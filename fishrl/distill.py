@@ -19,20 +19,17 @@ one actor learns the behaviours that DDPG found only in two policies. A resumed 
 student, Adam, the aggregate, the counters and the RNGs exactly, and every round starts its fish
 afresh, so a resumed run collects what a straight one does.
 
-Long because it still runs its own loop over rounds (logging, checkpoints, the kept policies, the
-card) beside fishrl.train's; the DAgger maths (teachers, collection, aggregation, fitting) is the
-other half.
+The maths only: the run's files, log, validation, kept policies, checkpoints and card are the one
+loop's (`fishrl.train`), which steps `DistillLearner` a round at a time.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import functools
-import json
 import logging
 import math
-import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -41,36 +38,21 @@ import torch
 from omegaconf import OmegaConf
 from torch import nn
 from torch.nn import functional as F
-from tqdm import tqdm
 
-from fishrl.agents.checkpoint import CheckpointError, load_policy, save_policy, validated_path
+from fishrl.agents.checkpoint import CheckpointError, load_policy
 from fishrl.agents.networks import make_actor, policy_spec_for, speed_command_of
-from fishrl.cards import git_commit, run_folder_of, write_card
+from fishrl.cards import run_folder_of
 from fishrl.collect import make_train_env
 from fishrl.config import TrainConfig
 from fishrl.config.observation import STATE_EXTRA_FIELDS, VECTOR_FIELDS
-from fishrl.eval.metrics import targets_met, validation_score
-from fishrl.eval.validation import validate_policy
-from fishrl.resume import (
-    STATE_FILE,
-    load_resume_state,
-    require_space,
-    rng_state,
-    save_generation,
-    seed_everything,
-    tensor_bytes,
-)
-from fishrl.resume import set_rng_state as restore_rng
-from fishrl.runs import StopOnSignal, to_json
-from fishrl.tracking import CurvePlotter, MetricsLog, close_tracker, make_tracker
-from fishrl.train_state import TrainState, plain_first_met, plain_sittings
+from fishrl.learner import LEARNERS, Learner
+from fishrl.resume import tensor_bytes
+from fishrl.train_state import TrainState
 
 log = logging.getLogger(__name__)
 
 THETA_ERROR = VECTOR_FIELDS.index("theta_error")  # in the actor's vector (radians)
 SPEED_TARGET = VECTOR_FIELDS.index("speed_target")  # v* (cm/s), the commanded mode with task.speed_command
-
-DISTILL_FORMAT = "fishrl-distill-state-v1"
 
 
 def load_teacher(
@@ -304,171 +286,108 @@ def learning_rate(d, done: int, i: int) -> float:
     return d.lr * (1.0 - (1.0 - d.lr_end) * (done + i) / (d.iterations * d.updates_per_iteration))
 
 
-def distill(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
-    """DAgger per `cfg.distill` into `run_dir` (the caller holds its lock) -> the final metrics."""
-    d = cfg.distill
-    ckpt_dir = run_dir / "checkpoints"
-    torch.set_num_threads(cfg.torch_threads)
-    seed_everything(cfg.seed)
-    env = make_train_env(cfg)
-    env.set_seed(cfg.seed)
-    assert d.teacher is not None, "train() dispatches here only with distill.teacher set"
-    width = env.observation_spec["state"].shape[-1]
-    teacher = make_teacher(d, width, speed_command_of(cfg.task))
-    spec = policy_spec_for(env, cfg.agent.actor)
-    actor = make_actor(spec)
-    student = actor.module
-    keys = list(actor.in_keys)
-    v_max = spec.v_max
-    head = JointsHead(student.feature_dim) if d.aux_weight > 0 else None
-    params = list(student.parameters()) + (list(head.parameters()) if head is not None else [])
-    optimizer = torch.optim.Adam(params, lr=d.lr)
-    data = Aggregate(d.dataset_size)
-    g = torch.Generator().manual_seed(cfg.seed)
-    counters = {"frames": 0, "updates": 0, "episodes": 0, "iteration": 0, "collected": 0}
-    best: dict[str, float] = {}
-    before = 0.0
-    round_losses: list[float] = []  # the round in progress: its steps' losses and its collection's
-    round_stats: dict[str, float] = {}  # statistics (both saved when a signal stops it mid-round)
-    round_aux: list[float] = []
-    loaded = load_resume_state(cfg.resume, run_dir, DISTILL_FORMAT) if cfg.resume else None
-    if loaded is not None:
-        state, path = loaded
-        try:
-            student.load_state_dict(state["student"])
-            optimizer.load_state_dict(state["optimizer"])
-            data.load_state_dict(state["data"])
-            counters, best, before = dict(state["counters"]), dict(state["validation_best"]), float(state["wall_s"])
-            round_losses = [float(x) for x in state["round_losses"]]
-            round_stats = {k: float(v) for k, v in state["round_stats"].items()}
-            round_aux = [float(x) for x in state.get("round_aux_losses", [])]
-            if head is not None:
-                head.load_state_dict(state["aux_head"])
-            restore_rng(state["rng"])
-            g.set_state(state["generator"])
-            env.set_rng_state(state["env_rng"])
-        except (KeyError, RuntimeError, ValueError, TypeError) as err:
-            raise CheckpointError(f"{path} is not a distillation state of this model ({err}).") from err
-        log.info("resumed distilling at round %d (%d frames): %s", counters["iteration"], counters["frames"], path)
-    (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.structured(cfg)))  # once the resume holds
-    (run_dir / "command.txt").write_text(" ".join(sys.argv) + "\n")
-    metrics_log = MetricsLog(run_dir, None)
-    plot_curve = CurvePlotter(run_dir, cfg.logger.plot_interval_s)
-    if loaded is not None or metrics_log.path.exists():
-        metrics_log.truncate(counters["frames"])
-    # card.json's `sittings` (TrainState's record, the DDPG loop's): each process that distilled this run
-    saved = loaded[0].get("sittings") if loaded is not None else None
-    first_met = plain_first_met(loaded[0].get("first_met")) if loaded is not None else {}
-    record = TrainState(counters=counters, wall_s=before, sittings=plain_sittings(saved), first_met=first_met)
-    record.start_sitting(git_commit(), len(data), cfg.torch_threads, "cpu")  # distillation runs on the CPU
-    metrics_log.logger = make_tracker(cfg, run_dir)
-    t_start = time.perf_counter()
-    timers = {"collect": 0.0, "update": 0.0, "eval": 0.0}
+@LEARNERS.add("distill")
+class DistillLearner(Learner):
+    """DAgger per `cfg.distill`: a step is a round (collect under the beta-mixture, aggregate, fit);
+    every whole round is validated, logged and checkpointed. What the checkpoint holds of it: the
+    student, Adam, the aggregate, the auxiliary head and the sampling generator."""
 
-    def wall_s() -> float:
-        return before + time.perf_counter() - t_start
+    unit = "round"
 
-    def checkpoint() -> None:
-        need = tensor_bytes(t for c in data.chunks for t in c.values()) + (64 << 20)
-        require_space(ckpt_dir, need, f"the distillation checkpoint at round {counters['iteration']}")
-        save_policy(ckpt_dir / "policy.pt", actor, spec, {"frames": counters["frames"], "run_dir": str(run_dir)})
-        now = wall_s()  # one reading: the state's seconds and its sitting's record agree exactly
-        save_generation(
-            ckpt_dir / STATE_FILE,
-            {
-                "format": DISTILL_FORMAT,
-                "student": student.state_dict(),
-                "optimizer": optimizer.state_dict(),
-                "data": data.state_dict(),
-                "counters": dict(counters),
-                "validation_best": dict(best),
-                "wall_s": now,
-                "round_losses": list(round_losses),
-                "round_stats": dict(round_stats),
-                "round_aux_losses": list(round_aux),
-                "aux_head": head.state_dict() if head is not None else None,
-                "rng": rng_state(),
-                "generator": g.get_state(),
-                "env_rng": env.get_rng_state(),
-                "sittings": record.end_sitting(now),
-                "first_met": record.first_met,
-            },
-        )
+    def __init__(self, cfg: TrainConfig, run_dir: Path) -> None:
+        d = self.d = cfg.distill
+        assert d.teacher is not None, "make_learner picks this learner only with distill.teacher set"
+        self.env = make_train_env(cfg)
+        self.env.set_seed(cfg.seed)
+        width = self.env.observation_spec["state"].shape[-1]
+        self.teacher = make_teacher(d, width, speed_command_of(cfg.task))
+        self.spec = policy_spec_for(self.env, cfg.agent.actor)
+        self.actor = make_actor(self.spec)
+        self.student = self.actor.module
+        self.keys = list(self.actor.in_keys)
+        self.head = JointsHead(self.student.feature_dim) if d.aux_weight > 0 else None
+        params = list(self.student.parameters()) + (list(self.head.parameters()) if self.head is not None else [])
+        self.optimizer = torch.optim.Adam(params, lr=d.lr)
+        self.data = Aggregate(d.dataset_size)
+        self.g = torch.Generator().manual_seed(cfg.seed)
+        self.total = d.iterations
 
-    bar = tqdm(total=d.iterations, initial=counters["iteration"], unit="round", disable=not cfg.progress_bar)
-    with StopOnSignal() as stop:
-        while counters["iteration"] < d.iterations and not stop.requested:
+    def rows(self) -> int:
+        return len(self.data)
+
+    def progress(self, counters: dict) -> int:
+        return counters["iteration"]
+
+    def done(self, counters: dict) -> bool:
+        return counters["iteration"] >= self.d.iterations
+
+    def summary(self, counters: dict) -> dict[str, Any]:
+        return {**super().summary(counters), "iterations": counters["iteration"]}
+
+    def steps(self, state: TrainState, stop) -> Iterator[bool]:
+        d, counters, head = self.d, state.counters, self.head  # state.pending: a new dict after each log row
+        counters.setdefault("collected", 0)  # rounds whose data is in the aggregate
+        v_max = self.spec.v_max
+        while not self.done(counters):
             i = counters["iteration"]
             beta = d.beta_start * d.beta_decay**i
             t0 = time.perf_counter()
-            if counters["collected"] == i:  # this round's data is not in the aggregate yet
-                joints = head is not None
-                chunk, round_stats = collect_round(
-                    env, student, teacher, keys, d.frames_per_iteration, beta, d.action_noise, v_max, g, joints
-                )
+            if counters["collected"] == i:  # this round's data is not in the aggregate yet (a resumed round's is)
+                chunk, stats = collect_round(
+                    self.env, self.student, self.teacher, self.keys, d.frames_per_iteration, beta,
+                    d.action_noise, v_max, self.g, head is not None,
+                )  # fmt: skip
                 if head is not None and counters["collected"] == 0:
                     head.scale.copy_(chunk["joints"].std(0).clamp_min(1e-6))
-                data.add(chunk)
+                self.data.add(chunk)
                 counters["frames"] += len(chunk["target"])
-                counters["episodes"] += int(round_stats.pop("train/episodes"))
+                counters["episodes"] += int(stats.pop("train/episodes"))
                 counters["collected"] += 1
+                for k, v in stats.items():
+                    state.pending.setdefault(k, []).append(v)
             t1 = time.perf_counter()
-            timers["collect"] += t1 - t0
+            state.timers["collect"] += t1 - t0
             todo = (i + 1) * d.updates_per_iteration - counters["updates"]
             lr = functools.partial(learning_rate, d, counters["updates"])
             aux = (head, d.aux_weight) if head is not None else None
             hold = (d.hold_weight, d.hold_deg)
-            new, new_aux = fit(student, optimizer, data, keys, todo, d.batch_size, v_max, g, stop, lr, aux, hold)
-            counters["updates"] += len(new)
-            losses = round_losses = round_losses + new  # a resumed round logs all its steps
-            round_aux = round_aux + new_aux
-            t2 = time.perf_counter()
-            timers["update"] += t2 - t1
+            losses, aux_losses = fit(
+                self.student, self.optimizer, self.data, self.keys, todo, d.batch_size, v_max, self.g, stop,
+                lr, aux, hold,
+            )  # fmt: skip
+            counters["updates"] += len(losses)
+            state.pending.setdefault("distill/loss", []).extend(losses)  # a resumed round logs all its steps
+            if aux_losses:
+                state.pending.setdefault("distill/aux_loss", []).extend(aux_losses)
+            state.timers["update"] += time.perf_counter() - t1
             if counters["updates"] < (i + 1) * d.updates_per_iteration:  # a signal mid-round
-                checkpoint()
-                break
-            summary = validate_policy(actor, cfg)
-            timers["eval"] += time.perf_counter() - t2
-            score = (cfg.validation.score, cfg.validation.line_tolerance_cm)
-            meta = {"frames": counters["frames"], "fish": dataclasses.asdict(cfg.fish), "run_dir": str(run_dir)}
-            if not best or validation_score(summary, *score) > validation_score(best, *score):
-                best = {**summary, "frames": float(counters["frames"])}
-                save_policy(ckpt_dir / "policy_best.pt", actor, spec, {**meta, "validation": best})
-            if cfg.validation.keep_each:
-                save_policy(validated_path(ckpt_dir, counters["frames"]), actor, spec, {**meta, "validation": summary})
-            if targets_met(summary):
-                record.met_targets(wall_s())
+                yield False
+                return
             counters["iteration"] += 1
-            row = {
-                **round_stats,
-                "distill/loss": float(np.mean(losses)) if losses else float("nan"),
-                **({"distill/aux_loss": float(np.mean(round_aux))} if round_aux else {}),
-                "distill/beta": beta,
-                "distill/lr": optimizer.param_groups[0]["lr"],  # the round's last step's
-                "distill/dataset_frames": float(len(data)),
-                **{f"eval/{k}": v for k, v in summary.items()},
-                "train/episodes_total": counters["episodes"],
-                "train/updates": counters["updates"],
-                **{f"time/{k}": v for k, v in timers.items()},
-                "time/wall_s": wall_s(),
-            }
-            metrics_log.log(row, counters["frames"])
-            round_losses, round_stats, round_aux = [], {}, []
-            plot_curve()
-            checkpoint()
-            bar.update(1)
-            bar.set_postfix(loss=f"{row['distill/loss']:.3g}", held=summary.get("held_5deg_last"))
-    bar.close()
-    plot_curve(force=True)
-    final: dict[str, Any] = {k: counters[k] for k in ("frames", "updates", "episodes")}
-    final.update(wall_s=wall_s(), stopped_early=stop.requested, iterations=counters["iteration"])
-    final["sittings"] = record.end_sitting(final["wall_s"])
-    if best:
-        final["validation_best"] = best
-    if record.first_met:
-        final["time_to_target"] = record.first_met
-    (run_dir / "final_metrics.json").write_text(to_json(final, indent=2))
-    write_card(run_dir, cfg, final)
-    close_tracker(metrics_log.logger)
-    log.info("distilled %s: %s", d.teacher, json.dumps(best, default=float))
-    return final
+            state.pending["distill/beta"] = [beta]
+            state.pending["distill/lr"] = [self.optimizer.param_groups[0]["lr"]]  # the round's last step's
+            state.pending["distill/dataset_frames"] = [float(len(self.data))]
+            yield True
+
+    def validation_due(self, state: TrainState, done: bool) -> bool:
+        return True  # every round: its student is what the round bought
+
+    def state_dict(self) -> dict[str, Any]:
+        return {
+            "student": self.student.state_dict(),
+            "optimizer": self.optimizer.state_dict(),
+            "data": self.data.state_dict(),
+            "aux_head": self.head.state_dict() if self.head is not None else None,
+            "generator": self.g.get_state(),
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self.student.load_state_dict(state["student"])
+        self.optimizer.load_state_dict(state["optimizer"])
+        self.data.load_state_dict(state["data"])
+        if self.head is not None:
+            self.head.load_state_dict(state["aux_head"])
+        self.g.set_state(state["generator"])
+
+    def state_bytes(self) -> int:
+        return tensor_bytes(t for c in self.data.chunks for t in c.values()) + (64 << 20)

@@ -178,24 +178,17 @@ def check_objective(cfg: TrainConfig) -> None:
 
 def check_resumable(cfg: TrainConfig, run_dir: Path) -> None:
     """Refuse `cfg.resume` before the run folder is touched: every checkpoint generation unreadable,
-    counters that are not counts, another model (obs, networks, algorithm), or another problem
-    (`run_problem`: fish, simulation, reward, obs, task, episodes) than the checkpoint's.
-    Distillation states record neither, and are checked for readability and counters only."""
+    counters that are not counts, another model (obs, networks, algorithm, learner), or another
+    problem (`run_problem`: fish, simulation, reward, obs, task, episodes) than the checkpoint's."""
     if not cfg.resume:
         return
-    from fishrl.agents.checkpoint import STATE_FORMAT
-    from fishrl.distill import DISTILL_FORMAT
-    from fishrl.resume import check_counters, check_state, load_resume_state, model_signature
+    from fishrl.resume import check_state, load_resume_state, model_signature
 
-    distilled = cfg.distill.teacher is not None
-    loaded = load_resume_state(cfg.resume, run_dir, DISTILL_FORMAT if distilled else STATE_FORMAT)
+    loaded = load_resume_state(cfg.resume, run_dir)
     if loaded is None:  # resume=auto with no checkpoint yet: a fresh start
         return
     state, path = loaded
     try:
-        if distilled:
-            check_counters(dict(state["counters"]), path)
-        else:
-            check_state(state, path, model_signature(cfg), run_problem(cfg))
+        check_state(state, path, model_signature(cfg), run_problem(cfg))
     except (KeyError, TypeError, ValueError) as err:  # as the restore names a torn state
         raise CheckpointError(f"{path} has the training-state format tag but not its contents ({err!r}).") from None

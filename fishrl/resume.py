@@ -25,9 +25,9 @@ import numpy as np
 import torch
 from tensordict import TensorDict
 
-from fishrl.agents.base import Agent, noise_scale_buffers
 from fishrl.agents.checkpoint import STATE_FORMAT, CheckpointError, atomic_save, safe_load, save_policy, validated_path
-from fishrl.config import AgentConfig, BufferConfig, TrainConfig, problem_changes, run_problem
+from fishrl.config import BufferConfig, TrainConfig, problem_changes, run_problem
+from fishrl.learner import Learner
 from fishrl.replay import FrameOnceBuffer
 from fishrl.runs import free_bytes
 from fishrl.train_state import TrainState
@@ -80,6 +80,8 @@ def model_signature(cfg: TrainConfig) -> dict:
         sig["algorithm"] = cfg.agent.algorithm
     if cfg.agent.n_steps != 1:  # the buffer's rows sum that many rewards (and say so in a key of their own)
         sig["n_steps"] = cfg.agent.n_steps
+    if cfg.distill.teacher is not None:  # the learner (fishrl.learner): DAgger's state is not RL's
+        sig["learner"] = "distill"
     return json.loads(json.dumps(sig))
 
 
@@ -105,12 +107,11 @@ def check_problem(state: dict, path: Path, problem: dict) -> None:
         )
 
 
-def load_resume_state(resume: str, run_dir: Path, fmt: str = STATE_FORMAT) -> tuple[dict, Path] | None:
+def load_resume_state(resume: str, run_dir: Path) -> tuple[dict, Path] | None:
     """The training state to resume from: `resume=auto` takes the latest good checkpoint in this run
     directory (none at all: a fresh start); a path (run directory or file) must hold a good one. A
     corrupt or partial file is reported and skipped for the previous generation, never loaded; when
-    every generation is unreadable the resume is refused (a fresh start would rewrite the run's log).
-    `fmt`: the state's format tag (RL's, or fishrl.distill's)."""
+    every generation is unreadable the resume is refused (a fresh start would rewrite the run's log)."""
     auto = str(resume) == "auto"  # with no checkpoint there at all: None, a fresh start
     base = run_dir if auto else Path(resume)
     if base.is_dir():
@@ -122,7 +123,7 @@ def load_resume_state(resume: str, run_dir: Path, fmt: str = STATE_FORMAT) -> tu
         if not path.exists():
             continue
         try:
-            return safe_load(path, fmt), path
+            return safe_load(path, STATE_FORMAT), path
         except CheckpointError as err:
             log.warning("skipping checkpoint: %s", err)
             errors.append(str(err))
@@ -140,44 +141,9 @@ def load_resume_state(resume: str, run_dir: Path, fmt: str = STATE_FORMAT) -> tu
     )
 
 
-def save_training_state(
-    path: Path,
-    agent: Agent,
-    env,
-    counters: dict,
-    best: dict,
-    signature: dict,
-    loop: dict | None = None,
-    buffer_name: str | None = None,
-    problem: dict | None = None,
-) -> None:
-    """Atomically write the training state; the one it replaces becomes `training_state.prev.pt`.
-    `loop`: the loop's own bookkeeping (statistics not yet logged, when it last logged and validated,
-    the fractional update debt), so a resumed run logs the same rows as a straight one;
-    `buffer_name`: the replay buffer file of this generation (None: the buffer is not saved);
-    `problem`: `run_problem`'s record, which a resume must match."""
-    save_generation(
-        path,
-        {
-            "format": STATE_FORMAT,
-            "buffer_file": buffer_name or "",
-            "signature": signature,
-            "problem": dict(problem or {}),
-            "loss": agent.loss.state_dict(),
-            "optimizers": {name: optim.state_dict() for name, optim in agent.optimizers.items()},
-            "noise": agent.noise.state_dict() if agent.noise is not None else {},
-            "counters": dict(counters),
-            "validation_best": dict(best),
-            "rng": rng_state(),
-            "env_rng": env.get_rng_state(),
-            "loop": dict(loop or {}),
-        },
-    )
-
-
 def save_generation(path: Path, state: dict) -> None:
-    """Atomically write a training state (RL's or fishrl.distill's) to `path`; the one it replaces
-    becomes `training_state.prev.pt`, the fallback `load_resume_state` tries next."""
+    """Atomically write a training state to `path`; the one it replaces becomes
+    `training_state.prev.pt`, the fallback `load_resume_state` tries next."""
     if path.exists():
         path.replace(path.with_name(PREVIOUS_FILE))
     atomic_save(state, path)
@@ -205,38 +171,40 @@ def save_buffer(ckpt_dir: Path, buffer, frames: int) -> Path:
 
 def save_checkpoint(
     ckpt_dir: Path,
-    agent: Agent,
-    env,
-    buffer,
+    learner: Learner,
     buffer_cfg: BufferConfig,
     state: dict,
     reserve: int = 0,
     policy_meta: dict | None = None,
 ) -> None:
-    """One generation: `policy.pt` (with `policy_meta`), the buffer's file, then the training state
-    naming it (the switch), then the files neither the new nor the previous state names are deleted.
-    `state`: counters, best, signature, loop, problem. Free space is checked before any of it is written
-    (`reserve` more bytes are kept free, e.g. for a memmap buffer still growing): a full disk stops
-    the run with the last generation whole, its policy.pt among it."""
+    """One generation: `policy.pt` (with `policy_meta`), the learner's buffer file (if it has a
+    buffer and `buffer.checkpoint`), then the training state naming it (the switch: the loop's
+    `state`, the learner's `state_dict()`, the RNGs), then the files neither the new nor the
+    previous state names are deleted. Free space is checked before any of it is written (`reserve`
+    more bytes are kept free, e.g. for a memmap buffer still growing): a full disk stops the run
+    with the last generation whole, its policy.pt among it."""
     frames = int(state["counters"]["frames"])
-    with_buffer = buffer_cfg.checkpoint and buffer_cfg.storage == "memory" and len(buffer) > 0
-    need = 5 * tensor_bytes(agent.loss.state_dict().values())  # nets, targets, Adam's two moments, policy.pt
-    if with_buffer:
-        need += len(buffer) * transition_bytes(buffer)
+    buffer = learner.buffer
+    with_buffer = buffer is not None and buffer_cfg.checkpoint and buffer_cfg.storage == "memory" and len(buffer) > 0
+    need = learner.state_bytes() + (len(buffer) * transition_bytes(buffer) if with_buffer else 0)
     require_space(ckpt_dir, need + reserve, f"the checkpoint at {frames} frames")
     if policy_meta is not None:
-        save_policy(ckpt_dir / "policy.pt", agent.actor, agent.spec, policy_meta)
+        save_policy(ckpt_dir / "policy.pt", learner.actor, learner.spec, policy_meta)
     name = save_buffer(ckpt_dir, buffer, frames).name if with_buffer else None
-    save_training_state(
+    save_generation(
         ckpt_dir / STATE_FILE,
-        agent,
-        env,
-        state["counters"],
-        state["best"],
-        state["signature"],
-        state["loop"],
-        name,
-        state.get("problem"),
+        {
+            "format": STATE_FORMAT,
+            "buffer_file": name or "",
+            "signature": state["signature"],
+            "problem": dict(state.get("problem") or {}),
+            **learner.state_dict(),
+            "counters": dict(state["counters"]),
+            "validation_best": dict(state["best"]),
+            "rng": rng_state(),
+            "env_rng": learner.env.get_rng_state(),
+            "loop": dict(state["loop"]),
+        },
     )
     keep = {name} | {_named_buffer(ckpt_dir / PREVIOUS_FILE)}
     for old in ckpt_dir.glob("buffer-*.pt"):
@@ -335,55 +303,20 @@ def _leaves(tree: dict):
         yield from _leaves(value) if isinstance(value, dict) else (value,)
 
 
-def apply_settings(agent: Agent, cfg: AgentConfig) -> list[str]:
-    """After a restore, the command line's optimizer and noise settings win over the checkpoint's
-    (learning rates, weight decay, the noise scale's start and end; the annealing progress stays):
-    each change is logged and returned. The networks and what they see must match (signature);
-    gamma, tau, batch size, sigma and the rest are rebuilt from the config anyway."""
-    changed = []
-    settings = {
-        "actor": {"lr_actor": cfg.lr_actor, "weight_decay": cfg.weight_decay},
-        "critic": {"lr_critic": cfg.lr_critic, "weight_decay": cfg.weight_decay},
-        "alpha": {"sac.lr_alpha": cfg.sac.lr_alpha},
-    }
-    for name, optim in agent.optimizers.items():
-        for group in optim.param_groups:
-            for key, value in settings[name].items():
-                group_key = "weight_decay" if key == "weight_decay" else "lr"
-                if group_key == "lr" and "initial_lr" in group:  # annealed (update.lr_annealer): its start
-                    group_key = "initial_lr"
-                if group[group_key] != value:
-                    changed.append(f"agent.{key} = {value} (the checkpoint had {group[group_key]})")
-                    group[group_key] = value
-    scales = noise_scale_buffers(agent.noise) if agent.noise is not None else {}
-    for key, buffer in scales.items():
-        value = getattr(cfg.exploration, key)
-        if float(buffer) != float(torch.tensor(value, dtype=buffer.dtype)):  # 0.1 is 0.100000001 in float32
-            changed.append(f"agent.exploration.{key} = {value} (the checkpoint had {float(buffer):g})")
-            buffer.fill_(value)
-    for change in dict.fromkeys(changed):
-        log.warning("resume takes %s from the command line", change)
-    return list(dict.fromkeys(changed))
-
-
 def restore_training_state(
     loaded: tuple[dict, Path],
-    agent: Agent,
-    env,
-    buffer,
+    learner: Learner,
     buffer_cfg: BufferConfig,
     signature: dict,
-    agent_cfg: AgentConfig | None = None,
     problem: dict | None = None,
 ) -> tuple[dict, dict, dict]:
-    """Put a loaded training state back into the agent, RNGs, env and buffer -> (counters, best,
-    the loop's bookkeeping); with `agent_cfg`, the command line's optimizer and noise settings are
-    applied on top (`apply_settings`); with `problem`, the checkpoint's must be the same. A file
-    with the right format tag but torn or crafted
-    contents (a missing field, a counter that is not a count) is a `CheckpointError` naming it."""
+    """Put a loaded training state back into the learner, RNGs, env and buffer -> (counters, best,
+    the loop's bookkeeping); with `problem`, the checkpoint's must be the same. A file with the
+    right format tag but torn or crafted contents (a missing field, a counter that is not a count)
+    is a `CheckpointError` naming it."""
     state, path = loaded
     try:
-        return _restore(state, path, agent, env, buffer, buffer_cfg, signature, agent_cfg, problem)
+        return _restore(state, path, learner, buffer_cfg, signature, problem)
     except CheckpointError:
         raise
     except (KeyError, TypeError, AttributeError, ValueError, IndexError, RuntimeError) as err:
@@ -416,19 +349,13 @@ def check_state(state: dict, path: Path, signature: dict, problem: dict | None =
     return counters
 
 
-def _restore(state, path, agent, env, buffer, buffer_cfg, signature, agent_cfg, problem) -> tuple[dict, dict, dict]:
+def _restore(state, path, learner: Learner, buffer_cfg, signature, problem) -> tuple[dict, dict, dict]:
     counters = check_state(state, path, signature, problem)
-    agent.loss.load_state_dict(state["loss"])
-    saved = state.get("optimizers") or {"actor": state["optim_actor"], "critic": state["optim_critic"]}  # or older
-    for name, optim in agent.optimizers.items():
-        optim.load_state_dict(saved[name])
-    if agent.noise is not None:
-        agent.noise.load_state_dict(state["noise"] if "noise" in state else state["ou"])
-    if agent_cfg is not None:
-        apply_settings(agent, agent_cfg)
+    learner.load_state_dict(state)
     set_rng_state(state["rng"])
-    env.set_rng_state(state["env_rng"])
-    if buffer_cfg.storage == "memory":
+    learner.env.set_rng_state(state["env_rng"])
+    buffer = learner.buffer
+    if buffer is not None and buffer_cfg.storage == "memory":
         restored = load_buffer(path.parent, buffer, counters["frames"], state.get("buffer_file") or None)
         if not restored and not state.get("buffer_file"):  # buffer.checkpoint=false: said, not silent
             log.warning(
@@ -442,22 +369,23 @@ def _restore(state, path, agent, env, buffer, buffer_cfg, signature, agent_cfg, 
 
 # ------------------------------------------------------------------ the loop's checkpoints
 class Checkpointer:
-    """One run's checkpoints. `restore()` once at the start: the state of `resume=` (the agent,
+    """One run's checkpoints. `restore()` once at the start: the state of `resume=` (the learner,
     RNGs, env and buffer put back) or a fresh one; `save(state, wall_s)` at each checkpoint: the
-    policy, then one generation (buffer file, training state; `save_checkpoint`). A memmap buffer's
-    disk space is checked when it is built, before any work."""
+    policy, then one generation (buffer file, training state; `save_checkpoint`); `save_best` and
+    `save_validated`: the kept policies. A memmap buffer's disk space is checked when it is built,
+    before any work."""
 
-    def __init__(self, cfg: TrainConfig, run_dir: Path, agent: Agent, env, buffer, keys: list) -> None:
-        """`keys`: what a stored transition holds (the memmap's size on disk)."""
-        self.cfg, self.run_dir, self.agent, self.env, self.buffer = cfg, run_dir, agent, env, buffer
+    def __init__(self, cfg: TrainConfig, run_dir: Path, learner: Learner) -> None:
+        self.cfg, self.run_dir, self.learner = cfg, run_dir, learner
         self.ckpt_dir = run_dir / "checkpoints"
-        per_transition = tensor_bytes(env.fake_tensordict().select(*keys, strict=False).values(True, True))
-        self.per_transition = per_transition
         self.signature = model_signature(cfg)
-        self.memmap = cfg.buffer.storage == "memmap"
+        self.memmap = learner.buffer is not None and cfg.buffer.storage == "memmap"
         self.resumed = False
+        self.per_transition = 0
         if self.memmap:
-            require_memmap_space(cfg.buffer, run_dir, per_transition)
+            fake = learner.env.fake_tensordict().select(*learner.keys, strict=False)
+            self.per_transition = tensor_bytes(fake.values(True, True))
+            require_memmap_space(cfg.buffer, run_dir, self.per_transition)
 
     def restore(self) -> TrainState:
         cfg = self.cfg
@@ -465,7 +393,7 @@ class Checkpointer:
         if loaded is None:
             return TrainState.resumed(TrainState().counters, {}, {})
         counters, best, loop = restore_training_state(
-            loaded, self.agent, self.env, self.buffer, cfg.buffer, self.signature, cfg.agent, run_problem(cfg)
+            loaded, self.learner, cfg.buffer, self.signature, run_problem(cfg)
         )
         self.resumed = True
         return TrainState.resumed(counters, best, loop)
@@ -482,16 +410,16 @@ class Checkpointer:
     def save_best(self, state: TrainState) -> None:
         """policy_best.pt: the actor of the best validation so far (`state.best`, in its meta)."""
         meta = {**self.policy_meta(state), "validation": state.best}
-        save_policy(self.ckpt_dir / "policy_best.pt", self.agent.actor, self.agent.spec, meta)
+        save_policy(self.ckpt_dir / "policy_best.pt", self.learner.actor, self.learner.spec, meta)
 
     def save_validated(self, state: TrainState, summary: dict) -> None:
         """With validation.keep_each: this validation's actor, whether best or not (`validated_path`)."""
         meta = {**self.policy_meta(state), "validation": summary}
         path = validated_path(self.ckpt_dir, state.counters["frames"])
-        save_policy(path, self.agent.actor, self.agent.spec, meta)
+        save_policy(path, self.learner.actor, self.learner.spec, meta)
 
     def save(self, state: TrainState, wall_s: float) -> None:
-        buffer, cfg = self.buffer, self.cfg
+        buffer, cfg = self.learner.buffer, self.cfg
         reserve = (cfg.buffer.size - len(buffer)) * self.per_transition if self.memmap else 0  # a memmap still growing
         saved = {
             "counters": state.counters,
@@ -500,5 +428,4 @@ class Checkpointer:
             "problem": run_problem(cfg),
             "loop": state.loop(wall_s),
         }
-        meta = self.policy_meta(state)
-        save_checkpoint(self.ckpt_dir, self.agent, self.env, buffer, cfg.buffer, saved, reserve, meta)
+        save_checkpoint(self.ckpt_dir, self.learner, cfg.buffer, saved, reserve, self.policy_meta(state))

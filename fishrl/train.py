@@ -1,10 +1,11 @@
-"""`fishrl-train`: DDPG (or TD3, SAC) on the batched fish env, in the shape of TorchRL's sota-implementations.
+"""`fishrl-train`: the one training loop, in the shape of TorchRL's sota-implementations.
 
-The loop only: build (env, agent, buffer, collector, update), restore, then for each collected
-batch extend the buffer, update, and run the log / validate / checkpoint hooks. The pieces live in
-their own modules: `collect` (env, `Collection`), `replay` (the buffer), `update` (the DDPG step),
-`train_state` (`TrainState`, each sitting's record), `resume` (`Checkpointer`),
-`eval.validation.validate_policy`, `tracking`, `runs` (status, signals, card).
+The loop owns the run's life: it builds the learner (`fishrl.learner`: DDPG, TD3 or SAC in
+`fishrl.rl`, DAgger in `fishrl.distill`), restores it (`resume.Checkpointer`), writes config.yaml
+and command.txt, then steps the learner and runs the hooks it says are due: validation
+(`eval.validation.validate_policy`) with the kept policies, the metrics row (`tracking`), the
+checkpoint; at the end, final_metrics.json and the card (`cards`). `train_state.TrainState` is
+the loop's own state; `runs` the signals, lock and Hydra job.
 
     fishrl-train experiment=debug                    # seconds
     fishrl-train experiment=fast_yaw                 # ~11 min on a 2-core CPU
@@ -17,6 +18,7 @@ from __future__ import annotations
 
 import ctypes
 import ctypes.util
+import importlib
 import json
 import logging
 import sys
@@ -29,32 +31,27 @@ import torch
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
-from fishrl.agents import make_agent
 from fishrl.cards import git_commit, write_card
-from fishrl.collect import Collection, make_train_env
-from fishrl.config import TrainConfig, device_name, resolve_device, typed
+from fishrl.config import TrainConfig, device_name, typed
 from fishrl.eval.metrics import targets_met, validation_score
 from fishrl.eval.validation import validate_policy
+from fishrl.learner import LEARNERS, PLUG_INS, Learner, learner_name
 from fishrl.preflight import check_run, check_train
-from fishrl.replay import make_replay_buffer, store
 from fishrl.resume import Checkpointer, seed_everything
 from fishrl.runs import JobStopped, RunLock, StopOnSignal, StopRequested, hydra_job, to_json
 from fishrl.tracking import CurvePlotter, MetricsLog, close_tracker, make_tracker, plain_torchrl_logs
-from fishrl.update import lr_annealer, make_update, update
+from fishrl.train_state import TrainState
 
 log = logging.getLogger(__name__)
 
 
 def train(cfg: TrainConfig | DictConfig, run_dir: str | Path) -> dict[str, Any]:
-    """Train `cfg.agent.algorithm` per `cfg` into `run_dir` (one process per folder) -> the final metrics."""
+    """Train per `cfg` into `run_dir` (one process per folder) -> the final metrics. The learner
+    (`fishrl.learner.make_learner`): `agent.algorithm` by RL, or DAgger with `distill.teacher`."""
     cfg = cfg if isinstance(cfg, TrainConfig) else typed(cfg, "train")  # every value, before any work
     check_run(cfg)  # and what this machine has (the GPU, the memory), and the teachers it reads
     with RunLock(Path(run_dir)):
-        if cfg.distill.teacher is not None:  # the fast pixel route: DAgger on a state policy's actions
-            from fishrl.distill import distill
-
-            return distill(cfg, Path(run_dir))
-        return _train(cfg, Path(run_dir))
+        return run_loop(cfg, Path(run_dir))
 
 
 def keep_freed_memory() -> bool:
@@ -75,120 +72,86 @@ def keep_freed_memory() -> bool:
     return bool(mallopt(m_mmap_threshold, 1 << 30) and mallopt(m_trim_threshold, 1 << 30))
 
 
-def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
-    """The loop itself: build, restore, then collect -> extend -> update -> validate/log/checkpoint."""
+def learners() -> dict[str, type[Learner]]:
+    """The registry, filled by importing its plug-in modules (each registers its learner)."""
+    for module in PLUG_INS:
+        importlib.import_module(module)
+    return LEARNERS
+
+
+def make_learner(cfg: TrainConfig, run_dir: Path) -> Learner:
+    """The learner `cfg` asks for (`learner.learner_name`)."""
+    learners()
+    return LEARNERS[learner_name(cfg)](cfg, run_dir)
+
+
+def run_loop(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
+    """The one loop: build the learner, restore, then step it with the validate / log / checkpoint
+    hooks it says are due; the run's files, kept policies and card are written here alone."""
     plain_torchrl_logs()
     torch.set_num_threads(cfg.torch_threads)
     keep_freed_memory()
     seed_everything(cfg.seed)
-    env = make_train_env(cfg)
-    env.set_seed(cfg.seed)
-    device = resolve_device(cfg.device)
-    agent = make_agent(env, cfg.agent, device)
-    buffer = make_replay_buffer(cfg.buffer, run_dir, device, pixels="pixels" in env.observation_spec.keys())
-    collection = Collection(  # its batches where the buffer is
-        cfg.collector, env, agent, device, buffer.storage.device, cfg.agent.n_steps, cfg.agent.gamma
-    )
-    checkpointer = Checkpointer(cfg, run_dir, agent, env, buffer, collection.keys)
+    learner = make_learner(cfg, run_dir)
+    checkpointer = Checkpointer(cfg, run_dir, learner)
     state = checkpointer.restore()  # a refused resume raises here, before the run's files are written
     (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.structured(cfg)))
     (run_dir / "command.txt").write_text(" ".join(sys.argv) + "\n")
-    state.start_sitting(git_commit(), len(buffer), cfg.torch_threads, device_name(device))
+    state.start_sitting(git_commit(), learner.rows(), cfg.torch_threads, device_name(learner.device))
     counters, last, timers = state.counters, state.last, state.timers  # updated in place below
     metrics_log = MetricsLog(run_dir, None)
     plot_curve = CurvePlotter(run_dir, cfg.logger.plot_interval_s)
     if checkpointer.resumed or metrics_log.path.exists():
         metrics_log.truncate(counters["frames"])  # a resumed run repeats nothing; a fresh one mixes no runs
     metrics_log.logger = make_tracker(cfg, run_dir)
-
-    collection.start(counters["frames"])
-    anneal_lr = lr_annealer(agent, cfg.agent)
-    anneal_lr(counters["frames"])
-    step_fn = make_update(agent, cfg.agent.reward_scale, cfg.agent.compile, counters["updates"])
+    learner.start(state)
     start_frames, latest_reward = counters["frames"], float("nan")
-    bar = tqdm(total=cfg.collector.total_frames, initial=start_frames, unit="frames", disable=not cfg.progress_bar)
-    t_start = t0 = time.perf_counter()
+    at = learner.progress(counters)
+    bar = tqdm(total=learner.total, initial=at, unit=learner.unit, disable=not cfg.progress_bar)
+    t_start = time.perf_counter()
 
     def wall_s() -> float:
         return state.wall_s + time.perf_counter() - t_start
 
-    done_already = counters["frames"] >= cfg.collector.total_frames  # resuming a finished run: nothing to add
+    done_already = learner.done(counters)  # resuming a finished run: nothing to add
     if done_already:
-        log.info(
-            "the checkpoint is at %d of %d frames: nothing to train", counters["frames"], cfg.collector.total_frames
-        )
+        log.info("the checkpoint is at %d frames, all this run asks for: nothing to train", counters["frames"])
     with StopOnSignal() as stop:
-        for data in () if done_already else collection:
-            timers["collect"] += time.perf_counter() - t0
-            store(buffer, collection.transitions(data))
-            counters["frames"] += data.numel()
-            counters["iteration"] += 1
-            stats = collection.stats(data)
-            counters["episodes"] += int(stats.get("train/episodes", 0))
-            for k, v in stats.items():
-                state.pending.setdefault(k, []).append(v)
-            t1 = time.perf_counter()
-            if counters["frames"] >= cfg.collector.init_random_frames and len(buffer) >= cfg.agent.batch_size:
-                state.update_debt += data.numel() * cfg.agent.utd_ratio
-                n = int(state.update_debt)
-                state.update_debt -= n
-                if n:  # one draw for n updates: the buffer does not change between them (with replacement)
-                    batches = buffer.sample(n * cfg.agent.batch_size).reshape(n, cfg.agent.batch_size)
-                    for i in range(n):
-                        for name, value in update(step_fn, batches[i]).items():
-                            state.pending.setdefault(name, []).append(value)
-                        counters["updates"] += 1
-                if agent.noise is not None:
-                    agent.noise.step(data.numel())  # type: ignore[operator]  # TorchRL's annealing step()
-                anneal_lr(counters["frames"])
-            collection.sync_weights()
-            timers["update"] += time.perf_counter() - t1
-            enough = cfg.collector.total_episodes is not None and counters["episodes"] >= cfg.collector.total_episodes
-            done = counters["frames"] >= cfg.collector.total_frames or enough  # the end, not a stop
-            interval = cfg.validation.interval_frames
-            due = counters["frames"] - last["val"] >= interval or (done and last["val"] < counters["frames"])
+        for whole in () if done_already else learner.steps(state, stop):
+            done = learner.done(counters)
             summary = None
-            if interval and counters["updates"] and due:  # the last policy too: policy_best is chosen among all
+            if whole and learner.validation_due(state, done):
                 t2 = time.perf_counter()
                 try:
                     with stop.interruptible():  # a stop ends a validation, however long it swims
-                        summary = validate_policy(agent.actor, cfg)
+                        summary = validate_policy(learner.actor, cfg)
                 except StopRequested:
                     log.warning("validation at %d frames abandoned: stopping", counters["frames"])
                 timers["eval"] += time.perf_counter() - t2
             if summary is not None:
-                for k, v in summary.items():
-                    state.pending.setdefault(f"eval/{k}", []).append(v)
-                score = (cfg.validation.score, cfg.validation.line_tolerance_cm)
-                if not state.best or validation_score(summary, *score) > validation_score(state.best, *score):
-                    state.best = {**summary, "frames": float(counters["frames"])}
-                    checkpointer.save_best(state)
-                if cfg.validation.keep_each:
-                    checkpointer.save_validated(state, summary)
-                if targets_met(summary):
-                    state.met_targets(wall_s())
-                last["val"] = counters["frames"]
-            latest_reward = stats.get("train/episode_reward", latest_reward)
-            elapsed = time.perf_counter() - t_start
-            fps = (counters["frames"] - start_frames) / max(elapsed, 1e-9)
-            bar.update(data.numel())
+                keep_validated(cfg, state, summary, checkpointer, wall_s())
+            pending_reward = state.pending.get("train/episode_reward")
+            latest_reward = pending_reward[-1] if pending_reward else latest_reward
+            fps = (counters["frames"] - start_frames) / max(time.perf_counter() - t_start, 1e-9)
+            bar.update(learner.progress(counters) - at)
+            at = learner.progress(counters)
             bar.set_postfix(fps=f"{fps:.0f}", ep_reward=f"{latest_reward:.3g}", updates=counters["updates"])
             finished = done or stop.requested
-            if counters["frames"] - last["log"] >= cfg.logger.interval_frames or finished:
-                metrics_log.log(log_row(state.pending, counters, timers, fps), counters["frames"])
+            if whole and learner.log_due(state, finished):
+                row = {**log_row(state.pending, counters, timers, fps), "time/wall_s": wall_s()}
+                metrics_log.log(row, counters["frames"])
                 state.pending, last["log"] = {}, counters["frames"]
                 plot_curve(force=finished)
-            if counters["frames"] - last["ckpt"] >= cfg.checkpoint.interval_frames or finished:
+            if learner.checkpoint_due(state) or finished:
                 checkpointer.save(state, wall_s())
                 last["ckpt"] = counters["frames"]
             if finished:
                 break
-            t0 = time.perf_counter()
     bar.close()
-    collection.shutdown()
-    final = {**counters, "wall_s": wall_s(), "stopped_early": stop.requested}
+    learner.close()
+    plot_curve(force=True)
+    final = {**learner.summary(counters), "wall_s": wall_s(), "stopped_early": stop.requested}
     final["sittings"] = state.end_sitting(final["wall_s"])
-    final.pop("iteration")
     if metrics_log.rows:
         final.update({k: v for k, v in metrics_log.rows[-1].items() if isinstance(v, float)})
     if state.best:
@@ -199,6 +162,22 @@ def _train(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     write_card(run_dir, cfg, final)
     close_tracker(metrics_log.logger)
     return final
+
+
+def keep_validated(cfg: TrainConfig, state: TrainState, summary: dict, checkpointer: Checkpointer, wall_s: float):
+    """A validation's summary into the next log row, policy_best.pt when it is the best so far,
+    the validated policy with `validation.keep_each`, and the first time the targets were met."""
+    for k, v in summary.items():
+        state.pending.setdefault(f"eval/{k}", []).append(v)
+    score = (cfg.validation.score, cfg.validation.line_tolerance_cm)
+    if not state.best or validation_score(summary, *score) > validation_score(state.best, *score):
+        state.best = {**summary, "frames": float(state.counters["frames"])}
+        checkpointer.save_best(state)
+    if cfg.validation.keep_each:
+        checkpointer.save_validated(state, summary)
+    if targets_met(summary):
+        state.met_targets(wall_s)
+    state.last["val"] = state.counters["frames"]
 
 
 def log_row(pending: dict[str, list[float]], counters: dict, timers: dict, fps: float) -> dict[str, float]:

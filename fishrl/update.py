@@ -215,7 +215,7 @@ def lr_annealer(agent: Agent, cfg: AgentConfig) -> Callable[[int], None]:
     the update (Adam applied inside one graph) never makes. The rates become 0-dim tensors that
     are filled in place, so the compiled update, which guards on tensors only, reads each new value
     instead of the float it was traced with. `initial_lr` keeps the configured rate (what a resume
-    compares, `resume.apply_settings`).
+    compares, `rl.apply_settings`).
     """
     base = {"actor": cfg.lr_actor, "critic": cfg.lr_critic}
     groups = [(g, base[name]) for name, optim in agent.optimizers.items() if name in base for g in optim.param_groups]

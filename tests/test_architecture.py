@@ -7,6 +7,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1] / "fishrl"
 
 
@@ -123,23 +125,30 @@ def test_a_module_over_400_lines_says_in_its_docstring_why_it_is_one():
     assert [f for f in long if "Long because" not in (ast.get_docstring(ast.parse(texts[f])) or "")] == []
 
 
-def test_the_training_loop_enters_its_checkpoints_and_its_collection_at_two_names_each():
-    """train.py reads as the algorithm; resume.py's and collect.py's parts sit behind
-    `seed_everything` + `Checkpointer` and `make_train_env` + `Collection` (no more names)."""
+def test_the_one_loop_enters_its_checkpoints_at_two_names_and_knows_no_learner():
+    """train.py is the one loop: resume.py's parts sit behind `seed_everything` + `Checkpointer`,
+    and it builds its learner from the registry alone (no collection, agent, buffer or DAgger
+    import: those are the learners'); distill.py keeps the DAgger maths, without a file write."""
     used: dict[str, set[str]] = {}
     for node in ast.walk(ast.parse((ROOT / "train.py").read_text())):
-        if isinstance(node, ast.ImportFrom) and node.module in ("fishrl.resume", "fishrl.collect"):
+        if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("fishrl."):
             used.setdefault(node.module, set()).update(a.name for a in node.names)
-    assert used == {
-        "fishrl.resume": {"Checkpointer", "seed_everything"},
-        "fishrl.collect": {"Collection", "make_train_env"},
-    }
+    assert used["fishrl.resume"] == {"Checkpointer", "seed_everything"}
+    assert used["fishrl.learner"] == {"LEARNERS", "PLUG_INS", "Learner", "learner_name"}
+    assert not {"fishrl.collect", "fishrl.rl", "fishrl.distill", "fishrl.agents", "fishrl.replay"} & set(used)
+    distill = (ROOT / "distill.py").read_text()
+    assert not [word for word in ("open(", "write_text", "to_csv", "save_policy", "FORMAT") if word in distill]
 
 
-def test_following_cfg_from_the_train_command_enters_few_modules():
-    """`tools/cfg_flow.py` follows the config (the TrainConfig and its nodes, by type)
-    from fishrl-train's job through every call that passes it on: <= 30 module entries, <= 8 calls
-    back up to a higher layer (29 and 10 before the tracker took the TrainConfig whole)."""
+def test_every_shipped_learner_is_registered_where_it_is_defined():
+    """What `fishrl.train.make_learner` can pick: each learner under its name, in its own module."""
+    from fishrl.train import learners
+
+    where = {name: cls.__module__ for name, cls in learners().items()}
+    assert where == {"rl": "fishrl.rl", "distill": "fishrl.distill"}
+
+
+def _cfg_flow():
     import importlib.util
 
     spec = importlib.util.spec_from_file_location("cfg_flow", ROOT.parent / "tools" / "cfg_flow.py")
@@ -147,11 +156,40 @@ def test_following_cfg_from_the_train_command_enters_few_modules():
     cfg_flow = importlib.util.module_from_spec(spec)
     sys.modules["cfg_flow"] = cfg_flow  # its dataclass looks its module up
     spec.loader.exec_module(cfg_flow)
-    got = cfg_flow.count()
+    return cfg_flow
+
+
+def test_following_cfg_from_the_train_command_enters_few_modules():
+    """`tools/cfg_flow.py` follows the config (the TrainConfig and its nodes, by type) from
+    fishrl-train's job through every call that passes it on, into every registered learner:
+    <= 30 module entries."""
+    got = _cfg_flow().count()
     entries = set(got["entries"])
-    assert ("fishrl.train", "fishrl.collect", "make_train_env") in entries  # the counter follows cfg
+    assert ("fishrl.rl", "fishrl.collect", "make_train_env") in entries  # the counter follows cfg
+    assert ("fishrl.distill", "fishrl.collect", "make_train_env") in entries  # ... into both learners
     assert ("fishrl.collect", "fishrl.envs.factory", "make_env") in entries  # ... and cfg.env on
     assert ("fishrl.eval.validation", "fishrl.eval.suites", "yaw_grid") in entries  # ... through validation
+    assert len(got["entries"]) <= 30, len(got["entries"])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        ["experiment=debug"],
+        ["experiment=ablations/hold_pixels_fast", "env.num_envs=2", "collector.frames_per_batch=2", "obs.size=32"]
+        + ["obs.rho=1.5", "distill.frames_per_iteration=8", "distill.updates_per_iteration=3"]
+        + ["distill.batch_size=4", "distill.dataset_size=16", "distill.iterations=1", "validation.duration_s=2"],
+    ],
+    ids=["ddpg", "distill"],
+)
+def test_a_training_run_hands_its_config_to_few_modules(overrides, monkeypatch):
+    """The call-by-call walk of the config in a short run of each learner (`cfg_flow.trace`: the
+    very config objects, method calls included): <= 30 stops in other modules, <= 8 climbs back up
+    to a higher layer."""
+    monkeypatch.chdir(ROOT.parent)  # the distilled preset names its teacher from the repository root
+    got = _cfg_flow().trace([*overrides, "progress_bar=false", "torch_threads=1"])
+    assert {"fishrl.collect", "fishrl.resume", "fishrl.cards"} <= {m for _, m, _ in got["entries"]}  # it was walked
     assert len(got["entries"]) <= 30 and len(got["ups"]) <= 8, (len(got["entries"]), len(got["ups"]))
 
 

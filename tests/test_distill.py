@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import shutil
 
@@ -69,8 +70,8 @@ def test_a_distilled_run_writes_a_pixel_policy_and_a_card_that_names_its_teacher
 
 
 class StopAtCall:
-    """StopOnSignal's stand-in: a signal arrives just before the `at`-th look at `requested` (the loop
-    looks once a round, `fit` once a step)."""
+    """StopOnSignal's stand-in: a signal arrives just before the `at`-th look at `requested` (`fit`
+    looks once a step, the loop once after each round)."""
 
     def __init__(self, at: int) -> None:
         self.at, self.calls = at, 0
@@ -81,6 +82,9 @@ class StopAtCall:
     def __exit__(self, *exc) -> bool:
         return False
 
+    def interruptible(self):
+        return contextlib.nullcontext()  # a validation is not what this stand-in stops
+
     @property
     def requested(self) -> bool:
         self.calls += 1
@@ -88,7 +92,7 @@ class StopAtCall:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("at", [5, 7], ids=["between_rounds", "mid_round"])
+@pytest.mark.parametrize("at", [4, 6], ids=["between_rounds", "mid_round"])
 def test_a_stopped_distillation_resumed_ends_where_a_straight_one_does(tmp_path, monkeypatch, at):
     """Stopped at the start of round 2, or after its first step (3 steps a round), then resumed with
     the same command: the same weights, learning rates and metrics rows as a straight run (the
@@ -96,9 +100,9 @@ def test_a_stopped_distillation_resumed_ends_where_a_straight_one_does(tmp_path,
     run = ("distill.iterations=3", "distill.aux_weight=1")
     train(tiny(*run), tmp_path / "straight")
     with monkeypatch.context() as patch:
-        patch.setattr("fishrl.distill.StopOnSignal", lambda: StopAtCall(at))
+        patch.setattr("fishrl.train.StopOnSignal", lambda: StopAtCall(at))
         final = train(tiny(*run), tmp_path / "split")
-    assert final["stopped_early"] and final["updates"] == (3 if at == 5 else 4)
+    assert final["stopped_early"] and final["updates"] == (3 if at == 4 else 4)
     train(tiny(*run, "resume=auto"), tmp_path / "split")
     a = torch.load(tmp_path / "straight/checkpoints/policy.pt", weights_only=True)["state_dict"]
     b = torch.load(tmp_path / "split/checkpoints/policy.pt", weights_only=True)["state_dict"]
@@ -112,7 +116,7 @@ def test_a_stopped_distillation_resumed_ends_where_a_straight_one_does(tmp_path,
         assert [r.split(",")[k] for r in split] == [r.split(",")[k] for r in straight], column
     # the card says it ran in two sittings: the second began at the first's frames and data (the
     # stop mid-round came after round 2's collection)
-    sittings, stop = json.loads((tmp_path / "split" / "card.json").read_text())["sittings"], 8 if at == 5 else 16
+    sittings, stop = json.loads((tmp_path / "split" / "card.json").read_text())["sittings"], 8 if at == 4 else 16
     frames = [(s["frames_at_start"], s["frames_at_end"], s["buffer_rows_at_start"]) for s in sittings]
     assert frames == [(0, stop, 0), (stop, 24, stop)]
     # the second sitting began with the first one's seconds, exactly (unrounded: a short sitting on
@@ -284,11 +288,11 @@ def test_a_hold_teacher_needs_a_go_teacher_and_commanded_speeds_before_any_work(
 def test_a_distilled_card_records_the_first_round_that_met_the_targets(tmp_path, monkeypatch):
     """`time_to_target` in a distilled run's card: the frames of the first round whose validation
     met the hold targets, kept in the checkpoint so a resumed run does not move it."""
-    import fishrl.distill as distill_module
+    import fishrl.train as train_module  # the one loop validates every learner
 
     met = {"settled": 3.0, "sse_within_5deg": 3.0, "held_5deg_last": 3.0, "median_swing_deg": 9.0, "targets": 3.0}
     summaries = iter([{**met, "held_5deg_last": 2.0}, met, met])
-    monkeypatch.setattr(distill_module, "validate_policy", lambda *_: {"mean_last_abs_max_deg": 3.0, **next(summaries)})
+    monkeypatch.setattr(train_module, "validate_policy", lambda *_: {"mean_last_abs_max_deg": 3.0, **next(summaries)})
     first = train(tiny("distill.iterations=2"), tmp_path)
     assert first["time_to_target"]["frames"] == 16 and 0 < first["time_to_target"]["wall_s"] <= first["wall_s"]
     final = train(tiny("distill.iterations=3", "resume=auto"), tmp_path)

@@ -530,23 +530,15 @@ def test_a_second_process_on_a_run_folder_is_refused_and_a_killed_ones_lock_dies
 
 
 def _restore_into_fresh_agent(run_dir, cfg):
-    """A new DDPG agent for `cfg`, restored from `run_dir`'s checkpoint as a resume does -> (agent, counters)."""
-    from fishrl.agents.ddpg import make_ddpg_agent
-    from fishrl.collect import make_replay_buffer
+    """A new DDPG learner for `cfg`, restored from `run_dir`'s checkpoint as a resume does -> (agent, counters)."""
     from fishrl.resume import load_resume_state, model_signature, restore_training_state
+    from fishrl.rl import OffPolicyLearner
 
-    env = make_train_env(cfg)
-    agent = make_ddpg_agent(env, cfg.agent)
+    learner = OffPolicyLearner(cfg, run_dir)
     counters, _, _ = restore_training_state(
-        load_resume_state(str(run_dir), run_dir),
-        agent,
-        env,
-        make_replay_buffer(cfg.buffer, run_dir),
-        cfg.buffer,
-        model_signature(cfg),
-        cfg.agent,
+        load_resume_state(str(run_dir), run_dir), learner, cfg.buffer, model_signature(cfg)
     )
-    return agent, counters
+    return learner.agent, counters
 
 
 @pytest.mark.slow

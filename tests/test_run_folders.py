@@ -397,7 +397,7 @@ def test_a_training_state_with_counters_that_are_not_counts_is_refused_naming_it
     with pytest.raises(CheckpointError, match=rf"{tmp_path}.*not its contents \(KeyError"):
         from fishrl.resume import restore_training_state
 
-        restore_training_state(({"format": "x"}, tmp_path), None, None, None, None, {})
+        restore_training_state(({"format": "x"}, tmp_path), None, None, {})
 
 
 # ------------------------------------------------------------------ signals

@@ -14,7 +14,8 @@ How it counts (the AST, no import of fishrl):
 - a **call back up** is an entry that goes into a higher layer than the module the previous entry
   (in depth-first call order) went into: the reader climbs back up the stack of layers.
 Calls through attributes of objects (`self.x(...)`, `checkpointer.save(...)`) are not resolved: the
-count follows the config where it is passed, not where an object keeps it.
+count follows the config where it is passed, not where an object keeps it. A registry call,
+`LEARNERS[name](cfg, ...)`, is followed into every class `@LEARNERS.add(...)` decorates.
 """
 
 from __future__ import annotations
@@ -169,6 +170,29 @@ def _callee(module: str, func: ast.expr) -> tuple[str, str] | None:
     return None
 
 
+@cache
+def registered(registry: tuple[str, str]) -> list[tuple[str, str]]:
+    """The (module, class) of every class decorated `@REG.add(...)`, REG the (module, name) given."""
+    out = []
+    for other, tree in sources().items():
+        for node in tree.body:
+            if isinstance(node, ast.ClassDef):
+                for deco in node.decorator_list:
+                    func = deco.func if isinstance(deco, ast.Call) else None
+                    if isinstance(func, ast.Attribute) and func.attr == "add" and isinstance(func.value, ast.Name):
+                        if names_of(other).get(func.value.id) == registry:
+                            out.append((other, node.name))
+    return out
+
+
+def _callees(module: str, func: ast.expr) -> list[tuple[str, str]]:
+    """What a call may enter: the one function it names, or a registry's classes (`REG[key](...)`)."""
+    if isinstance(func, ast.Subscript) and isinstance(func.value, ast.Name):
+        return registered(names_of(module).get(func.value.id, (module, func.value.id)))
+    callee = _callee(module, func)
+    return [callee] if callee else []
+
+
 @dataclass
 class Flow:
     entries: list[tuple[str, str, str]] = field(default_factory=list)  # (caller module, callee module, callee)
@@ -184,9 +208,8 @@ class Flow:
             if isinstance(node, ast.Assign) and (t := _type(node.value, held)):
                 held |= {target.id: t for target in node.targets if isinstance(target, ast.Name)}
         calls = sorted((n for n in ast.walk(fn) if isinstance(n, ast.Call)), key=lambda n: (n.lineno, n.col_offset))
-        for call in calls:
-            callee = _callee(module, call.func)
-            found = resolve(*callee) if callee else None
+        for call, callee in ((c, callee) for c in calls for callee in _callees(module, c.func)):
+            found = resolve(*callee)
             if found is None:
                 continue
             target_mod, target_fn = found

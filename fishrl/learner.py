@@ -1,0 +1,100 @@
+"""What a learner is to the one training loop (`fishrl.train`): a way of turning the env's
+experience into a policy, plugged into the loop that owns the run's life (its files, log,
+validation, kept policies, checkpoints and card).
+
+A learner builds its env, actor and (if it has one) replay buffer from the config, does one unit
+of work per step of `steps()` (a collected batch and its updates; a DAgger round), says when the
+run is done and which hooks are due, and hands the checkpoint what it must restore
+(`state_dict` / `load_state_dict`). It is registered where it is defined (`@LEARNERS.add("name")`);
+the loop (`fishrl.train.make_learner`) imports `PLUG_INS` and picks one by `learner_name`. A new
+algorithm is one module with one such class.
+"""
+
+from __future__ import annotations
+
+import abc
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any, ClassVar
+
+from fishrl.config import TrainConfig
+from fishrl.registry import Registry
+from fishrl.train_state import TrainState
+
+LEARNERS: Registry[type[Learner]] = Registry("learner", "distill.teacher picks distill, else rl", stamp="name")
+PLUG_INS = ("fishrl.rl", "fishrl.distill")  # the modules that define the shipped learners
+
+
+def learner_name(cfg: TrainConfig) -> str:
+    """`distill` with a teacher to learn from (`distill.teacher`), else `rl` (`agent.algorithm`)."""
+    return "distill" if cfg.distill.teacher is not None else "rl"
+
+
+class Learner(abc.ABC):
+    """One learning algorithm behind the loop. Attributes the loop reads: `env` (its RNG is
+    checkpointed), `actor` and `spec` (what validation swims and the kept policies save), `buffer`
+    (a replay buffer checkpointed in its own file, or None), `device`, and `unit` / `total`
+    (the progress bar's)."""
+
+    name: ClassVar[str]
+    unit: ClassVar[str] = "frames"
+    env: Any
+    actor: Any
+    spec: Any
+    buffer: Any = None
+    keys: list = []  # what a transition in `buffer` holds (a memmap buffer's size on disk)
+    device: str = "cpu"
+    total: int
+
+    @abc.abstractmethod
+    def __init__(self, cfg: TrainConfig, run_dir: Path) -> None:
+        """Build the env, the actor and the learner's data from `cfg` (a memmap buffer under `run_dir`)."""
+
+    @abc.abstractmethod
+    def steps(self, state: TrainState, stop) -> Iterator[bool]:
+        """Do the work one step at a time (counters, `state.pending` updated in place); yield after
+        each, True when the step is whole (a validation and a log row may follow it), False when a
+        stop cut it short (only a checkpoint follows)."""
+
+    @abc.abstractmethod
+    def done(self, counters: dict) -> bool:
+        """Whether the run has done all it was asked to."""
+
+    def progress(self, counters: dict) -> int:
+        """Where the progress bar stands (in `unit`)."""
+        return counters["frames"]
+
+    def start(self, state: TrainState) -> None:  # noqa: B027 - a hook most learners need not fill
+        """Called once after the restore, before the first step."""
+
+    def validation_due(self, state: TrainState, done: bool) -> bool:
+        return False
+
+    def log_due(self, state: TrainState, finished: bool) -> bool:
+        return True
+
+    def checkpoint_due(self, state: TrainState) -> bool:
+        return True
+
+    def rows(self) -> int:
+        """What the learner's data holds (card.json's `buffer_rows_at_start`)."""
+        return len(self.buffer) if self.buffer is not None else 0
+
+    def summary(self, counters: dict) -> dict[str, Any]:
+        """The counters final_metrics.json and the card report."""
+        return {k: counters[k] for k in ("frames", "updates", "episodes")}
+
+    @abc.abstractmethod
+    def state_dict(self) -> dict[str, Any]:
+        """What a checkpoint holds of the learner (tensors and plain data), beside the loop's state,
+        the RNGs and the buffer's file."""
+
+    @abc.abstractmethod
+    def load_state_dict(self, state: dict[str, Any]) -> None: ...
+
+    def state_bytes(self) -> int:
+        """About how many bytes `state_dict()` takes on disk (checked free before a checkpoint)."""
+        return 64 << 20
+
+    def close(self) -> None:  # noqa: B027 - a hook most learners need not fill
+        """Stop what the learner started (a collector's workers)."""
