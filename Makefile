@@ -7,7 +7,7 @@ STAMP   := $(VENV)/.installed
 JOBS    ?= 2
 DEMO_POLICY ?= docs/runs/agent/agent_commanded_distilled_seed0/checkpoints/policy_best.pt
 
-.PHONY: help venv demo test test-fast lint format bench figures agent-figures grid-figures reproduce reproduce-smoke mutants clean
+.PHONY: help venv demo test test-fast lint format docs bench figures agent-figures grid-figures reproduce reproduce-smoke mutants clean
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-8s %s\n", $$1, $$2}'
@@ -24,7 +24,7 @@ $(STAMP): pyproject.toml
 	# torch 2.13.0 is the CPU build on local disk; anything else downloads a multi-GB CUDA build.
 	$(BIN)/pip install -q --no-compile torch==2.13.0
 	# setuptools warns about every editable install (a note, not a fault of this project): silenced
-	PYTHONWARNINGS=ignore $(BIN)/pip install -q --no-compile -e '.[dev,sweeps,tracking,ray,optuna]'
+	PYTHONWARNINGS=ignore $(BIN)/pip install -q --no-compile -e '.[dev,docs,sweeps,tracking,ray,optuna]'
 	$(BIN)/python -m compileall -q -j 0 -x 'site-packages/(.*/)?tests?/|py312_intrinsics' $(VENV)/lib > /dev/null
 	touch $(STAMP)
 
@@ -57,6 +57,10 @@ lint: $(STAMP)  ## ruff lint and mypy
 format: $(STAMP)  ## ruff format + autofix
 	$(BIN)/ruff format fishrl tests benchmarks tools
 	$(BIN)/ruff check --fix fishrl tests benchmarks tools
+
+docs: $(STAMP)  ## the site: regenerate the reference and zoo pages, then mkdocs build --strict into site/
+	$(BIN)/python tools/config_reference.py && $(BIN)/python tools/docs_pages.py
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict
 
 bench: $(STAMP)  ## one report, fishrl beside MuJoCo, SB3 and TorchRL's DDPG on this machine (~5 min; outputs/bench/bench.csv)
 	$(BIN)/python benchmarks/report.py
