@@ -104,9 +104,9 @@ def zoo_page() -> str:
         "(`docs/runs/<run>`): its preset, seed, algorithm (`distill`: taught by a teacher, whose own\n",
         "training the card names), observation, frames and wall time (its own, on the host its card\n",
         "names), then the test suites where it was evaluated: yaw-grid targets settled, with |mean SSE|\n",
-        "<= 5 deg, and held within 5 deg over the last 30 s, the median swing after settling (deg), waypoints visited in 600 s\n",
-        "and the worst final line |CTE| (cm). A blank: that suite was not run for it. Policies load\n",
-        "with `policy=docs/runs/<run>/checkpoints/policy_best.pt`.\n\n",
+        "<= 5 deg, and held within 5 deg over the last 30 s, the median swing after settling (deg),\n",
+        "waypoints visited in 600 s and the worst final line |CTE| (cm). A blank: that suite was not\n",
+        "run for it. Policies load with `policy=docs/runs/<run>/checkpoints/policy_best.pt`.\n\n",
         "| " + " | ".join(head) + " |\n",
         "|" + "|".join("---" if k in ("run", "preset", "algorithm", "obs") else "---:" for k in head) + "|\n",
     ]
