@@ -51,3 +51,25 @@ def test_a_summary_with_no_suite_meets_nothing():
 
 def test_a_validation_summary_says_how_many_targets_its_grid_holds():
     assert targets_met({**HELD, "targets": 36.0}) and not targets_met({**HELD, "targets": 72.0})
+
+
+def test_the_agent_score_with_hold_swing_counts_the_swing_beside_the_hold():
+    """validation.score=hold_swing on an agent summary: the hold part reads the mean of the last
+    30 s' error and the median swing, so of two rounds that hold and swim alike the one that swings
+    less wins (with the default score it is the other); no target settled scores no hold part."""
+    from fishrl.eval.metrics import validation_score
+
+    def agent(last_deg: float, swing_deg: float) -> dict[str, float]:
+        return {
+            "mean_last_abs_max_deg": last_deg,
+            "median_swing_deg": swing_deg,
+            "waypoints_visited": 4.0,
+            "waypoints_total": 4.0,
+            "line_worst_final_cte_cm": 1.0,
+        }
+
+    held, swings = agent(3.0, 11.0), agent(3.4, 8.8)
+    assert validation_score(held, "hold", 2.0) > validation_score(swings, "hold", 2.0)
+    assert validation_score(swings, "hold_swing", 2.0) > validation_score(held, "hold_swing", 2.0)
+    assert validation_score(held, "hold_swing", 2.0) == pytest.approx(1.0 - 7.0 / 20.0 + 1.0 + 1.0)
+    assert validation_score(agent(3.0, math.nan), "hold_swing", 2.0) == pytest.approx(2.0)

@@ -166,13 +166,19 @@ def validation_score(summary: dict[str, float], score: str = "mean_abs_error", l
     hold, 1 - the grid's `mean_last_abs_max_deg` / 20 deg (0 at 20 deg or worse); the waypoints
     visited in order over their number; and the line part above. Each part counts alike, so a
     policy that holds but does not swim to the waypoints loses as much as one that swims but swings.
+    With `score="hold_swing"` the hold part reads the mean of `mean_last_abs_max_deg` and the median
+    swing after settling, on the same 20 deg scale: a round that holds but overshoots scores less.
     """
     if "waypoints_visited" in summary:
         tol = line_tolerance_cm
         line_part = 1.0 - min(max(summary["line_worst_final_cte_cm"] - tol, 0.0), 10.0 - tol) / (10.0 - tol)
         if "mean_last_abs_max_deg" not in summary:
             return summary["waypoints_visited"] + line_part
-        hold = 1.0 - min(summary["mean_last_abs_max_deg"], 20.0) / 20.0
+        held = summary["mean_last_abs_max_deg"]
+        if score == "hold_swing":  # the two errors the hold targets bound, on the same 20 deg scale
+            swing = summary.get("median_swing_deg", math.nan)
+            held = (held + swing) / 2.0 if math.isfinite(swing) else 20.0
+        hold = 1.0 - min(held, 20.0) / 20.0
         return hold + summary["waypoints_visited"] / summary["waypoints_total"] + line_part
     if score == "hold":
         return -summary.get("mean_last_abs_max_deg", math.inf)  # a summary from before the key: the worst
