@@ -15,6 +15,7 @@ exclude_docs: |
   !runs/*/rounds.png
   mutants/
   figures/**/*.md
+  design/*.md
   figures/**/*.pdf
   figures/**/tables/
 validation:
@@ -73,6 +74,7 @@ nav:
       - Performance: performance.md
       - Reliability: reliability.md
       - Testing: testing.md
+  - Beyond the paper: beyond.md
   - Results:
       - Zoo: results/zoo.md
       - Against the paper: results/paper_comparison.md

@@ -38,7 +38,7 @@ hydra:
         robustness      the yaw grid on fish scaled x0.5..x2 (J_z+K_M, muscle tau, thrust), one batch
 
       Groups, group=option
-        fish: paper | twitchy_damped   sim: default   controller: stroke | stroke_fast (the baseline)
+        fish: paper | twitchy_damped | design_fast   sim: default   controller: stroke | stroke_fast (the baseline)
 
       label=<name> names the policy in tables and figures; label=card takes it from the run's
       card.json (<experiment>[_<obs>][_<algorithm>]_<reward>_<term|hold>_seed<N>; fishrl-figures

@@ -30,7 +30,7 @@ hydra:
         file     a CSV with columns t,u1,u2 (input.path=U.csv)
 
       Groups, group=option
-        fish: paper | twitchy_damped   sim: default
+        fish: paper | twitchy_damped | design_fast   sim: default
 
       Keys: duration=20 precision=float32|float64 pose=[x,y,theta] out=T.csv render=true (GIF)
       Any key: key=value (--cfg job prints them all).

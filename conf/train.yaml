@@ -48,6 +48,8 @@ hydra:
         hold_pixels       hold from the image (the paper's obs=pixels and CNN actor; DDPG, ~2 h here)
         hold_pixels_distilled  the same CNN actor taught by the shipped hold policy of its seed
                           (DAgger on its actions, fishrl/distill.py; 17-21 min here, seeds 0-4)
+        agent_pixels      the one agent from the image: the CNN actor taught by the hold and go
+                          policies of its seed (DAgger, 20 rounds, ~10 min here)
         agent             the paper's one agent for Figs 7-10: hold + path_follow's speed term and
                           moving targets, validated on hold + waypoints + line together
         path_follow       a yaw policy for waypoints and lines: moving targets, pays for speed (~15 min)
@@ -73,7 +75,7 @@ hydra:
         and the studies' -> ablations/<name>.
 
       Groups, group=option
-        fish: paper | twitchy_damped     sim: default          task: yaw | waypoints | line
+        fish: paper | twitchy_damped | design_fast   sim: default   task: yaw | waypoints | line
         reward: paper | paper_text | paper_inputs | no_alpha | hold | swim    obs: pixels | state
         env: default | randomized   agent: ddpg | td3 | sac   collector: default   buffer: memory | memmap
         logger: csv | tensorboard | mlflow | wandb | none    debug: default (tiny settings)

@@ -3,4 +3,4 @@
 Reproduction of Rajendran & Zhang (2022), Front. Robot. AI 8:809427.
 """
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"

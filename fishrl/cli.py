@@ -160,6 +160,12 @@ def _evaluate(cfg: DictConfig) -> None:
     eval_job(cfg)
 
 
+def _design(cfg: DictConfig) -> tuple[float, float, float]:
+    from fishrl.design import design_job
+
+    return design_job(cfg)
+
+
 def _simulate(cfg: DictConfig) -> None:
     from fishrl.simulate import simulate_job
 
@@ -221,6 +227,12 @@ def simulate() -> None:
     """`fishrl-simulate`: the fish model open loop (fishrl/simulate.py)."""
     check_before_run("simulate")
     run_hydra("simulate", _simulate)
+
+
+def design() -> None:
+    """`fishrl-design`: a design of the fish under fixed gaits; `-m +tune=design` the study (fishrl/design.py)."""
+    check_before_run("design")
+    run_hydra("design", _design)
 
 
 def figures() -> None:

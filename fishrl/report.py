@@ -4,7 +4,7 @@ Each job folder contributes one row: its overrides (one column per key), its sta
 failed with the error, running/killed) and its results (`final_metrics.json` of a training job, or
 the summary of an evaluation job). Rows that differ only in `seed` are aggregated to mean +- std.
 
-    fishrl-report multirun/train/2026-12-13_10-00-00 [--metric train/episode_reward] [--wide]
+    fishrl-report multirun/train/<time> [--metric train/episode_reward] [--wide]
 
 Prints a compact table by default (configuration, n, the yaw-grid numbers as mean +- std over
 seeds, and the frames and seconds to the first validation that met the targets, over the seeds

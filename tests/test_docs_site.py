@@ -4,6 +4,7 @@ index, fails on a broken link, and its generated pages (tools/docs_pages.py) are
 from __future__ import annotations
 
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -73,3 +74,25 @@ def test_the_generated_pages_are_current():
         [sys.executable, str(ROOT / "tools" / "docs_pages.py"), "--check"], capture_output=True, text=True, timeout=300
     )
     assert done.returncode == 0, done.stderr
+
+
+def test_the_hand_written_pages_name_no_issue_and_no_date():
+    """The docs say what the software does, not when: no "issue N" and no ISO date in the README or
+    a hand-written page (the changelog, the shipped runs, the figures' and mutants' generated
+    files, and pages whose first line says they are generated, keep theirs)."""
+    pattern = re.compile(r"issue [0-9]+|20[0-9]{2}-[0-9]{2}-[0-9]{2}", re.IGNORECASE)
+    skipped = ("runs", "figures", "mutants")
+    pages = [ROOT / "README.md"] + [
+        p
+        for p in (ROOT / "docs").rglob("*")
+        if p.suffix in (".md", ".csv", ".json", ".yaml") and p.relative_to(ROOT / "docs").parts[0] not in skipped
+    ]
+    hand_written = [p for p in pages if "generated" not in p.read_text().splitlines()[0]]
+    assert len(hand_written) > 20  # the pages were read
+    found = [
+        f"{p.relative_to(ROOT)}:{n}"
+        for p in hand_written
+        for n, line in enumerate(p.read_text().splitlines(), 1)
+        if pattern.search(line)
+    ]
+    assert found == []

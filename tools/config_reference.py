@@ -88,6 +88,7 @@ def sections() -> tuple[list[tuple[str, str, list[str]]], list[str]]:
     """(title, intro, table rows) per group of each command, and the paths without a description."""
     from fishrl.config import EvalConfig, TrainConfig
     from fishrl.config.evaluate import SUITE_SCHEMAS
+    from fishrl.config.design import DesignStudyConfig
     from fishrl.config.simulate import SimulateConfig
     from fishrl.config.task import TASK_SCHEMAS
 
@@ -96,6 +97,7 @@ def sections() -> tuple[list[tuple[str, str, list[str]]], list[str]]:
         ("fishrl-train", "train", TrainConfig, {"task": TASK_SCHEMAS}),
         ("fishrl-eval", "evaluate", EvalConfig, {"eval": SUITE_SCHEMAS}),
         ("fishrl-simulate", "simulate", SimulateConfig, {"task": TASK_SCHEMAS}),
+        ("fishrl-design", "design", DesignStudyConfig, {}),
     ):
         config, docs = composed(name), field_docs(schema)
         top = [f for f in dataclasses.fields(schema) if f.name not in polymorphic and nested(f) is None]

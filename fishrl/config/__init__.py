@@ -11,7 +11,7 @@ fast, and everything heavier imports it.
 
 One module per concept: `physics` (fish, sim), `task`, `observation` (reward, obs, env), `agent`,
 `train` (the training loop's groups and `TrainConfig`), `machine` (the device and memory a run
-asks of the machine), `evaluate` (suites, controller, `EvalConfig`), `simulate`; `checks` holds the
+asks of the machine), `evaluate` (suites, controller, `EvalConfig`), `simulate`, `design` (`fishrl-design`); `checks` holds the
 shared checks and `convert` the conversion (`typed`, `explain`). Import from here
 (`from fishrl.config import TrainConfig`); `fishrl.configs` re-exports the same names.
 """
@@ -21,7 +21,7 @@ from __future__ import annotations
 import dataclasses
 import types
 
-from fishrl.config import agent, evaluate, observation, physics, simulate, task, train
+from fishrl.config import agent, design, evaluate, observation, physics, simulate, task, train
 from fishrl.config.agent import (  # noqa: F401
     ALGORITHMS,
     CRITIC_INPUTS,
@@ -46,6 +46,11 @@ from fishrl.config.convert import (  # noqa: F401
     explain,
     from_mapping,
     typed,
+)
+from fishrl.config.design import (  # noqa: F401
+    DesignConfig,
+    DesignStudyConfig,
+    GaitConfig,
 )
 from fishrl.config.evaluate import (  # noqa: F401
     EVAL_SUITES,
@@ -132,7 +137,7 @@ __all__.remove("annotations")
 
 SCHEMAS.update(
     (c.__name__, c)
-    for m in (physics, task, observation, agent, train, evaluate, simulate)
+    for m in (physics, task, observation, agent, train, evaluate, simulate, design)
     for c in vars(m).values()
     if isinstance(c, type) and dataclasses.is_dataclass(c)
 )
@@ -152,6 +157,7 @@ def register_configs() -> None:
     cs.store(name="train_schema", node=TrainConfig)
     cs.store(name="evaluate_schema", node=EvalConfig)
     cs.store(name="simulate_schema", node=SimulateConfig)
+    cs.store(name="design_schema", node=DesignStudyConfig)
     for name, node in TASK_SCHEMAS.items():
         cs.store(group="schema/task", name=name, node=node)
     for name, suite in SUITE_SCHEMAS.items():
