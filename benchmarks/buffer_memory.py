@@ -23,8 +23,7 @@ from pathlib import Path
 import torch
 from tensordict import TensorDict
 
-from fishrl.collect import RowGatherTensorStorage
-from fishrl.replay import FrameOnceBuffer
+from fishrl.replay import FrameOnceBuffer, RowGatherTensorStorage
 from fishrl.train import keep_freed_memory
 
 

@@ -23,9 +23,10 @@ from torchrl.data import LazyMemmapStorage, LazyTensorStorage, TensorDictReplayB
 from torchrl.data.replay_buffers.samplers import RandomSampler
 
 from fishrl.agents import make_agent
-from fishrl.collect import make_collector, make_replay_buffer, make_train_env, transition_keys
+from fishrl.collect import make_collector, make_train_env, transition_keys
 from fishrl.config import typed
 from fishrl.presets import current_name
+from fishrl.replay import make_replay_buffer
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 

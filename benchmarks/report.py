@@ -162,8 +162,9 @@ def update_rows(threads: int, seconds: float) -> list[Row]:
     from hydra import compose, initialize_config_dir
 
     from fishrl.agents import make_agent
-    from fishrl.collect import make_replay_buffer, make_train_env, transition_keys
+    from fishrl.collect import make_train_env, transition_keys
     from fishrl.config import typed
+    from fishrl.replay import make_replay_buffer
     from fishrl.update import make_update
 
     rows = []

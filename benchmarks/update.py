@@ -27,9 +27,10 @@ from hydra import compose, initialize_config_dir
 
 from fishrl.agents import make_agent
 from fishrl.agents.ddpg import make_ddpg_agent
-from fishrl.collect import make_replay_buffer, make_train_env, transition_keys
+from fishrl.collect import make_train_env, transition_keys
 from fishrl.config import typed
 from fishrl.presets import current_name
+from fishrl.replay import make_replay_buffer
 from fishrl.train import keep_freed_memory
 from fishrl.update import make_update
 

@@ -14,13 +14,6 @@ from torchrl.envs import Compose, InitTracker, RewardSum, StepCounter, Transform
 from fishrl.agents.base import Agent
 from fishrl.config import CollectorConfig, TrainConfig
 from fishrl.envs.factory import make_env
-from fishrl.replay import (  # noqa: F401 - the buffer's home before it had its own module
-    FrameOnceBuffer,
-    RowGatherMemmapStorage,
-    RowGatherTensorStorage,
-    make_replay_buffer,
-    store,
-)
 from fishrl.reward import TERMS
 
 

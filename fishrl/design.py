@@ -124,9 +124,9 @@ def pareto(frame: pd.DataFrame) -> np.ndarray:
     """Which rows no other row dominates (faster, turning faster, spending less per metre: at least
     as good in all three, better in one)."""
     points = np.stack([frame.speed_bl_s, frame.turn_deg_s, -frame.energy_j_per_m], -1)
-    better_eq = (points[None, :, :] >= points[:, None, :]).all(-1)
-    better = (points[None, :, :] > points[:, None, :]).any(-1)
-    return ~(better_eq & better).any(1)
+    better_eq = np.all(points[None, :, :] >= points[:, None, :], axis=-1)  # [i, j]: j as good as i in all
+    better = np.any(points[None, :, :] > points[:, None, :], axis=-1)
+    return np.logical_not(np.any(better_eq & better, axis=1))
 
 
 def gather(sweep_dir: Path) -> pd.DataFrame:

@@ -2,7 +2,7 @@
 
 fishrl-eval policy=outputs/train/<run>/checkpoints/policy.pt eval=yaw_grid       # the last policy
 fishrl-eval policy=outputs/train/<run>/checkpoints/policy_best.pt eval=yaw_grid  # the best validated one
-fishrl-eval policy=outputs/train/<run> eval=yaw_grid                              # = .../policy.pt
+fishrl-eval policy=outputs/train/<run> eval=yaw_grid                              # its policy_best.pt, else policy.pt
 fishrl-eval policy=baseline eval=yaw_manoeuvre
 fishrl-eval -m policy=<run>,<run>,baseline label=card eval=yaw_grid   # labels from each run's card.json
 """

@@ -67,7 +67,7 @@ def test_the_cycle_finder_finds_a_circle():
 def test_config_tree_and_command_front_import_no_torch():
     """`fishrl-train --help` and config errors answer without loading torch or TorchRL."""
     heavy = "('torch', 'torchrl', 'numpy')"
-    code = f"import sys, fishrl.configs, fishrl.cli; print(sorted(m for m in {heavy} if m in sys.modules))"
+    code = f"import sys, fishrl.config, fishrl.cli; print(sorted(m for m in {heavy} if m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]", out
 

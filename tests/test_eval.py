@@ -19,8 +19,10 @@ from conftest import compose_config
 
 from fishrl.agents import CheckpointError
 from fishrl.config import ConfigError, typed
+from fishrl.eval.metrics import grid_targets_deg, settling_metrics, yaw_grid_summary
+from fishrl.eval.policies import baseline_policy
+from fishrl.eval.suites import yaw_grid
 from fishrl.eval_cli import run_eval
-from fishrl.evaluate import baseline_policy, grid_targets_deg, settling_metrics, yaw_grid, yaw_grid_summary
 from fishrl.figures import make_figures
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -41,7 +43,7 @@ def test_grid_targets():
 
 
 def test_the_yaw_grid_summary_counts_targets_held_within_5_deg_over_the_last_window():
-    from fishrl.evaluate import yaw_grid_summary
+    from fishrl.eval.metrics import yaw_grid_summary
 
     table = pd.DataFrame(
         {
@@ -69,7 +71,7 @@ def test_the_yaw_grid_summary_counts_targets_held_within_5_deg_over_the_last_win
 
 def test_the_manoeuvre_lasts_60_s_and_records_the_inputs_the_policy_gave():
     """Fig 7's default length, and u1 / u2 in the trajectories are the policy's own two inputs."""
-    from fishrl.evaluate import yaw_manoeuvre
+    from fishrl.eval.suites import yaw_manoeuvre
 
     table, roll = yaw_manoeuvre(lambda td: torch.tensor([[-7.0, 3.0]]))
     assert roll.t[-1] == 60.0 and len(roll.t) == 121 and len(table) == 1
@@ -264,7 +266,7 @@ def test_the_hold_window_is_the_last_hold_window_s_of_the_run():
 def test_world_videos_draw_the_route_and_line_of_the_suite(tmp_path, monkeypatch):
     """The waypoints / line the world view draws are the task's: the defaults, or the ones given."""
     import fishrl.render.animation as animation
-    from fishrl.evaluate import write_world_videos
+    from fishrl.eval.suites import write_world_videos
 
     seen = []
     monkeypatch.setattr(animation, "rollout_frames", lambda *a, **kw: seen.append(kw) or [])
@@ -330,7 +332,7 @@ def test_seeds_of_one_configuration_are_pooled_with_a_confidence_interval(tmp_pa
 def test_hold_validation_ranks_by_the_last_window_not_the_whole_run():
     """validation.score=hold: the policy whose worst error over each target's last 30 s is lower
     on average wins, though its average over the whole run is worse; the default ranks the other way."""
-    from fishrl.evaluate import validation_score
+    from fishrl.eval.metrics import validation_score
 
     def summary(whole: list[float], last: list[float]) -> dict[str, float]:
         table = pd.DataFrame(
@@ -359,7 +361,7 @@ def test_hold_validation_ranks_by_the_last_window_not_the_whole_run():
 def test_path_validation_ranks_waypoints_first_then_the_line():
     """validation.suite=paths: one more waypoint from every start beats any line result; then the
     worst final CTE; laps beyond one do not count."""
-    from fishrl.evaluate import paths_summary, validation_score
+    from fishrl.eval.metrics import paths_summary, validation_score
 
     def score(visits: list[int], worst_cte: float) -> float:
         lines = pd.DataFrame({"final_abs_cte_cm": [worst_cte / 2, worst_cte]})
@@ -378,7 +380,7 @@ def test_agent_validation_sums_hold_visits_and_line_and_a_tolerance_lets_the_hol
     """validation.suite=agent: three parts in [0, 1] summed. With validation.line_tolerance_cm a
     converged line scores alike, so between two policies that swim and converge the one that holds
     tighter wins; without it a millimetre of line outweighs a degree of hold."""
-    from fishrl.evaluate import validation_score
+    from fishrl.eval.metrics import validation_score
 
     def agent(last_deg: float, visited: float, cte: float) -> dict[str, float]:
         return {
@@ -406,7 +408,7 @@ def test_path_validation_runs_every_start_and_the_line():
 
     from fishrl.config import ObsConfig, TrainConfig, ValidationConfig, YawConfig
     from fishrl.envs.factory import make_core
-    from fishrl.evaluate import validate_policy
+    from fishrl.eval.validation import validate_policy
 
     starts = [[22.0, 0.0, 0.0], [0.0, 0.0, 0.0], [-5.0, 5.0, 180.0]]
     cfg = TrainConfig(
@@ -434,11 +436,13 @@ def test_path_validation_runs_every_start_and_the_line():
 def test_path_validation_counts_the_waypoints_reached_by_the_end(monkeypatch):
     """A fish that swims (the classical controller, fast strokes) is scored by the visits it has made
     when the validation ends: the count fishrl-eval's waypoints suite gives for the same route."""
-    import fishrl.evaluate as evaluate
     from fishrl.config import ObsConfig, StrokeControllerConfig, TrainConfig, ValidationConfig, YawConfig
+    from fishrl.eval.policies import baseline_policy
+    from fishrl.eval.suites import waypoints
+    from fishrl.eval.validation import validate_policy
 
     route = [[16.0, 16.0], [-16.0, 16.0], [-16.0, -16.0], [16.0, -16.0]]  # fishrl-eval's square
-    fast = evaluate.baseline_policy(StrokeControllerConfig(amplitude=25.0))  # controller=stroke_fast
+    fast = baseline_policy(StrokeControllerConfig(amplitude=25.0))  # controller=stroke_fast
     # the baseline in the actor's place, where validation looks it up
     monkeypatch.setattr("fishrl.eval.validation.actor_policy", lambda actor, *command: fast)
     val = ValidationConfig(
@@ -449,8 +453,8 @@ def test_path_validation_counts_the_waypoints_reached_by_the_end(monkeypatch):
         line_poses=[[0.0, 1.0, 0.0]],
         line_duration_s=2.0,
     )
-    summary = evaluate.validate_policy(None, TrainConfig(task=YawConfig(), obs=ObsConfig(mode="state"), validation=val))
-    table, _ = evaluate.waypoints(fast, task={"waypoints": route, "init_pose": [0.0, 0.0, 0.0]}, duration_s=200.0)
+    summary = validate_policy(None, TrainConfig(task=YawConfig(), obs=ObsConfig(mode="state"), validation=val))
+    table, _ = waypoints(fast, task={"waypoints": route, "init_pose": [0.0, 0.0, 0.0]}, duration_s=200.0)
     assert len(table) >= 2  # it does swim from one waypoint to the next
     assert summary["waypoints_visited"] == min(len(table), len(route))
 
@@ -487,7 +491,9 @@ def test_a_pixel_policy_is_validated_and_evaluated_on_the_images_it_was_trained_
     from fishrl.agents.networks import make_actor, policy_spec_for
     from fishrl.config import ActorConfig, ObsConfig, TrainConfig, ValidationConfig, YawConfig
     from fishrl.envs.factory import make_env
-    from fishrl.evaluate import evaluate, policy_from_checkpoint, validate_policy
+    from fishrl.eval.policies import policy_from_checkpoint
+    from fishrl.eval.suites import evaluate
+    from fishrl.eval.validation import validate_policy
 
     obs = ObsConfig(mode="pixels", size=64, rho=2.5)  # the whole fish in 64 px
     spec = policy_spec_for(make_env(obs=obs), ActorConfig())

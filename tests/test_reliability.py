@@ -440,7 +440,7 @@ def test_resume_reads_tensors_only_and_a_buffer_only_from_its_own_timeline(tmp_p
     """Everything resume reads is loaded without unpickling code (a crafted pickle in any of them
     runs nothing), and the replay buffer comes back exactly, but only with the training state it
     was saved with."""
-    from fishrl.collect import make_replay_buffer
+    from fishrl.replay import make_replay_buffer
     from fishrl.resume import buffer_file, load_buffer
 
     run = tmp_path / "run"
@@ -809,8 +809,8 @@ def test_the_disk_check_of_a_memmap_buffer_counts_what_its_files_hold_and_exact_
 
 
 def test_a_buffer_file_the_training_state_names_but_the_disk_lacks_is_said_and_skipped(tmp_path, caplog):
-    from fishrl.collect import make_replay_buffer
     from fishrl.config import BufferConfig
+    from fishrl.replay import make_replay_buffer
     from fishrl.resume import load_buffer
 
     buffer = make_replay_buffer(BufferConfig(size=10), tmp_path)

@@ -153,8 +153,9 @@ def test_the_training_collector_s_batches_link_step_to_step_and_read_back_exactl
     fish's first step; and every row reads back what was collected."""
     from conftest import compose_config
 
-    from fishrl.collect import make_collector, make_replay_buffer, make_train_env
+    from fishrl.collect import make_collector, make_train_env
     from fishrl.config import typed
+    from fishrl.replay import make_replay_buffer
 
     cfg = typed(compose_config("train", "experiment=debug", "obs.size=16", "obs.rho=0.9", "env.num_envs=4"), "train")
     env = make_train_env(cfg)

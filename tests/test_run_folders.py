@@ -20,8 +20,10 @@ import pytest
 import torch
 from tensordict import TensorDict
 
-from fishrl import evaluate
 from fishrl.errors import RunFileError
+from fishrl.eval.metrics import validation_score, yaw_grid_summary
+from fishrl.eval.policies import baseline_policy
+from fishrl.eval.suites import line, waypoints, yaw_grid, yaw_manoeuvre
 from fishrl.runs import RunLock, refuse_links
 from fishrl.tracking import MetricsLog
 
@@ -35,26 +37,26 @@ def _nan_policy(td: TensorDict) -> torch.Tensor:
 
 
 def test_a_physics_fault_is_never_scored_as_a_settled_manoeuvre():
-    table, roll = evaluate.yaw_manoeuvre(evaluate.baseline_policy(v_max=float("nan")), duration_s=5.0)
+    table, roll = yaw_manoeuvre(baseline_policy(v_max=float("nan")), duration_s=5.0)
     assert roll.faulted.all()
     row = table.iloc[0]
     assert row.faulted and not row.settled and math.isnan(row.settling_time_s) and math.isnan(row.sse_mean_deg)
 
 
 def test_a_faulted_grid_target_reads_as_failed_in_the_table_the_summary_and_the_validation_score():
-    table, _ = evaluate.yaw_grid(_nan_policy, duration_s=5.0, step_deg=90.0, hold_window_s=2.0)
+    table, _ = yaw_grid(_nan_policy, duration_s=5.0, step_deg=90.0, hold_window_s=2.0)
     assert table.faulted.all() and not table.settled.any()
     assert np.isinf(table.mean_abs_error_deg).all() and np.isinf(table.last_abs_max_deg).all()
-    summary = evaluate.yaw_grid_summary(table)
+    summary = yaw_grid_summary(table)
     assert summary["faulted"] == len(table) and summary["settled"] == 0 and summary["held_5deg_last"] == 0
-    assert evaluate.validation_score(summary) == -math.inf
-    assert evaluate.validation_score(summary, "hold") == -math.inf
+    assert validation_score(summary) == -math.inf
+    assert validation_score(summary, "hold") == -math.inf
 
 
 def test_a_faulted_line_start_is_the_worst_and_a_faulted_route_stops_counting_at_the_fault():
-    lines, _ = evaluate.line(_nan_policy, duration_s=5.0)
+    lines, _ = line(_nan_policy, duration_s=5.0)
     assert lines.faulted.all() and np.isinf(lines.final_abs_cte_cm).all()
-    route, roll = evaluate.waypoints(_nan_policy, duration_s=5.0)
+    route, roll = waypoints(_nan_policy, duration_s=5.0)
     assert roll.faulted.all() and route.empty
 
 
@@ -482,8 +484,8 @@ def test_the_learning_curve_is_redrawn_at_most_every_plot_interval_and_always_wh
 
 # ------------------------------------------------------------------ the saved buffer
 def test_a_partly_filled_buffer_is_saved_as_its_transitions_not_its_whole_storage(tmp_path):
-    from fishrl.collect import make_replay_buffer
     from fishrl.config import BufferConfig
+    from fishrl.replay import make_replay_buffer
     from fishrl.resume import load_buffer, save_buffer
 
     buffer = make_replay_buffer(BufferConfig(size=1000), tmp_path)

@@ -14,8 +14,8 @@ import pytest
 import torch
 from conftest import compose_config
 
+from fishrl.eval.metrics import yaw_grid_summary
 from fishrl.eval_cli import run_eval
-from fishrl.evaluate import yaw_grid_summary
 from fishrl.report import report
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -78,8 +78,9 @@ def test_sweep_over_two_seeds_runs_and_is_reported(tmp_path, launcher):
 
 
 def test_the_optuna_presets_knobs_are_keys_of_the_hold_preset_inside_their_ranges():
-    """conf/tune/*.yaml names its knobs as Optuna's strings; each must be a key the hold preset
-    accepts at both ends of its range (checked without the optional plugin installed)."""
+    """conf/tune/*.yaml names its knobs as Optuna's strings; each must be a key its command accepts
+    at both ends of its range (the hold preset's, or fishrl-design's for the design study;
+    checked without the optional plugin installed)."""
     import re
 
     import yaml
@@ -91,10 +92,9 @@ def test_the_optuna_presets_knobs_are_keys_of_the_hold_preset_inside_their_range
         assert len(params) >= 2, preset
         interval = re.compile(r"interval\(([^,]+),([^)]+)\)")
         ranges = {k: tuple(map(float, interval.search(v).groups())) for k, v in params.items()}
+        app, base = ("design", []) if preset.stem == "design" else ("train", ["experiment=ablations/yaw_hold"])
         for end in (0, 1):  # every knob at its low end, then at its high end
-            _, cfg = load_config(
-                "train", ["experiment=ablations/yaw_hold", *(f"{k}={r[end]}" for k, r in ranges.items())]
-            )
+            _, cfg = load_config(app, [*base, *(f"{k}={r[end]}" for k, r in ranges.items())])
             for key, r in ranges.items():
                 node = cfg
                 for part in key.split("."):

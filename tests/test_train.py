@@ -19,9 +19,12 @@ from omegaconf import open_dict
 from fishrl.agents import CheckpointError, load_policy, make_agent
 from fishrl.agents.ddpg import make_ddpg_agent
 from fishrl.agents.networks import ActorNet
-from fishrl.collect import make_collector, make_replay_buffer, make_train_env, policy_weight_sync, transition_keys
+from fishrl.collect import make_collector, make_train_env, policy_weight_sync, transition_keys
 from fishrl.config import ActorConfig, ConfigError, TrainConfig, typed
-from fishrl.evaluate import actor_policy, validation_score, yaw_grid, yaw_grid_summary
+from fishrl.eval.metrics import validation_score, yaw_grid_summary
+from fishrl.eval.policies import actor_policy
+from fishrl.eval.suites import yaw_grid
+from fishrl.replay import make_replay_buffer
 from fishrl.train import train
 from fishrl.update import lr_annealer, make_update
 

@@ -87,8 +87,8 @@ def default_of(path: str, f: dataclasses.Field, config) -> str:
 def sections() -> tuple[list[tuple[str, str, list[str]]], list[str]]:
     """(title, intro, table rows) per group of each command, and the paths without a description."""
     from fishrl.config import EvalConfig, TrainConfig
-    from fishrl.config.evaluate import SUITE_SCHEMAS
     from fishrl.config.design import DesignStudyConfig
+    from fishrl.config.evaluate import SUITE_SCHEMAS
     from fishrl.config.simulate import SimulateConfig
     from fishrl.config.task import TASK_SCHEMAS
 

@@ -11,9 +11,9 @@ fast, and everything heavier imports it.
 
 One module per concept: `physics` (fish, sim), `task`, `observation` (reward, obs, env), `agent`,
 `train` (the training loop's groups and `TrainConfig`), `machine` (the device and memory a run
-asks of the machine), `evaluate` (suites, controller, `EvalConfig`), `simulate`, `design` (`fishrl-design`); `checks` holds the
-shared checks and `convert` the conversion (`typed`, `explain`). Import from here
-(`from fishrl.config import TrainConfig`); `fishrl.configs` re-exports the same names.
+asks of the machine), `evaluate` (suites, controller, `EvalConfig`), `simulate`, `design`
+(`fishrl-design`); `checks` holds the shared checks and `convert` the conversion (`typed`,
+`explain`). Import from here (`from fishrl.config import TrainConfig`).
 """
 
 from __future__ import annotations

@@ -200,7 +200,7 @@ class EvalConfig:
     sim: SimConfig = field(default_factory=SimConfig)
     controller: StrokeControllerConfig = field(default_factory=StrokeControllerConfig)
     policy: str = "baseline"
-    """'baseline' or a policy.pt / training run directory."""
+    """'baseline', a policy checkpoint, or a training run directory (its kept `policy_best.pt`, else `policy.pt`)."""
     label: str | None = None
     """The name in tables and figures. None: 'baseline' or the run's folder name; 'card': from the
     run's card.json (`fishrl.cards.card_label`), so that a multirun over policies labels each one."""

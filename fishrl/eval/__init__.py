@@ -7,6 +7,4 @@
   and `evaluate`, which runs one and writes its tables, trajectories and videos;
 - `policies`: policies from a checkpoint, an actor module or the classical controller;
 - `validation`: training's validation of the current actor.
-
-`fishrl.evaluate` re-exports all of it (the imports users wrote before the split).
 """

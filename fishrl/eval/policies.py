@@ -52,7 +52,8 @@ def actor_policy(actor, speed_command: dict | None = None) -> Policy:
 
 
 def policy_from_checkpoint(path) -> tuple[Policy, str]:
-    """A deterministic policy from `policy.pt` (or a run directory), loaded once, and the obs mode it
+    """A deterministic policy from a policy checkpoint, or a run directory's kept one (its
+    `checkpoints/policy_best.pt`, else the last, `policy.pt`), loaded once, and the obs mode it
     needs; the policy carries its `spec`, which every suite checks against its env's specs."""
     from pathlib import Path
 
@@ -60,7 +61,8 @@ def policy_from_checkpoint(path) -> tuple[Policy, str]:
 
     path = Path(path)
     if path.is_dir():
-        path = path / "checkpoints" / "policy.pt"
+        kept = path / "checkpoints" / "policy_best.pt"
+        path = kept if kept.is_file() else path / "checkpoints" / "policy.pt"
     actor, spec, meta = load_policy(path)
     fish = meta.get("fish") if isinstance(meta.get("fish"), dict) else None
     return ActorPolicy(actor, spec, path, fish=fish), spec.obs_mode
