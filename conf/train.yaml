@@ -94,4 +94,4 @@ hydra:
     name: train          # the log file's name (<name>.log)
     config:
       override_dirname:
-        exclude_keys: [experiment, resume, seed]
+        exclude_keys: [experiment, resume]   # the seed stays in the name (0_seed=0): a seed added later gets its own folder

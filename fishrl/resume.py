@@ -27,7 +27,7 @@ from tensordict import TensorDict
 
 from fishrl.agents.checkpoint import STATE_FORMAT, CheckpointError, atomic_save, safe_load, save_policy, validated_path
 from fishrl.config import BufferConfig, TrainConfig, problem_changes, run_problem
-from fishrl.learner import Learner
+from fishrl.learner import Learner, learner_name
 from fishrl.replay import FrameOnceBuffer
 from fishrl.runs import free_bytes
 from fishrl.train_state import TrainState
@@ -72,16 +72,12 @@ def set_rng_state(state: dict) -> None:
 
 
 def model_signature(cfg: TrainConfig) -> dict:
-    """What a checkpoint must match to be resumed or evaluated: the networks and what they see."""
+    """What a checkpoint must match to be resumed: the networks and what they see, the algorithm,
+    the n of the buffer's n-step rows, and the learner (DAgger's state is not RL's)."""
     sig: dict[str, Any] = {
         k: dataclasses.asdict(getattr(c, k)) for c, k in ((cfg, "obs"), (cfg.agent, "actor"), (cfg.agent, "critic"))
     }
-    if cfg.agent.algorithm != "ddpg":  # DDPG checkpoints written before TD3 and SAC existed stay resumable
-        sig["algorithm"] = cfg.agent.algorithm
-    if cfg.agent.n_steps != 1:  # the buffer's rows sum that many rewards (and say so in a key of their own)
-        sig["n_steps"] = cfg.agent.n_steps
-    if cfg.distill.teacher is not None:  # the learner (fishrl.learner): DAgger's state is not RL's
-        sig["learner"] = "distill"
+    sig.update(algorithm=cfg.agent.algorithm, n_steps=cfg.agent.n_steps, learner=learner_name(cfg))
     return json.loads(json.dumps(sig))
 
 
@@ -255,12 +251,7 @@ def require_memmap_space(cfg: BufferConfig, run_dir: Path, per_transition: int) 
 def load_buffer(ckpt_dir: Path, buffer, frames: int, name: str | None = None) -> bool:
     """Refill the buffer from the training state's buffer file (`name`) if it belongs to it (same
     frame count); otherwise say why and start with an empty buffer. True when it was loaded."""
-    if (ckpt_dir / "buffer").is_dir() and not name:
-        log.warning("%s holds a buffer in TorchRL's pickled format, which is not loaded (it could run code)", ckpt_dir)
-        return False
     path = ckpt_dir / Path(name or buffer_file(frames)).name  # a name, never a path out of the folder
-    if not name and not path.exists():
-        path = ckpt_dir / "buffer.pt"  # a checkpoint written before generations (verified by its frames too)
     if not path.exists():
         if name:
             log.warning("replay buffer not restored: %s is missing; it refills from the environment", path)

@@ -122,11 +122,10 @@ class OffPolicyLearner(Learner):
         noise settings on top (`apply_settings`)."""
         agent = self.agent
         agent.loss.load_state_dict(state["loss"])
-        saved = state.get("optimizers") or {"actor": state["optim_actor"], "critic": state["optim_critic"]}  # or older
         for name, optim in agent.optimizers.items():
-            optim.load_state_dict(saved[name])
+            optim.load_state_dict(state["optimizers"][name])
         if agent.noise is not None:
-            agent.noise.load_state_dict(state["noise"] if "noise" in state else state["ou"])
+            agent.noise.load_state_dict(state["noise"])
         apply_settings(agent, self.cfg.agent)
 
     def state_bytes(self) -> int:

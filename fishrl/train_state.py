@@ -53,8 +53,7 @@ class TrainState:
 
     def loop(self, wall_s: float) -> dict:
         """The loop bookkeeping a checkpoint stores, with this sitting's record brought up to now
-        (`end_sitting`), so a run killed after this checkpoint still says how far that sitting got;
-        checkpoints from before `sittings` lack the key (`resumed` reads them as having none)."""
+        (`end_sitting`), so a run killed after this checkpoint still says how far that sitting got."""
         keys = ("pending", "last", "timers", "update_debt", "first_met")
         return {**{k: getattr(self, k) for k in keys}, "wall_s": wall_s, "sittings": self.end_sitting(wall_s)}
 
@@ -67,8 +66,6 @@ class TrainState:
         """Open this process's entry in `sittings`: when, from which commit, at how many frames, on
         which device (`config.device_name`), and what the replay buffer held then (0 after a resume
         that could not restore it)."""
-        if not self.sittings and self.counters["frames"] > 0:  # a checkpoint from before sittings were kept
-            self.sittings.append({"note": "the sittings before this checkpoint's format were not recorded"})
         self.sittings.append(
             {
                 "started": time.strftime("%Y-%m-%d %H:%M:%S"),

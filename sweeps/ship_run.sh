@@ -19,7 +19,10 @@ mkdir -p "$dest/checkpoints"
 for f in card.json config.yaml command.txt final_metrics.json metrics.csv learning_curve.png rounds.csv rounds.png; do
   [ -f "$run/$f" ] && cp "$run/$f" "$dest/"
 done
-for f in policy.pt policy_best.pt; do
-  [ -f "$run/checkpoints/$f" ] && cp "$run/checkpoints/$f" "$dest/checkpoints/"
-done
+# one policy a run: the kept one (what the figures draw and policy=<run folder> means), else the last
+if [ -f "$run/checkpoints/policy_best.pt" ]; then
+  cp "$run/checkpoints/policy_best.pt" "$dest/checkpoints/"
+else
+  cp "$run/checkpoints/policy.pt" "$dest/checkpoints/"
+fi
 echo "shipped $run -> $dest"

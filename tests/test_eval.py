@@ -524,7 +524,7 @@ def test_a_pixel_policy_is_validated_and_evaluated_on_the_images_it_was_trained_
 def test_a_pixel_checkpoint_records_how_its_images_were_drawn_and_evaluation_draws_them_so(tmp_path):
     """Trained at obs.rho=2.5 with a longer nose: the checkpoint records rho, the filler and the
     outline, fishrl-eval's env draws the images training saw, and an env that draws others is
-    refused with the key to set. A checkpoint from before they were recorded keeps the defaults."""
+    refused with the key to set."""
     from fishrl.agents.checkpoint import CheckpointError, check_policy_fits, save_policy
     from fishrl.agents.networks import make_actor, policy_spec_for
     from fishrl.config import ActorConfig, BodyShape, ObsConfig
@@ -548,12 +548,6 @@ def test_a_pixel_checkpoint_records_how_its_images_were_drawn_and_evaluation_dra
         )
     with pytest.raises(CheckpointError, match=r"obs.shape=.*'nose': 1.5.* but this env draws obs.shape=.*'nose': 0.9"):
         check_policy_fits(policy.spec, make_env(obs=ObsConfig(mode="pixels", size=64, rho=2.5)))
-
-    old = dataclasses.replace(spec, render=None)  # saved before renders were recorded: the defaults
-    old_policy = type("OldPolicy", (), {"spec": old})()
-    assert observation_for(old_policy, "pixels") == {"mode": "pixels", "temperatures": False, "size": 64}
-    with pytest.raises(ConfigError, match="obs.rho = 5 px/cm with obs.size = 64 does not draw the fish"):
-        make_env(obs=observation_for(old_policy, "pixels"))  # Table 1's rho clips a fish in 64 px: refused
 
 
 def _grid_folder(root: Path, label: str, sse: float) -> Path:
@@ -652,7 +646,7 @@ def test_a_policy_trained_on_commanded_speeds_is_asked_to_hold_on_yaw_suites_and
 
 def test_the_speed_command_travels_in_the_policy_checkpoint(tmp_path):
     from fishrl.agents.checkpoint import save_policy
-    from fishrl.agents.networks import PolicySpec, make_actor, policy_spec_for
+    from fishrl.agents.networks import make_actor, policy_spec_for
     from fishrl.config import ActorConfig, obs_of
     from fishrl.envs.factory import make_env
     from fishrl.eval.policies import policy_from_checkpoint
@@ -664,9 +658,6 @@ def test_the_speed_command_travels_in_the_policy_checkpoint(tmp_path):
     save_policy(tmp_path / "policy.pt", make_actor(spec), spec)
     policy, _ = policy_from_checkpoint(tmp_path / "policy.pt")
     assert policy.speed_command == {"hold": 0.1, "go": 0.6}
-    older = spec.to_dict()
-    del older["speed_command"]  # a checkpoint from before commanded speeds
-    assert PolicySpec.from_dict(older).speed_command is None
     plain = policy_spec_for(make_env(obs=obs_of("state"), env={"num_envs": 2}), ActorConfig(hidden=[8]))
     assert plain.speed_command is None
 

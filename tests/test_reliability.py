@@ -385,7 +385,7 @@ def test_checkpoints_cannot_execute_code(tmp_path):
             return (os.system, (f"touch {marker}",))
 
     path = tmp_path / "policy.pt"
-    torch.save({"format": "fishrl-policy-v1", "spec": Evil()}, path)
+    torch.save({"format": "fishrl-policy-v2", "spec": Evil()}, path)
     with pytest.raises(CheckpointError, match="corrupt or partial"):
         load_policy(path)
     assert not marker.exists()
@@ -456,10 +456,6 @@ def test_resume_reads_tensors_only_and_a_buffer_only_from_its_own_timeline(tmp_p
     torch.testing.assert_close(buffer.storage[:48]["action"], saved["data"]["action"])
     assert buffer.writer.state_dict() == saved["writer"]
     assert not load_buffer(ckpt, make_replay_buffer(cfg.buffer, tmp_path), 32, buffer_file(48))  # another timeline
-    (ckpt / buffer_file(48)).rename(ckpt / "buffer.pt")  # a checkpoint from before generations: no name
-    legacy = make_replay_buffer(cfg.buffer, tmp_path)
-    assert load_buffer(ckpt, legacy, frames=48)
-    torch.testing.assert_close(legacy.storage[:48]["action"], saved["data"]["action"])
 
     marker = tmp_path / "pwned"
 
@@ -475,7 +471,7 @@ def test_resume_reads_tensors_only_and_a_buffer_only_from_its_own_timeline(tmp_p
         "training_state.prev.pt",
         "training_state.pt",
     ):
-        torch.save({"format": "fishrl-training-state-v1", "payload": Evil()}, ckpt / name)
+        torch.save({"format": "fishrl-training-state-v2", "payload": Evil()}, ckpt / name)
     crafted = make_replay_buffer(cfg.buffer, tmp_path)
     assert not load_buffer(ckpt, crafted, frames=48, name=buffer_file(48))  # refused, said, left empty
     assert "replay buffer not restored" in caplog.text and len(crafted) == 0 and not marker.exists()

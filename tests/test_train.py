@@ -293,14 +293,9 @@ def test_a_resumed_runs_wall_time_counts_every_sitting(tmp_path):
     assert first_sitting["wall_s"] == checkpointed_s and second["wall_s_before"] == 1000.0
     assert 0 < second["wall_s"] < time.perf_counter() - t and second["commit"] == card["commit"]
     assert card["device"] == first_sitting["device"] == second["device"] == "cpu"
-    # a checkpoint from before sittings were kept: the card says the earlier ones are unknown
-    state = torch.load(path, weights_only=False)
-    del state["loop"]["sittings"]
-    torch.save(state, path)
     again = train(train_cfg("experiment=debug", "resume=auto", "collector.total_frames=160"), tmp_path)
-    note, third = again["sittings"]
-    assert "not recorded" in note["note"] and third["frames_at_start"] == resumed["frames"]
-    assert json.loads((tmp_path / "card.json").read_text())["device"] == "cpu + unknown"  # the earlier ones: unknown
+    third = again["sittings"][-1]
+    assert len(again["sittings"]) == 3 and third["frames_at_start"] == resumed["frames"]
     assert third["buffer_rows_at_start"] == resumed["frames"] - 48  # what the second sitting collected, saved
 
 
@@ -326,17 +321,18 @@ def test_resume_refuses_another_model_config(tmp_path):
         train(train_cfg("experiment=debug", f"resume={tmp_path / 'nowhere'}"), tmp_path / "x")
 
 
-def test_resume_signature_names_td3_and_sac_but_not_ddpg():
-    """A checkpoint resumes only into the algorithm that wrote it; DDPG's signature is the one
-    written before TD3 and SAC existed (obs, actor, critic), so those checkpoints stay resumable."""
+def test_resume_signature_names_the_algorithm_the_n_steps_and_the_learner():
+    """A checkpoint resumes only into the algorithm, the n-step rows and the learner that wrote it."""
     from fishrl.resume import model_signature
 
     sig = {
         a: model_signature(typed(train_cfg("experiment=debug", f"agent={a}"), "train")) for a in ("ddpg", "td3", "sac")
     }
-    assert set(sig["ddpg"]) == {"obs", "actor", "critic"}
-    assert sig["td3"]["algorithm"] == "td3" and sig["sac"]["algorithm"] == "sac"
+    assert set(sig["ddpg"]) == {"obs", "actor", "critic", "algorithm", "n_steps", "learner"}
+    assert [sig[a]["algorithm"] for a in sig] == ["ddpg", "td3", "sac"] and sig["ddpg"]["learner"] == "rl"
     assert sig["td3"] != sig["sac"] != sig["ddpg"]
+    three = model_signature(typed(train_cfg("experiment=debug", "agent.n_steps=3"), "train"))
+    assert three["n_steps"] == 3 and three != sig["ddpg"]
 
 
 @pytest.mark.slow

@@ -16,8 +16,13 @@ from fishrl.agents.networks import PolicySpec, fish_core, make_actor, render_set
 from fishrl.errors import CheckpointError
 from fishrl.files import atomic_write
 
-POLICY_FORMAT = "fishrl-policy-v1"
-STATE_FORMAT = "fishrl-training-state-v1"
+POLICY_FORMAT = "fishrl-policy-v2"
+STATE_FORMAT = "fishrl-training-state-v2"
+EARLIER = {  # the formats an earlier fishrl wrote, and what to do with a file of one
+    "fishrl-policy-v1": "rewrite it in today's format with `python tools/upgrade_runs.py <its folder>`",
+    "fishrl-training-state-v1": "resume it with fishrl 0.1.0, or start the run again (its policies can be upgraded)",
+    "fishrl-distill-state-v1": "resume it with fishrl 0.1.0, or start the run again (its policies can be upgraded)",
+}
 
 
 def atomic_save(obj: Any, path: str | Path) -> Path:
@@ -45,6 +50,10 @@ def safe_load(path: str | Path, expected_format: str, mmap: bool = False) -> dic
         ) from err
     if not isinstance(data, dict) or data.get("format") != expected_format:
         found = data.get("format") if isinstance(data, dict) else type(data).__name__
+        if found in EARLIER:
+            raise CheckpointError(
+                f"{path} was written by an earlier fishrl ({found}, not {expected_format}): {EARLIER[found]}."
+            )
         raise CheckpointError(f"{path} is not a {expected_format} checkpoint (found {found!r}).")
     return data
 
@@ -102,7 +111,7 @@ def check_policy_fits(spec: PolicySpec, env, path: str | Path = "") -> None:
             f"evaluate it with {fix}."
         )
     core = fish_core(env)
-    if spec.render is None or core is None:  # obs=state, or a checkpoint from before renders were recorded
+    if spec.render is None or core is None:  # obs=state, or an env that is not a fish's
         return
     drawn = render_settings(core.obs_cfg)
     for key in ("rho", "shape"):  # the filler may differ: both fill the same outline

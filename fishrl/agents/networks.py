@@ -194,8 +194,7 @@ class PolicySpec:
     """'deterministic' (DDPG, TD3) or 'tanh_normal' (SAC): the actor's output layer."""
     render: dict | None = None
     """The images' `rho`, `filler` and outline `shape` (obs=pixels), so evaluation draws the images
-    training saw; None for obs=state, and in pixel checkpoints saved before they were recorded
-    (those were all trained with the defaults)."""
+    training saw; None for obs=state."""
     speed_command: dict | None = None
     """{"hold": v*, "go": v*} (cm/s) of a policy trained on commanded speeds (`task.speed_command`):
     the yaw suites ask it for `hold`, the path suites for `go`; None: every suite's own v*."""
@@ -233,10 +232,17 @@ class PolicySpec:
 
     @classmethod
     def from_dict(cls, d: dict) -> PolicySpec:
-        head = d.get("head", "deterministic")  # policies saved before SAC existed
-        actor = ActorConfig(**d["actor"])
-        render, command = d.get("render"), d.get("speed_command")  # absent in older checkpoints
-        return cls(d["vector_dim"], d["image_size"], d["v_max"], d["obs_mode"], actor, head, render, command)
+        """The spec `to_dict` wrote; every key is required (a KeyError names the missing one)."""
+        return cls(
+            vector_dim=d["vector_dim"],
+            image_size=d["image_size"],
+            v_max=d["v_max"],
+            obs_mode=d["obs_mode"],
+            actor=ActorConfig(**d["actor"]),
+            head=d["head"],
+            render=d["render"],
+            speed_command=d["speed_command"],
+        )
 
 
 def actor_in_keys(spec: PolicySpec) -> list[str]:
