@@ -3,6 +3,8 @@ site_description: The soft SCP robotic fish of Rajendran & Zhang (2022), simulat
 docs_dir: docs
 site_dir: site
 strict: true
+extra_css:
+  - stylesheets/extra.css
 theme:
   name: material
   features:

@@ -87,7 +87,7 @@ def test_the_hand_written_pages_name_no_issue_and_no_date():
         for p in (ROOT / "docs").rglob("*")
         if p.suffix in (".md", ".csv", ".json", ".yaml") and p.relative_to(ROOT / "docs").parts[0] not in skipped
     ]
-    hand_written = [p for p in pages if "generated" not in p.read_text().splitlines()[0]]
+    hand_written = [p for p in pages if "generated" not in _first_line(p.read_text())]
     assert len(hand_written) > 20  # the pages were read
     found = [
         f"{p.relative_to(ROOT)}:{n}"
@@ -96,3 +96,11 @@ def test_the_hand_written_pages_name_no_issue_and_no_date():
         if pattern.search(line)
     ]
     assert found == []
+
+
+def _first_line(text: str) -> str:
+    """A page's first line after its front matter (`---` ... `---`, which mkdocs reads first)."""
+    lines = text.splitlines()
+    if lines and lines[0] == "---":
+        lines = lines[lines.index("---", 1) + 1 :]
+    return lines[0] if lines else ""

@@ -120,8 +120,8 @@ def sections() -> tuple[list[tuple[str, str, list[str]]], list[str]]:
 
 
 def row(path: str, f: dataclasses.Field, doc: str, config) -> str:
-    kind = str(f.type).replace("|", "\\|")
-    return f"| `{path}` | `{kind}` | {default_of(path, f, config)} | {doc.replace('|', chr(92) + '|')} |"
+    kind = str(f.type).replace("|", "&#124;")  # an escaped pipe inside a code span shows its backslash
+    return f"| `{path}` | <code>{kind}</code> | {default_of(path, f, config)} | {doc.replace('|', chr(92) + '|')} |"
 
 
 def page() -> tuple[str, list[str]]:
