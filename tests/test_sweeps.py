@@ -143,12 +143,15 @@ def test_a_failing_job_does_not_stop_the_sweep_and_reruns_skip_finished_jobs(tmp
     assert second.returncode != 0  # the failing job failed again
     assert (done_dir / "final_metrics.json").stat().st_mtime == stamp  # skipped, not rerun
     assert "skipping" in second.stderr + second.stdout
-    # the same folders with another seed (seed is not in the folder name): job 0 is another job now,
-    # whose folder holds the first job's checkpoint; it is refused, never trained over, and the
-    # sweep goes on
+    # the same sweep with another seed: the seed is in the folder names, so its jobs get folders of
+    # their own beside the first ones, which stay as they were
     third = _run([*cmd, "seed=7"], tmp_path)
-    assert third.returncode != 0 and "skipping" not in third.stderr + third.stdout  # refused: not a success
-    assert "holds the checkpoint of another run" in third.stderr + third.stdout
+    assert third.returncode != 0 and "skipping" not in third.stderr + third.stdout  # J_z = -1 fails again
+    jobs, _ = report(sweep)
+    assert sorted(jobs.job) == sorted(
+        [*(p.name for p in (done_dir, failed_dir))] + [j for j in jobs.job if "seed=7" in j]
+    )
+    assert len(jobs) == 4 and sorted(jobs.status) == ["complete", "complete", "failed", "failed"]
     kept = json.loads((done_dir / "status.json").read_text())
     assert kept["status"] == "complete" and "seed=7" not in kept["overrides"]
     assert (done_dir / "final_metrics.json").stat().st_mtime == stamp

@@ -61,10 +61,11 @@ up() {
     [ -s /etc/munge/munge.key ] || { dd if=/dev/urandom of=/etc/munge/munge.key bs=1024 count=1 2>/dev/null; }
     chown -R munge:munge /etc/munge /run/munge /var/log/munge /var/lib/munge 2>/dev/null || true
     chmod 400 /etc/munge/munge.key
-    su -s /bin/sh munge -c "munged" 2>/dev/null || munged --force
+    su -s /bin/sh munge -c "munged" 2>/dev/null 9>&- || munged --force 9>&-
   fi
-  pgrep -x slurmctld >/dev/null || slurmctld -c  # a cold start: no job of an earlier cluster comes back
-  pgrep -x slurmd >/dev/null || slurmd
+  # the daemons do not inherit the lock's descriptor (9): one that held it would block every later `up`
+  pgrep -x slurmctld >/dev/null || slurmctld -c 9>&-  # a cold start: no job of an earlier cluster comes back
+  pgrep -x slurmd >/dev/null || slurmd 9>&-
   for _ in $(seq 60); do
     if sinfo -h -o %t 2>/dev/null | grep -qE '^(idle|mix|alloc)'; then
       echo "slurm_local: partition local is up ($(nproc) CPUs)"
