@@ -125,7 +125,7 @@ def run_loop(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 try:
                     with stop.interruptible():  # a stop ends a validation, however long it swims
                         summary = validate_policy(learner.actor, cfg)
-                except StopRequested:
+                except StopRequested:  # this step's policy goes unvalidated (a resumed run validates the next)
                     log.warning("validation at %d frames abandoned: stopping", counters["frames"])
                 timers["eval"] += time.perf_counter() - t2
             if summary is not None:
