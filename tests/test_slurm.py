@@ -29,10 +29,34 @@ def slurm() -> str:
     return "local"
 
 
+def test_the_slurm_launcher_asks_for_the_presets_threads_memory_and_time():
+    """hydra/launcher=slurm: cpus_per_task is the run's torch_threads, memory and --time its
+    `cluster` group's, which a preset sets (hold_pixels: 2 threads, 20 GB, 180 min) and a command
+    line overrides; a job past its time is submitted again (max_num_timeout) to resume."""
+    from hydra import compose, initialize_config_module
+    from hydra.core.global_hydra import GlobalHydra
+
+    import fishrl.config  # noqa: F401 - the schemas in Hydra's ConfigStore
+
+    def launcher(*overrides: str):
+        GlobalHydra.instance().clear()
+        with initialize_config_module("fishrl.conf", version_base="1.3"):
+            cfg = compose("train", overrides=["hydra/launcher=slurm", *overrides], return_hydra_config=True)
+        GlobalHydra.instance().clear()
+        return cfg.hydra.launcher
+
+    pixels = launcher("experiment=hold_pixels")
+    assert (pixels.cpus_per_task, pixels.mem_gb, pixels.timeout_min) == (2, 20, 180)
+    assert pixels.max_num_timeout > 0 and pixels.signal_delay_s > 0
+    state = launcher("experiment=hold", "cluster.time_limit_min=5", "torch_threads=2")
+    assert (state.cpus_per_task, state.mem_gb, state.timeout_min) == (2, 4, 5)
+
+
 @pytest.mark.slow
 def test_a_two_seed_sweep_runs_as_slurm_jobs_and_is_reported_as_a_local_one(slurm, tmp_path):
+    """Through hydra/launcher=slurm: the jobs ask SLURM for the debug preset's resources."""
     sweep = tmp_path / "sweep"
-    cmd = [str(BIN / "fishrl-train"), "-m", "experiment=debug", "seed=0,1", "hydra/launcher=submitit_slurm"]
+    cmd = [str(BIN / "fishrl-train"), "-m", "experiment=debug", "seed=0,1", "hydra/launcher=slurm"]
     cmd += [f"hydra.launcher.partition={slurm}", f"hydra.sweep.dir={sweep}"]
     done = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=900)
     out = done.stdout + done.stderr
@@ -43,6 +67,9 @@ def test_a_two_seed_sweep_runs_as_slurm_jobs_and_is_reported_as_a_local_one(slur
     assert sorted(o for s in statuses for o in s["overrides"] if o.startswith("seed=")) == ["seed=0", "seed=1"]
     logs = sorted((sweep / ".submitit").glob("*/*_log.out"))  # what SLURM's jobs wrote: they ran there
     assert len(logs) == 2
+    (script,) = (sweep / ".submitit").glob("*/*_submission.sh")  # what was asked of SLURM: debug's
+    asked = script.read_text()
+    assert all(f"#SBATCH {flag}\n" in asked for flag in ("--cpus-per-task=1", "--mem=2GB", "--time=10")), asked
     report = subprocess.run([str(BIN / "fishrl-report"), str(sweep)], capture_output=True, text=True, timeout=300)
     assert report.returncode == 0 and "2 jobs: 2 complete, 0 failed" in report.stdout, report.stderr
 

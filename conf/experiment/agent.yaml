@@ -20,3 +20,6 @@ task:
 validation:
   suite: agent
   interval_frames: 20000   # ~12 s each: the 36-target grid, 600 s of waypoints and 300 s of line
+cluster:                 # hydra/launcher=slurm: the job's --time and memory
+  time_limit_min: 120
+  mem_gb: 4

@@ -24,3 +24,6 @@ logger:
 checkpoint:
   interval_frames: 32
 progress_bar: false
+cluster:                 # hydra/launcher=slurm: the job's --time and memory
+  time_limit_min: 10
+  mem_gb: 2

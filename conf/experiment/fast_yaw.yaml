@@ -38,3 +38,6 @@ checkpoint:
   interval_frames: 20000
 validation:
   interval_frames: 10000   # ~0.5 s each; the best policy so far -> checkpoints/policy_best.pt
+cluster:                 # hydra/launcher=slurm: the job's --time and memory
+  time_limit_min: 30
+  mem_gb: 4

@@ -18,3 +18,6 @@ buffer:
   size: 128000
 agent:
   utd_ratio: 0.25
+cluster:                 # hydra/launcher=slurm: the job's --time and memory
+  time_limit_min: 60
+  mem_gb: 8

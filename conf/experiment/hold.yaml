@@ -13,3 +13,6 @@ reward:
   heading_abs: 8.0
 validation:
   score: hold
+cluster:                 # hydra/launcher=slurm: the job's --time and memory
+  time_limit_min: 30
+  mem_gb: 4

@@ -30,3 +30,6 @@ validation:
   score: hold_swing
 checkpoint:
   interval_frames: 50000
+cluster:                 # hydra/launcher=slurm: the job's --time and memory
+  time_limit_min: 10
+  mem_gb: 4

@@ -20,3 +20,6 @@ buffer:
   size: 400000
 agent:
   utd_ratio: 0.25
+cluster:                 # hydra/launcher=slurm: the job's --time and memory
+  time_limit_min: 180
+  mem_gb: 20

@@ -22,3 +22,6 @@ logger:
   interval_frames: 2000
 checkpoint:
   interval_frames: 20000
+cluster:                 # hydra/launcher=slurm: the job's --time and memory
+  time_limit_min: 240
+  mem_gb: 8

@@ -20,3 +20,6 @@ task:
 validation:
   suite: paths
   interval_frames: 20000   # ~8 s each: 600 s of waypoints and 300 s of line
+cluster:                 # hydra/launcher=slurm: the job's --time and memory
+  time_limit_min: 60
+  mem_gb: 4

@@ -122,6 +122,7 @@ from fishrl.config.train import (  # noqa: F401
     WANDB_MODES,
     BufferConfig,
     CheckpointConfig,
+    ClusterConfig,
     CollectorConfig,
     DistillConfig,
     LoggerConfig,

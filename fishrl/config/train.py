@@ -119,6 +119,27 @@ class CheckpointConfig:
 
 
 @dataclass
+class ClusterConfig:
+    """What a run asks of a cluster (config group `cluster`), which `hydra/launcher=slurm` turns into
+    its job's resources beside `cpus_per_task = torch_threads` (conf/hydra/launcher/slurm.yaml)."""
+
+    time_limit_min: int = 60
+    """The job's time limit (SLURM's --time, in minutes); SLURM signals the job 120 s before it and
+    submitit submits it again (the launcher's max_num_timeout), to resume from its checkpoint."""
+    mem_gb: int = 4
+    """Memory asked per job (GB); set it from the preflight's estimate of the run (its refusal
+    message names the need: a buffer of images needs far more than a state run)."""
+    array_parallelism: int = 16
+    """How many of a sweep's jobs may run at once (the SLURM array's %N)."""
+
+    def __post_init__(self) -> None:
+        for name in ("time_limit_min", "mem_gb", "array_parallelism"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise ConfigError(f"cluster.{name} = {value!r} must be a whole number >= 1.")
+
+
+@dataclass
 class DistillConfig:
     """Privileged-teacher distillation (config group `distill`, fishrl/distill.py): with `teacher`
     set, `fishrl-train` trains the actor by DAgger on a shipped obs=state policy's actions instead
@@ -300,6 +321,7 @@ class TrainConfig:
     buffer: BufferConfig = field(default_factory=BufferConfig)
     logger: LoggerConfig = field(default_factory=LoggerConfig)
     checkpoint: CheckpointConfig = field(default_factory=CheckpointConfig)
+    cluster: ClusterConfig = field(default_factory=ClusterConfig)
     validation: ValidationConfig = field(default_factory=ValidationConfig)
     distill: DistillConfig = field(default_factory=DistillConfig)
     name: str = "fishrl"

@@ -20,3 +20,6 @@ distill:
   batch_size: 128
   lr_end: 0.1
   hold_weight: 4.0
+cluster:                 # hydra/launcher=slurm: the job's --time and memory
+  time_limit_min: 60
+  mem_gb: 8

@@ -32,3 +32,6 @@ distill:
                           # 36 validation targets in its last four rounds
   hold_weight: 4.0        # steps within 10 deg of the target count 4x: seed 0 held 34 of 36 on the test grid
                           # (27 without), seed 1 17 (16); docs/reproduction.md, "A pixel policy in minutes"
+cluster:                 # hydra/launcher=slurm: the job's --time and memory
+  time_limit_min: 60
+  mem_gb: 8
