@@ -16,6 +16,19 @@ torch.set_num_threads(1)
 CONF = Path(__file__).resolve().parents[1] / "conf"
 
 
+def load_tool(name: str):
+    """tools/<name>.py imported as a module (the tools are scripts, not a package), registered in
+    `sys.modules` under its name so that its dataclasses can look their module up."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(name, CONF.parent / "tools" / f"{name}.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
 def compose_config(name: str, *overrides: str):
     """conf/<name>.yaml composed with `overrides`: a DictConfig, as Hydra hands it to the job."""
     GlobalHydra.instance().clear()

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from conftest import load_tool
 
 ROOT = Path(__file__).resolve().parents[1] / "fishrl"
 
@@ -148,22 +149,11 @@ def test_every_shipped_learner_is_registered_where_it_is_defined():
     assert where == {"rl": "fishrl.rl", "distill": "fishrl.distill"}
 
 
-def _cfg_flow():
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("cfg_flow", ROOT.parent / "tools" / "cfg_flow.py")
-    assert spec and spec.loader
-    cfg_flow = importlib.util.module_from_spec(spec)
-    sys.modules["cfg_flow"] = cfg_flow  # its dataclass looks its module up
-    spec.loader.exec_module(cfg_flow)
-    return cfg_flow
-
-
 def test_following_cfg_from_the_train_command_enters_few_modules():
     """`tools/cfg_flow.py` follows the config (the TrainConfig and its nodes, by type) from
     fishrl-train's job through every call that passes it on, into every registered learner:
     <= 30 module entries."""
-    got = _cfg_flow().count()
+    got = load_tool("cfg_flow").count()
     entries = set(got["entries"])
     assert ("fishrl.rl", "fishrl.collect", "make_train_env") in entries  # the counter follows cfg
     assert ("fishrl.distill", "fishrl.collect", "make_train_env") in entries  # ... into both learners
@@ -188,7 +178,7 @@ def test_a_training_run_hands_its_config_to_few_modules(overrides, monkeypatch):
     very config objects, method calls included): <= 30 stops in other modules, <= 8 climbs back up
     to a higher layer."""
     monkeypatch.chdir(ROOT.parent)  # the distilled preset names its teacher from the repository root
-    got = _cfg_flow().trace([*overrides, "progress_bar=false", "torch_threads=1"])
+    got = load_tool("cfg_flow").trace([*overrides, "progress_bar=false", "torch_threads=1"])
     assert {"fishrl.collect", "fishrl.resume", "fishrl.cards"} <= {m for _, m, _ in got["entries"]}  # it was walked
     assert len(got["entries"]) <= 30 and len(got["ups"]) <= 8, (len(got["entries"]), len(got["ups"]))
 

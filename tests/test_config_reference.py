@@ -3,20 +3,13 @@
 from __future__ import annotations
 
 import dataclasses
-import importlib.util
 import subprocess
 import sys
 from pathlib import Path
 
+from conftest import load_tool
+
 ROOT = Path(__file__).resolve().parents[1]
-
-
-def _tool():
-    spec = importlib.util.spec_from_file_location("config_reference", ROOT / "tools" / "config_reference.py")
-    assert spec and spec.loader
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 def test_the_config_reference_is_current_and_every_field_is_described():
@@ -46,6 +39,6 @@ class _Outer:
 
 
 def test_the_reference_reads_each_fields_docstring_under_its_dotted_path():
-    tool = _tool()
+    tool = load_tool("config_reference")
     found = {path: doc for path, _, doc in tool.leaves(_Outer, "group.")}
     assert found == {"group.inner.width": "How wide.", "group.inner.bare": "", "group.rate": "How fast (1/s)."}

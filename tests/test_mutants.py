@@ -1,19 +1,11 @@
 """tools/mutants.py makes the mutants docs/testing.md reports: each operator once, none in
 annotations, and never a change to the working tree."""
 
-import importlib.util
-import sys
 from pathlib import Path
 
+from conftest import load_tool
+
 ROOT = Path(__file__).resolve().parents[1]
-
-
-def _tool():
-    spec = importlib.util.spec_from_file_location("mutants_tool", ROOT / "tools" / "mutants.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # dataclasses look their module up there
-    spec.loader.exec_module(module)
-    return module
 
 
 def test_every_operator_makes_one_mutant_and_annotations_make_none(tmp_path):
@@ -23,7 +15,7 @@ def test_every_operator_makes_one_mutant_and_annotations_make_none(tmp_path):
 '''
     file = tmp_path / "m.py"
     file.write_text(source)
-    mutants = _tool().mutants_of(file)
+    mutants = load_tool("mutants").mutants_of(file)
     found = {(m.line, m.before, m.after) for m in mutants}
     assert found == {
         (1, "3", "4"),  # the default, but not the annotation
@@ -43,7 +35,7 @@ def test_every_operator_makes_one_mutant_and_annotations_make_none(tmp_path):
 
 
 def test_a_guided_mutant_runs_only_the_tests_that_execute_its_statement(tmp_path):
-    tool = _tool()
+    tool = load_tool("mutants")
     file = tmp_path / "m.py"
     m = tool.Mutant(file, 5, "a < b", "a <= b", "", range(4, 6))  # a statement on lines 4-5
     stages = [["fast.py"], ["slow.py"]]

@@ -4,13 +4,13 @@ keeps one policy. The shipped runs are all upgraded."""
 
 from __future__ import annotations
 
-import importlib.util
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 import torch
+from conftest import load_tool
 
 from fishrl.agents.checkpoint import CheckpointError, load_policy, save_policy
 from fishrl.agents.networks import make_actor, policy_spec_for
@@ -19,14 +19,6 @@ from fishrl.envs.factory import make_env
 
 ROOT = Path(__file__).resolve().parents[1]
 TOOL = ROOT / "tools" / "upgrade_runs.py"
-
-
-def _tool():
-    spec = importlib.util.spec_from_file_location("upgrade_runs", TOOL)
-    assert spec and spec.loader
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 def write_v1(path: Path, obs: ObsConfig, drop: tuple[str, ...]) -> dict:
@@ -50,7 +42,7 @@ def test_an_earlier_policy_is_refused_naming_the_upgrade_and_loads_the_same_afte
     write_v1(run / "policy.pt", obs_of("state"), ("speed_command",))
     with pytest.raises(CheckpointError, match=r"earlier fishrl \(fishrl-policy-v1.*tools/upgrade_runs.py"):
         load_policy(run / "policy_best.pt")
-    rewritten, removed = _tool().upgrade(tmp_path)
+    rewritten, removed = load_tool("upgrade_runs").upgrade(tmp_path)
     assert [p.name for p in rewritten] == ["policy.pt", "policy_best.pt"] and removed == [run / "policy.pt"]
     assert not (run / "policy.pt").exists()  # the kept policy stays, the duplicate last one goes
     actor, spec, meta = load_policy(run / "policy_best.pt")
@@ -58,7 +50,7 @@ def test_an_earlier_policy_is_refused_naming_the_upgrade_and_loads_the_same_afte
     assert spec.render is not None and spec.render["rho"] == 5.0  # the defaults, which evaluation drew it with
     weights = actor.module.state_dict()
     assert all(torch.equal(weights[k], v) for k, v in before["state_dict"].items())
-    assert _tool().upgrade(tmp_path) == ([], [])  # once: nothing left to do
+    assert load_tool("upgrade_runs").upgrade(tmp_path) == ([], [])  # once: nothing left to do
 
 
 def test_every_shipped_run_is_in_todays_format_with_one_policy():

@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-import importlib.util
 from pathlib import Path
 
+from conftest import load_tool
+
 ROOT = Path(__file__).resolve().parents[1]
-spec = importlib.util.spec_from_file_location("wheelhouse", ROOT / "tools" / "wheelhouse.py")
-assert spec is not None and spec.loader is not None
-wheelhouse = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(wheelhouse)
+wheelhouse = load_tool("wheelhouse")
 
 IMAGE = wheelhouse.read_have(ROOT / "tools" / "cuda_image_packages.txt")
 
