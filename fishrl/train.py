@@ -141,7 +141,7 @@ def run_loop(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 row = {**log_row(state.pending, counters, timers, fps), "time/wall_s": wall_s()}
                 metrics_log.log(row, counters["frames"])
                 state.pending, last["log"] = {}, counters["frames"]
-                plot_curve(force=finished)
+                plot_curve()  # at most every logger.plot_interval_s; the end draws it below
             if learner.checkpoint_due(state) or finished:
                 checkpointer.save(state, wall_s())
                 last["ckpt"] = counters["frames"]
@@ -149,7 +149,8 @@ def run_loop(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 break
     bar.close()
     learner.close()
-    plot_curve(force=True)
+    if metrics_log.rows:  # once, with every row (a run stopped before its first row has none)
+        plot_curve(force=True)
     final = {**learner.summary(counters), "wall_s": wall_s(), "stopped_early": stop.requested}
     final["sittings"] = state.end_sitting(final["wall_s"])
     if metrics_log.rows:
