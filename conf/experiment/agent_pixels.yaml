@@ -6,6 +6,8 @@
 # (validation.score=hold_swing: the agent score's hold part then reads both), as well as the
 # waypoints and the line. Every round's student is kept (validation.keep_each).
 #   fishrl-train experiment=agent_pixels seed=0
+# Five seeds (docs/runs/agent/agent_pixels_seed*): every one-agent target in seeds 0, 3 and 4; seeds 1
+# and 2 swing 10.8 and 12.0 deg after settling (docs/reproduction.md, "One agent").
 defaults:
   - /experiment/ablations/agent_commanded_distilled_pixels_fast
 name: agent_pixels
