@@ -50,6 +50,8 @@ hydra:
                           (DAgger on its actions, fishrl/distill.py; 17-21 min here, seeds 0-4)
         agent_pixels      the one agent from the image: the CNN actor taught by the hold and go
                           policies of its seed (DAgger, 20 rounds, ~10 min here)
+        agent_camera      the one agent from images alone (obs=camera: the body image and an overhead
+                          camera frame, the vector only the command; no sensor; beyond the paper)
         agent             the paper's one agent for Figs 7-10: hold + path_follow's speed term and
                           moving targets, validated on hold + waypoints + line together
         path_follow       a yaw policy for waypoints and lines: moving targets, pays for speed (~15 min)
@@ -76,7 +78,7 @@ hydra:
 
       Groups, group=option
         fish: paper | twitchy_damped | design_fast   sim: default   task: yaw | waypoints | line
-        reward: paper | paper_text | paper_inputs | no_alpha | hold | swim    obs: pixels | state
+        reward: paper | paper_text | paper_inputs | no_alpha | hold | swim    obs: pixels | state | camera
         env: default | randomized   agent: ddpg | td3 | sac   collector: default   buffer: memory | memmap
         logger: csv | tensorboard | mlflow | wandb | none    debug: default (tiny settings)
 

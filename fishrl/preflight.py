@@ -68,8 +68,7 @@ def train_memory_bytes(cfg: TrainConfig, buffer_on_gpu: bool = False) -> dict[st
     the next; on a GPU all `size` of them, since a GPU commits what the buffer allocates at its
     first batch where the host's untouched pages cost nothing), one collected batch, and the env's
     images (the frame, the previous mask and the overlay per fish)."""
-    pixels = cfg.obs.mode == "pixels"
-    image = cfg.obs.size**2 if pixels else 0
+    image = cfg.obs.channels * cfg.obs.size**2 if cfg.obs.images else 0
     transition = 2 * image + 2 * 4 * 32  # uint8 images, float32 vectors and the privileged state
     frame = transition + 4 * 32  # a collected frame also carries its info entries
     held = cfg.buffer.size if buffer_on_gpu else min(cfg.buffer.size, cfg.collector.total_frames)
@@ -99,7 +98,7 @@ def network_bytes(cfg: TrainConfig) -> dict[str, int]:
     a, vector, state, actions = cfg.agent, 16, 32, 2  # upper bounds of the vectors' widths
     features = 0
     conv = 0
-    if cfg.obs.mode == "pixels":
+    if cfg.obs.images:
         side = max((cfg.obs.size - a.actor.kernel) // a.actor.stride + 1, 0)
         cells = side // a.actor.pool
         features = a.actor.conv_channels * cells * cells
@@ -109,7 +108,8 @@ def network_bytes(cfg: TrainConfig) -> dict[str, int]:
         sizes = [width, *hidden, out]
         return sum(i * o + o for i, o in zip(sizes, sizes[1:]))
 
-    actor = mlp(vector + features, a.actor.hidden, actions) + a.actor.conv_channels * a.actor.kernel**2
+    kernels = a.actor.conv_channels * cfg.obs.channels * a.actor.kernel**2
+    actor = mlp(vector + features, a.actor.hidden, actions) + kernels
     critics = 1 if a.algorithm == "ddpg" else 2  # TD3 and SAC learn two
     critic = critics * mlp(state + actions, a.critic.hidden, 1)
     return {

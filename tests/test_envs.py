@@ -46,7 +46,7 @@ def test_gymnasium_obs_may_carry_the_muscle_temperatures_and_unknown_obs_is_refu
     assert obs[11] > 0.5 and obs[14] > 0.5 and obs[12] == obs[13] == 0.0
     pixels = gym.make("fishrl/FishYaw-v0", obs="pixels+temperatures")
     assert pixels.observation_space["vector"].shape == (11,)
-    with pytest.raises(ValueError, match="obs = 'temps' is unknown; choose pixels or state"):
+    with pytest.raises(ValueError, match="obs = 'temps' is unknown; choose pixels, state or camera"):
         gym.make("fishrl/FishYaw-v0", obs="temps")
 
 

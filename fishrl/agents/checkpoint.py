@@ -114,8 +114,8 @@ def check_policy_fits(spec: PolicySpec, env, path: str | Path = "") -> None:
     if spec.render is None or core is None:  # obs=state, or an env that is not a fish's
         return
     drawn = render_settings(core.obs_cfg)
-    for key in ("rho", "shape"):  # the filler may differ: both fill the same outline
-        if drawn[key] != spec.render[key]:
+    for key in ("rho", "shape", "camera"):  # the filler may differ: both fill the same outline
+        if drawn.get(key) != spec.render.get(key):
             raise CheckpointError(
                 f"policy {path} was trained on images with obs.{key}={spec.render[key]} but this env draws "
                 f"obs.{key}={drawn[key]}; evaluate it with the checkpoint's obs.{key} (fishrl-eval does so by itself)."

@@ -75,7 +75,7 @@ def max_pool(x: torch.Tensor, k: int) -> torch.Tensor:
 
 
 class ActorNet(nn.Module):
-    """pixels (B, 1, H, W) uint8 + vector (B, n) -> action (B, 2) in +-v_max.
+    """pixels (B, C, H, W) uint8 + vector (B, n) -> action (B, 2) in +-v_max (C = 1, or 2 for obs=camera).
 
     The CNN is conv -> ReLU -> max-pool(k) -> flatten, computed as conv -> max-pool -> ReLU
     (the same values and gradients: ReLU is monotone and zero-gradient where the window's max is
@@ -84,7 +84,13 @@ class ActorNet(nn.Module):
     """
 
     def __init__(
-        self, vector_dim: int, image_size: int | None, cfg: ActorConfig, v_max: float, head: str = "deterministic"
+        self,
+        vector_dim: int,
+        image_size: int | None,
+        cfg: ActorConfig,
+        v_max: float,
+        head: str = "deterministic",
+        channels: int = 1,
     ) -> None:
         super().__init__()
         if head not in HEADS:
@@ -94,7 +100,7 @@ class ActorNet(nn.Module):
         features = 0
         if image_size is not None:
             self.cnn = nn.Sequential(
-                nn.Conv2d(1, cfg.conv_channels, cfg.kernel, stride=cfg.stride),
+                nn.Conv2d(channels, cfg.conv_channels, cfg.kernel, stride=cfg.stride),
                 nn.ReLU(),
                 nn.MaxPool2d(cfg.pool),
                 nn.Flatten(),
@@ -113,7 +119,7 @@ class ActorNet(nn.Module):
         self.extract = NormalParamExtractor()  # scale = softplus biased to 1 at 0 (TorchRL's default)
 
     def features(self, pixels: torch.Tensor) -> torch.Tensor:
-        """uint8 images (N, 1, H, W) -> CNN features (N, F), what `self.cnn` computes."""
+        """uint8 images (N, C, H, W) -> CNN features (N, F), what `self.cnn` computes."""
         assert self.cnn is not None, "an obs=state actor has no CNN"
         conv = self.cnn[0]
         img = pixels[..., : self.crop, : self.crop].float() / 255.0
@@ -132,7 +138,7 @@ class ActorNet(nn.Module):
         return self.mlp(x)
 
     def act_and_features(self, pixels: torch.Tensor, vector: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """(pixels (N, 1, H, W), vector (N, n)) -> (the deterministic action, the CNN features): one
+        """(pixels (N, C, H, W), vector (N, n)) -> (the deterministic action, the CNN features): one
         pass for a loss that also reads the features (distillation's auxiliary head)."""
         feats = self.features(pixels)
         return self._squash(self.mlp(torch.cat([feats, vector], -1))), feats
@@ -193,8 +199,8 @@ class PolicySpec:
     head: str = "deterministic"
     """'deterministic' (DDPG, TD3) or 'tanh_normal' (SAC): the actor's output layer."""
     render: dict | None = None
-    """The images' `rho`, `filler` and outline `shape` (obs=pixels), so evaluation draws the images
-    training saw; None for obs=state."""
+    """The images' `rho`, `filler` and outline `shape` (and obs=camera's `camera`), so evaluation
+    draws the images training saw; None for obs=state."""
     speed_command: dict | None = None
     """{"hold": v*, "go": v*} (cm/s) of a policy trained on commanded speeds (`task.speed_command`):
     the yaw suites ask it for `hold`, the path suites for `go`; None: every suite's own v*."""
@@ -217,6 +223,11 @@ class PolicySpec:
             )
         if self.image_size is not None:
             cnn_cells(self.image_size, self.actor)
+
+    @property
+    def image_channels(self) -> int:
+        """The images' channels: obs=camera adds the camera frame to the body image."""
+        return 2 if self.obs_mode.startswith("camera") else 1
 
     def to_dict(self) -> dict:
         return {
@@ -251,7 +262,7 @@ def actor_in_keys(spec: PolicySpec) -> list[str]:
 
 def make_actor(spec: PolicySpec) -> TensorDictModule:
     """The deterministic policy: inputs -> `action` (evaluation, validation, checkpoints)."""
-    net = ActorNet(spec.vector_dim, spec.image_size, spec.actor, spec.v_max, spec.head)
+    net = ActorNet(spec.vector_dim, spec.image_size, spec.actor, spec.v_max, spec.head, spec.image_channels)
     return TensorDictModule(net, in_keys=actor_in_keys(spec), out_keys=["action"])
 
 
@@ -281,5 +292,9 @@ def fish_core(env):
 
 
 def render_settings(obs: ObsConfig) -> dict:
-    """What a pixel policy's checkpoint records of how its images were drawn (besides their size)."""
-    return {"rho": obs.rho, "filler": obs.filler, "shape": asdict(obs.shape)}
+    """What a pixel policy's checkpoint records of how its images were drawn (besides their size);
+    an obs=camera policy's also how its camera frame was."""
+    drawn = {"rho": obs.rho, "filler": obs.filler, "shape": asdict(obs.shape)}
+    if obs.mode == "camera":
+        drawn["camera"] = asdict(obs.camera)
+    return drawn

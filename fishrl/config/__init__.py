@@ -71,6 +71,8 @@ from fishrl.config.machine import (  # noqa: F401
     resolve_device,
 )
 from fishrl.config.observation import (  # noqa: F401
+    CAMERA_FRAMES,
+    COMMAND_FIELDS,
     EFFORT_ON,
     FILLERS,
     OBS_KEYS,
@@ -81,6 +83,7 @@ from fishrl.config.observation import (  # noqa: F401
     TEMPERATURE_SCALE,
     VECTOR_FIELDS,
     BodyShape,
+    CameraConfig,
     EnvConfig,
     ObsConfig,
     RenderConfig,

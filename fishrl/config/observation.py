@@ -151,10 +151,37 @@ def check_fish_drawn(render: RenderConfig, l1: float, l2: float, l3: float) -> N
         )
 
 
-OBS_MODES = ("pixels", "state")
+CAMERA_FRAMES = ("ego", "world")
+
+
+@dataclass
+class CameraConfig:
+    """The overhead camera frame of obs=camera (fishrl/render/camera.py; config group `obs`, key `camera`)."""
+
+    frame: str = "ego"
+    """'ego' (the frame turns with the fish: its head points right) or 'world' (north up)."""
+    rho: float = 4.0
+    """Pixels per cm of the camera frame (obs.size pixels wide: 128 px at 4 px/cm is 32 cm of tank)."""
+    trail_steps: int = 10
+    """Past positions drawn as the recent path, one per action step (10 x t_a = 5 s)."""
+    ray_cm: float = 15.0
+    """Length of the ray drawn along the heading to hold (cm; the nose is ~8.4 cm ahead of the centre)."""
+
+    def __post_init__(self) -> None:
+        if self.frame not in CAMERA_FRAMES:
+            raise ConfigError(f"obs.camera.frame = {self.frame!r} is unknown; choose one of {CAMERA_FRAMES}.")
+        if not (_finite(self.rho) and self.rho > 0):
+            raise ConfigError(f"obs.camera.rho = {self.rho!r} must be a number of pixels per cm > 0 (e.g. 4).")
+        if not isinstance(self.trail_steps, int) or not 0 <= self.trail_steps <= 1000:
+            raise ConfigError(f"obs.camera.trail_steps = {self.trail_steps!r} must be an integer in [0, 1000].")
+        if not (_finite(self.ray_cm) and self.ray_cm > 0):
+            raise ConfigError(f"obs.camera.ray_cm = {self.ray_cm!r} must be a length in cm > 0 (e.g. 15).")
+
+
+OBS_MODES = ("pixels", "state", "camera")
 OBS_KEYS = OBS_MODES + tuple(f"{m}+temperatures" for m in OBS_MODES)
 """What a checkpoint records of its observation: the mode, and whether the temperatures were in it."""
-OBS_KEYS_HINT = "choose pixels or state (or pixels+temperatures, state+temperatures)"
+OBS_KEYS_HINT = "choose pixels, state or camera (or pixels+temperatures, state+temperatures, camera+temperatures)"
 
 
 def obs_of(key: str, name: str = "obs_mode") -> dict:
@@ -167,6 +194,8 @@ def obs_of(key: str, name: str = "obs_mode") -> dict:
 
 
 VECTOR_FIELDS = ("theta_error", "vx", "vy", "omega", "omega_target", "speed_target", "alpha_target")
+COMMAND_FIELDS = ("omega_target", "speed_target", "alpha_target")
+"""obs=camera's whole vector: the command, no sensor."""
 STATE_EXTRA_FIELDS = ("psi1", "psi1_dot", "psi2", "psi2_dot")
 TEMPERATURE_FIELDS = ("dT1", "dT2", "dT3", "dT4")
 TEMPERATURE_SCALE = 50.0
@@ -178,8 +207,9 @@ class ObsConfig:
     """What the agent sees (config group `obs`)."""
 
     mode: str = "pixels"
-    """'pixels' (image + vector, the paper) or 'state' (the image replaced by psi1, psi1_dot,
-    psi2, psi2_dot: ablations and fast training)."""
+    """'pixels' (image + vector, the paper), 'state' (the image replaced by psi1, psi1_dot,
+    psi2, psi2_dot: ablations and fast training) or 'camera' (the image and an overhead camera
+    frame as two channels, the vector only the command: no sensor; beyond the paper)."""
     size: int = 128
     """Image side p = q (pixels; Table 1: 128)."""
     rho: float = 5.0
@@ -187,6 +217,8 @@ class ObsConfig:
     filler: str = "numba"
     """Polygon filler: 'numba' (scanline, exact mirror symmetry) or 'opencv' (cv2.fillPoly)."""
     shape: BodyShape = field(default_factory=BodyShape)
+    camera: CameraConfig = field(default_factory=CameraConfig)
+    """The camera frame's settings (read by obs=camera only)."""
     temperatures: bool = False
     """Append the four muscles' temperatures above ambient (dT1..dT4, in units of 50 degC) to the
     vector: the hidden state that decides what the next voltage does (beyond the paper, which
@@ -194,7 +226,9 @@ class ObsConfig:
 
     def __post_init__(self) -> None:
         if self.mode not in OBS_MODES:
-            raise ConfigError(f"obs.mode = {self.mode!r} is unknown; choose one of {OBS_MODES} (obs=pixels|state).")
+            raise ConfigError(
+                f"obs.mode = {self.mode!r} is unknown; choose one of {OBS_MODES} (obs=pixels|state|camera)."
+            )
         self.render  # noqa: B018 - validates size, rho and filler now, not when the renderer is built
 
     @property
@@ -203,13 +237,23 @@ class ObsConfig:
         return self.mode + ("+temperatures" if self.temperatures else "")
 
     @property
+    def images(self) -> bool:
+        """Whether the env draws images (obs=pixels and obs=camera)."""
+        return self.mode != "state"
+
+    @property
+    def channels(self) -> int:
+        """Image channels: the body image, and for obs=camera the camera frame."""
+        return 2 if self.mode == "camera" else 1
+
+    @property
     def render(self) -> RenderConfig:
         return RenderConfig(size=self.size, rho=self.rho, filler=self.filler, shape=self.shape)
 
     @property
     def vector_fields(self) -> tuple[str, ...]:
         extra = (STATE_EXTRA_FIELDS if self.mode == "state" else ()) + (TEMPERATURE_FIELDS if self.temperatures else ())
-        return VECTOR_FIELDS + extra
+        return (COMMAND_FIELDS if self.mode == "camera" else VECTOR_FIELDS) + extra
 
 
 @dataclass

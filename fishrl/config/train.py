@@ -351,7 +351,7 @@ class TrainConfig:
                 )
         if not isinstance(self.task, TaskConfig):
             raise ConfigError(f"task = {self.task!r} must be a task config; choose task=yaw|waypoints|line.")
-        if self.obs.mode == "pixels":
+        if self.obs.images:
             check_fish_drawn(self.obs.render, self.fish.l1, self.fish.l2, self.fish.l3)
             cnn_cells(self.obs.size, self.agent.actor)  # agent.actor.kernel=1000: refused now, not in the net
         if not 1 <= self.torch_threads <= MAX_TORCH_THREADS:
@@ -381,10 +381,10 @@ class TrainConfig:
                 "no update would ever run. Train for more frames, or lower agent.batch_size or "
                 "collector.init_random_frames."
             )
-        if self.distill.teacher is not None and self.distill.aux_weight > 0 and self.obs.mode != "pixels":
+        if self.distill.teacher is not None and self.distill.aux_weight > 0 and not self.obs.images:
             raise ConfigError(
                 f"distill.aux_weight = {self.distill.aux_weight:g} trains a head on the CNN's features, and "
-                f"obs={self.obs.mode} has no CNN: set obs=pixels or distill.aux_weight=0."
+                f"obs={self.obs.mode} has no CNN: set obs=pixels (or camera) or distill.aux_weight=0."
             )
         command = getattr(self.task, "speed_command", None)
         if self.distill.hold_teacher is not None and not (command is not None and command.enabled):

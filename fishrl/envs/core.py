@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 import torch
 
-from fishrl.config import TEMPERATURE_SCALE, EnvConfig, FishParams, ObsConfig, SimConfig
+from fishrl.config import TEMPERATURE_SCALE, VECTOR_FIELDS, EnvConfig, FishParams, ObsConfig, SimConfig
 from fishrl.envs.randomization import FishRandomizer
 from fishrl.errors import ConfigError
 from fishrl.physics import FishSimulator, rest_state
@@ -20,6 +20,7 @@ from fishrl.physics.muscle import inputs_from_voltages, muscle_voltages
 from fishrl.physics.params import PARAM_INDEX
 from fishrl.physics.state import BODY_VELOCITY, IDX, TEMPERATURES
 from fishrl.render import BodyRenderer, overlay
+from fishrl.render.camera import CameraRenderer
 from fishrl.reward import TERMS, LQRReward
 from fishrl.tasks import Task, wrap_angle
 
@@ -45,7 +46,11 @@ class FishCore:
         self.task, self.reward = task, reward
         self.obs_cfg = obs or ObsConfig()
         self.sim = FishSimulator(fish if fish is not None else FishParams(), sim or SimConfig(), self.batch_size)
-        self.renderer = BodyRenderer(self.obs_cfg.render) if self.obs_cfg.mode == "pixels" else None
+        self.renderer = BodyRenderer(self.obs_cfg.render) if self.obs_cfg.images else None
+        cam = self.obs_cfg.camera
+        self.camera = (
+            CameraRenderer(self.obs_cfg.size, cam.rho, cam.frame, cam.ray_cm) if self.obs_cfg.mode == "camera" else None
+        )
         self.max_steps = max(1, round(self.env_cfg.t_total / self.sim.sim.t_a))
         self.generator = torch.Generator().manual_seed(self.env_cfg.seed)
         b, size = self.batch_size, self.obs_cfg.size
@@ -55,11 +60,16 @@ class FishCore:
         self.theta_star = torch.zeros(b, dtype=torch.float64)
         self.prev_mask = np.zeros((b, size, size), dtype=np.uint8)
         self.pixels = np.zeros((b, size, size), dtype=np.uint8)
+        if self.camera is not None:  # the camera frame's channel, and the positions its path draws
+            self.prev_view = np.zeros((b, size, size), dtype=np.uint8)
+            self.view = np.zeros((b, size, size), dtype=np.uint8)
+            self.trail = np.zeros((b, cam.trail_steps, 2), dtype=np.float64)
         self.terminated = torch.zeros(b, dtype=torch.bool)
         self.truncated = torch.zeros(b, dtype=torch.bool)
         self.faults = 0
         lengths = self.sim.table.double().numpy()
         self._link_lengths = [lengths[:, PARAM_INDEX[k]] for k in ("l1", "l2", "l3")]  # cm, per fish
+        self._vector_index = [VECTOR_FIELDS.index(f) for f in self.obs_cfg.vector_fields if f in VECTOR_FIELDS]
         ranges = self.env_cfg.randomize
         self.randomizer = FishRandomizer(self.sim.table, ranges) if ranges else None
 
@@ -90,6 +100,11 @@ class FishCore:
                 body = self._masks(idx)
                 self.prev_mask[idx] = body
                 self.pixels[idx] = overlay(body, body)
+                if self.camera is not None:
+                    self.trail[idx] = self.state[idx, : IDX["y"] + 1].double().numpy()[:, None, :]
+                    view = self._views(idx)
+                    self.prev_view[idx] = view
+                    self.view[idx] = overlay(view, view)
         zeros = torch.zeros(self.batch_size, dtype=torch.float32)
         info = {f"reward_{t}": zeros for t in TERMS}
         info.update(self._task_info(), physics_fault=torch.zeros(self.batch_size, dtype=torch.bool))
@@ -126,6 +141,11 @@ class FishCore:
             body = self._masks(None)
             self.pixels = overlay(body, self.prev_mask)
             self.prev_mask = body
+        if self.camera is not None:
+            view = self._views(None)
+            self.view = overlay(view, self.prev_view)
+            self.prev_view = view
+            self.trail = np.concatenate([self.trail[:, 1:], self.state[:, None, : IDX["y"] + 1].double().numpy()], 1)
         info = {f"reward_{t}": torch.where(bad, 0.0, v).float() for t, v in terms.items()}
         info.update(self._task_info(), physics_fault=bad)
         return {**self.observe(), "reward": reward.float(), "info": info}
@@ -145,11 +165,16 @@ class FishCore:
         joints = [o.psi1.float(), o.psi1_dot.float(), o.psi2.float(), o.psi2_dot.float()]
         state = torch.stack(cols + joints, -1)
         # `state` is the privileged physical state (vector + joint angles and rates) for critics
-        vector = state.clone() if self.obs_cfg.mode == "state" else torch.stack(cols, -1)
+        if self.obs_cfg.mode == "state":
+            vector = state.clone()
+        else:  # the fields obs=pixels (all seven) or obs=camera (the command) reads
+            vector = state[:, self._vector_index]
         if self.obs_cfg.temperatures:
             vector = torch.cat([vector, s[:, TEMPERATURES].float() / TEMPERATURE_SCALE], -1)
         obs = {"observation": vector, "state": state}
-        if self.renderer is not None:
+        if self.camera is not None:
+            obs["pixels"] = torch.from_numpy(np.stack([self.pixels, self.view], 1))
+        elif self.renderer is not None:
             obs["pixels"] = torch.from_numpy(self.pixels.copy()).unsqueeze(1)
         return obs
 
@@ -169,6 +194,18 @@ class FishCore:
             args = [a[idx] for a in args]
         assert self.renderer is not None, "obs=state draws no images"
         return self.renderer.masks(*args)
+
+    def _views(self, idx: np.ndarray | None) -> np.ndarray:
+        """Camera masks of all fish, or of the fish at `idx`: outline, recent path, heading to hold."""
+        assert self.renderer is not None and self.camera is not None, "only obs=camera has a camera"
+        o = self.out
+        args = [o.psi1.double().numpy(), o.psi2.double().numpy(), *self._link_lengths]
+        pose = self.state[:, : IDX["theta"] + 1].double().numpy()
+        star = self.theta_star.double().numpy()
+        trail = self.trail - pose[:, None, :2]
+        if idx is not None:
+            args, pose, star, trail = [a[idx] for a in args], pose[idx], star[idx], trail[idx]
+        return self.camera.masks(self.renderer.polygons(*args), pose[:, 2], trail, star)
 
     def _task_info(self) -> dict[str, torch.Tensor]:
         theta = self.state[:, IDX["theta"]].double()

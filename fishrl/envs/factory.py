@@ -42,7 +42,7 @@ def make_core(
     batching: EnvConfig = as_config(EnvConfig, env, "env")
     fish = fish if isinstance(fish, torch.Tensor) else as_config(FishParams, fish, "fish")
     seen: ObsConfig = as_config(ObsConfig, obs, "obs")
-    if seen.mode == "pixels" and isinstance(fish, FishParams):  # a checkpoint's images, or a notebook's
+    if seen.images and isinstance(fish, FishParams):  # a checkpoint's images, or a notebook's
         check_fish_drawn(seen.render, fish.l1, fish.l2, fish.l3)
     return FishCore(
         task=make_task(task, batching.num_envs),

@@ -123,9 +123,9 @@ class FishGymEnv(gym.Env):
         v_max = float(self.core.sim.p.V_max[0])
         self.action_space = spaces.Box(-v_max, v_max, shape=(2,), dtype=np.float32)
         vector = spaces.Box(-np.inf, np.inf, shape=(self.core.vector_dim,), dtype=np.float32)
-        if self.core.obs_cfg.mode == "pixels":
-            size = self.core.obs_cfg.size
-            image = spaces.Box(0, 255, shape=(1, size, size), dtype=np.uint8)
+        if self.core.obs_cfg.images:
+            size, channels = self.core.obs_cfg.size, self.core.obs_cfg.channels
+            image = spaces.Box(0, 255, shape=(channels, size, size), dtype=np.uint8)
             self.observation_space = spaces.Dict({"image": image, "vector": vector})
         else:
             self.observation_space = vector

@@ -34,7 +34,8 @@ class FishEnv(EnvBase):
         }
         if core.renderer is not None:
             size = core.obs_cfg.size
-            obs["pixels"] = Bounded(low=0, high=255, shape=(b, 1, size, size), dtype=torch.uint8)
+            channels = core.obs_cfg.channels
+            obs["pixels"] = Bounded(low=0, high=255, shape=(b, channels, size, size), dtype=torch.uint8)
         info = {}
         for key in info_keys(core.task, core.randomizer.names if core.randomizer else ()):
             dtype = torch.bool if key == "physics_fault" else torch.float32
