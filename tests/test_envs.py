@@ -14,7 +14,8 @@ from fishrl.envs.factory import make_core, make_env
 from fishrl.reward import TERMS
 
 TASKS = ["yaw", "waypoints", "line"]
-OBS = ["pixels", "state"]
+OBS = ["pixels", "state", "camera"]
+VECTOR = {"pixels": 7, "state": 11, "camera": 3}
 
 
 @pytest.mark.parametrize("obs", OBS)
@@ -23,8 +24,8 @@ def test_check_env_specs(task, obs):
     env = make_env(task={"name": task}, obs={"mode": obs}, env={"num_envs": 3})
     check_env_specs(env, seed=0)
     td = env.rollout(5, break_when_any_done=False)
-    assert td["next", "observation"].shape == (3, 5, 7 if obs == "pixels" else 11)
-    assert ("pixels" in td.keys()) == (obs == "pixels")
+    assert td["next", "observation"].shape == (3, 5, VECTOR[obs])
+    assert ("pixels" in td.keys()) == (obs != "state")
 
 
 @pytest.mark.parametrize("obs", OBS)
@@ -249,6 +250,27 @@ def test_obs_temperatures_appends_the_four_muscle_temperatures_in_units_of_50_de
     temps = hot.state[:, TEMPERATURES].float()
     assert temps.max() > 1.0  # the muscles did heat
     torch.testing.assert_close(vector[:, -4:], temps / 50.0)
+
+
+def test_obs_camera_sees_the_body_image_and_the_camera_and_of_the_vector_only_the_command():
+    """obs=camera: channel 0 is obs=pixels' image, channel 1 the camera frame overlaid with the one
+    before (a turning fish leaves its previous ray at level 128); the vector is omega*, v*, alpha*."""
+    kw = dict(env={"num_envs": 2}, task={"name": "yaw", "terminate_on_target": False})
+    camera, pixels = make_core(obs={"mode": "camera"}, **kw), make_core(obs={"mode": "pixels"}, **kw)
+    for core in (camera, pixels):
+        core.reset()
+        for _ in range(6):
+            core.step(torch.tensor([[25.0, 25.0], [-25.0, 0.0]]))
+    out, plain = camera.observe(), pixels.observe()
+    seen = out["pixels"]
+    assert seen.shape == (2, 2, 128, 128)
+    assert camera.obs_cfg.vector_fields == ("omega_target", "speed_target", "alpha_target")
+    assert torch.equal(seen[:, :1], plain["pixels"])
+    torch.testing.assert_close(out["observation"], plain["observation"][:, 4:7])
+    assert set(seen[:, 1].unique().tolist()) == {0, 128, 255}
+    assert not torch.equal(seen[:, 1], seen[:, 0])  # another picture than the body image
+    space = gym.make("fishrl/FishYaw-v0", obs="camera").observation_space
+    assert space["image"].shape == (2, 128, 128) and space["vector"].shape == (3,)
 
 
 def test_pixel_observation_shows_the_previous_body():

@@ -263,3 +263,56 @@ def test_a_suites_video_shows_cases_spread_over_it_each_header_inside_its_panel(
     header = np.zeros((PANEL, PANEL, 3), np.uint8)
     animation._label(header, frame_label("target -170 deg", 60.0, 1.0))
     assert header[:, -3:].max() == 0  # nothing drawn at the panel's right edge
+
+
+def _camera_pixel(x_cm: float, y_cm: float, size: int = 128, rho: float = 4.0) -> tuple[int, int]:
+    """The (row, column) of the camera pixel holding the point (x, y) cm from the fish."""
+    return int(math.floor(size / 2 - y_cm * rho)), int(math.floor(x_cm * rho + size / 2))
+
+
+@pytest.mark.parametrize("frame", ["ego", "world"])
+def test_the_camera_draws_the_ray_along_the_heading_to_hold_in_its_frame(renderer, frame):
+    """theta = 0.7 rad, theta* = 1.2 rad: the ego frame (the fish's head to the right) draws the ray
+    at theta_e = 0.5 rad, the world frame (north up) at theta* = 1.2 rad; beyond the nose only the
+    ray is drawn, and never at the other frame's angle."""
+    from fishrl.render.camera import CameraRenderer
+
+    camera = CameraRenderer(128, 4.0, frame, ray_cm=15.0)
+    outline = renderer.polygons(np.zeros(1), np.zeros(1))
+    mask = camera.masks(outline, np.array([0.7]), np.zeros((1, 0, 2)), np.array([1.2]))[0]
+    drawn, other = (0.5, 1.2) if frame == "ego" else (1.2, 0.5)
+
+    def near(r: float, angle: float) -> np.ndarray:  # the 3 x 3 pixels about the point: a line's pixels
+        row, col = _camera_pixel(r * math.cos(angle), r * math.sin(angle))
+        return mask[row - 1 : row + 2, col - 1 : col + 2]
+
+    for r in (11.0, 13.0, 14.5):
+        assert near(r, drawn).any() and not near(r, other).any()
+    assert not near(16.0, drawn).any()  # ray_cm long
+
+
+def test_the_camera_ray_straight_ahead_is_drawn_dark_through_the_body(renderer):
+    """On target (theta_e = 0) the ray runs through the head: it is inverted there, not lost in it."""
+    from fishrl.render.camera import CameraRenderer
+
+    camera = CameraRenderer(128, 4.0, "ego")
+    outline = renderer.polygons(np.zeros(1), np.zeros(1))
+    on = camera.masks(outline, np.zeros(1), np.zeros((1, 0, 2)), np.zeros(1))[0]
+    body = camera.masks(outline, np.zeros(1), np.zeros((1, 0, 2)), np.full(1, math.pi))[0]
+    assert body[_camera_pixel(5.0, 0.0)] == 1 and on[_camera_pixel(5.0, 0.0)] == 0
+    assert on[_camera_pixel(5.0, 1.0)] == 1  # the body beside the ray
+    assert on[_camera_pixel(11.0, 0.0)] == 1  # beyond the nose
+
+
+@pytest.mark.parametrize("frame, expect", [("ego", (0.0, 10.0)), ("world", (-10.0, 0.0))])
+def test_the_camera_draws_the_recent_path_in_its_frame(renderer, frame, expect):
+    """A fish heading north (theta = pi/2) that was 10 cm west: north-up, the dot is 10 cm left;
+    turned with the fish (head to the right), it is 10 cm up, on its left side."""
+    from fishrl.render.camera import CameraRenderer
+
+    camera = CameraRenderer(128, 4.0, frame, ray_cm=1.0)
+    outline = renderer.polygons(np.zeros(1), np.zeros(1)) * 0.01  # a speck at the centre
+    mask = camera.masks(outline, np.array([math.pi / 2]), np.array([[[-10.0, 0.0]]]), np.array([math.pi / 2]))[0]
+    row, col = _camera_pixel(*expect)
+    assert mask[row - 1 : row + 1, col - 1 : col + 1].all()  # a 2 x 2 dot
+    assert mask.sum() <= 4 + 8  # the dot, the speck and the 1 cm ray: nothing else

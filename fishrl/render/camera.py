@@ -44,9 +44,7 @@ class CameraRenderer:
         # the ray's samples: every half pixel from the centre to its tip
         self._ray_t = np.linspace(0.0, self.ray_cm, max(2, int(2 * self.ray_cm * self.rho)))
 
-    def masks(
-        self, outline: np.ndarray, theta: np.ndarray, trail: np.ndarray, theta_target: np.ndarray
-    ) -> np.ndarray:
+    def masks(self, outline: np.ndarray, theta: np.ndarray, trail: np.ndarray, theta_target: np.ndarray) -> np.ndarray:
         """Masks for `outline` `(B, M, 2)` (cm, body frame), headings `theta` and targets
         `theta_target` `(B,)` (rad), and `trail` `(B, K, 2)`: past positions minus the current one
         (cm, world axes)."""
