@@ -246,6 +246,9 @@ def _run_job(
 
 
 _pending: list[int] = []  # stop signals the job has not acted on yet (see `signals_stop_the_job`)
+STOP_SIGNALS = (signal.SIGTERM, signal.SIGHUP, signal.SIGINT, signal.SIGUSR2)
+"""What stops a job at its next safe point, checkpointed. SIGUSR2 is SLURM's warning that the job's
+--time is near (`--signal=USR2@<hydra.launcher.signal_delay_s>`, submitit's convention)."""
 
 
 def stop_if_asked() -> None:
@@ -264,19 +267,20 @@ def stop_if_asked() -> None:
 
 @contextlib.contextmanager
 def signals_stop_the_job():
-    """SIGTERM, SIGHUP and SIGINT are noted (`stop_if_asked` acts on them at the job's next safe
+    """SIGTERM, SIGHUP, SIGINT and SIGUSR2 (`STOP_SIGNALS`) are noted (`stop_if_asked` acts on them at the job's next safe
     point: status "stopped", never a "running" left by a killed process) unless the job installs
     its own handlers (training's `StopOnSignal`, which checkpoints first). Off the main thread
     signals cannot be caught: nothing is changed."""
 
     def note(signum, frame):
         _pending.append(signum)
+        StopOnSignal.last = signal.Signals(signum)
         log.warning("received signal %s: stopping at the next step", signal.Signals(signum).name)
 
     old = {}
     _pending.clear()
     try:
-        for sig in (signal.SIGTERM, signal.SIGHUP, signal.SIGINT):
+        for sig in STOP_SIGNALS:
             old[sig] = signal.signal(sig, note)
     except ValueError:  # not the main thread
         pass
@@ -312,8 +316,16 @@ def leave_for_requeue() -> None:
     requeue (`scontrol requeue`, a preemption) runs it again, it resumes from its checkpoint, and
     the launcher, which waits for each job's result, collects the resumed run's; a cancelled job
     has none, so its sweep fails. Returning would hand the launcher a stopped job as a success,
-    and the sweep would end before its job did."""
+    and the sweep would end before its job did.
+
+    A job stopped by SLURM's time-limit warning (SIGUSR2) is not requeued by SLURM: submitit's own
+    handler, which the job's stop deferred until the checkpoint was written, requeues it
+    (`scontrol requeue`, at most `hydra.launcher.max_num_timeout` times) and exits."""
     if os.environ.get("SUBMITIT_EXECUTOR") == "slurm":
+        submitit_handler = signal.getsignal(signal.SIGUSR2)
+        if StopOnSignal.last == signal.SIGUSR2 and callable(submitit_handler):
+            logging.shutdown()
+            submitit_handler(signal.SIGUSR2, None)  # requeues, then raises SystemExit
         logging.shutdown()
         os._exit(STOPPED_EXIT)
 
@@ -373,7 +385,7 @@ class StopRequested(Exception):
 
 
 class StopOnSignal:
-    """SIGTERM/SIGINT/SIGHUP (a closed terminal or ssh session): finish the current iteration,
+    """A stop signal (`STOP_SIGNALS`: a closed terminal or ssh session, SLURM's preemption or time limit): finish the current iteration,
     checkpoint, and exit cleanly, status "stopped". Inside `interruptible()` (a validation, which
     may swim a simulated day) the signal ends the work at once instead (`StopRequested`)."""
 
@@ -399,7 +411,7 @@ class StopOnSignal:
         if _pending:  # a signal before the loop began (`signals_stop_the_job` noted it): stop at once
             self.requested, StopOnSignal.last = True, signal.Signals(_pending[-1])
             _pending.clear()
-        for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
+        for sig in STOP_SIGNALS:
             try:
                 self._old[sig] = signal.signal(sig, self._handler)
             except ValueError:  # not the main thread

@@ -106,14 +106,14 @@ def test_an_empty_metrics_file_is_an_empty_log_and_a_foreign_one_is_refused_nami
         assert (tmp_path / "metrics.csv").read_text() == text  # refused, not overwritten
 
 
-def _debug_cmd(run_dir: Path, *extra: str) -> list[str]:
+def _debug_cmd(run_dir: Path, *extra: str, log_every: int = 8) -> list[str]:
     return [
         str(BIN / "fishrl-train"),
         "experiment=debug",
         "obs=state",
         "collector.total_frames=320",
         "checkpoint.interval_frames=16",
-        "logger.interval_frames=8",
+        f"logger.interval_frames={log_every}",
         "progress_bar=false",
         f"hydra.run.dir={run_dir}",
         *extra,
@@ -244,9 +244,11 @@ def test_sigterm_then_the_same_command_resumes_and_another_command_cannot_replac
 
 
 @pytest.mark.slow
-def test_resume_of_a_run_folder_continues_in_that_folder(tmp_path):
+def test_resume_of_a_run_folder_continues_in_that_folder_and_logs_the_rows_of_a_straight_run(tmp_path):
+    """One row at 320 frames, as a straight run logs: the stop (at 48 to 320) writes no row of its
+    own, its partial row's data waits in the checkpoint."""
     run = tmp_path / "run"
-    cmd = _debug_cmd(run)
+    cmd = _debug_cmd(run, log_every=320)
     _stop_with_sigterm(cmd, tmp_path, run)
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
@@ -254,7 +256,7 @@ def test_resume_of_a_run_folder_continues_in_that_folder(tmp_path):
     assert resumed.returncode == 0, resumed.stderr[-2000:]
     assert f"resume: continuing {run} in place" in resumed.stdout + resumed.stderr
     assert not (elsewhere / "outputs").exists()  # no second folder with half the history
-    assert pd.read_csv(run / "metrics.csv").frames.tolist() == list(range(8, 321, 8))
+    assert pd.read_csv(run / "metrics.csv").frames.tolist() == [320]
     assert json.loads((run / "status.json").read_text())["status"] == "complete"
     assert _state_frames(run) == 320
 

@@ -53,7 +53,7 @@ def test_the_slurm_launcher_asks_for_the_presets_threads_memory_and_time():
 
 
 @pytest.mark.slow
-def test_a_two_seed_sweep_runs_as_slurm_jobs_and_is_reported_as_a_local_one(slurm, tmp_path):
+def test_slurm_sweep_of_two_seeds_runs_as_jobs_and_is_reported_as_a_local_one(slurm, tmp_path):
     """Through hydra/launcher=slurm: the jobs ask SLURM for the debug preset's resources."""
     sweep = tmp_path / "sweep"
     cmd = [str(BIN / "fishrl-train"), "-m", "experiment=debug", "seed=0,1", "hydra/launcher=slurm"]
@@ -87,11 +87,11 @@ def _wait_for(what, timeout: float = 300.0, every: float = 0.5):
 
 
 @pytest.mark.slow
-def test_a_requeued_training_job_resumes_in_its_folder_and_the_sweep_waits_for_it(slurm, tmp_path):
+def test_slurm_requeue_mid_run_resumes_in_its_folder_and_the_sweep_waits_for_it(slurm, tmp_path):
     """`scontrol requeue` mid-run (as a preemption does): the job checkpoints on SLURM's SIGTERM and
     leaves no result, SLURM runs it again, it resumes in its folder, and the launcher collects the
     resumed run's result and exits 0; every metrics row is there once and the card lists both
-    sittings. Before, the stopped job handed the launcher a success and the sweep ended first."""
+    sittings; its rows are an uninterrupted run's (debug logs every 16 frames)."""
     sweep = tmp_path / "sweep"
     cmd = [str(BIN / "fishrl-train"), "-m", "experiment=debug", "obs=state", "collector.total_frames=20000", "seed=0"]
     cmd += ["hydra/launcher=submitit_slurm", f"hydra.launcher.partition={slurm}", f"hydra.sweep.dir={sweep}"]
@@ -104,7 +104,7 @@ def test_a_requeued_training_job_resumes_in_its_folder_and_the_sweep_waits_for_i
             return logs[0].parent if logs and len(logs[0].read_text().splitlines()) > 50 else None
 
         run = _wait_for(logging_rows)
-        (job,) = [p.name for p in (sweep / ".submitit").iterdir() if p.name.isdigit()]
+        job = _job_id(sweep)
         subprocess.run(["scontrol", "requeue", job], check=True, timeout=60)
 
         def stopped():
@@ -112,20 +112,67 @@ def test_a_requeued_training_job_resumes_in_its_folder_and_the_sweep_waits_for_i
             return json.loads((run / "status.json").read_text())["status"] == "stopped"
 
         _wait_for(stopped)
-
-        def pending():
-            """the requeued job back in SLURM's queue"""
-            state = subprocess.run(["squeue", "-h", "-j", job, "-o", "%T"], capture_output=True, text=True, timeout=60)
-            return state.stdout.strip() == "PENDING"
-
-        _wait_for(pending)  # then without SLURM's two-minute requeue delay
-        subprocess.run(["scontrol", "update", f"JobId={job}", "StartTime=now"], check=True, timeout=60)
+        _start_pending_now(job)
         out, _ = sweep_run.communicate(timeout=600)
     finally:
         sweep_run.kill()
     assert sweep_run.returncode == 0, out[-4000:]
     assert json.loads((run / "status.json").read_text())["status"] == "complete"
-    frames = [int(line.split(",")[0]) for line in (run / "metrics.csv").read_text().splitlines()[1:]]
-    assert frames == sorted(set(frames)) and frames[-1] == 20000  # each row once, to the end
+    assert _logged_frames(run) == list(range(16, 20001, 16))  # each row once, none missing
     sittings = json.loads((run / "card.json").read_text())["sittings"]
     assert len(sittings) == 2 and 0 < sittings[1]["frames_at_start"] < 20000
+
+
+def _logged_frames(run: Path) -> list[int]:
+    return [int(line.split(",")[0]) for line in (run / "metrics.csv").read_text().splitlines()[1:]]
+
+
+def _job_id(sweep: Path) -> str:
+    (job,) = [p.name for p in (sweep / ".submitit").iterdir() if p.name.isdigit()]
+    return job
+
+
+def _start_pending_now(job: str) -> None:
+    """Start the requeued job now, not after SLURM's two-minute requeue delay."""
+
+    def pending():
+        """the requeued job back in SLURM's queue"""
+        state = subprocess.run(["squeue", "-h", "-j", job, "-o", "%T"], capture_output=True, text=True, timeout=60)
+        return state.stdout.strip() == "PENDING"
+
+    _wait_for(pending)
+    subprocess.run(["scontrol", "update", f"JobId={job}", "StartTime=now"], check=True, timeout=60)
+
+
+@pytest.mark.slow
+def test_slurm_time_limit_warning_checkpoints_and_the_job_comes_back_to_its_folder(slurm, tmp_path):
+    """A job asking for SLURM's shortest --time (1 min) with the launcher's signal lead time: SLURM's
+    SIGUSR2 stops it at its next step, checkpointed, submitit requeues it, and it resumes in its
+    folder; the sweep collects it and exits 0. Its rows are an uninterrupted run's and its card
+    lists both sittings. (The second sitting is given 10 min, so that the test ends.)"""
+    sweep = tmp_path / "sweep"
+    cmd = [str(BIN / "fishrl-train"), "-m", "experiment=debug", "obs=state", "collector.total_frames=30000", "seed=0"]
+    cmd += ["hydra/launcher=slurm", f"hydra.launcher.partition={slurm}", "cluster.time_limit_min=1"]
+    cmd += ["hydra.launcher.signal_delay_s=20", f"hydra.sweep.dir={sweep}"]
+    sweep_run = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+
+        def stopped():
+            """the job's checkpoint at SLURM's time-limit warning"""
+            found = list(sweep.glob("*/status.json"))
+            return found and json.loads(found[0].read_text())["status"] == "stopped" and found[0].parent
+
+        run = _wait_for(stopped, timeout=180)
+        job = _job_id(sweep)
+        _start_pending_now(job)
+        subprocess.run(["scontrol", "update", f"JobId={job}", "TimeLimit=10"], check=True, timeout=60)
+        out, _ = sweep_run.communicate(timeout=600)
+    finally:
+        sweep_run.kill()
+    assert sweep_run.returncode == 0, out[-4000:]
+    assert json.loads((run / "status.json").read_text())["status"] == "complete"
+    assert _logged_frames(run) == list(range(16, 30001, 16))
+    sittings = json.loads((run / "card.json").read_text())["sittings"]
+    assert len(sittings) == 2 and 0 < sittings[1]["frames_at_start"] < 30000
+    (log,) = (sweep / ".submitit").glob("*/*_log.err")
+    assert "Caught signal SIGUSR2" in log.read_text() and "timed-out" in log.read_text()

@@ -77,6 +77,75 @@ def test_sweep_over_two_seeds_runs_and_is_reported(tmp_path, launcher):
     assert (sweep / "report.csv").exists() and (sweep / "report.png").exists()
 
 
+def _free_port() -> int:
+    import socket
+
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+@pytest.fixture
+def ray_cluster():
+    """A one-node Ray cluster as `ray start --head` makes one (its own port and temp folder, so it
+    neither meets nor stops another Ray on this machine); yields its address and its session folder,
+    and is stopped after the test."""
+    import os
+    import shutil
+    import tempfile
+    import time
+
+    if not _installed("hydra_plugins.hydra_ray_launcher"):
+        pytest.skip("the optional [ray] extra is not installed (make venv installs it)")
+    temp = Path(tempfile.mkdtemp(prefix="ray", dir="/tmp"))  # short: Ray's sockets live under it
+    address = f"127.0.0.1:{_free_port()}"
+    cmd = [str(BIN / "ray"), "start", "--head", "--block", f"--port={address.split(':')[1]}"]
+    cmd += ["--node-ip-address=127.0.0.1", "--num-cpus=2", f"--temp-dir={temp}", "--include-dashboard=false"]
+    cmd += ["--disable-usage-stats", f"--ray-client-server-port={_free_port()}"]
+    env = {**os.environ, "RAY_ADDRESS": ""}
+    head = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    try:
+        deadline = time.monotonic() + 120
+        status = None
+        while time.monotonic() < deadline and head.poll() is None:
+            status = subprocess.run([str(BIN / "ray"), "status", f"--address={address}"], capture_output=True)
+            if status.returncode == 0:
+                break
+            time.sleep(1)
+        assert status is not None and status.returncode == 0, "ray start --head did not come up"
+        yield address, temp / "session_latest"
+    finally:
+        head.terminate()  # --block: ray start stops the node's processes as it ends
+        try:
+            head.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            head.kill()
+        shutil.rmtree(temp, ignore_errors=True)
+
+
+@pytest.mark.slow
+def test_ray_cluster_runs_a_two_seed_sweep_reported_as_a_local_one(tmp_path, ray_cluster):
+    """hydra/launcher=ray_cluster joins a running cluster (address=auto, here through RAY_ADDRESS):
+    the jobs run in the cluster's workers (their logs are in its session folder) and the sweep's
+    folders and report are a local sweep's."""
+    import os
+
+    address, session = ray_cluster
+    sweep = tmp_path / "sweep"
+    cmd = [str(BIN / "fishrl-train"), "-m", "experiment=debug", "seed=0,1", "hydra/launcher=ray_cluster"]
+    cmd += [f"hydra.sweep.dir={sweep}", "collector.total_frames=32"]
+    env = {**os.environ, "RAY_ADDRESS": address}
+    result = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=900, env=env)
+    assert result.returncode == 0, result.stderr[-3000:]
+    jobs, summary = report(sweep)
+    assert len(jobs) == 2 and (jobs.status == "complete").all()
+    assert sorted(jobs.seed.tolist()) == ["0", "1"]
+    assert int(summary["frames:count"].iloc[0]) == 2 and summary["frames:mean"].iloc[0] == 32
+    worker_logs = "".join(p.read_text(errors="replace") for p in (session / "logs").glob("worker-*.out"))
+    for folder in sorted(sweep.glob("*seed=*")):
+        assert f"run folder: {folder}" in worker_logs  # trained by the cluster's workers
+
+
 def test_the_optuna_presets_knobs_are_keys_of_the_hold_preset_inside_their_ranges():
     """conf/tune/*.yaml names its knobs as Optuna's strings; each must be a key its command accepts
     at both ends of its range (the hold preset's, or fishrl-design's for the design study;
