@@ -84,7 +84,7 @@ hydra:
 
       Any key: key=value (fishrl-train experiment=hold --cfg job prints them all).
       device=cpu|cuda|auto, seed=N, resume=auto|<run dir>. Sweeps: fishrl-train -m seed=0,1,2
-      hydra/launcher=joblib|submitit_local|submitit_slurm|ray (pip install -e '.[ray]');
+      hydra/launcher=joblib|submitit_local|slurm|ray|ray_cluster (pip install -e '.[ray]');
       Optuna over three knobs: +tune=yaw_hold (pip install -e '.[optuna]'; needs validation on).
       Docs: README.md, docs/reproduction.md.
   run:
