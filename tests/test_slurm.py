@@ -54,7 +54,8 @@ def test_the_slurm_launcher_asks_for_the_presets_threads_memory_and_time():
 
 @pytest.mark.slow
 def test_slurm_sweep_of_two_seeds_runs_as_jobs_and_is_reported_as_a_local_one(slurm, tmp_path):
-    """Through hydra/launcher=slurm: the jobs ask SLURM for the debug preset's resources."""
+    """Through hydra/launcher=slurm: the jobs ask SLURM for the debug preset's resources; their
+    evaluations run as SLURM jobs too, and the figures pool the seeds as a local sweep's."""
     sweep = tmp_path / "sweep"
     cmd = [str(BIN / "fishrl-train"), "-m", "experiment=debug", "seed=0,1", "hydra/launcher=slurm"]
     cmd += [f"hydra.launcher.partition={slurm}", f"hydra.sweep.dir={sweep}"]
@@ -72,6 +73,21 @@ def test_slurm_sweep_of_two_seeds_runs_as_jobs_and_is_reported_as_a_local_one(sl
     assert all(f"#SBATCH {flag}\n" in asked for flag in ("--cpus-per-task=1", "--mem=2GB", "--time=10")), asked
     report = subprocess.run([str(BIN / "fishrl-report"), str(sweep)], capture_output=True, text=True, timeout=300)
     assert report.returncode == 0 and "2 jobs: 2 complete, 0 failed" in report.stdout, report.stderr
+
+    # their evaluation as SLURM jobs too, then the figures pool the two seeds under one label
+    runs = ",".join(f'"{p.parent}"' for p in sorted(sweep.glob("*/status.json")))
+    evals = tmp_path / "evals"
+    cmd = [str(BIN / "fishrl-eval"), "-m", f"policy={runs}", "label=card", "eval=yaw_grid", "eval.step_deg=90"]
+    cmd += ["hydra/launcher=submitit_slurm", f"hydra.launcher.partition={slurm}", f"hydra.sweep.dir={evals}"]
+    done = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=900)
+    assert done.returncode == 0, (done.stdout + done.stderr)[-4000:]
+    results = sorted(str(p.parent) for p in evals.glob("*/eval_meta.json"))
+    assert len(results) == 2 and len(list((evals / ".submitit").glob("*/*_log.out"))) == 2
+    cmd = [str(BIN / "fishrl-figures"), f"results=[{','.join(results)}]", f"out={tmp_path / 'figures'}"]
+    figures = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    assert figures.returncode == 0, figures.stderr[-3000:]
+    table = (tmp_path / "figures" / "paper_comparison.md").read_text()
+    assert "(n = 2)" in table and "_seed0" not in table.split("\n")[2]  # one column: the seeds pooled
 
 
 def _wait_for(what, timeout: float = 300.0, every: float = 0.5):
