@@ -267,10 +267,10 @@ def stop_if_asked() -> None:
 
 @contextlib.contextmanager
 def signals_stop_the_job():
-    """SIGTERM, SIGHUP, SIGINT and SIGUSR2 (`STOP_SIGNALS`) are noted (`stop_if_asked` acts on them at the job's next safe
-    point: status "stopped", never a "running" left by a killed process) unless the job installs
-    its own handlers (training's `StopOnSignal`, which checkpoints first). Off the main thread
-    signals cannot be caught: nothing is changed."""
+    """SIGTERM, SIGHUP, SIGINT and SIGUSR2 (`STOP_SIGNALS`) are noted (`stop_if_asked` acts on them
+    at the job's next safe point: status "stopped", never a "running" left by a killed process)
+    unless the job installs its own handlers (training's `StopOnSignal`, which checkpoints first).
+    Off the main thread signals cannot be caught: nothing is changed."""
 
     def note(signum, frame):
         _pending.append(signum)
@@ -385,9 +385,10 @@ class StopRequested(Exception):
 
 
 class StopOnSignal:
-    """A stop signal (`STOP_SIGNALS`: a closed terminal or ssh session, SLURM's preemption or time limit): finish the current iteration,
-    checkpoint, and exit cleanly, status "stopped". Inside `interruptible()` (a validation, which
-    may swim a simulated day) the signal ends the work at once instead (`StopRequested`)."""
+    """A stop signal (`STOP_SIGNALS`: a closed terminal or ssh session, SLURM's preemption or time
+    limit): finish the current iteration, checkpoint, and exit cleanly, status "stopped". Inside
+    `interruptible()` (a validation, which may swim a simulated day) the signal ends the work at
+    once instead (`StopRequested`)."""
 
     last: signal.Signals | None = None  # the last signal any stop received (Ctrl-C ends a whole sweep)
 
