@@ -10,6 +10,8 @@ log line aside), so the run's original command still resumes it.
 
 from __future__ import annotations
 
+import os
+
 from pathlib import Path
 
 from omegaconf import DictConfig
@@ -55,6 +57,10 @@ def check_machine(cfg: TrainConfig) -> None:
         gpu = {k: parts.pop(k) for k in list(parts) if k.startswith("replay")}
         check_memory(gpu, "fishrl-train", gpu_memory_bytes(device), f"GPU memory ({device})", "the GPU's")
     check_memory(parts, "fishrl-train")
+    granted = os.environ.get("SLURM_MEM_PER_NODE")  # MB: a SLURM job's --mem (hydra/launcher=slurm: cluster.mem_gb)
+    if granted and granted.isdigit():
+        where = f"the SLURM job's memory (--mem={granted}M; raise cluster.mem_gb)"
+        check_memory(parts, "fishrl-train", int(granted) * 2**20, where, "its")
 
 
 def run_device(cfg: TrainConfig) -> str:

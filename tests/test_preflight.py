@@ -176,3 +176,35 @@ def test_a_suites_case_count_is_the_batch_it_swims(suite, monkeypatch):
     with pytest.raises(RuntimeError, match="counted"):
         suites.SUITES.lookup(suite)(baseline_policy(), fish=cfg.fish, sim=cfg.sim, **cfg.eval.kwargs())
     assert asked == [cfg.eval.cases()]
+
+
+def test_a_slurm_job_given_less_memory_than_its_estimate_is_refused_naming_cluster_mem_gb(monkeypatch):
+    """Inside a SLURM job (SLURM_MEM_PER_NODE, its --mem in MB) the estimate is held to the job's
+    memory as well as the machine's, before the run folder is touched."""
+    from fishrl.cli import load_config
+    from fishrl.errors import ConfigError
+    from fishrl.preflight import check_machine, train_memory_bytes
+
+    _, cfg = load_config("train", ["experiment=hold_pixels"])
+    need_mb = sum(train_memory_bytes(cfg).values()) / 2**20
+    monkeypatch.setenv("SLURM_MEM_PER_NODE", str(int(need_mb * 0.9)))
+    with pytest.raises(ConfigError, match=r"SLURM job's memory \(--mem=\d+M; raise cluster.mem_gb\)"):
+        check_machine(cfg)
+    _, small = load_config("train", ["experiment=hold"])
+    check_machine(small)  # a state run fits
+    monkeypatch.setenv("SLURM_MEM_PER_NODE", str(int(need_mb * 1.1)))
+    check_machine(cfg)  # enough --mem (and these 24 GiB machines hold its ~13 GiB)
+
+
+def test_every_presets_cluster_memory_holds_its_preflight_estimate():
+    """cluster.mem_gb, what hydra/launcher=slurm asks for, is set from the preflight's estimate:
+    each preset's is at least its estimate plus 1 GiB for Python, torch and the libraries."""
+    from fishrl.cli import load_config
+    from fishrl.preflight import train_memory_bytes
+
+    conf = Path(__file__).resolve().parents[1] / "conf" / "experiment"
+    for preset in sorted(conf.rglob("*.yaml")):
+        name = preset.relative_to(conf).with_suffix("").as_posix()
+        _, cfg = load_config("train", [f"experiment={name}"])
+        need = sum(train_memory_bytes(cfg).values()) + 2**30
+        assert cfg.cluster.mem_gb * 2**30 >= need, (name, cfg.cluster.mem_gb, need / 2**30)
