@@ -11,7 +11,6 @@ log line aside), so the run's original command still resumes it.
 from __future__ import annotations
 
 import os
-
 from pathlib import Path
 
 from omegaconf import DictConfig
