@@ -68,7 +68,7 @@ bench: $(STAMP)  ## one report, fishrl beside MuJoCo, SB3 and TorchRL's DDPG on 
 figures: $(STAMP)  ## Figs 7-10, paper_comparison.md and tables/ from the runs in docs/runs beside the baseline
 	. $(BIN)/activate && bash sweeps/figures.sh docs/figures
 
-agent-figures: $(STAMP)  ## docs/figures/agent/ from every run in docs/runs/agent (the one agent, issue 28; ~10 min)
+agent-figures: $(STAMP)  ## docs/figures/agent/ from every run in docs/runs/agent (the one agent; ~10 min)
 	. $(BIN)/activate && RECOMMENDED=agent_commanded_distilled bash sweeps/figures.sh docs/figures/agent docs/runs/agent
 
 grid-figures: $(STAMP)  ## docs/figures/grid/ from the shipped policies of the readings grid (~3 min)

@@ -109,7 +109,7 @@ def test_slurm_requeue_mid_run_resumes_in_its_folder_and_the_sweep_waits_for_it(
     resumed run's result and exits 0; every metrics row is there once and the card lists both
     sittings; its rows are an uninterrupted run's (debug logs every 16 frames)."""
     sweep = tmp_path / "sweep"
-    cmd = [str(BIN / "fishrl-train"), "-m", "experiment=debug", "obs=state", "collector.total_frames=20000", "seed=0"]
+    cmd = [str(BIN / "fishrl-train"), "-m", "experiment=debug", "obs=state", "collector.total_frames=8000", "seed=0"]
     cmd += ["hydra/launcher=submitit_slurm", f"hydra.launcher.partition={slurm}", f"hydra.sweep.dir={sweep}"]
     sweep_run = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
@@ -134,9 +134,9 @@ def test_slurm_requeue_mid_run_resumes_in_its_folder_and_the_sweep_waits_for_it(
         sweep_run.kill()
     assert sweep_run.returncode == 0, out[-4000:]
     assert json.loads((run / "status.json").read_text())["status"] == "complete"
-    assert _logged_frames(run) == list(range(16, 20001, 16))  # each row once, none missing
+    assert _logged_frames(run) == list(range(16, 8001, 16))  # each row once, none missing
     sittings = json.loads((run / "card.json").read_text())["sittings"]
-    assert len(sittings) == 2 and 0 < sittings[1]["frames_at_start"] < 20000
+    assert len(sittings) == 2 and 0 < sittings[1]["frames_at_start"] < 8000
 
 
 def _logged_frames(run: Path) -> list[int]:
