@@ -55,11 +55,17 @@ def host_name() -> str:
     return ", ".join(x for x in (model, f"{cores} cores", vector) if x)
 
 
-def run_tags(cfg, run_dir: Path) -> dict:
+RunAbout = dict
+"""What a run is, as its config says (`fishrl.train.run_about`): name, obs, algorithm, reward_Q,
+terminate_on_target, seed, torch_threads, and the teachers (None without). The card and the
+tracker's tags are made from it, so neither reads the training config."""
+
+
+def run_tags(about: RunAbout, run_dir: Path) -> dict:
     """What names a run in a tracker's store: the preset (experiment=...), the seed and the run folder
-    (`make_tracker` names the run `<experiment>_seed<seed>` from them). `cfg` is a `TrainConfig`."""
-    experiment = hydra_choices()[0].get("experiment") or cfg.name
-    return {"experiment": experiment, "seed": int(cfg.seed), "run_dir": str(Path(run_dir).resolve())}
+    (`make_tracker` names the run `<experiment>_seed<seed>` from them)."""
+    experiment = hydra_choices()[0].get("experiment") or about["name"]
+    return {"experiment": experiment, "seed": int(about["seed"]), "run_dir": str(Path(run_dir).resolve())}
 
 
 def hydra_choices() -> tuple[dict, list[str]]:
@@ -117,27 +123,26 @@ def card_label(run_dir: Path) -> str:
     return f"{experiment}_{reward}_{term}_seed{seed}"
 
 
-def write_card(run_dir: Path, cfg, final: dict) -> dict:
+def write_card(run_dir: Path, about: RunAbout, final: dict) -> dict:
     """`card.json`: what a shipped run is (experiment, obs, algorithm, reward, seed, frames, wall_s,
-    device, commit, overrides), so a figure drawn from it names where it came from. `cfg` is a
-    `TrainConfig`."""
+    device, commit, overrides), so a figure drawn from it names where it came from."""
     choices, overrides = hydra_choices()
     sittings = final.get("sittings") or []  # each process that trained it, its device among the rest
     devices = sorted({str(s.get("device", "unknown")) for s in sittings})  # unknown: recorded before devices were
     card = {
-        "experiment": choices.get("experiment") or cfg.name,
-        "name": cfg.name,
-        "obs": cfg.obs.key,
-        "algorithm": "distill" if cfg.distill.teacher else cfg.agent.algorithm,
+        "experiment": choices.get("experiment") or about["name"],
+        "name": about["name"],
+        "obs": about["obs"],
+        "algorithm": about["algorithm"],
         "reward": choices.get("reward"),
-        "reward_Q": list(cfg.reward.Q),
-        "terminate_on_target": bool(cfg.task.terminate_on_target),
-        "seed": int(cfg.seed),
+        "reward_Q": list(about["reward_Q"]),
+        "terminate_on_target": bool(about["terminate_on_target"]),
+        "seed": int(about["seed"]),
         "frames": int(final.get("frames", 0)),
         "updates": int(final.get("updates", 0)),
         "episodes": int(final.get("episodes", 0)),
         "wall_s": round(float(final.get("wall_s", 0.0)), 1),
-        "torch_threads": int(cfg.torch_threads),
+        "torch_threads": int(about["torch_threads"]),
         "device": " + ".join(devices) or None,
         "host": host_name(),
         "commit": git_commit(),
@@ -148,9 +153,9 @@ def write_card(run_dir: Path, cfg, final: dict) -> dict:
     }
     if sittings:  # each process that trained it: start, commit, frames, device, buffer, seconds
         card["sittings"] = sittings
-    if cfg.distill.teacher:  # the teacher's own training is counted apart from this run's wall_s
-        card["teacher"] = teacher_card(cfg.distill.teacher)
-        if cfg.distill.hold_teacher:  # it labels the hold episodes, `teacher` the go episodes
-            card["hold_teacher"] = teacher_card(cfg.distill.hold_teacher)
+    if about["teacher"]:  # the teacher's own training is counted apart from this run's wall_s
+        card["teacher"] = teacher_card(about["teacher"])
+        if about["hold_teacher"]:  # it labels the hold episodes, `teacher` the go episodes
+            card["hold_teacher"] = teacher_card(about["hold_teacher"])
     (run_dir / CARD).write_text(to_json(card, indent=2) + "\n")
     return card

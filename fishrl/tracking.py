@@ -3,7 +3,6 @@ pandas `metrics.csv` in every run directory (the learning curve and the resume c
 
 from __future__ import annotations
 
-import dataclasses
 import logging
 import math
 import time
@@ -11,8 +10,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from fishrl.cards import run_tags
-from fishrl.config import LoggerConfig, TrainConfig
+from fishrl.cards import RunAbout, run_tags
+from fishrl.config import LoggerConfig
 from fishrl.errors import RunFileError
 from fishrl.files import atomic_write_text, path_safe
 
@@ -85,19 +84,18 @@ def flatten(config: dict, prefix: str = "") -> dict[str, float | int | str | boo
     return flat
 
 
-def make_tracker(train_cfg: TrainConfig, run_dir: Path):
-    """The TorchRL logger of `train_cfg.logger` with the run's config recorded, flattened, as its
-    hyper-parameters (None for logger=csv: metrics.csv is written by `MetricsLog` anyway).
+def make_tracker(cfg: LoggerConfig, name: str, hparams: dict, about: RunAbout, run_dir: Path):
+    """The TorchRL logger `cfg` for the run `name`, with `hparams` (the run's config as a dict)
+    recorded, flattened, as its hyper-parameters (None for logger=csv: metrics.csv is written by
+    `MetricsLog` anyway).
 
     Its tags (`cards.run_tags`: the preset, the seed, the run folder) name the run in MLflow,
     `<experiment>_seed<seed>` (it would pick a random name), and go into the hyper-parameters
     elsewhere. TensorBoard's hyper-parameters are written into the run's own event file, so its
     HParams table shows them beside the run's scalars (`SummaryWriter.add_hparams`, which TorchRL
     calls, writes them into a sub-run of their own)."""
-    cfg, exp_name = train_cfg.logger, train_cfg.name
-    tags = run_tags(train_cfg, run_dir)
-    hparams = dataclasses.asdict(train_cfg)
-    logger = make_torchrl_logger(cfg, run_dir, exp_name)
+    tags = run_tags(about, run_dir)
+    logger = make_torchrl_logger(cfg, run_dir, name)
     if logger is None or not hasattr(logger, "log_hparams"):
         return logger
     flat = {**flatten(hparams), **flatten(tags, "run.")}

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import ctypes
 import ctypes.util
+import dataclasses
 import importlib
 import json
 import logging
@@ -31,7 +32,7 @@ import torch
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
-from fishrl.cards import git_commit, write_card
+from fishrl.cards import RunAbout, git_commit, write_card
 from fishrl.config import TrainConfig, device_name, typed
 from fishrl.eval.metrics import targets_met, validation_score
 from fishrl.eval.validation import validate_policy
@@ -85,6 +86,22 @@ def make_learner(cfg: TrainConfig, run_dir: Path) -> Learner:
     return LEARNERS[learner_name(cfg)](cfg, run_dir)
 
 
+def run_about(cfg: TrainConfig) -> RunAbout:
+    """What the run is, for its card and its tracker's tags (`cards.RunAbout`)."""
+    d = cfg.distill
+    return {
+        "name": cfg.name,
+        "obs": cfg.obs.key,
+        "algorithm": "distill" if d.teacher else cfg.agent.algorithm,
+        "reward_Q": list(cfg.reward.Q),
+        "terminate_on_target": bool(cfg.task.terminate_on_target),
+        "seed": int(cfg.seed),
+        "torch_threads": int(cfg.torch_threads),
+        "teacher": d.teacher,
+        "hold_teacher": d.hold_teacher,
+    }
+
+
 def run_loop(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     """The one loop: build the learner, restore, then step it with the validate / log / checkpoint
     hooks it says are due; the run's files, kept policies and card are written here alone."""
@@ -103,7 +120,8 @@ def run_loop(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     plot_curve = CurvePlotter(run_dir, cfg.logger.plot_interval_s)
     if checkpointer.resumed or metrics_log.path.exists():
         metrics_log.truncate(counters["frames"])  # a resumed run repeats nothing; a fresh one mixes no runs
-    metrics_log.logger = make_tracker(cfg, run_dir)
+    about = run_about(cfg)
+    metrics_log.logger = make_tracker(cfg.logger, cfg.name, dataclasses.asdict(cfg), about, run_dir)
     learner.start(state)
     start_frames, latest_reward = counters["frames"], float("nan")
     at = learner.progress(counters)
@@ -124,7 +142,7 @@ def run_loop(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
                 t2 = time.perf_counter()
                 try:
                     with stop.interruptible():  # a stop ends a validation, however long it swims
-                        summary = validate_policy(learner.actor, cfg)
+                        summary = validate_policy(learner.actor, cfg.validation, cfg.fish, cfg.sim, cfg.obs, cfg.task)
                 except StopRequested:  # this step's policy goes unvalidated (a resumed run validates the next)
                     log.warning("validation at %d frames abandoned: stopping", counters["frames"])
                 timers["eval"] += time.perf_counter() - t2
@@ -161,7 +179,7 @@ def run_loop(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     if state.first_met:
         final["time_to_target"] = state.first_met
     (run_dir / "final_metrics.json").write_text(to_json(final, indent=2))
-    write_card(run_dir, cfg, final)
+    write_card(run_dir, about, final)
     close_tracker(metrics_log.logger)
     return final
 

@@ -179,7 +179,9 @@ def test_a_training_run_hands_its_config_to_few_modules(overrides, monkeypatch):
     to a higher layer."""
     monkeypatch.chdir(ROOT.parent)  # the distilled preset names its teacher from the repository root
     got = load_tool("cfg_flow").trace([*overrides, "progress_bar=false", "torch_threads=1"])
-    assert {"fishrl.collect", "fishrl.resume", "fishrl.cards"} <= {m for _, m, _ in got["entries"]}  # it was walked
+    walked = {m for _, m, _ in got["entries"]}
+    assert {"fishrl.collect", "fishrl.resume"} <= walked  # it was walked
+    assert "fishrl.cards" not in walked  # the card gets what the run is (`run_about`), not the config
     assert len(got["entries"]) <= 30 and len(got["ups"]) <= 8, (len(got["entries"]), len(got["ups"]))
 
 

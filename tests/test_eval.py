@@ -426,7 +426,7 @@ def test_path_validation_runs_every_start_and_the_line():
     linear = torch.nn.Linear(n_obs, 2)
     torch.nn.init.zeros_(linear.weight), torch.nn.init.zeros_(linear.bias)
     still = TensorDictModule(linear, in_keys=["observation"], out_keys=["action"])
-    summary = validate_policy(still, cfg)
+    summary = validate_policy(still, cfg.validation, cfg.fish, cfg.sim, cfg.obs, cfg.task)
     # the first start lies within 1 cm of the first waypoint (22.6, 0): one visit, the others none
     assert summary["waypoints_visited"] == pytest.approx(1 / 3) and summary["waypoints_fewest"] == 0
     assert summary["line_worst_final_cte_cm"] == pytest.approx(6.0, abs=0.05)
@@ -453,7 +453,8 @@ def test_path_validation_counts_the_waypoints_reached_by_the_end(monkeypatch):
         line_poses=[[0.0, 1.0, 0.0]],
         line_duration_s=2.0,
     )
-    summary = validate_policy(None, TrainConfig(task=YawConfig(), obs=ObsConfig(mode="state"), validation=val))
+    cfg = TrainConfig(task=YawConfig(), obs=ObsConfig(mode="state"), validation=val)
+    summary = validate_policy(None, val, cfg.fish, cfg.sim, cfg.obs, cfg.task)
     table, _ = waypoints(fast, task={"waypoints": route, "init_pose": [0.0, 0.0, 0.0]}, duration_s=200.0)
     assert len(table) >= 2  # it does swim from one waypoint to the next
     assert summary["waypoints_visited"] == min(len(table), len(route))
@@ -511,7 +512,7 @@ def test_a_pixel_policy_is_validated_and_evaluated_on_the_images_it_was_trained_
 
     watched = TensorDictModule(Watched(), in_keys=actor.in_keys, out_keys=["action"])
     cfg = TrainConfig(task=YawConfig(), obs=obs, validation=ValidationConfig(duration_s=1.0, step_deg=90.0))
-    validate_policy(watched, cfg)
+    validate_policy(watched, cfg.validation, cfg.fish, cfg.sim, cfg.obs, cfg.task)
     assert sizes == {(64, 64)}
     path = save_policy(tmp_path / "policy.pt", actor, spec)
     policy, obs_mode = policy_from_checkpoint(path)

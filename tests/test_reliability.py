@@ -150,7 +150,7 @@ BAD_EVAL = [
     ("eval.suite=spin", ["eval.suite = 'spin'", "yaw_grid"]),
     ("controller.kp=abc", ["controller.kp = 'abc'", "must be a number"]),
     ("+controller.ki=1.0", ["unknown key 'controller.ki'"]),
-    ("obs_mode=rgb", ["obs_mode = 'rgb'", "pixels or state"]),
+    ("obs_mode=rgb", ["obs_mode = 'rgb'", "pixels, state or camera"]),
     ("+fish.Jz=1", ["unknown key 'fish.Jz'", "J_z"]),
     ("eval.step_deg=0", ["eval.step_deg = 0.0 must be > 0"]),
     ("policy=runs/a=b/policy.pt", ["cannot parse the command line", "must be quoted for Hydra"]),
@@ -348,7 +348,10 @@ def test_sigterm_checkpoints_and_exits_cleanly(tmp_path):
     _, err = proc.communicate(timeout=360)
     assert proc.returncode == 0, err[-2000:]
     frames = _frames_in_checkpoint(run_dir)
-    assert frames > 0 and pd.read_csv(run_dir / "metrics.csv").frames.iloc[-1] == frames
+    last_row = pd.read_csv(run_dir / "metrics.csv").frames.iloc[-1]
+    assert frames > 0 and last_row % 16 == 0 and last_row <= frames < last_row + 16  # rows on the log grid only
+    loop = torch.load(run_dir / "checkpoints" / "training_state.pt", weights_only=True)["loop"]
+    assert loop["last"]["log"] == last_row and bool(loop["pending"]) == (frames > last_row)  # the rest, kept
     assert json.loads((run_dir / "status.json").read_text())["status"] == "stopped"  # a rerun resumes it
 
 

@@ -198,12 +198,14 @@ class Flow:
     entries: list[tuple[str, str, str]] = field(default_factory=list)  # (caller module, callee module, callee)
     seen: set[tuple[str, str, str]] = field(default_factory=set)
 
-    def follow(self, module: str, fn: ast.FunctionDef, param: str, node_type: str) -> None:
-        key = (module, fn.name, param)
-        if key in self.seen:
+    def follow(self, module: str, fn: ast.FunctionDef, params: list[tuple[str, str]]) -> None:
+        """Walk `fn`'s calls once for all the config nodes it is handed (`params`: name, type), so a
+        call that gets several of them (`suite_rollout(policy, obs, fish, sim, ...)`) is one entry."""
+        fresh = [(p, t) for p, t in params if (module, fn.name, p) not in self.seen]
+        if not fresh:
             return
-        self.seen.add(key)
-        held = {param: node_type}
+        self.seen.update((module, fn.name, p) for p, _ in fresh)
+        held = dict(fresh)
         for node in ast.walk(fn):  # names assigned a config node carry it too (`val = cfg.validation`)
             if isinstance(node, ast.Assign) and (t := _type(node.value, held)):
                 held |= {target.id: t for target in node.targets if isinstance(target, ast.Name)}
@@ -231,8 +233,7 @@ class Flow:
     def enter(self, caller: str, module: str, fn: ast.FunctionDef, params: list[tuple[str, str]]) -> None:
         if module != caller:
             self.entries.append((caller, module, fn.name))
-        for param, node_type in params:
-            self.follow(module, fn, param, node_type)
+        self.follow(module, fn, params)
 
 
 def _tally(entries: list[tuple[str, str, str]], start: str) -> dict:
