@@ -21,7 +21,7 @@ from fishrl.cards import card_label, run_folder_of
 from fishrl.config import EvalConfig, typed
 from fishrl.errors import ConfigError
 from fishrl.eval.policies import baseline_policy, check_trained_fish, policy_from_checkpoint
-from fishrl.eval.suites import evaluate
+from fishrl.eval.suites import SUITES, evaluate
 from fishrl.preflight import check_eval
 from fishrl.runs import hydra_job
 from fishrl.tracking import plain_torchrl_logs
@@ -58,10 +58,11 @@ def run_eval(cfg: EvalConfig | DictConfig, out_dir: str | Path) -> pd.DataFrame:
     table = evaluate(
         suite, policy, obs_mode, out_dir, label, fish=cfg.fish, sim=cfg.sim, render=cfg.render, **cfg.eval.kwargs()
     )
-    if suite == "robustness":  # one policy's robustness figure beside its tables
-        from fishrl.figures import fig_robustness
+    figure = SUITES.lookup(suite).figure  # a suite that has one: one policy's figure beside its tables
+    if figure is not None:
+        import fishrl.figures
 
-        fig_robustness({label: {"table": table}}, Path(out_dir))
+        getattr(fishrl.figures, figure)({label: {"table": table}}, Path(out_dir))
     log.info("%s on %s:\n%s", label, suite, table.to_string(max_rows=40))
     return table
 

@@ -226,3 +226,17 @@ def test_the_layout_page_names_every_package_and_top_level_module():
     packages = [f"`fishrl/{p.parent.name}/`" for p in sorted(ROOT.glob("*/__init__.py"))]
     modules = [f"`{p.name}`" for p in sorted(ROOT.glob("*.py")) if p.name != "__init__.py"]
     assert len(packages) >= 8 and [name for name in packages + modules if name not in page] == []
+
+
+def test_no_code_outside_a_suites_registration_asks_which_suite_it_is():
+    """Each suite owns its case names, video titles, path, summary and figure (`eval.suites.Suite`):
+    the evaluation, its CLI and validation never compare a suite's name."""
+    import re
+
+    from fishrl.config.evaluate import EVAL_SUITES
+
+    names = "|".join(EVAL_SUITES)
+    asks = re.compile(rf"""suite\s*(==|!=|in)\s*\(?["']({names})["']""")
+    for module in ("eval/suites.py", "eval_cli.py", "eval/validation.py", "eval/rollout.py", "eval/policies.py"):
+        found = asks.findall((ROOT / module).read_text())
+        assert not found, (module, found)

@@ -266,14 +266,14 @@ def test_the_hold_window_is_the_last_hold_window_s_of_the_run():
 def test_world_videos_draw_the_route_and_line_of_the_suite(tmp_path, monkeypatch):
     """The waypoints / line the world view draws are the task's: the defaults, or the ones given."""
     import fishrl.render.animation as animation
-    from fishrl.eval.suites import write_world_videos
+    from fishrl.eval.suites import SUITES, write_world_videos
 
     seen = []
     monkeypatch.setattr(animation, "rollout_frames", lambda *a, **kw: seen.append(kw) or [])
     monkeypatch.setattr(animation, "write_video", lambda frames, path: path)
     route = [[3.0, 0.0], [3.0, 3.0]]
     for suite, task in (("waypoints", None), ("waypoints", {"waypoints": route}), ("line", {"g": [1.0, -1.0, 2.0]})):
-        write_world_videos(suite, type("R", (), {"frames": {}, "t": []})(), [], tmp_path / suite, task)
+        write_world_videos(SUITES[suite], type("R", (), {"frames": {}, "t": []})(), [], tmp_path / suite, task)
     assert seen[0]["waypoints"].shape == (4, 2) and seen[0]["line"] is None  # the default square
     assert seen[1]["waypoints"].tolist() == route
     assert seen[2]["line"] == (1.0, -1.0, 2.0) and seen[2]["waypoints"] is None

@@ -29,7 +29,32 @@ from fishrl.tasks import make_task, task_config
 
 log = logging.getLogger(__name__)
 T = TypeVar("T", WaypointsConfig, LineConfig)
-SUITES: Registry[Callable[..., tuple[pd.DataFrame, Rollout]]] = Registry("eval.suite", "eval=yaw_grid|...")  # below
+
+
+@dataclasses.dataclass(frozen=True)
+class Suite:
+    """A suite as `evaluate` runs it: its rollout (`run`: the table and the trajectories) and what it
+    owns beside them, so no other code asks a suite's name."""
+
+    run: Callable[..., tuple[pd.DataFrame, Rollout]]
+    case: str | None = None
+    """A case's name from its table row (`str.format` of the row's columns); None: its index."""
+    title: str = "{}"
+    """A case's title in the videos, from its name."""
+    path_task: type | None = None
+    """The path task schema whose waypoints or line the videos draw (None: the yaw suites')."""
+    summary: Callable[[pd.DataFrame], pd.DataFrame] | None = None
+    """A table of the table, written as `<suite>_summary.csv`."""
+    figure: str | None = None
+    """The `fishrl.figures` function fishrl-eval draws one policy's result with, beside its tables."""
+
+    def case_names(self, table: pd.DataFrame, roll: Rollout) -> list[str]:
+        if self.case is None:
+            return [str(i) for i in range(next(iter(roll.frames.values())).shape[1])]
+        return [self.case.format(**row._asdict()) for row in table.itertuples(index=False)]
+
+
+SUITES: Registry[Suite] = Registry("eval.suite", "eval=yaw_grid|...")  # each registered below its rollout
 
 
 def observation_for(policy: Policy, obs: str | ObsConfig) -> ObsConfig | dict:
@@ -91,7 +116,6 @@ def yaw_task(threshold_deg: float, **extra) -> dict:
     }
 
 
-@SUITES.add("yaw_grid")
 def yaw_grid(
     policy: Policy,
     obs_mode: str | ObsConfig = "state",
@@ -116,7 +140,9 @@ def yaw_grid(
     return pd.DataFrame(grid_rows(roll, targets, threshold_deg, hold_window_s)), roll
 
 
-@SUITES.add("robustness")
+SUITES.add("yaw_grid")(Suite(yaw_grid, case="{target_deg:g}", title="target {} deg"))
+
+
 def robustness(
     policy: Policy,
     obs_mode: str | ObsConfig = "state",
@@ -149,7 +175,11 @@ def robustness(
     return pd.DataFrame(rows)[columns], roll
 
 
-@SUITES.add("yaw_manoeuvre")
+SUITES.add("robustness")(
+    Suite(robustness, case="{group} x{factor:g} {target_deg:g}", summary=robustness_summary, figure="fig_robustness")
+)
+
+
 def yaw_manoeuvre(
     policy: Policy,
     obs_mode: str | ObsConfig = "state",
@@ -171,7 +201,9 @@ def yaw_manoeuvre(
     return pd.DataFrame([{**row, "faulted": faulted}]), roll
 
 
-@SUITES.add("waypoints")
+SUITES.add("yaw_manoeuvre")(Suite(yaw_manoeuvre))
+
+
 def waypoints(
     policy: Policy,
     obs_mode: str | ObsConfig = "state",
@@ -201,7 +233,9 @@ def waypoints(
     return pd.DataFrame(rows, columns=["visit", "waypoint", "x_w", "y_w", "time_s"]), roll
 
 
-@SUITES.add("line")
+SUITES.add("waypoints")(Suite(waypoints, path_task=WaypointsConfig))
+
+
 def line(
     policy: Policy,
     obs_mode: str | ObsConfig = "state",
@@ -232,6 +266,9 @@ def line(
     return pd.DataFrame(rows), roll
 
 
+SUITES.add("line")(Suite(line, case="({x0:g},{y0:g},{theta0_deg:g})", title="start {}", path_task=LineConfig))
+
+
 def evaluate(
     suite: str,
     policy: Policy,
@@ -249,25 +286,25 @@ def evaluate(
 
     from fishrl.runs import to_json
 
-    run_suite = SUITES.lookup(suite)
+    parts = SUITES.lookup(suite)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    table, roll = run_suite(policy, obs_mode=obs_mode, fish=fish, sim=sim, **kwargs)
+    table, roll = parts.run(policy, obs_mode=obs_mode, fish=fish, sim=sim, **kwargs)
     table.to_csv(out_dir / f"{suite}.csv", index=False)
-    names = case_names(suite, table, roll)
+    names = parts.case_names(table, roll)
     traj = roll.table(names)
     traj.to_csv(out_dir / f"{suite}_trajectories.csv", index=False)
     table.to_parquet(out_dir / f"{suite}.parquet", engine="pyarrow")
     traj.to_parquet(out_dir / f"{suite}_trajectories.parquet", engine="pyarrow")
     if render:
-        write_world_videos(suite, roll, names, out_dir / suite, kwargs.get("task"))
+        write_world_videos(parts, roll, names, out_dir / suite, kwargs.get("task"))
     else:  # an earlier evaluation's videos would sit beside these tables as if they showed them
         for stale in (out_dir / f"{suite}.gif", out_dir / f"{suite}.mp4"):
             if stale.exists():
                 stale.unlink()
                 log.warning("removed %s: it showed the earlier evaluation in this folder, not this one", stale)
-    if suite == "robustness":
-        robustness_summary(table).to_csv(out_dir / "robustness_summary.csv", index=False)
+    if parts.summary is not None:
+        parts.summary(table).to_csv(out_dir / f"{suite}_summary.csv", index=False)
     checkpoint = getattr(policy, "path", None)  # which file was evaluated (policy.pt or policy_best.pt)
     meta: dict = {"suite": suite, "policy": label, "checkpoint": str(checkpoint) if checkpoint else None}
     fish_used = dataclasses.asdict(fish) if isinstance(fish, FishParams) else None  # None: a per-fish table
@@ -277,24 +314,12 @@ def evaluate(
     return table
 
 
-def write_world_videos(suite: str, roll: Rollout, names: list[str], stem, task: dict | None = None) -> list:
+def write_world_videos(parts: Suite, roll: Rollout, names: list[str], stem, task: dict | None = None) -> list:
     """`<stem>.gif` and `<stem>.mp4` of four of the suite's cases spread over it (world view: path,
     body, heading, target, waypoints or line; `rollout_frames`)."""
     from fishrl.render.animation import rollout_frames, write_video
 
-    schema = {"waypoints": WaypointsConfig, "line": LineConfig}.get(suite)
+    schema = parts.path_task
     overlay = make_task(path_task(schema, task), 1).overlay() if schema else {"waypoints": None, "line": None}
-    titles = {"yaw_grid": "target {} deg", "line": "start {}"}.get(suite, "{}")  # what a case's name is
-    frames = rollout_frames(roll.frames, roll.t, [titles.format(n) for n in names], **overlay)
+    frames = rollout_frames(roll.frames, roll.t, [parts.title.format(n) for n in names], **overlay)
     return [write_video(frames, f"{stem}{ext}") for ext in (".gif", ".mp4")]
-
-
-def case_names(suite: str, table: pd.DataFrame, roll: Rollout) -> list[str]:
-    n = next(iter(roll.frames.values())).shape[1]
-    if suite == "yaw_grid":
-        return [f"{t:g}" for t in table.target_deg]
-    if suite == "robustness":
-        return [f"{r.group} x{r.factor:g} {r.target_deg:g}" for r in table.itertuples()]
-    if suite == "line":
-        return [f"({r.x0:g},{r.y0:g},{r.theta0_deg:g})" for r in table.itertuples()]
-    return [str(i) for i in range(n)]
