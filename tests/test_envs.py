@@ -273,6 +273,22 @@ def test_obs_camera_sees_the_body_image_and_the_camera_and_of_the_vector_only_th
     assert space["image"].shape == (2, 128, 128) and space["vector"].shape == (3,)
 
 
+def test_obs_camera_overlays_the_frame_lag_steps_before():
+    """obs.camera.lag_steps=3: level 128 is where the fish's camera frame of three steps before was
+    and its current one is not (the current frames are lag 1's: the same fish, the same actions)."""
+    kw = dict(env={"num_envs": 2}, task={"name": "yaw", "terminate_on_target": False})
+    one, three = (make_core(obs={"mode": "camera", "camera": {"lag_steps": k}}, **kw) for k in (1, 3))
+    current, lagged = [], []
+    for core, seen in ((one, current), (three, lagged)):
+        core.reset()
+        for _ in range(7):
+            seen.append(core.step(torch.tensor([[25.0, 25.0], [-25.0, 5.0]]))["pixels"][:, 1])
+    for n in range(3, 7):
+        assert torch.equal(lagged[n] == 255, current[n] == 255)
+        assert torch.equal(lagged[n] == 128, (current[n - 3] == 255) & (current[n] != 255))
+    assert not torch.equal(lagged[6] == 128, current[6] == 128)
+
+
 def test_pixel_observation_shows_the_previous_body():
     env = make_env(env={"num_envs": 1}, task={"name": "yaw", "terminate_on_target": False})
     td = env.reset()

@@ -10,3 +10,4 @@ camera:
   rho: 4.0                    # px/cm of the camera frame: 128 px = 32 cm of tank
   trail_steps: 10             # the recent path: one dot per action step
   ray_cm: 15.0                # the ray along the heading to hold
+  lag_steps: 1                # the frame overlaid at level 128: this many action steps before

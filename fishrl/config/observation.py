@@ -166,6 +166,9 @@ class CameraConfig:
     """Past positions drawn as the recent path, one per action step (10 x t_a = 5 s)."""
     ray_cm: float = 15.0
     """Length of the ray drawn along the heading to hold (cm; the nose is ~8.4 cm ahead of the centre)."""
+    lag_steps: int = 1
+    """The frame overlaid at level 128 is the one this many action steps before (1: Eq 21's t_o =
+    t_a, as the body image; more shows a slow turn as a wider step of the ray)."""
 
     def __post_init__(self) -> None:
         if self.frame not in CAMERA_FRAMES:
@@ -174,6 +177,8 @@ class CameraConfig:
             raise ConfigError(f"obs.camera.rho = {self.rho!r} must be a number of pixels per cm > 0 (e.g. 4).")
         if not isinstance(self.trail_steps, int) or not 0 <= self.trail_steps <= 1000:
             raise ConfigError(f"obs.camera.trail_steps = {self.trail_steps!r} must be an integer in [0, 1000].")
+        if not isinstance(self.lag_steps, int) or not 1 <= self.lag_steps <= 100:
+            raise ConfigError(f"obs.camera.lag_steps = {self.lag_steps!r} must be an integer in [1, 100].")
         if not (_finite(self.ray_cm) and self.ray_cm > 0):
             raise ConfigError(f"obs.camera.ray_cm = {self.ray_cm!r} must be a length in cm > 0 (e.g. 15).")
 

@@ -61,7 +61,7 @@ class FishCore:
         self.prev_mask = np.zeros((b, size, size), dtype=np.uint8)
         self.pixels = np.zeros((b, size, size), dtype=np.uint8)
         if self.camera is not None:  # the camera frame's channel, and the positions its path draws
-            self.prev_view = np.zeros((b, size, size), dtype=np.uint8)
+            self.past_views = np.zeros((b, cam.lag_steps, size, size), dtype=np.uint8)  # oldest first
             self.view = np.zeros((b, size, size), dtype=np.uint8)
             self.trail = np.zeros((b, cam.trail_steps, 2), dtype=np.float64)
         self.terminated = torch.zeros(b, dtype=torch.bool)
@@ -103,7 +103,7 @@ class FishCore:
                 if self.camera is not None:
                     self.trail[idx] = self.state[idx, : IDX["y"] + 1].double().numpy()[:, None, :]
                     view = self._views(idx)
-                    self.prev_view[idx] = view
+                    self.past_views[idx] = view[:, None]
                     self.view[idx] = overlay(view, view)
         zeros = torch.zeros(self.batch_size, dtype=torch.float32)
         info = {f"reward_{t}": zeros for t in TERMS}
@@ -143,8 +143,8 @@ class FishCore:
             self.prev_mask = body
         if self.camera is not None:
             view = self._views(None)
-            self.view = overlay(view, self.prev_view)
-            self.prev_view = view
+            self.view = overlay(view, self.past_views[:, 0])  # the frame lag_steps before
+            self.past_views = np.concatenate([self.past_views[:, 1:], view[:, None]], 1)
             self.trail = np.concatenate([self.trail[:, 1:], self.state[:, None, : IDX["y"] + 1].double().numpy()], 1)
         info = {f"reward_{t}": torch.where(bad, 0.0, v).float() for t, v in terms.items()}
         info.update(self._task_info(), physics_fault=bad)

@@ -15,8 +15,8 @@ held straight ahead shows as a dark line through the head rather than vanishing 
 
 `frame="ego"` turns the frame with the fish (its head points right: the ray's angle is theta_e);
 `frame="world"` keeps north up (the fish is drawn at its heading theta and the ray at theta*).
-The env overlays each frame with the one before as Eq 21 does the body (levels 255 / 128 / 0),
-so the ray's step between them is the yaw rate.
+The env overlays each frame with the one `lag_steps` before as Eq 21 does the body (levels 255 /
+128 / 0), so the ray's step between them is the yaw rate.
 """
 
 from __future__ import annotations
