@@ -64,8 +64,8 @@ MODULES: dict[str, list[list[str]]] = {
         ["tests/test_reliability.py", "-k", "sigkill or joblib"],
     ],
     "fishrl/eval": [
-        ["tests/test_eval.py", "tests/test_metrics.py", "-m", "not slow"],
-        ["tests/test_eval.py", "tests/test_sweeps.py", "-m", "slow"],
+        ["tests/test_eval.py", "tests/test_validation.py", "tests/test_metrics.py", "-m", "not slow"],
+        ["tests/test_eval.py", "tests/test_validation.py", "tests/test_sweeps.py", "-m", "slow"],
     ],
 }
 
