@@ -55,6 +55,44 @@ class RowGatherMemmapStorage(_RowGather, LazyMemmapStorage):
     """TorchRL's on-disk storage, drawing batches by rows (`_RowGather`)."""
 
 
+class RowBuffer(TensorDictReplayBuffer):
+    """TorchRL's replay buffer of whole rows, with what a checkpoint asks of every fishrl buffer
+    (`extend_batch`, `transition_bytes`, `checkpoint_state`, `load_checkpoint_state`; the
+    frame-once buffer has the same), so the checkpoint never asks which buffer it holds."""
+
+    kind = "rows"  # what `checkpoint_state` holds; a file of another kind is not loaded into it
+
+    def extend_batch(self, data: TensorDictBase) -> None:
+        """A collected `[fish, time]` batch, as rows."""
+        self.extend(data.reshape(-1))
+
+    def transition_bytes(self) -> int:
+        """Bytes one stored transition takes (all its tensors), from the first one."""
+        return sum(t.numel() * t.element_size() for t in self.storage[:1].values(True, True))
+
+    def checkpoint_state(self) -> dict:
+        """The stored transitions (storage order) and the writer's cursor, as tensors: nothing in
+        them runs code on load (TorchRL's own `dumps` pickles part of its state)."""
+        n = len(self)
+        data = self.storage[:n]
+        # the slice is a view, and torch.save writes a view's whole storage (a 96-frame debug run wrote
+        # its 1,000-slot pixel buffer, 33 MB). Copied when at most half full: the copy then costs less
+        # RAM than it saves disk; fuller, the file holds at most twice its transitions
+        if 2 * n <= self.storage.max_size:
+            data = data.clone()
+        return {"data": data.to_dict(), "writer": self.writer.state_dict()}
+
+    def load_checkpoint_state(self, saved: dict) -> None:
+        n = len(next(iter(_leaves(saved["data"]))))
+        self.extend(TensorDict(saved["data"], batch_size=[n]))
+        self.writer.load_state_dict(saved["writer"])
+
+
+def _leaves(tree: dict):
+    for value in tree.values():
+        yield from _leaves(value) if isinstance(value, dict) else (value,)
+
+
 FRAME = "pixels"
 NEXT_FRAME = ("next", "pixels")
 FORMAT = "fishrl-frame-once-buffer-v1"
@@ -86,6 +124,18 @@ class FrameOnceBuffer:
 
     def __len__(self) -> int:
         return len(self.rows)
+
+    kind = "frame_once"  # what `checkpoint_state` holds (see `RowBuffer`)
+
+    def extend_batch(self, data: TensorDictBase) -> None:
+        """A collected `[fish, time]` batch as it is: `extend` links each step to the one before."""
+        self.extend(data)
+
+    def checkpoint_state(self) -> dict:
+        return {"frame_once": self.state_dict()}
+
+    def load_checkpoint_state(self, saved: dict) -> None:
+        self.load_state_dict(saved["frame_once"])
 
     def _allocate(self, frame: torch.Tensor) -> None:
         shape = (self.size, *frame.shape[1:])
@@ -216,7 +266,7 @@ class FrameOnceBuffer:
 
 def make_replay_buffer(
     cfg: BufferConfig, run_dir: Path, device: str = "cpu", pixels: bool = False
-) -> TensorDictReplayBuffer | FrameOnceBuffer:
+) -> RowBuffer | FrameOnceBuffer:
     """Replay in RAM (on `device`; with `pixels`, each image stored once unless
     `buffer.frames_once=false`) or on disk (memmap; batches are moved to `device` when drawn).
     No batch size of its own: every draw says how many transitions it takes."""
@@ -227,15 +277,9 @@ def make_replay_buffer(
             cfg.size, scratch_dir=cfg.scratch_dir or str(run_dir / "buffer"), existsok=True
         )
         transform = None if device == "cpu" else (lambda td: td.to(device))
-        return TensorDictReplayBuffer(storage=storage, sampler=RandomSampler(), transform=transform)
+        return RowBuffer(storage=storage, sampler=RandomSampler(), transform=transform)
     storage = RowGatherTensorStorage(cfg.size, device=device)
-    return TensorDictReplayBuffer(storage=storage, sampler=RandomSampler())
-
-
-def store(buffer: TensorDictReplayBuffer | FrameOnceBuffer, data: TensorDict) -> None:
-    """A collected `[fish, time]` batch into the buffer: as it is for the frame-once buffer (it
-    links each step to the one before), as rows for TorchRL's."""
-    buffer.extend(data if isinstance(buffer, FrameOnceBuffer) else data.reshape(-1))
+    return RowBuffer(storage=storage, sampler=RandomSampler())
 
 
 def _equal_rows(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:

@@ -23,12 +23,10 @@ from typing import Any
 
 import numpy as np
 import torch
-from tensordict import TensorDict
 
 from fishrl.agents.checkpoint import STATE_FORMAT, CheckpointError, atomic_save, safe_load, save_policy, validated_path
 from fishrl.config import BufferConfig, TrainConfig, problem_changes, run_problem
 from fishrl.learner import Learner, learner_name
-from fishrl.replay import FrameOnceBuffer
 from fishrl.runs import free_bytes
 from fishrl.train_state import TrainState
 
@@ -146,23 +144,10 @@ def save_generation(path: Path, state: dict) -> None:
 
 
 def save_buffer(ckpt_dir: Path, buffer, frames: int) -> Path:
-    """The replay buffer's transitions (storage order), its writer's cursor and the frame count it
-    belongs to, as tensors in one atomically written file `buffer-<frames>.pt`: nothing in it can
-    run code on load (TorchRL's own `dumps` pickles part of its state)."""
-    if isinstance(buffer, FrameOnceBuffer):  # its rows, its images once, the links between them
-        payload = {"format": BUFFER_FORMAT, "frames": int(frames), "frame_once": buffer.state_dict()}
-        return atomic_save(payload, ckpt_dir / buffer_file(frames))
-    n = len(buffer)
-    data = buffer.storage[:n]
-    # the slice is a view, and torch.save writes a view's whole storage (a 96-frame debug run wrote
-    # its 1,000-slot pixel buffer, 33 MB). Copied when at most half full: the copy then costs less
-    # RAM than it saves disk; fuller, the file holds at most twice its transitions
-    if 2 * n <= buffer.storage.max_size:
-        data = data.clone()
-    return atomic_save(
-        {"format": BUFFER_FORMAT, "frames": int(frames), "data": data.to_dict(), "writer": buffer.writer.state_dict()},
-        ckpt_dir / buffer_file(frames),
-    )
+    """The replay buffer's own checkpoint state (`checkpoint_state`: tensors only, nothing that runs
+    code on load) and the frame count it belongs to, in one atomically written file `buffer-<frames>.pt`."""
+    payload = {"format": BUFFER_FORMAT, "frames": int(frames), **buffer.checkpoint_state()}
+    return atomic_save(payload, ckpt_dir / buffer_file(frames))
 
 
 def save_checkpoint(
@@ -220,10 +205,8 @@ def tensor_bytes(tensors) -> int:
 
 
 def transition_bytes(buffer) -> int:
-    """Bytes one stored transition takes (all its tensors), from the buffer's first entry."""
-    if isinstance(buffer, FrameOnceBuffer):
-        return buffer.transition_bytes()
-    return tensor_bytes(buffer.storage[:1].values(True, True))
+    """Bytes one stored transition takes (all its tensors), as the buffer counts them."""
+    return buffer.transition_bytes()
 
 
 def require_space(folder: Path, need: int, what: str) -> None:
@@ -270,7 +253,7 @@ def load_buffer(ckpt_dir: Path, buffer, frames: int, name: str | None = None) ->
             frames,
         )
         return False
-    frame_once = isinstance(buffer, FrameOnceBuffer)
+    frame_once = buffer.kind == "frame_once"
     if frame_once != ("frame_once" in saved):
         log.warning(
             "replay buffer not restored: %s was saved with buffer.frames_once=%s and this run has %s; "
@@ -280,18 +263,8 @@ def load_buffer(ckpt_dir: Path, buffer, frames: int, name: str | None = None) ->
             str(frame_once).lower(),
         )
         return False
-    if frame_once:
-        buffer.load_state_dict(saved["frame_once"])
-        return True
-    n = len(next(iter(_leaves(saved["data"]))))
-    buffer.extend(TensorDict(saved["data"], batch_size=[n]))
-    buffer.writer.load_state_dict(saved["writer"])
+    buffer.load_checkpoint_state(saved)
     return True
-
-
-def _leaves(tree: dict):
-    for value in tree.values():
-        yield from _leaves(value) if isinstance(value, dict) else (value,)
 
 
 def restore_training_state(

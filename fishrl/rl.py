@@ -20,7 +20,7 @@ from fishrl.agents.base import Agent, noise_scale_buffers
 from fishrl.collect import Collection, make_train_env
 from fishrl.config import AgentConfig, TrainConfig, resolve_device
 from fishrl.learner import LEARNERS, Learner
-from fishrl.replay import make_replay_buffer, store
+from fishrl.replay import make_replay_buffer
 from fishrl.resume import tensor_bytes
 from fishrl.train_state import TrainState
 from fishrl.update import lr_annealer, make_update, update
@@ -71,7 +71,7 @@ class OffPolicyLearner(Learner):
         t0 = time.perf_counter()
         for data in self.collection:
             timers["collect"] += time.perf_counter() - t0
-            store(buffer, self.collection.transitions(data))
+            buffer.extend_batch(self.collection.transitions(data))
             counters["frames"] += data.numel()
             counters["iteration"] += 1
             stats = self.collection.stats(data)

@@ -768,26 +768,6 @@ def test_a_full_disk_is_refused_before_the_write_and_the_last_checkpoint_stays(t
     assert read_status(run) == {"status": "failed", "error": "OSError: no space"}
 
 
-def test_the_disk_check_counts_every_tensor_of_a_stored_transition():
-    """transition_bytes sums the nested ("next", ...) leaves too: the free-space check before a
-    checkpoint must not underestimate the buffer."""
-    from tensordict import TensorDict
-    from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
-
-    from fishrl.resume import transition_bytes
-
-    buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(10))
-    step = {"observation": torch.zeros(3, 11), "action": torch.zeros(3, 2, dtype=torch.float64)}
-    step["next"] = {
-        "observation": torch.zeros(3, 11),
-        "reward": torch.zeros(3, 1),
-        "done": torch.zeros(3, 1, dtype=bool),
-    }
-    buffer.extend(TensorDict(step, batch_size=[3]))
-    # float32 obs, float64 action, next: obs, reward, done; and the int64 "index" the buffer adds
-    assert transition_bytes(buffer) == 11 * 4 + 2 * 8 + (11 * 4 + 4 + 1) + 8
-
-
 def test_the_disk_check_of_a_memmap_buffer_counts_what_its_files_hold_and_exact_space_suffices(tmp_path, monkeypatch):
     """A resumed memmap buffer rewrites its own files: only the rest of its size must be free. And
     a write that needs exactly the free bytes goes ahead."""

@@ -211,3 +211,24 @@ def test_batches_for_the_disk_buffer_stay_on_the_cpu(tmp_path):
 
     assert where("memmap") == where("memmap", pixels=True) == "cpu"
     assert where("memory") == where("memory", pixels=True) == "cuda:1"
+
+
+def test_the_disk_check_counts_every_tensor_of_a_stored_transition():
+    """transition_bytes sums the nested ("next", ...) leaves too: the free-space check before a
+    checkpoint must not underestimate the buffer."""
+    from tensordict import TensorDict
+    from torchrl.data import LazyTensorStorage
+
+    from fishrl.replay import RowBuffer
+    from fishrl.resume import transition_bytes
+
+    buffer = RowBuffer(storage=LazyTensorStorage(10))
+    step = {"observation": torch.zeros(3, 11), "action": torch.zeros(3, 2, dtype=torch.float64)}
+    step["next"] = {
+        "observation": torch.zeros(3, 11),
+        "reward": torch.zeros(3, 1),
+        "done": torch.zeros(3, 1, dtype=bool),
+    }
+    buffer.extend(TensorDict(step, batch_size=[3]))
+    # float32 obs, float64 action, next: obs, reward, done; and the int64 "index" the buffer adds
+    assert transition_bytes(buffer) == 11 * 4 + 2 * 8 + (11 * 4 + 4 + 1) + 8
