@@ -174,7 +174,7 @@ def test_a_suites_case_count_is_the_batch_it_swims(suite, monkeypatch):
 
     monkeypatch.setattr(suites, "suite_rollout", rollout)
     with pytest.raises(RuntimeError, match="counted"):
-        suites.SUITES.lookup(suite)(baseline_policy(), fish=cfg.fish, sim=cfg.sim, **cfg.eval.kwargs())
+        suites.SUITES.lookup(suite).run(baseline_policy(), fish=cfg.fish, sim=cfg.sim, **cfg.eval.kwargs())
     assert asked == [cfg.eval.cases()]
 
 
