@@ -2,8 +2,7 @@
 
 Frames are collected from fish driven by the classical heading controller towards random targets
 (theta_error and omega span what a hold and a turn see); a small CNN (the probe) is fitted to
-read theta_error and omega from each observation's images (the probe is the actor's own CNN and
-head), and its error on held-out frames is
+read theta_error and omega from each observation's images, and its error on held-out frames is
 printed beside a constant guess. What the probe cannot read, a policy on the same images cannot
 use either; what it reads, a policy may still fail to learn.
 
@@ -19,8 +18,7 @@ import time
 
 import torch
 
-from fishrl.agents.networks import ActorNet
-from fishrl.config import ActorConfig, StrokeControllerConfig
+from fishrl.config import StrokeControllerConfig
 from fishrl.envs.factory import make_core
 from fishrl.eval.policies import baseline_policy
 
@@ -50,22 +48,33 @@ def probe(x: torch.Tensor, y: torch.Tensor, epochs: int, seed: int = 0) -> dict[
     of them and over those within 10 deg of the target (a hold), and a constant guess's."""
     torch.manual_seed(seed)
     n_train = int(0.8 * len(x))
+    x = torch.nn.functional.avg_pool2d(x.float() / 255.0, 2)
     scale = y[:n_train].std(0)
-    # the probe is the policy's own network: the paper's CNN and agent_camera's 256 x 256 head
-    # (its tanh_normal head has 4 raw outputs; the first 3 are read), on a vector of zeros
-    net = ActorNet(1, x.shape[-1], ActorConfig(hidden=[256, 256]), 1.0, "tanh_normal", channels=x.shape[1])
-    vector = torch.zeros(len(x), 1)
-    opt = torch.optim.Adam(net.parameters(), 1e-3)
+    net = torch.nn.Sequential(
+        torch.nn.Conv2d(x.shape[1], 16, 5, stride=2, padding=2),
+        torch.nn.ReLU(),
+        torch.nn.Conv2d(16, 32, 3, stride=2, padding=1),
+        torch.nn.ReLU(),
+        torch.nn.Conv2d(32, 32, 3, stride=2, padding=1),
+        torch.nn.ReLU(),
+        torch.nn.Conv2d(32, 32, 3, stride=2, padding=1),
+        torch.nn.ReLU(),
+        torch.nn.Flatten(),
+        torch.nn.Linear(32 * 4 * 4, 128),
+        torch.nn.ReLU(),
+        torch.nn.Linear(128, 3),
+    )
+    opt = torch.optim.Adam(net.parameters(), 2e-3)
     for _ in range(epochs):
         perm = torch.randperm(n_train)
         for i in range(0, n_train, 64):
             idx = perm[i : i + 64]
-            loss = torch.nn.functional.mse_loss(net.trunk(x[idx], vector[idx])[:, :3], y[idx] / scale)
+            loss = torch.nn.functional.mse_loss(net(x[idx]), y[idx] / scale)
             opt.zero_grad()
             loss.backward()
             opt.step()
     with torch.no_grad():
-        got = net.trunk(x[n_train:], vector[n_train:])[:, :3] * scale
+        got = net(x[n_train:]) * scale
     want = y[n_train:]
     angle = torch.atan2(want[:, 0], want[:, 1])
     angle_err = torch.remainder(torch.atan2(got[:, 0], got[:, 1]) - angle + math.pi, 2 * math.pi) - math.pi
