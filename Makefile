@@ -7,7 +7,7 @@ STAMP   := $(VENV)/.installed
 JOBS    ?= 2
 DEMO_POLICY ?= docs/runs/agent/agent_commanded_distilled_seed0/checkpoints/policy_best.pt
 
-.PHONY: help venv demo test test-fast lint format docs bench figures agent-figures grid-figures reproduce reproduce-smoke mutants clean
+.PHONY: help venv demo test test-fast lint format docs bench figures agent-figures camera-figures grid-figures reproduce reproduce-smoke mutants clean
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-8s %s\n", $$1, $$2}'
@@ -70,6 +70,9 @@ figures: $(STAMP)  ## Figs 7-10, paper_comparison.md and tables/ from the runs i
 
 agent-figures: $(STAMP)  ## docs/figures/agent/ from every run in docs/runs/agent (the one agent; ~10 min)
 	. $(BIN)/activate && RECOMMENDED=agent_commanded_distilled bash sweeps/figures.sh docs/figures/agent docs/runs/agent
+
+camera-figures: $(STAMP)  ## docs/figures/camera/ from the image-only agents in docs/runs/camera (~8 min)
+	. $(BIN)/activate && bash sweeps/figures.sh docs/figures/camera docs/runs/camera
 
 grid-figures: $(STAMP)  ## docs/figures/grid/ from the shipped policies of the readings grid (~3 min)
 	. $(BIN)/activate && bash sweeps/figures.sh docs/figures/grid docs/runs/grid yaw_grid,yaw_manoeuvre
