@@ -46,7 +46,7 @@ from fishrl.collect import make_train_env
 from fishrl.config import TrainConfig
 from fishrl.config.observation import STATE_EXTRA_FIELDS, VECTOR_FIELDS
 from fishrl.learner import LEARNERS, Learner
-from fishrl.resume import tensor_bytes
+from fishrl.replay import tensor_bytes
 from fishrl.train_state import TrainState
 
 log = logging.getLogger(__name__)

@@ -55,6 +55,11 @@ class RowGatherMemmapStorage(_RowGather, LazyMemmapStorage):
     """TorchRL's on-disk storage, drawing batches by rows (`_RowGather`)."""
 
 
+def tensor_bytes(tensors) -> int:
+    """Bytes the tensors hold (their elements, not their storages)."""
+    return sum(t.numel() * t.element_size() for t in tensors)
+
+
 class RowBuffer(TensorDictReplayBuffer):
     """TorchRL's replay buffer of whole rows, with what a checkpoint asks of every fishrl buffer
     (`extend_batch`, `transition_bytes`, `checkpoint_state`, `load_checkpoint_state`; the
@@ -68,7 +73,7 @@ class RowBuffer(TensorDictReplayBuffer):
 
     def transition_bytes(self) -> int:
         """Bytes one stored transition takes (all its tensors), from the first one."""
-        return sum(t.numel() * t.element_size() for t in self.storage[:1].values(True, True))
+        return tensor_bytes(self.storage[:1].values(True, True))
 
     def checkpoint_state(self) -> dict:
         """The stored transitions (storage order) and the writer's cursor, as tensors: nothing in
@@ -217,7 +222,7 @@ class FrameOnceBuffer:
     def transition_bytes(self) -> int:
         """Bytes a stored transition takes: its row, one image, and its links."""
         assert self.next_frames is not None
-        row = sum(t.numel() * t.element_size() for t in self.storage[:1].values(True, True))
+        row = tensor_bytes(self.storage[:1].values(True, True))
         return row + self.next_frames[0].numel() * self.next_frames.element_size() + 16
 
     # ------------------------------------------------------------------ checkpoints

@@ -27,6 +27,7 @@ import torch
 from fishrl.agents.checkpoint import STATE_FORMAT, CheckpointError, atomic_save, safe_load, save_policy, validated_path
 from fishrl.config import BufferConfig, TrainConfig, problem_changes, run_problem
 from fishrl.learner import Learner, learner_name
+from fishrl.replay import tensor_bytes
 from fishrl.runs import free_bytes
 from fishrl.train_state import TrainState
 
@@ -198,10 +199,6 @@ def _named_buffer(state_path: Path) -> str | None:
         return safe_load(state_path, STATE_FORMAT).get("buffer_file") or None
     except CheckpointError:
         return None
-
-
-def tensor_bytes(tensors) -> int:
-    return sum(t.numel() * t.element_size() for t in tensors)
 
 
 def transition_bytes(buffer) -> int:

@@ -20,8 +20,7 @@ from fishrl.agents.base import Agent, noise_scale_buffers
 from fishrl.collect import Collection, make_train_env
 from fishrl.config import AgentConfig, TrainConfig, resolve_device
 from fishrl.learner import LEARNERS, Learner
-from fishrl.replay import make_replay_buffer
-from fishrl.resume import tensor_bytes
+from fishrl.replay import make_replay_buffer, tensor_bytes
 from fishrl.train_state import TrainState
 from fishrl.update import lr_annealer, make_update, update
 

@@ -84,8 +84,8 @@ def flatten(config: dict, prefix: str = "") -> dict[str, float | int | str | boo
     return flat
 
 
-def make_tracker(cfg: LoggerConfig, name: str, hparams: dict, about: RunAbout, run_dir: Path):
-    """The TorchRL logger `cfg` for the run `name`, with `hparams` (the run's config as a dict)
+def make_tracker(cfg: LoggerConfig, hparams: dict, about: RunAbout, run_dir: Path):
+    """The TorchRL logger `cfg` for the run `about` names, with `hparams` (the run's config as a dict)
     recorded, flattened, as its hyper-parameters (None for logger=csv: metrics.csv is written by
     `MetricsLog` anyway).
 
@@ -95,7 +95,7 @@ def make_tracker(cfg: LoggerConfig, name: str, hparams: dict, about: RunAbout, r
     HParams table shows them beside the run's scalars (`SummaryWriter.add_hparams`, which TorchRL
     calls, writes them into a sub-run of their own)."""
     tags = run_tags(about, run_dir)
-    logger = make_torchrl_logger(cfg, run_dir, name)
+    logger = make_torchrl_logger(cfg, run_dir, about["name"])
     if logger is None or not hasattr(logger, "log_hparams"):
         return logger
     flat = {**flatten(hparams), **flatten(tags, "run.")}

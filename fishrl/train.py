@@ -121,7 +121,7 @@ def run_loop(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     if checkpointer.resumed or metrics_log.path.exists():
         metrics_log.truncate(counters["frames"])  # a resumed run repeats nothing; a fresh one mixes no runs
     about = run_about(cfg)
-    metrics_log.logger = make_tracker(cfg.logger, cfg.name, dataclasses.asdict(cfg), about, run_dir)
+    metrics_log.logger = make_tracker(cfg.logger, dataclasses.asdict(cfg), about, run_dir)
     learner.start(state)
     start_frames, latest_reward = counters["frames"], float("nan")
     at = learner.progress(counters)

@@ -275,9 +275,10 @@ def test_the_camera_draws_the_ray_along_the_heading_to_hold_in_its_frame(rendere
     """theta = 0.7 rad, theta* = 1.2 rad: the ego frame (the fish's head to the right) draws the ray
     at theta_e = 0.5 rad, the world frame (north up) at theta* = 1.2 rad; beyond the nose only the
     ray is drawn, and never at the other frame's angle."""
+    from fishrl.config import CameraConfig
     from fishrl.render.camera import CameraRenderer
 
-    camera = CameraRenderer(128, 4.0, frame, ray_cm=15.0)
+    camera = CameraRenderer(128, CameraConfig(frame=frame, rho=4.0, ray_cm=15.0))
     outline = renderer.polygons(np.zeros(1), np.zeros(1))
     mask = camera.masks(outline, np.array([0.7]), np.zeros((1, 0, 2)), np.array([1.2]))[0]
     drawn, other = (0.5, 1.2) if frame == "ego" else (1.2, 0.5)
@@ -293,9 +294,10 @@ def test_the_camera_draws_the_ray_along_the_heading_to_hold_in_its_frame(rendere
 
 def test_the_camera_ray_straight_ahead_is_drawn_dark_through_the_body(renderer):
     """On target (theta_e = 0) the ray runs through the head: it is inverted there, not lost in it."""
+    from fishrl.config import CameraConfig
     from fishrl.render.camera import CameraRenderer
 
-    camera = CameraRenderer(128, 4.0, "ego")
+    camera = CameraRenderer(128, CameraConfig(frame="ego", rho=4.0))
     outline = renderer.polygons(np.zeros(1), np.zeros(1))
     on = camera.masks(outline, np.zeros(1), np.zeros((1, 0, 2)), np.zeros(1))[0]
     body = camera.masks(outline, np.zeros(1), np.zeros((1, 0, 2)), np.full(1, math.pi))[0]
@@ -308,9 +310,10 @@ def test_the_camera_ray_straight_ahead_is_drawn_dark_through_the_body(renderer):
 def test_the_camera_draws_the_recent_path_in_its_frame(renderer, frame, expect):
     """A fish heading north (theta = pi/2) that was 10 cm west: north-up, the dot is 10 cm left;
     turned with the fish (head to the right), it is 10 cm up, on its left side."""
+    from fishrl.config import CameraConfig
     from fishrl.render.camera import CameraRenderer
 
-    camera = CameraRenderer(128, 4.0, frame, ray_cm=1.0)
+    camera = CameraRenderer(128, CameraConfig(frame=frame, rho=4.0, ray_cm=1.0))
     outline = renderer.polygons(np.zeros(1), np.zeros(1)) * 0.01  # a speck at the centre
     mask = camera.masks(outline, np.array([math.pi / 2]), np.array([[[-10.0, 0.0]]]), np.array([math.pi / 2]))[0]
     row, col = _camera_pixel(*expect)

@@ -115,8 +115,9 @@ def check_policy_fits(spec: PolicySpec, env, path: str | Path = "") -> None:
         return
     drawn = render_settings(core.obs_cfg)
     for key in ("rho", "shape", "camera"):  # the filler may differ: both fill the same outline
-        if drawn.get(key) != spec.render.get(key):
+        trained, given = spec.render.get(key), drawn.get(key)  # "camera": obs=camera's only
+        if trained != given:
             raise CheckpointError(
-                f"policy {path} was trained on images with obs.{key}={spec.render[key]} but this env draws "
-                f"obs.{key}={drawn[key]}; evaluate it with the checkpoint's obs.{key} (fishrl-eval does so by itself)."
+                f"policy {path} was trained on images with obs.{key}={trained} but this env draws "
+                f"obs.{key}={given}; evaluate it with the checkpoint's obs.{key} (fishrl-eval does so by itself)."
             )

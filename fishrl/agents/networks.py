@@ -21,7 +21,7 @@ from torch import nn
 from torch.nn import functional as F
 from torchrl.modules import MLP, NormalParamExtractor
 
-from fishrl.config import OBS_KEYS, ActorConfig, CriticConfig, ObsConfig, cnn_cells
+from fishrl.config import OBS_KEYS, ActorConfig, CriticConfig, ObsConfig, cnn_cells, image_channels, obs_of
 
 HEADS = ("deterministic", "tanh_normal")
 
@@ -226,8 +226,8 @@ class PolicySpec:
 
     @property
     def image_channels(self) -> int:
-        """The images' channels: obs=camera adds the camera frame to the body image."""
-        return 2 if self.obs_mode.startswith("camera") else 1
+        """The images' channels of the obs it was trained on (`image_channels`)."""
+        return image_channels(obs_of(self.obs_mode)["mode"])
 
     def to_dict(self) -> dict:
         return {

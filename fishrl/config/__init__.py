@@ -89,6 +89,7 @@ from fishrl.config.observation import (  # noqa: F401
     RenderConfig,
     RewardConfig,
     check_fish_drawn,
+    image_channels,
     obs_of,
 )
 from fishrl.config.physics import (  # noqa: F401

@@ -184,6 +184,13 @@ class CameraConfig:
 
 
 OBS_MODES = ("pixels", "state", "camera")
+
+
+def image_channels(mode: str) -> int:
+    """The images' channels of an obs mode: the body image, and for obs=camera its camera frame."""
+    return 2 if mode == "camera" else 1
+
+
 OBS_KEYS = OBS_MODES + tuple(f"{m}+temperatures" for m in OBS_MODES)
 """What a checkpoint records of its observation: the mode, and whether the temperatures were in it."""
 OBS_KEYS_HINT = "choose pixels, state or camera (or pixels+temperatures, state+temperatures, camera+temperatures)"
@@ -248,8 +255,8 @@ class ObsConfig:
 
     @property
     def channels(self) -> int:
-        """Image channels: the body image, and for obs=camera the camera frame."""
-        return 2 if self.mode == "camera" else 1
+        """Image channels (`image_channels`)."""
+        return image_channels(self.mode)
 
     @property
     def render(self) -> RenderConfig:

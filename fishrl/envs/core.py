@@ -48,9 +48,7 @@ class FishCore:
         self.sim = FishSimulator(fish if fish is not None else FishParams(), sim or SimConfig(), self.batch_size)
         self.renderer = BodyRenderer(self.obs_cfg.render) if self.obs_cfg.images else None
         cam = self.obs_cfg.camera
-        self.camera = (
-            CameraRenderer(self.obs_cfg.size, cam.rho, cam.frame, cam.ray_cm) if self.obs_cfg.mode == "camera" else None
-        )
+        self.camera = CameraRenderer(self.obs_cfg.size, cam) if self.obs_cfg.mode == "camera" else None
         self.max_steps = max(1, round(self.env_cfg.t_total / self.sim.sim.t_a))
         self.generator = torch.Generator().manual_seed(self.env_cfg.seed)
         b, size = self.batch_size, self.obs_cfg.size
@@ -97,12 +95,13 @@ class FishCore:
             self.theta_star = torch.where(mask, self.task.target_heading(self._pose(), mask), self.theta_star)
             if self.renderer is not None:
                 idx = mask.nonzero().flatten().numpy()
-                body = self._masks(idx)
+                outlines = self._outlines(idx)
+                body = self.renderer.fill(outlines)
                 self.prev_mask[idx] = body
                 self.pixels[idx] = overlay(body, body)
                 if self.camera is not None:
                     self.trail[idx] = self.state[idx, : IDX["y"] + 1].double().numpy()[:, None, :]
-                    view = self._views(idx)
+                    view = self._views(outlines, idx)
                     self.past_views[idx] = view[:, None]
                     self.view[idx] = overlay(view, view)
         zeros = torch.zeros(self.batch_size, dtype=torch.float32)
@@ -138,11 +137,12 @@ class FishCore:
         self.terminated = self.task.terminated(heading_error, out.speed.double()) | bad
         self.truncated = (self.steps >= self.max_steps) & ~self.terminated
         if self.renderer is not None:
-            body = self._masks(None)
+            outlines = self._outlines(None)
+            body = self.renderer.fill(outlines)
             self.pixels = overlay(body, self.prev_mask)
             self.prev_mask = body
         if self.camera is not None:
-            view = self._views(None)
+            view = self._views(outlines, None)
             self.view = overlay(view, self.past_views[:, 0])  # the frame lag_steps before
             self.past_views = np.concatenate([self.past_views[:, 1:], view[:, None]], 1)
             self.trail = np.concatenate([self.trail[:, 1:], self.state[:, None, : IDX["y"] + 1].double().numpy()], 1)
@@ -186,26 +186,26 @@ class FishCore:
     def _pose(self) -> torch.Tensor:
         return self.state[:, : IDX["theta"] + 1].double()
 
-    def _masks(self, idx: np.ndarray | None) -> np.ndarray:
-        """Body masks of all fish, or of the fish at `idx`."""
+    def _outlines(self, idx: np.ndarray | None) -> np.ndarray:
+        """Body outline polygons (body frame) of all fish, or of the fish at `idx`: the body image
+        and the camera frame are drawn from the same ones."""
         out = self.out
         args = [out.psi1.double().numpy(), out.psi2.double().numpy(), *self._link_lengths]
         if idx is not None:
             args = [a[idx] for a in args]
         assert self.renderer is not None, "obs=state draws no images"
-        return self.renderer.masks(*args)
+        return self.renderer.polygons(*args)
 
-    def _views(self, idx: np.ndarray | None) -> np.ndarray:
-        """Camera masks of all fish, or of the fish at `idx`: outline, recent path, heading to hold."""
-        assert self.renderer is not None and self.camera is not None, "only obs=camera has a camera"
-        o = self.out
-        args = [o.psi1.double().numpy(), o.psi2.double().numpy(), *self._link_lengths]
+    def _views(self, outlines: np.ndarray, idx: np.ndarray | None) -> np.ndarray:
+        """Camera masks of the fish whose `outlines` are given (all, or those at `idx`): outline,
+        recent path, heading to hold."""
+        assert self.camera is not None, "only obs=camera has a camera"
         pose = self.state[:, : IDX["theta"] + 1].double().numpy()
         star = self.theta_star.double().numpy()
         trail = self.trail - pose[:, None, :2]
         if idx is not None:
-            args, pose, star, trail = [a[idx] for a in args], pose[idx], star[idx], trail[idx]
-        return self.camera.masks(self.renderer.polygons(*args), pose[:, 2], trail, star)
+            pose, star, trail = pose[idx], star[idx], trail[idx]
+        return self.camera.masks(outlines, pose[:, 2], trail, star)
 
     def _task_info(self) -> dict[str, torch.Tensor]:
         theta = self.state[:, IDX["theta"]].double()

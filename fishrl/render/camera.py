@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from fishrl.config import CAMERA_FRAMES
+from fishrl.config import CameraConfig
 from fishrl.render.raster import fill_numba
 
 
@@ -37,10 +37,8 @@ def _rotate(xy: np.ndarray, angle: np.ndarray) -> np.ndarray:
 class CameraRenderer:
     """Batched camera masks `(B, size, size)` in {0, 1} (see the module docstring)."""
 
-    def __init__(self, size: int, rho: float, frame: str = "ego", ray_cm: float = 15.0) -> None:
-        if frame not in CAMERA_FRAMES:
-            raise ValueError(f"camera frame {frame!r} is unknown; choose one of {CAMERA_FRAMES}")
-        self.size, self.rho, self.frame, self.ray_cm = size, float(rho), frame, float(ray_cm)
+    def __init__(self, size: int, cfg: CameraConfig) -> None:
+        self.size, self.rho, self.frame, self.ray_cm = size, float(cfg.rho), cfg.frame, float(cfg.ray_cm)
         # the ray's samples: every half pixel from the centre to its tip
         self._ray_t = np.linspace(0.0, self.ray_cm, max(2, int(2 * self.ray_cm * self.rho)))
 

@@ -29,7 +29,11 @@ class BodyRenderer:
 
     def masks(self, psi1, psi2, l1=5.0, l2=5.0, l3=5.0) -> np.ndarray:
         """`(B, size, size)` uint8 masks Phi in {0, 1}."""
-        polys = self.polygons(psi1, psi2, l1, l2, l3)
+        return self.fill(self.polygons(psi1, psi2, l1, l2, l3))
+
+    def fill(self, polys: np.ndarray) -> np.ndarray:
+        """`(B, size, size)` uint8 masks of `(B, M, 2)` outline polygons (`polygons`), which an env
+        also draws its camera frame from."""
         if self.cfg.filler == "numba":
             return self._fill(polys, self.cfg.size, self.cfg.rho, len(polys) >= self.cfg.parallel_min_batch)
         return self._fill(polys, self.cfg.size, self.cfg.rho)
