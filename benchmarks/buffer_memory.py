@@ -39,7 +39,7 @@ def status_bytes(key: str) -> int:
 def checkpoint_ram(buffer: FrameOnceBuffer, capacity: int, where: Path) -> None:
     """Save the buffer as a training checkpoint does (the peak RSS the save adds), then restore it
     as a resume does, in a fresh process (`--restore`): this one's freed memory would hide a copy."""
-    from fishrl.resume import save_buffer
+    from fishrl.run.checkpoint import save_buffer
 
     where.mkdir(parents=True, exist_ok=True)
     Path("/proc/self/clear_refs").write_text("5")  # resets VmHWM to the current RSS
@@ -55,7 +55,7 @@ def checkpoint_ram(buffer: FrameOnceBuffer, capacity: int, where: Path) -> None:
 def restore_ram(where: Path, frames: int, capacity: int) -> None:
     """The anonymous memory a resume's restore adds once it has copied the images in (the file's
     own pages, page cache the kernel can drop, are not counted)."""
-    from fishrl.resume import load_buffer
+    from fishrl.run.checkpoint import load_buffer
 
     keep_freed_memory()  # as fishrl-train does, before it restores
     restored = FrameOnceBuffer(capacity)

@@ -43,8 +43,8 @@ from flops import mlp_macs, update_flops
 from physics import measure as physics_rate
 from physics_flops import fish_step_counts, peak_flops
 
-from fishrl.cards import host_name
 from fishrl.physics import SimConfig
+from fishrl.run.card import host_name
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent

@@ -20,7 +20,7 @@ skip_completed: true   # a multirun job whose status.json says complete is not r
 other_fish: false      # true: evaluate on this fish even where the checkpoint records another it was trained on
 
 hydra:
-  output_subdir: null   # .hydra/ is written by the job once it holds the folder's lock (fishrl/runs.py)
+  output_subdir: null   # .hydra/ is written by the job once it holds the folder's lock (fishrl/run/job.py)
   job:
     name: eval_cli          # the log file's name (<name>.log)
   help:

@@ -12,7 +12,7 @@ defaults:
   - agent: ddpg          # ddpg | td3 | sac: networks, Table 1 settings     -> fishrl/agents/
   - collector: default   # frames per batch, total frames, random warm-up  -> fishrl/train.py
   - buffer: memory       # replay storage: memory | memmap                 -> fishrl/train.py
-  - logger: csv          # csv | tensorboard | mlflow | wandb | none       -> fishrl/tracking.py
+  - logger: csv          # csv | tensorboard | mlflow | wandb | none       -> fishrl/run/tracking.py
   - experiment: null     # a preset: debug, hold, hold_pixels, ...; the studies' in ablations/
   - debug: null          # tiny settings for smoke tests
 
@@ -33,7 +33,7 @@ distill:
   teacher: null            # an obs=state policy_best.pt: DAgger on its actions instead of RL (fishrl/distill.py)
 
 hydra:
-  output_subdir: null   # .hydra/ is written by the job once it holds the folder's lock (fishrl/runs.py)
+  output_subdir: null   # .hydra/ is written by the job once it holds the folder's lock (fishrl/run/job.py)
   help:
     app_name: fishrl-train
     template: |-

@@ -73,7 +73,7 @@ def checked_config(name: str, overrides: Sequence[str] = ()) -> Any:
     """The typed config of conf/<name>.yaml with `overrides`, having passed what is checked before a
     run folder exists: the schema's values, and for training this machine (`check_machine`: its
     GPU, its memory) and the teachers it reads, for an evaluation its memory. ConfigError if not."""
-    from fishrl.preflight import check_eval, check_run
+    from fishrl.run.preflight import check_eval, check_run
 
     _, typed_cfg = load_config(name, overrides)
     if name == "train":

@@ -41,13 +41,13 @@ from torch.nn import functional as F
 
 from fishrl.agents.checkpoint import CheckpointError, load_policy
 from fishrl.agents.networks import make_actor, policy_spec_for, speed_command_of
-from fishrl.cards import run_folder_of
 from fishrl.collect import make_train_env
 from fishrl.config import TrainConfig
 from fishrl.config.observation import STATE_EXTRA_FIELDS, VECTOR_FIELDS
 from fishrl.learner import LEARNERS, Learner
 from fishrl.replay import tensor_bytes
-from fishrl.train_state import TrainState
+from fishrl.run.card import run_folder_of
+from fishrl.run.state import TrainState
 
 log = logging.getLogger(__name__)
 

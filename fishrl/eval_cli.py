@@ -17,14 +17,14 @@ import torch
 from omegaconf import DictConfig
 
 from fishrl.agents.checkpoint import CheckpointError
-from fishrl.cards import card_label, run_folder_of
 from fishrl.config import EvalConfig, typed
 from fishrl.errors import ConfigError
 from fishrl.eval.policies import baseline_policy, check_trained_fish, policy_from_checkpoint
 from fishrl.eval.suites import SUITES, evaluate
-from fishrl.preflight import check_eval
-from fishrl.runs import hydra_job
-from fishrl.tracking import plain_torchrl_logs
+from fishrl.run.card import card_label, run_folder_of
+from fishrl.run.job import hydra_job
+from fishrl.run.preflight import check_eval
+from fishrl.run.tracking import plain_torchrl_logs
 
 log = logging.getLogger(__name__)
 

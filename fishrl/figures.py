@@ -29,7 +29,7 @@ from omegaconf import DictConfig  # noqa: E402
 
 from fishrl.config.evaluate import EVAL_SUITES  # noqa: E402
 from fishrl.errors import ConfigError, RunFileError  # noqa: E402
-from fishrl.files import atomic_write, atomic_write_text, path_safe  # noqa: E402
+from fishrl.run.files import atomic_write, atomic_write_text, path_safe  # noqa: E402
 from fishrl.tables import comparison_table, configuration, robustness_table  # noqa: E402
 
 log = logging.getLogger(__name__)
@@ -278,7 +278,7 @@ def fig_validation_curves(run_dirs: Sequence[str | Path], out: Path) -> list[Pat
     folder's name where there is no card), the mean over its seeds and the min-max band on a common
     time axis: which configuration gets the best grid in the same wall time. Runs of different
     configurations are never averaged together."""
-    from fishrl.cards import card_label
+    from fishrl.run.card import card_label
 
     curves: dict[str, list[pd.Series]] = {}
     for d in map(Path, run_dirs):

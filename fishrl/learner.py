@@ -19,7 +19,7 @@ from typing import Any, ClassVar
 
 from fishrl.config import TrainConfig
 from fishrl.registry import Registry
-from fishrl.train_state import TrainState
+from fishrl.run.state import TrainState
 
 LEARNERS: Registry[type[Learner]] = Registry("learner", "distill.teacher picks distill, else rl", stamp="name")
 PLUG_INS = ("fishrl.rl", "fishrl.distill")  # the modules that define the shipped learners

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from fishrl.errors import ConfigError
-from fishrl.runs import read_status
+from fishrl.run.folder import read_status
 
 if TYPE_CHECKING:
     import pandas as pd

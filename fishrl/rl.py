@@ -21,7 +21,7 @@ from fishrl.collect import Collection, make_train_env
 from fishrl.config import AgentConfig, TrainConfig, resolve_device
 from fishrl.learner import LEARNERS, Learner
 from fishrl.replay import make_replay_buffer, tensor_bytes
-from fishrl.train_state import TrainState
+from fishrl.run.state import TrainState
 from fishrl.update import lr_annealer, make_update, update
 
 log = logging.getLogger(__name__)

@@ -28,7 +28,7 @@ from fishrl.physics.dynamics import outputs
 from fishrl.physics.muscle import inputs_from_voltages, muscle_voltages
 from fishrl.physics.params import ParamView
 from fishrl.physics.state import STATE_FIELDS, rest_state
-from fishrl.runs import existing_folder, free_bytes
+from fishrl.run.files import existing_folder, free_bytes
 
 log = logging.getLogger(__name__)
 

@@ -32,16 +32,19 @@ import torch
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
-from fishrl.cards import RunAbout, git_commit, write_card
 from fishrl.config import TrainConfig, device_name, typed
 from fishrl.eval.metrics import targets_met, validation_score
 from fishrl.eval.validation import validate_policy
 from fishrl.learner import LEARNERS, PLUG_INS, Learner, learner_name
-from fishrl.preflight import check_run, check_train
-from fishrl.resume import Checkpointer, seed_everything
-from fishrl.runs import JobStopped, RunLock, StopOnSignal, StopRequested, hydra_job, to_json
-from fishrl.tracking import CurvePlotter, MetricsLog, close_tracker, make_tracker, plain_torchrl_logs
-from fishrl.train_state import TrainState
+from fishrl.run.card import RunAbout, git_commit, write_card
+from fishrl.run.checkpoint import Checkpointer, seed_everything
+from fishrl.run.files import to_json
+from fishrl.run.folder import RunLock
+from fishrl.run.job import hydra_job
+from fishrl.run.preflight import check_run, check_train
+from fishrl.run.signals import JobStopped, StopOnSignal, StopRequested
+from fishrl.run.state import TrainState
+from fishrl.run.tracking import CurvePlotter, MetricsLog, close_tracker, make_tracker, plain_torchrl_logs
 
 log = logging.getLogger(__name__)
 

@@ -1,5 +1,5 @@
 """The label reproduce.sh gives a complete training run, from its card.json
-(`fishrl.cards.card_label`: <experiment>[_<obs>]_<reward>_<term|hold>_seed<N>). Exits 1, printing
+(`fishrl.run.card.card_label`: <experiment>[_<obs>]_<reward>_<term|hold>_seed<N>). Exits 1, printing
 nothing, for a job whose status.json does not say complete (a job stopped by a signal writes a card too).
     python sweeps/run_label.py RUN_DIR
 """
@@ -7,9 +7,9 @@ nothing, for a job whose status.json does not say complete (a job stopped by a s
 import argparse
 from pathlib import Path
 
-from fishrl.cards import card_label
 from fishrl.errors import RunFileError
-from fishrl.runs import read_status
+from fishrl.run.card import card_label
+from fishrl.run.folder import read_status
 
 parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 parser.add_argument("run_dir", type=Path, help="a fishrl-train run folder (with card.json and status.json)")

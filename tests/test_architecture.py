@@ -127,14 +127,14 @@ def test_a_module_over_400_lines_says_in_its_docstring_why_it_is_one():
 
 
 def test_the_one_loop_enters_its_checkpoints_at_two_names_and_knows_no_learner():
-    """train.py is the one loop: resume.py's parts sit behind `seed_everything` + `Checkpointer`,
+    """train.py is the one loop: run/checkpoint.py's parts sit behind `seed_everything` + `Checkpointer`,
     and it builds its learner from the registry alone (no collection, agent, buffer or DAgger
     import: those are the learners'); distill.py keeps the DAgger maths, without a file write."""
     used: dict[str, set[str]] = {}
     for node in ast.walk(ast.parse((ROOT / "train.py").read_text())):
         if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("fishrl."):
             used.setdefault(node.module, set()).update(a.name for a in node.names)
-    assert used["fishrl.resume"] == {"Checkpointer", "seed_everything"}
+    assert used["fishrl.run.checkpoint"] == {"Checkpointer", "seed_everything"}
     assert used["fishrl.learner"] == {"LEARNERS", "PLUG_INS", "Learner", "learner_name"}
     assert not {"fishrl.collect", "fishrl.rl", "fishrl.distill", "fishrl.agents", "fishrl.replay"} & set(used)
     distill = (ROOT / "distill.py").read_text()
@@ -180,8 +180,8 @@ def test_a_training_run_hands_its_config_to_few_modules(overrides, monkeypatch):
     monkeypatch.chdir(ROOT.parent)  # the distilled preset names its teacher from the repository root
     got = load_tool("cfg_flow").trace([*overrides, "progress_bar=false", "torch_threads=1"])
     walked = {m for _, m, _ in got["entries"]}
-    assert {"fishrl.collect", "fishrl.resume"} <= walked  # it was walked
-    assert "fishrl.cards" not in walked  # the card gets what the run is (`run_about`), not the config
+    assert {"fishrl.collect", "fishrl.run.checkpoint"} <= walked  # it was walked
+    assert "fishrl.run.card" not in walked  # the card gets what the run is (`run_about`), not the config
     assert len(got["entries"]) <= 30 and len(got["ups"]) <= 8, (len(got["entries"]), len(got["ups"]))
 
 

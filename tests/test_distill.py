@@ -13,8 +13,8 @@ from conftest import compose_config
 from fishrl.agents import CheckpointError, load_policy
 from fishrl.config import ConfigError, typed
 from fishrl.distill import Aggregate, fit, load_teacher
-from fishrl.preflight import check_teachers
-from fishrl.runs import StopOnSignal
+from fishrl.run.preflight import check_teachers
+from fishrl.run.signals import StopOnSignal
 from fishrl.train import train
 
 TEACHER = "docs/runs/yaw_hold_l1_stronger_seed0/checkpoints/policy_best.pt"

@@ -177,8 +177,8 @@ def test_label_card_names_a_policy_from_its_runs_card_and_refuses_a_run_without_
     """label=card (one fishrl-eval multirun over many runs, as reproduce.sh does): the label says
     the experiment, the observation where the name does not, the reward, the ending and the seed;
     a run without a readable card is refused, naming the file, before the policy is loaded."""
-    from fishrl.cards import card_label
     from fishrl.errors import RunFileError
+    from fishrl.run.card import card_label
 
     run = tmp_path / "run"
     (run / "checkpoints").mkdir(parents=True)

@@ -1,4 +1,4 @@
-"""fishrl.files: a name from a command line is one plain file or folder name."""
+"""fishrl.run.files: a name from a command line is one plain file or folder name."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from pathlib import Path
 import forkcli
 import pytest
 
-from fishrl.files import path_safe
+from fishrl.run.files import path_safe
 
 BIN = Path(sys.executable).parent
 
@@ -36,7 +36,7 @@ def test_fishrl_train_puts_the_run_folder_under_outputs_train_whatever_the_name(
 def test_a_replaced_file_is_whole_or_the_old_one_and_readable_by_the_folders_users(tmp_path):
     import os
 
-    from fishrl.files import atomic_write, atomic_write_text
+    from fishrl.run.files import atomic_write, atomic_write_text
 
     path = tmp_path / "metrics.csv"
     old = os.umask(0o022)

@@ -1,4 +1,4 @@
-"""fishrl.preflight: a resume that cannot go on is refused before the run folder is touched."""
+"""fishrl.run.preflight: a resume that cannot go on is refused before the run folder is touched."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ import torch
 from conftest import compose_config as compose_cfg
 
 from fishrl.agents.checkpoint import CheckpointError
-from fishrl.preflight import check_train
+from fishrl.run.preflight import check_train
 from fishrl.train import train
 
 BIN = Path(sys.executable).parent
@@ -183,7 +183,7 @@ def test_a_slurm_job_given_less_memory_than_its_estimate_is_refused_naming_clust
     memory as well as the machine's, before the run folder is touched."""
     from fishrl.cli import load_config
     from fishrl.errors import ConfigError
-    from fishrl.preflight import check_machine, train_memory_bytes
+    from fishrl.run.preflight import check_machine, train_memory_bytes
 
     _, cfg = load_config("train", ["experiment=hold_pixels"])
     need_mb = sum(train_memory_bytes(cfg).values()) / 2**20
@@ -200,7 +200,7 @@ def test_every_presets_cluster_memory_holds_its_preflight_estimate():
     """cluster.mem_gb, what hydra/launcher=slurm asks for, is set from the preflight's estimate:
     each preset's is at least its estimate plus 1 GiB for Python, torch and the libraries."""
     from fishrl.cli import load_config
-    from fishrl.preflight import train_memory_bytes
+    from fishrl.run.preflight import train_memory_bytes
 
     conf = Path(__file__).resolve().parents[1] / "conf" / "experiment"
     for preset in sorted(conf.rglob("*.yaml")):

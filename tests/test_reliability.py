@@ -444,7 +444,7 @@ def test_resume_reads_tensors_only_and_a_buffer_only_from_its_own_timeline(tmp_p
     runs nothing), and the replay buffer comes back exactly, but only with the training state it
     was saved with."""
     from fishrl.replay import make_replay_buffer
-    from fishrl.resume import buffer_file, load_buffer
+    from fishrl.run.checkpoint import buffer_file, load_buffer
 
     run = tmp_path / "run"
     over = ("experiment=debug", "obs=state", "collector.total_frames=48", "checkpoint.interval_frames=16")
@@ -505,7 +505,7 @@ def test_a_random_bytes_checkpoint_is_refused_without_torchs_unsafe_advice(tmp_p
 
 @pytest.mark.slow
 def test_a_second_process_on_a_run_folder_is_refused_and_a_killed_ones_lock_dies_with_it(tmp_path):
-    from fishrl.runs import RunLocked
+    from fishrl.run.folder import RunLocked
 
     run_dir = tmp_path / "run"
     proc = forkcli.popen(
@@ -530,8 +530,8 @@ def test_a_second_process_on_a_run_folder_is_refused_and_a_killed_ones_lock_dies
 
 def _restore_into_fresh_agent(run_dir, cfg):
     """A new DDPG learner for `cfg`, restored from `run_dir`'s checkpoint as a resume does -> (agent, counters)."""
-    from fishrl.resume import load_resume_state, model_signature, restore_training_state
     from fishrl.rl import OffPolicyLearner
+    from fishrl.run.checkpoint import load_resume_state, model_signature, restore_training_state
 
     learner = OffPolicyLearner(cfg, run_dir)
     counters, _, _ = restore_training_state(
@@ -675,7 +675,7 @@ def test_a_kill_at_any_stage_of_a_checkpoint_resumes_one_whole_generation(tmp_pa
     cleanup): killed before, between or after those writes, resume finds a state and the buffer of
     the same frame count, never a mixture, and the run ends like a straight one."""
     import fishrl.agents.checkpoint as checkpoint_module
-    import fishrl.resume as resume_module
+    import fishrl.run.checkpoint as resume_module
 
     run = tmp_path / "run"
     over = ("experiment=debug", "obs=state", "checkpoint.interval_frames=16", "logger.interval_frames=24")
@@ -725,8 +725,9 @@ def test_a_full_disk_is_refused_before_the_write_and_the_last_checkpoint_stays(t
     from types import SimpleNamespace
 
     import fishrl.agents.checkpoint as checkpoint_module
-    from fishrl.resume import DiskFullError, load_resume_state
-    from fishrl.runs import _run_job, read_status, write_status
+    from fishrl.run.checkpoint import DiskFullError, load_resume_state
+    from fishrl.run.folder import read_status, write_status
+    from fishrl.run.job import _run_job
 
     run = tmp_path / "run"
     over = ("experiment=debug", "obs=state", "checkpoint.interval_frames=16")
@@ -758,12 +759,12 @@ def test_a_full_disk_is_refused_before_the_write_and_the_last_checkpoint_stays(t
         train(compose_cfg("train", *over, "collector.total_frames=32", "resume=auto"), run)
     monkeypatch.undo()
     assert load_resume_state("auto", run)[0]["counters"]["frames"] == 16
-    import fishrl.runs as runs_module
+    import fishrl.run.folder as folder_module
 
     def no_space(*_):
         raise OSError(errno.ENOSPC, "full")
 
-    monkeypatch.setattr(runs_module, "atomic_write_text", no_space)  # the status file's atomic write
+    monkeypatch.setattr(folder_module, "atomic_write_text", no_space)  # the status file's atomic write
     write_status(run, "failed", error="OSError: no space")
     assert read_status(run) == {"status": "failed", "error": "OSError: no space"}
 
@@ -771,11 +772,11 @@ def test_a_full_disk_is_refused_before_the_write_and_the_last_checkpoint_stays(t
 def test_the_disk_check_of_a_memmap_buffer_counts_what_its_files_hold_and_exact_space_suffices(tmp_path, monkeypatch):
     """A resumed memmap buffer rewrites its own files: only the rest of its size must be free. And
     a write that needs exactly the free bytes goes ahead."""
-    import fishrl.resume
+    import fishrl.run.checkpoint
     from fishrl.config import BufferConfig
-    from fishrl.resume import DiskFullError, require_memmap_space, require_space
+    from fishrl.run.checkpoint import DiskFullError, require_memmap_space, require_space
 
-    monkeypatch.setattr(fishrl.resume, "free_bytes", lambda folder: (folder, 500_000))
+    monkeypatch.setattr(fishrl.run.checkpoint, "free_bytes", lambda folder: (folder, 500_000))
     cfg = BufferConfig(size=1000, storage="memmap", scratch_dir=str(tmp_path / "buffer"))
     with pytest.raises(DiskFullError, match="needs ~1.0 MB .* 0.5 MB free"):
         require_memmap_space(cfg, tmp_path, per_transition=1000)  # 1 MB into 0.5 MB
@@ -790,7 +791,7 @@ def test_the_disk_check_of_a_memmap_buffer_counts_what_its_files_hold_and_exact_
 def test_a_buffer_file_the_training_state_names_but_the_disk_lacks_is_said_and_skipped(tmp_path, caplog):
     from fishrl.config import BufferConfig
     from fishrl.replay import make_replay_buffer
-    from fishrl.resume import load_buffer
+    from fishrl.run.checkpoint import load_buffer
 
     buffer = make_replay_buffer(BufferConfig(size=10), tmp_path)
     assert not load_buffer(tmp_path, buffer, frames=48, name="buffer-000000000048.pt")

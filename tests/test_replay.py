@@ -122,7 +122,7 @@ def test_a_resume_holds_the_images_once_in_ram_while_it_restores_them(tmp_path, 
     """load_buffer reads the buffer file as pages of the file (torch.load mmap), so while it copies
     them into the buffer, the process's anonymous memory grows by the buffer, not twice that (a
     resume at 400k images would otherwise need 13 GB)."""
-    from fishrl.resume import load_buffer, save_buffer
+    from fishrl.run.checkpoint import load_buffer, save_buffer
 
     def anon_bytes() -> int:
         status = dict(line.split(":", 1) for line in Path("/proc/self/status").read_text().splitlines())
@@ -220,7 +220,7 @@ def test_the_disk_check_counts_every_tensor_of_a_stored_transition():
     from torchrl.data import LazyTensorStorage
 
     from fishrl.replay import RowBuffer
-    from fishrl.resume import transition_bytes
+    from fishrl.run.checkpoint import transition_bytes
 
     buffer = RowBuffer(storage=LazyTensorStorage(10))
     step = {"observation": torch.zeros(3, 11), "action": torch.zeros(3, 2, dtype=torch.float64)}

@@ -24,8 +24,8 @@ from fishrl.errors import RunFileError
 from fishrl.eval.metrics import validation_score, yaw_grid_summary
 from fishrl.eval.policies import baseline_policy
 from fishrl.eval.suites import line, waypoints, yaw_grid, yaw_manoeuvre
-from fishrl.runs import RunLock, refuse_links
-from fishrl.tracking import MetricsLog
+from fishrl.run.folder import RunLock, refuse_links
+from fishrl.run.tracking import MetricsLog
 
 BIN = Path(sys.executable).parent
 
@@ -394,19 +394,19 @@ def test_a_policy_file_with_the_right_tag_but_crafted_contents_is_a_checkpoint_e
 )
 def test_a_training_state_with_counters_that_are_not_counts_is_refused_naming_it(tmp_path, counter, value):
     from fishrl.agents import CheckpointError
-    from fishrl.resume import check_counters
+    from fishrl.run.checkpoint import check_counters
 
     with pytest.raises(CheckpointError, match=rf"{tmp_path}.*counters.{counter} = "):
         check_counters({"frames": 48, "updates": 40, counter: value}, tmp_path)
     with pytest.raises(CheckpointError, match=rf"{tmp_path}.*not its contents \(KeyError"):
-        from fishrl.resume import restore_training_state
+        from fishrl.run.checkpoint import restore_training_state
 
         restore_training_state(({"format": "x"}, tmp_path), None, None, {})
 
 
 # ------------------------------------------------------------------ signals
 def test_sighup_asks_the_loop_to_checkpoint_and_stop_like_sigterm():
-    from fishrl.runs import StopOnSignal
+    from fishrl.run.signals import StopOnSignal
 
     with StopOnSignal() as stop:
         os.kill(os.getpid(), signal.SIGHUP)
@@ -433,7 +433,7 @@ def test_the_gym_env_refuses_non_finite_targets_and_poses_instead_of_returning_n
 # ------------------------------------------------------------------ status files and the report
 def test_a_crafted_status_file_reads_as_no_status_and_a_torn_final_metrics_marks_its_report_row(tmp_path):
     from fishrl.report import collect
-    from fishrl.runs import read_status
+    from fishrl.run.folder import read_status
 
     for n, final in enumerate(['{"frames": 32, "train/updates": 24}', '{"frames": 3']):
         job = tmp_path / str(n)
@@ -452,7 +452,7 @@ def test_a_full_disk_at_the_learning_curve_is_a_warning_not_the_end_of_the_run(t
 
     from matplotlib.figure import Figure
 
-    from fishrl.tracking import plot_learning_curve
+    from fishrl.run.tracking import plot_learning_curve
 
     pd.DataFrame({"frames": [8, 16], "train/episode_reward": [-1.0, -0.5]}).to_csv(tmp_path / "m.csv", index=False)
 
@@ -467,7 +467,7 @@ def test_a_full_disk_at_the_learning_curve_is_a_warning_not_the_end_of_the_run(t
 def test_the_learning_curve_is_redrawn_at_most_every_plot_interval_and_always_when_forced(tmp_path, monkeypatch):
     """A row every few frames redrew the curve every time (~1 s of matplotlib each: 80 % of a debug
     run); `logger.plot_interval_s` spaces the drawings, the end of a run always draws."""
-    import fishrl.tracking as tracking
+    import fishrl.run.tracking as tracking
 
     clock = [100.0]
     drawn = []
@@ -488,7 +488,7 @@ def test_the_learning_curve_is_redrawn_at_most_every_plot_interval_and_always_wh
 def test_a_partly_filled_buffer_is_saved_as_its_transitions_not_its_whole_storage(tmp_path):
     from fishrl.config import BufferConfig
     from fishrl.replay import make_replay_buffer
-    from fishrl.resume import load_buffer, save_buffer
+    from fishrl.run.checkpoint import load_buffer, save_buffer
 
     buffer = make_replay_buffer(BufferConfig(size=1000), tmp_path)
     frames = TensorDict({"pixels": torch.ones(10, 64, 64, dtype=torch.uint8)}, batch_size=[10])
@@ -521,7 +521,7 @@ def test_torchrls_coloured_console_lines_are_plain_when_stdout_is_not_a_terminal
 
     import torchrl  # noqa: F401 - installs its coloured handler
 
-    from fishrl.tracking import plain_torchrl_logs
+    from fishrl.run.tracking import plain_torchrl_logs
 
     handlers = logging.getLogger("torchrl").handlers
     assert handlers

@@ -323,7 +323,7 @@ def test_resume_refuses_another_model_config(tmp_path):
 
 def test_resume_signature_names_the_algorithm_the_n_steps_and_the_learner():
     """A checkpoint resumes only into the algorithm, the n-step rows and the learner that wrote it."""
-    from fishrl.resume import model_signature
+    from fishrl.run.checkpoint import model_signature
 
     sig = {
         a: model_signature(typed(train_cfg("experiment=debug", f"agent={a}"), "train")) for a in ("ddpg", "td3", "sac")
@@ -341,7 +341,7 @@ def test_resume_signature_names_the_algorithm_the_n_steps_and_the_learner():
 )
 def test_resume_checkpoints_hold_the_buffer_only_when_asked_and_in_memory(tmp_path, overrides, saved):
     """buffer.checkpoint=false saves none, and a memmap buffer is on disk already: no copy of it."""
-    from fishrl.resume import STATE_FILE, STATE_FORMAT, buffer_file, safe_load
+    from fishrl.run.checkpoint import STATE_FILE, STATE_FORMAT, buffer_file, safe_load
 
     train(train_cfg("experiment=debug", "collector.total_frames=32", "logger=none", *overrides), tmp_path)
     files = sorted(p.name for p in (tmp_path / "checkpoints").glob("buffer-*.pt"))
@@ -355,7 +355,7 @@ def test_resume_seed_everything_seeds_python_numpy_and_torch_from_the_seed():
 
     import numpy as np
 
-    from fishrl.resume import seed_everything
+    from fishrl.run.checkpoint import seed_everything
 
     def draws(seed):
         seed_everything(seed)
@@ -371,7 +371,7 @@ def test_resume_keeps_each_gpus_generator(monkeypatch, tmp_path):
     generator (a tensor, so `weights_only` loads it) and a resume restores as many as it has GPUs.
     No GPU here: torch.cuda's generator calls are stood in for."""
     from fishrl.agents.checkpoint import atomic_save
-    from fishrl.resume import rng_state, set_rng_state
+    from fishrl.run.checkpoint import rng_state, set_rng_state
 
     gpus = [torch.arange(16, dtype=torch.uint8), torch.arange(16, 32, dtype=torch.uint8)]
     restored: list[list[torch.Tensor]] = []
@@ -732,7 +732,7 @@ def test_td3_and_sac_train_checkpoint_resume_and_evaluate(tmp_path, caplog, algo
     state = torch.load(run / "checkpoints" / "training_state.pt", weights_only=True)
     assert set(state["optimizers"]) == ({"critic", "actor", "alpha"} if algorithm == "sac" else {"critic", "actor"})
     assert json.loads((run / "card.json").read_text())["algorithm"] == algorithm
-    with caplog.at_level("INFO", logger="fishrl.resume"):
+    with caplog.at_level("INFO", logger="fishrl.run.checkpoint"):
         longer = train_cfg("experiment=debug", f"agent={algorithm}", "collector.total_frames=96", "resume=auto")
         again = train(longer, run)
     assert "at 64 frames" in caplog.text and again["frames"] == 96 and again["updates"] == first["updates"] + 32
@@ -806,7 +806,7 @@ def test_a_replay_buffer_on_a_gpu_is_held_to_the_gpus_memory_not_the_hosts(monke
     a GPU commits what it allocates), so it is checked against the GPU's memory, before any work,
     and no longer counted against the host's RAM. No GPU here: torch.cuda's answers are stood in for."""
     from fishrl.errors import ConfigError
-    from fishrl.preflight import check_machine
+    from fishrl.run.preflight import check_machine
 
     gpu = pretend_gpus(monkeypatch, total_memory=8 * 2**30)
     # ~13 GB of images allocated at the first batch, though the run collects only 100k frames
@@ -824,7 +824,7 @@ def test_a_replay_buffer_on_a_gpu_is_held_to_the_gpus_memory_not_the_hosts(monke
 def test_a_card_names_the_gpu_a_run_used_and_a_gpu_past_the_last_is_refused(monkeypatch):
     from fishrl.config import device_name
     from fishrl.errors import ConfigError
-    from fishrl.preflight import check_machine
+    from fishrl.run.preflight import check_machine
 
     pretend_gpus(monkeypatch, count=2, current=1)
     monkeypatch.setattr(torch.cuda, "get_device_name", lambda i: f"GPU number {i}")
@@ -838,7 +838,7 @@ def test_distillation_on_a_gpu_is_refused_and_auto_distils_on_the_cpu(monkeypatc
     """Distillation does not move its networks to a GPU: device=cuda is refused before any work,
     and device=auto on a machine with a GPU distils on the CPU."""
     from fishrl.errors import ConfigError
-    from fishrl.preflight import run_device
+    from fishrl.run.preflight import run_device
 
     pretend_gpus(monkeypatch)
     with pytest.raises(ConfigError, match="distillation runs on the CPU"):
@@ -908,7 +908,7 @@ def test_tensorboard_writes_the_hyper_parameters_into_the_runs_own_event_file(tm
 def test_a_checkpoints_sittings_reach_the_card_only_as_plain_records():
     """`sittings` comes from a file a user may hand over: anything but a list of flat records of
     strings, numbers and None (what `start_sitting` writes) is dropped, not shipped into card.json."""
-    from fishrl.train_state import TrainState
+    from fishrl.run.state import TrainState
 
     counters = dict.fromkeys(("frames", "updates", "episodes", "iteration"), 0)
     saved = [{"started": "now", "frames_at_start": 0, "commit": None}, {"x": object()}, "text", {1: 2}, {"y": [1]}]

@@ -15,7 +15,7 @@ run every test of their stages (`UNGUIDED`; `--unguided` does the same for any m
     python tools/mutants.py                                  # every module in MODULES (hours here)
     python tools/mutants.py fishrl/reward.py fishrl/tasks    # some of them
     python tools/mutants.py fishrl/eval/metrics.py --max 30 --seed 1   # a reproducible sample
-    python tools/mutants.py fishrl/resume.py --jobs 2        # two mutants at a time (one core each)
+    python tools/mutants.py fishrl/run/checkpoint.py --jobs 2        # two mutants at a time (one core each)
     python tools/mutants.py fishrl/eval/metrics.py --max 48 --seed 1 --start 30   # grow the sample above
     make mutants                                             # the same as the first line
 
@@ -54,7 +54,7 @@ MODULES: dict[str, list[list[str]]] = {
     "fishrl/tasks": [["tests/test_tasks.py", "tests/test_envs.py"]],
     "fishrl/envs/core.py": [["tests/test_envs.py"]],
     "fishrl/physics": [["tests/test_physics.py"], ["tests/test_envs.py"]],  # the env reads physics' layout
-    "fishrl/resume.py": [
+    "fishrl/run/checkpoint.py": [
         [
             "tests/test_train.py",
             "tests/test_reliability.py",

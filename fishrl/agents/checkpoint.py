@@ -14,7 +14,7 @@ from tensordict.nn import TensorDictModule
 
 from fishrl.agents.networks import PolicySpec, fish_core, make_actor, render_settings
 from fishrl.errors import CheckpointError
-from fishrl.files import atomic_write
+from fishrl.run.files import atomic_write
 
 POLICY_FORMAT = "fishrl-policy-v2"
 STATE_FORMAT = "fishrl-training-state-v2"
@@ -26,7 +26,7 @@ EARLIER = {  # the formats an earlier fishrl wrote, and what to do with a file o
 
 
 def atomic_save(obj: Any, path: str | Path) -> Path:
-    """`torch.save(obj)` to `path`, whole or not at all (`fishrl.files.atomic_write`)."""
+    """`torch.save(obj)` to `path`, whole or not at all (`fishrl.run.files.atomic_write`)."""
     return atomic_write(path, lambda f: torch.save(obj, f))
 
 

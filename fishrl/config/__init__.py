@@ -155,7 +155,7 @@ def register_configs() -> None:
     from hydra.core.config_store import ConfigStore
     from omegaconf import OmegaConf
 
-    from fishrl.files import path_safe
+    from fishrl.run.files import path_safe
 
     OmegaConf.register_new_resolver("path_safe", path_safe, replace=True)  # conf/train.yaml's run folder
     cs = ConfigStore.instance()

@@ -203,7 +203,7 @@ class EvalConfig:
     """'baseline', a policy checkpoint, or a training run directory (its kept `policy_best.pt`, else `policy.pt`)."""
     label: str | None = None
     """The name in tables and figures. None: 'baseline' or the run's folder name; 'card': from the
-    run's card.json (`fishrl.cards.card_label`), so that a multirun over policies labels each one."""
+    run's card.json (`fishrl.run.card.card_label`), so that a multirun over policies labels each one."""
     obs_mode: str | None = None
     """pixels | state (| pixels+temperatures | state+temperatures) for the baseline (default: state);
     a checkpoint brings its own."""

@@ -1,7 +1,7 @@
 """What the machine a run runs on has: the device (`resolve_device`: `auto`, or a GPU that must be
 there, `device_name`), a GPU's memory, and `check_memory`, which refuses an estimate beyond this
 machine's RAM or the GPU's. These read torch.cuda and the machine and take plain values; the
-checks that weigh a whole config against them are `fishrl.preflight`'s."""
+checks that weigh a whole config against them are `fishrl.run.preflight`'s."""
 
 from __future__ import annotations
 

@@ -4,7 +4,7 @@ checkpoint, validation, distill), and the problem record a resume must match (`r
 Long because `TrainConfig` checks values across its groups (the buffer against the batch, n-step
 returns against the collected batch, the image against the network), and those checks need every
 group's schema beside it. Values only: what a machine has (its GPU, its memory) is checked by
-`fishrl.preflight.check_machine` where the run is to run, so a GPU run's config builds anywhere."""
+`fishrl.run.preflight.check_machine` where the run is to run, so a GPU run's config builds anywhere."""
 
 from __future__ import annotations
 
@@ -343,7 +343,7 @@ class TrainConfig:
     def __post_init__(self) -> None:
         if self.device not in DEVICES and not self.device.startswith("cuda:"):
             raise ConfigError(f"device = {self.device!r} is unknown; choose one of {DEVICES} (or cuda:N).")
-        if self.device.startswith("cuda"):  # whether this machine has the GPU: fishrl.preflight.check_machine
+        if self.device.startswith("cuda"):  # whether this machine has the GPU: fishrl.run.preflight.check_machine
             if self.distill.teacher is not None:
                 raise ConfigError(
                     f"device = {self.device!r} with distill.teacher: distillation runs on the CPU (its student, "

@@ -12,7 +12,7 @@ from tensordict import TensorDict
 from torchrl.envs.utils import step_mdp
 
 from fishrl.config import STATE_EXTRA_FIELDS, VECTOR_FIELDS
-from fishrl.runs import stop_if_asked
+from fishrl.run.signals import stop_if_asked
 
 Policy = Callable[[TensorDict], torch.Tensor]
 """Any callable `(TensorDict of observations) -> (B, 2) actions` (`fishrl.eval.policies` makes them)."""
@@ -82,7 +82,7 @@ def run_policy(env, policy: Policy, n_steps: int) -> Rollout:
 
     record(td, np.zeros(env.batch_size.numel()))
     for _ in range(n_steps):
-        stop_if_asked()  # a stop signal whose exception a C callback swallowed (fishrl.runs)
+        stop_if_asked()  # a stop signal whose exception a C callback swallowed (fishrl.run.signals)
         with torch.no_grad():
             action = policy(td)
         actions.append(action.double().numpy())

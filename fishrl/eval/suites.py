@@ -284,7 +284,7 @@ def evaluate(
     with `render`, also `<suite>.gif` and `<suite>.mp4`: world views of four cases spread over it."""
     from pathlib import Path
 
-    from fishrl.runs import to_json
+    from fishrl.run.files import to_json
 
     parts = SUITES.lookup(suite)
     out_dir = Path(out_dir)

@@ -9,7 +9,7 @@ import time
 from pathlib import Path
 
 from fishrl.errors import RunFileError
-from fishrl.runs import to_json
+from fishrl.run.files import to_json
 
 CARD = "card.json"
 

@@ -28,8 +28,8 @@ from fishrl.agents.checkpoint import STATE_FORMAT, CheckpointError, atomic_save,
 from fishrl.config import BufferConfig, TrainConfig, problem_changes, run_problem
 from fishrl.learner import Learner, learner_name
 from fishrl.replay import tensor_bytes
-from fishrl.runs import free_bytes
-from fishrl.train_state import TrainState
+from fishrl.run.files import free_bytes
+from fishrl.run.state import TrainState
 
 log = logging.getLogger(__name__)
 

@@ -187,7 +187,7 @@ def check_resumable(cfg: TrainConfig, run_dir: Path) -> None:
     problem (`run_problem`: fish, simulation, reward, obs, task, episodes) than the checkpoint's."""
     if not cfg.resume:
         return
-    from fishrl.resume import check_state, load_resume_state, model_signature
+    from fishrl.run.checkpoint import check_state, load_resume_state, model_signature
 
     loaded = load_resume_state(cfg.resume, run_dir)
     if loaded is None:  # resume=auto with no checkpoint yet: a fresh start

@@ -10,10 +10,10 @@ from pathlib import Path
 
 import pandas as pd
 
-from fishrl.cards import RunAbout, run_tags
 from fishrl.config import LoggerConfig
 from fishrl.errors import RunFileError
-from fishrl.files import atomic_write_text, path_safe
+from fishrl.run.card import RunAbout, run_tags
+from fishrl.run.files import atomic_write_text, path_safe
 
 log = logging.getLogger(__name__)
 
