@@ -36,6 +36,19 @@ def compose_config(name: str, *overrides: str):
         return hydra_compose(name, overrides=list(overrides))
 
 
+def pytest_collection_modifyitems(config, items):
+    """The cluster tests first (`cluster` marker, the time-limit one leading), so that with one
+    pytest-xdist worker per core their waits on SLURM and Ray overlap the rest of the suite
+    instead of ending it; otherwise the collection's order."""
+
+    def rank(item):
+        if item.get_closest_marker("cluster") is None:
+            return 2
+        return 0 if "time_limit" in item.name else 1
+
+    items.sort(key=rank)  # stable: the order within each rank is the collection's
+
+
 @pytest.fixture
 def compose():
     """`compose("train", "experiment=debug", ...)`: `compose_config` as a fixture."""

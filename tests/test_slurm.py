@@ -53,6 +53,7 @@ def test_the_slurm_launcher_asks_for_the_presets_threads_memory_and_time():
 
 
 @pytest.mark.slow
+@pytest.mark.cluster
 def test_slurm_sweep_of_two_seeds_runs_as_jobs_and_is_reported_as_a_local_one(slurm, tmp_path):
     """Through hydra/launcher=slurm: the jobs ask SLURM for the debug preset's resources; their
     evaluations run as SLURM jobs too, and the figures pool the seeds as a local sweep's."""
@@ -103,6 +104,7 @@ def _wait_for(what, timeout: float = 300.0, every: float = 0.5):
 
 
 @pytest.mark.slow
+@pytest.mark.cluster
 def test_slurm_requeue_mid_run_resumes_in_its_folder_and_the_sweep_waits_for_it(slurm, tmp_path):
     """`scontrol requeue` mid-run (as a preemption does): the job checkpoints on SLURM's SIGTERM and
     leaves no result, SLURM runs it again, it resumes in its folder, and the launcher collects the
@@ -161,15 +163,16 @@ def _start_pending_now(job: str) -> None:
 
 
 @pytest.mark.slow
+@pytest.mark.cluster
 def test_slurm_time_limit_warning_checkpoints_and_the_job_comes_back_to_its_folder(slurm, tmp_path):
     """A job asking for SLURM's shortest --time (1 min) with the launcher's signal lead time: SLURM's
     SIGUSR2 stops it at its next step, checkpointed, submitit requeues it, and it resumes in its
     folder; the sweep collects it and exits 0. Its rows are an uninterrupted run's and its card
     lists both sittings. (The second sitting is given 10 min, so that the test ends.)"""
     sweep = tmp_path / "sweep"
-    cmd = [str(BIN / "fishrl-train"), "-m", "experiment=debug", "obs=state", "collector.total_frames=30000", "seed=0"]
+    cmd = [str(BIN / "fishrl-train"), "-m", "experiment=debug", "obs=state", "collector.total_frames=20000", "seed=0"]
     cmd += ["hydra/launcher=slurm", f"hydra.launcher.partition={slurm}", "cluster.time_limit_min=1"]
-    cmd += ["hydra.launcher.signal_delay_s=20", f"hydra.sweep.dir={sweep}"]
+    cmd += ["hydra.launcher.signal_delay_s=10", f"hydra.sweep.dir={sweep}"]
     sweep_run = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
 
@@ -187,8 +190,8 @@ def test_slurm_time_limit_warning_checkpoints_and_the_job_comes_back_to_its_fold
         sweep_run.kill()
     assert sweep_run.returncode == 0, out[-4000:]
     assert json.loads((run / "status.json").read_text())["status"] == "complete"
-    assert _logged_frames(run) == list(range(16, 30001, 16))
+    assert _logged_frames(run) == list(range(16, 20001, 16))
     sittings = json.loads((run / "card.json").read_text())["sittings"]
-    assert len(sittings) == 2 and 0 < sittings[1]["frames_at_start"] < 30000
+    assert len(sittings) == 2 and 0 < sittings[1]["frames_at_start"] < 20000
     (log,) = (sweep / ".submitit").glob("*/*_log.err")
     assert "Caught signal SIGUSR2" in log.read_text() and "timed-out" in log.read_text()

@@ -124,6 +124,7 @@ def ray_cluster():
 
 
 @pytest.mark.slow
+@pytest.mark.cluster
 def test_ray_cluster_runs_a_two_seed_sweep_reported_as_a_local_one(tmp_path, ray_cluster):
     """hydra/launcher=ray_cluster joins a running cluster (address=auto, here through RAY_ADDRESS):
     the jobs run in the cluster's workers (their logs are in its session folder) and the sweep's
