@@ -72,9 +72,6 @@ hydra:
         hold_pixels_fast_wide (a 256 x 256 head, 10 rounds; hold_pixels_distilled runs it 20);
         hold_pixels_1m (hold_pixels over 1M frames, every validated actor kept; ~4.5 h a seed here,
         ~2.3 h on two threads; holds 36/36 in three seeds of three).
-      Renamed, the old names still work: yaw_hold_l1_stronger -> hold, yaw_hold_pixels -> hold_pixels,
-        paper_yaw -> paper, yaw_hold_pixels_fast and hold_pixels_fast -> ablations/hold_pixels_fast,
-        and the studies' -> ablations/<name>.
 
       Groups, group=option
         fish: paper | twitchy_damped | design_fast   sim: default   task: yaw | waypoints | line

@@ -27,9 +27,7 @@ def load_config(name: str, overrides: Sequence[str] = ()) -> tuple[DictConfig, A
     from hydra.core.global_hydra import GlobalHydra
 
     from fishrl.config import explain, typed
-    from fishrl.presets import rename_presets
 
-    overrides, _ = rename_presets(overrides)
     GlobalHydra.instance().clear()
     with initialize_config_module("fishrl.conf", version_base="1.3"):
         try:
@@ -200,18 +198,8 @@ def resume_in_place(argv: list[str]) -> list[str]:
     return [a for a in argv if not a.startswith("resume=")] + ["resume=auto", f"hydra.run.dir={target}"]
 
 
-def renamed_presets_in_argv() -> None:
-    """Old preset names on the command line (`fishrl.presets.RENAMED`) under their new ones, said once."""
-    from fishrl.presets import rename_presets
-
-    sys.argv[1:], notes = rename_presets(sys.argv[1:])
-    for note in notes:
-        print(f"fishrl: {note}", file=sys.stderr)
-
-
 def train() -> None:
     """`fishrl-train`: DDPG on the batched fish env (fishrl/train.py)."""
-    renamed_presets_in_argv()
     sys.argv[1:] = resume_in_place(sys.argv[1:])
     check_before_run("train")
     run_hydra("train", _train)

@@ -1,5 +1,5 @@
-"""The presets a user picks (conf/experiment/), the studies' (conf/experiment/ablations/), and the
-names they had before 2026-12-17 (fishrl/presets.py), which shipped cards and docs still use."""
+"""The presets a user picks (conf/experiment/) and the studies' (conf/experiment/ablations/): what
+they compose, and that every shipped run's command names one that composes what it trained with."""
 
 from __future__ import annotations
 
@@ -9,10 +9,10 @@ from pathlib import Path
 
 import forkcli
 import pytest
+from conftest import load_tool
 from omegaconf import OmegaConf
 
 from fishrl.cli import load_config
-from fishrl.presets import ABLATIONS, NEW_ABLATIONS, RENAMED, rename_presets
 
 ROOT = Path(__file__).resolve().parents[1]
 EXPERIMENTS = ROOT / "conf" / "experiment"
@@ -23,21 +23,37 @@ def _composed(*overrides: str) -> dict:
     return OmegaConf.to_container(cfg, resolve=False)
 
 
-def test_every_renamed_preset_exists_and_every_study_is_in_the_ablations_folder():
-    for old, new in RENAMED.items():
+def test_an_earlier_preset_name_is_rewritten_to_todays_in_a_command_once():
+    """tools/upgrade_runs.py's names: each renamed preset exists under its new name and not its
+    old, a sweep's comma list is rewritten name by name, and nothing else that says `experiment`."""
+    upgrade = load_tool("upgrade_runs")
+    for old, new in upgrade.RENAMED.items():
         assert (EXPERIMENTS / f"{new}.yaml").is_file(), (old, new)
         assert not (EXPERIMENTS / f"{old}.yaml").exists(), f"{old} is both renamed and a preset"
-    assert sorted(p.stem for p in (EXPERIMENTS / "ablations").glob("*.yaml")) == sorted(ABLATIONS + NEW_ABLATIONS)
+    line = "fishrl-train -m experiment=yaw_hold_l1_stronger,fast_yaw,yaw_hold name=yaw_hold +experiment=paper_yaw"
+    assert upgrade.renamed(line) == (
+        "fishrl-train -m experiment=hold,fast_yaw,ablations/yaw_hold name=yaw_hold +experiment=paper"
+    )
+    assert upgrade.renamed("experiment=ablations/yaw_hold distill.experiment=yaw_hold") == (
+        "experiment=ablations/yaw_hold distill.experiment=yaw_hold"
+    )
 
 
-def test_an_old_name_on_the_command_line_is_rewritten_with_a_note_sweeps_too():
-    args, notes = rename_presets(["-m", "experiment=yaw_hold_l1_stronger,fast_yaw,yaw_hold", "seed=0,1"])
-    assert args == ["-m", "experiment=hold,fast_yaw,ablations/yaw_hold", "seed=0,1"]
-    assert notes == [
-        "experiment=yaw_hold_l1_stronger is now experiment=hold (renamed; the same config)",
-        "experiment=yaw_hold is now experiment=ablations/yaw_hold (renamed; the same config)",
-    ]
-    assert rename_presets(["experiment=debug", "name=yaw_hold"]) == (["experiment=debug", "name=yaw_hold"], [])
+def test_every_shipped_run_names_todays_presets(tmp_path):
+    """The shipped commands and cards were rewritten once (`upgrade_runs.py docs/runs`); a run
+    folder with an earlier name is found, and rewritten in place keeping the rest of its card."""
+    upgrade = load_tool("upgrade_runs")
+    assert upgrade.upgrade_names(ROOT / "docs" / "runs", check=True) == []
+    run = tmp_path / "run"
+    run.mkdir()
+    card = {"experiment": "yaw_hold_l1_stronger", "overrides": ["experiment=yaw_hold_l1_stronger", "seed=3"]}
+    (run / "card.json").write_text(json.dumps(card, indent=2))
+    (run / "command.txt").write_text("fishrl-train experiment=yaw_hold_l1_stronger seed=3\n")
+    assert upgrade.upgrade_names(run, check=True) == [run / "card.json", run / "command.txt"]
+    assert upgrade.upgrade_names(run) == [run / "card.json", run / "command.txt"]
+    assert json.loads((run / "card.json").read_text()) == {**card, "overrides": ["experiment=hold", "seed=3"]}
+    assert (run / "command.txt").read_text() == "fishrl-train experiment=hold seed=3\n"
+    assert upgrade.upgrade_names(run) == []
 
 
 def test_the_recommended_preset_is_the_hold_study_with_the_weight_8_term():
@@ -86,16 +102,17 @@ RUN_ONLY = ("seed=", "hydra.", "progress_bar=", "resume=", "torch_threads=", "lo
 
 @pytest.mark.slow
 def test_every_shipped_cards_experiment_composes_the_config_it_was_trained_with():
-    """Each experiment a card in docs/runs/ names (old names included) composes, and a run trained
-    from the preset alone (its overrides only seed, folders, logging) saved the config it composes
-    now, on the keys the preset sets (reward, obs, task, env, agent, collector)."""
+    """The preset each shipped card's command names (its `experiment=` override) composes, and a
+    run trained from the preset alone (its overrides only seed, folders, logging) saved the config
+    it composes now, on the keys the preset sets (reward, obs, task, env, agent, collector)."""
     composed: dict[str, dict] = {}
     checked = 0
     for card_path in sorted((ROOT / "docs" / "runs").rglob("card.json")):
         card = json.loads(card_path.read_text())
-        name = card.get("experiment")
-        if name is None:
+        names = [o.split("=", 1)[1] for o in card.get("overrides", []) if o.startswith("experiment=")]
+        if not names:
             continue
+        (name,) = names
         if name not in composed:
             composed[name] = _composed(f"experiment={name}")
         overrides = [o for o in card.get("overrides", []) if not o.startswith(("experiment=", *RUN_ONLY))]
@@ -105,16 +122,16 @@ def test_every_shipped_cards_experiment_composes_the_config_it_was_trained_with(
         for group in ("reward", "obs", "task", "env", "agent", "collector"):
             assert not _differences(saved[group], composed[name][group], group), (card_path, group)
         checked += 1
-    assert {"yaw_hold_l1_stronger", "paper_yaw", "yaw_hold"} <= composed.keys()
+    assert {"hold", "paper", "ablations/yaw_hold"} <= composed.keys()
     assert checked >= 10, checked
 
 
-def test_fishrl_train_says_when_it_reads_an_old_name():
+def test_fishrl_train_refuses_a_preset_it_does_not_have_naming_the_presets():
     result = forkcli.run(
-        [str(Path(sys.executable).parent / "fishrl-train"), "experiment=paper_yaw", "agent.lr_actr=1"],
+        [str(Path(sys.executable).parent / "fishrl-train"), "experiment=paper_yaw"],
         capture_output=True,
         text=True,
         timeout=360,
     )
-    assert "fishrl: experiment=paper_yaw is now experiment=paper" in result.stderr
-    assert result.returncode == 2 and "agent.lr_actr" in result.stderr  # then checked as ever, no folder made
+    assert result.returncode == 2 and "paper_yaw" in result.stderr, result.stderr
+    assert "hold_fast" in result.stderr  # the presets it has, to pick from

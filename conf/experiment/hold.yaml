@@ -1,6 +1,6 @@
 # @package _global_
 # The recommended hold preset (docs/reproduction.md, "A policy that holds"; shipped as
-# docs/runs/yaw_hold_l1_stronger_seed*, its name until 2026-12-17): ablations/yaw_hold with an
+# docs/runs/yaw_hold_l1_stronger_seed*, the name it was trained under): ablations/yaw_hold with an
 # abs(theta_e) reward term of weight 8 (reward.heading_abs = 8, four times yaw_hold_l1's; at 180 deg
 # the added term is 1.3x the quadratic one), so the last degrees of a hold are worth resolving.
 # Keeps the validation that holds best (validation.score = hold). Beyond Eq 22.
