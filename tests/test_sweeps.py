@@ -275,6 +275,44 @@ def test_reproduce_smoke_goes_from_training_to_figures_with_seeds_pooled(tmp_pat
     assert len(tables) == 5 and "debug_pixels_paper_term_seed0_yaw_grid.csv" in tables
 
 
+AGENT_SEED_TINY = (
+    "debug=default agent.compile=false validation.interval_frames=32 validation.step_deg=90 validation.offset_deg=45 "
+    "distill.iterations=2 distill.frames_per_iteration=64 distill.updates_per_iteration=4 distill.batch_size=16 "
+    "distill.dataset_size=1000 validation.duration_s=5 validation.waypoints_duration_s=5 validation.line_duration_s=5"
+)
+
+
+@pytest.mark.slow
+def test_agent_seed_recipe_trains_both_teachers_then_their_student_and_goes_on_where_it_stopped(tmp_path):
+    """sweeps/agent_seed.sh: a new seed of the one agent from nothing, the hold and go teachers of
+    that seed, then the pixel student taught by exactly those two (its card names them); the same
+    command again trains nothing, and with the student's folder gone trains the student alone."""
+    out = tmp_path / "seed3"
+    result = _run_sweep_script("agent_seed.sh", "3", str(out), cwd=tmp_path, OVERRIDES=AGENT_SEED_TINY)
+    assert result.returncode == 0, result.stderr[-3000:]
+    cards = {stage: json.loads((out / stage / "card.json").read_text()) for stage in ("hold", "go", "student")}
+    assert all(card["seed"] == 3 for card in cards.values())
+    presets = [cards[s]["experiment"] for s in ("hold", "go", "student")]
+    assert presets == ["hold", "ablations/agent_commanded", "agent_pixels"]
+    student = cards["student"]
+    assert student["obs"] == "pixels"
+    assert student["hold_teacher"]["policy"] == str(out / "hold" / "checkpoints" / "policy_best.pt")
+    assert student["teacher"]["policy"] == str(out / "go" / "checkpoints" / "policy_best.pt")
+    kept = {stage: (out / stage / "checkpoints" / "policy_best.pt").stat().st_mtime_ns for stage in cards}
+
+    again = _run_sweep_script("agent_seed.sh", "3", str(out), cwd=tmp_path, OVERRIDES=AGENT_SEED_TINY)
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert (again.stdout + again.stderr).count("nothing to train") == 3
+    assert {s: (out / s / "checkpoints" / "policy_best.pt").stat().st_mtime_ns for s in cards} == kept
+
+    import shutil
+
+    shutil.rmtree(out / "student")
+    third = _run_sweep_script("agent_seed.sh", "3", str(out), cwd=tmp_path, OVERRIDES=AGENT_SEED_TINY)
+    assert third.returncode == 0, third.stderr[-3000:]
+    assert (third.stdout + third.stderr).count("nothing to train") == 2 and (out / "student" / "card.json").exists()
+
+
 @pytest.mark.slow
 def test_make_figures_stops_and_names_a_run_whose_evaluation_failed(tmp_path):
     """sweeps/figures.sh: a shipped run whose policy cannot be evaluated fails `make figures` with
