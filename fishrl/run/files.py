@@ -83,6 +83,5 @@ def existing_folder(path: Path) -> Path | None:
 
 def free_bytes(path: Path) -> tuple[Path, int]:
     """(the folder that holds `path`, the bytes free on its disk), for a size check before a write."""
-
     folder = existing_folder(path) or Path("/")  # a relative path's parents end at "."; "/" always exists
     return folder, shutil.disk_usage(folder).free

@@ -141,7 +141,6 @@ class RunLock:
         return self
 
     def __exit__(self, *exc) -> None:
-
         if self._fd is not None:
             RunLock._held.discard(self.path)
             os.close(self._fd)  # closing releases the lock
