@@ -25,7 +25,6 @@ from torchrl.data.replay_buffers.samplers import RandomSampler
 from fishrl.agents import make_agent
 from fishrl.collect import make_collector, make_train_env, transition_keys
 from fishrl.config import typed
-from fishrl.presets import current_name
 from fishrl.replay import make_replay_buffer
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
@@ -49,7 +48,7 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     overrides = [
-        f"experiment={current_name(args.experiment)}",
+        f"experiment={args.experiment}",
         f"buffer.size={args.size}",
         "collector.init_random_frames=0",
     ]

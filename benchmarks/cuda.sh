@@ -7,7 +7,7 @@
 #
 # Installs the wheels in .whl into a scratch folder (no index, no deps: the machine's own torch,
 # numpy, numba, ... serve), writes what it sees to machine.txt, then runs
-# `benchmarks/train.py --experiment paper_yaw` with device=cuda and device=cpu (all cores), each
+# `benchmarks/train.py --experiment paper` with device=cuda and device=cpu (all cores), each
 # under a time limit, logging to train_<device>.log, and gathers their last lines in summary.txt.
 # OUT_DIR defaults to $OUT, else outputs/cuda. Knobs (environment): PYTHON (python3), DEVICES
 # ("cuda cpu"), FRAMES_CUDA (3000), FRAMES_CPU (1000), LIMIT_S (240 per device, then 20 s more
@@ -42,7 +42,7 @@ for device in $DEVICES; do
     if [ "$device" = cuda ]; then frames=${FRAMES_CUDA:-3000}; threads=2; else frames=${FRAMES_CPU:-1000}; threads=$(nproc); fi
     echo "== device=$device frames=$frames torch_threads=$threads (limit ${LIMIT_S} s)" | tee "$out/train_$device.log"
     start=$(date +%s)
-    timeout -k 20 "$LIMIT_S" "$PYTHON" benchmarks/train.py --experiment paper_yaw --frames "$frames" \
+    timeout -k 20 "$LIMIT_S" "$PYTHON" benchmarks/train.py --experiment paper --frames "$frames" \
         "device=$device" "torch_threads=$threads" 2>&1 | tee -a "$out/train_$device.log"
     rc=${PIPESTATUS[0]}
     echo "device=$device rc=$rc wall_s=$(( $(date +%s) - start ))" | tee -a "$out/train_$device.log"

@@ -19,7 +19,6 @@ import pandas as pd
 from hydra import compose, initialize_config_dir
 from omegaconf import open_dict
 
-from fishrl.presets import current_name
 from fishrl.train import train
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
@@ -31,7 +30,7 @@ def measure(experiment: str, frames: int, overrides: list[str]) -> dict:
         cfg = compose(
             "train",
             overrides=[
-                f"experiment={current_name(experiment)}",
+                f"experiment={experiment}",
                 f"collector.total_frames={frames}",
                 "progress_bar=false",
                 "logger=none",

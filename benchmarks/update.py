@@ -3,7 +3,7 @@
     python benchmarks/update.py                      # fast_yaw: 64 x 64 networks, batch 128
     python benchmarks/update.py agent.actor.hidden=[300,400] agent.critic.hidden=[300,400]
     python benchmarks/update.py --experiment paper --threads 2 --eager-only --n 20
-    python benchmarks/update.py --experiment yaw_hold --algorithms ddpg,td3,sac   # compiled, per algorithm
+    python benchmarks/update.py --experiment ablations/yaw_hold --algorithms ddpg,td3,sac   # compiled, per algorithm
 
 - textbook: `DDPGLoss` -> `.backward()` -> two `Adam.step()` -> `SoftUpdate.step()`, eager;
 - textbook, compiled: the same with loss + backward + Adam in `torch.compile` and the SoftUpdate
@@ -29,7 +29,6 @@ from fishrl.agents import make_agent
 from fishrl.agents.ddpg import make_ddpg_agent
 from fishrl.collect import make_train_env, transition_keys
 from fishrl.config import typed
-from fishrl.presets import current_name
 from fishrl.replay import make_replay_buffer
 from fishrl.train import keep_freed_memory
 from fishrl.update import make_update
@@ -76,7 +75,7 @@ def main() -> None:
         return per_algorithm(args)
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
         over = [
-            f"experiment={current_name(args.experiment)}",
+            f"experiment={args.experiment}",
             "logger=none",
             "buffer=memory",
             "buffer.size=5000",
@@ -139,7 +138,7 @@ def per_algorithm(args) -> None:
     for algorithm in args.algorithms.split(","):
         with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
             over = [
-                f"experiment={current_name(args.experiment)}",
+                f"experiment={args.experiment}",
                 f"agent={algorithm}",
                 "logger=none",
                 "buffer.size=5000",

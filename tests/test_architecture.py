@@ -220,6 +220,21 @@ def test_the_code_names_behaviour_not_the_issue_that_asked_for_it():
     assert found == []
 
 
+def test_every_benchmark_script_imports(monkeypatch):
+    """The benchmarks are scripts no other test runs: each imports (a module it needs moved or
+    deleted fails here, not at the next `make bench`); their work is under `__main__`."""
+    import importlib.util
+
+    folder = ROOT.parent / "benchmarks"
+    monkeypatch.syspath_prepend(str(folder))  # they import each other as a script's siblings
+    scripts = sorted(folder.glob("*.py"))
+    assert len(scripts) >= 8
+    for script in scripts:
+        spec = importlib.util.spec_from_file_location(f"benchmark_{script.stem}", script)
+        assert spec is not None and spec.loader is not None
+        spec.loader.exec_module(importlib.util.module_from_spec(spec))
+
+
 def test_the_layout_page_names_every_package_and_top_level_module():
     """docs/layout.md is a newcomer's map: it must match the tree."""
     page = (ROOT.parent / "docs" / "layout.md").read_text()

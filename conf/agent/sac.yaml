@@ -2,7 +2,7 @@
 # settings; the actor's head is a TanhNormal on +-25 V, sampled by the collector (the exploration
 # keys are unused) and evaluated by its deterministic action. The entropy coefficient alpha is
 # tuned to the target entropy.
-#   fishrl-train experiment=yaw_hold agent=sac
+#   fishrl-train experiment=ablations/yaw_hold agent=sac
 defaults:
   - ddpg
   - _self_

@@ -1,6 +1,6 @@
 # TD3 (TorchRL's TD3Loss): DDPG's networks and Table 1's settings, plus twin critics, target policy
 # smoothing and a delayed actor; Gaussian exploration (TD3's own) with DDPG's sigma and annealing.
-#   fishrl-train experiment=yaw_hold agent=td3
+#   fishrl-train experiment=ablations/yaw_hold agent=td3
 defaults:
   - ddpg
   - _self_

@@ -1,7 +1,7 @@
 # Domain randomization (fishrl/envs/randomization.py): every reset draws each fish's parameters
 # log-uniformly within these factors of the fish group's values; the factors drawn are logged as
 # fish/<name> in metrics.csv. Covers what the robustness suite varies (eval=robustness).
-#   fishrl-train experiment=yaw_hold env=randomized
+#   fishrl-train experiment=ablations/yaw_hold env=randomized
 defaults:
   - default
   - _self_

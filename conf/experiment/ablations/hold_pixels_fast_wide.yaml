@@ -7,7 +7,7 @@
 # Five seeds: held 34, 32, 36, 36, 36 (mean 34.8; 64 x 64: 31.6), swing 8.6-11.9 deg (mean 10.3;
 # 64 x 64: 15.6), ~870 s each: the swing and hold-mean targets still missed.
 #   fishrl-train experiment=ablations/hold_pixels_fast_wide seed=0
-# (the shipped seeds ran as experiment=hold_pixels_fast agent.actor.hidden=[256,256] torch_threads=1,
+# (the shipped seeds ran as experiment=ablations/hold_pixels_fast agent.actor.hidden=[256,256] torch_threads=1,
 # the same config: docs/runs/pixels_fast/hold_pixels_fast_wide_seed*)
 defaults:
   - /experiment/ablations/hold_pixels_fast
