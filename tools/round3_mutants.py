@@ -35,23 +35,23 @@ MUTANTS = [
     ),
     ("fishrl/collect.py", '& ~nxt.get(("info", "physics_fault")).reshape(done.shape)', "", "train_success"),
     (
-        "fishrl/tracking.py",
+        "fishrl/run/tracking.py",
         "        atomic_write_text(self.path, pd.DataFrame(self.rows).to_csv(index=False))",
         "        pd.DataFrame(self.rows).to_csv(self.path, index=False)",
         "never_leaves_an_empty",
     ),
     (
-        "fishrl/tracking.py",
+        "fishrl/run/tracking.py",
         "    except pd.errors.EmptyDataError:\n",
         "    except ZeroDivisionError:\n",
         "empty_metrics_file",
     ),
-    ("fishrl/runs.py", "    if not links:\n        return\n", "    return\n", "symlink_inside"),
-    ("fishrl/runs.py", " | os.O_NOFOLLOW", "", "never_opens_a_linked"),
+    ("fishrl/run/folder.py", "    if not links:\n        return\n", "    return\n", "symlink_inside"),
+    ("fishrl/run/folder.py", " | os.O_NOFOLLOW", "", "never_opens_a_linked"),
     # (9) the unguarded load allocates the declared 19.6 GB before failing: minutes, and most of the RAM
     ("fishrl/agents/checkpoint.py", "    if declared > widest:", "    if False:", "crafted_contents"),
     (
-        "fishrl/resume.py",
+        "fishrl/run/checkpoint.py",
         '    counters["frames"]  # noqa',
         '    return dict(counters)\n    counters["frames"]  # noqa',
         "not_counts",
