@@ -33,7 +33,7 @@ import torch
 from fishrl.agents.checkpoint import POLICY_FORMAT, atomic_save
 from fishrl.agents.networks import PolicySpec, render_settings
 from fishrl.config import ObsConfig
-from fishrl.run.files import atomic_write_text
+from fishrl.run.files import atomic_write_text, to_json
 
 V1 = "fishrl-policy-v1"
 
@@ -76,7 +76,7 @@ def upgrade_names(folder: Path, check: bool = False) -> list[Path]:
     """The command.txt, card.json and status.json files under `folder` that name a renamed preset,
     rewritten under today's names (with `check`, only listed)."""
     changed = []
-    for path in sorted([*folder.rglob("command.txt"), *folder.rglob("card.json"), *folder.rglob("status.json")]):
+    for path in sorted(p for p in folder.rglob("*") if p.name in ("command.txt", "card.json", "status.json")):
         text = path.read_text()
         if path.suffix == ".json":
             record = json.loads(text)
@@ -85,7 +85,7 @@ def upgrade_names(folder: Path, check: bool = False) -> list[Path]:
             new_overrides = [renamed(o) for o in record["overrides"]]
             if new_overrides == record["overrides"]:
                 continue
-            new = json.dumps({**record, "overrides": new_overrides}, indent=2) + ("\n" if text.endswith("\n") else "")
+            new = to_json({**record, "overrides": new_overrides}, indent=2) + ("\n" if text.endswith("\n") else "")
         else:
             new = renamed(text)
             if new == text:

@@ -200,7 +200,7 @@ class FishCore:
         """Camera masks of the fish whose `outlines` are given (all, or those at `idx`): outline,
         recent path, heading to hold."""
         assert self.camera is not None, "only obs=camera has a camera"
-        pose = self.state[:, : IDX["theta"] + 1].double().numpy()
+        pose = self._pose().numpy()
         star = self.theta_star.double().numpy()
         trail = self.trail - pose[:, None, :2]
         if idx is not None:

@@ -16,8 +16,6 @@ from omegaconf import DictConfig
 from fishrl.errors import RunFileError
 from fishrl.run.files import atomic_write_text, to_json
 
-log = logging.getLogger(__name__)
-
 STATUS = "status.json"
 
 
