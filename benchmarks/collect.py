@@ -54,7 +54,7 @@ def main() -> None:
     ]
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
         cfg = typed(compose("train", overrides=overrides), "train")
-    env = make_train_env(cfg)
+    env = make_train_env(**cfg.env_groups())
     env.set_seed(0)
     agent = make_agent(env, cfg.agent, "cpu")
     keys = transition_keys(agent)

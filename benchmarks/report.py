@@ -173,7 +173,7 @@ def update_rows(threads: int, seconds: float) -> list[Row]:
         with initialize_config_dir(str(REPO / "conf"), version_base=None):
             over = [f"experiment={experiment}", "logger=none", "buffer.size=2048"]
             cfg = typed(compose("train", overrides=over), "train")
-        env = make_train_env(cfg)
+        env = make_train_env(**cfg.env_groups())
         agent = make_agent(env, cfg.agent)
         with tempfile.TemporaryDirectory() as tmp:  # the paper's memmap buffer writes its files there
             buffer = make_replay_buffer(cfg.buffer, Path(tmp))

@@ -82,7 +82,7 @@ def main() -> None:
             *args.overrides,
         ]
         cfg = typed(compose("train", overrides=over), "train")
-    env = make_train_env(cfg)
+    env = make_train_env(**cfg.env_groups())
     agent_cfg = cfg.agent
     batch_size = agent_cfg.batch_size
 
@@ -144,7 +144,7 @@ def per_algorithm(args) -> None:
                 "buffer.size=5000",
             ]
             cfg = typed(compose("train", overrides=over + list(args.overrides)), "train")
-        env = make_train_env(cfg)
+        env = make_train_env(**cfg.env_groups())
         torch.manual_seed(0)
         agent = make_agent(env, cfg.agent)
         buffer = make_replay_buffer(cfg.buffer, Path("."))

@@ -12,13 +12,15 @@ from torchrl.data.postprocs import MultiStep
 from torchrl.envs import Compose, InitTracker, RewardSum, StepCounter, TransformedEnv
 
 from fishrl.agents.base import Agent
-from fishrl.config import CollectorConfig, TrainConfig
+from fishrl.config import CollectorConfig
 from fishrl.envs.factory import make_env
 from fishrl.reward import TERMS
 
 
-def make_train_env(cfg: TrainConfig) -> TransformedEnv:
-    env = make_env(cfg.fish, cfg.sim, cfg.task, cfg.reward, cfg.obs, cfg.env)
+def make_train_env(fish, sim, task, reward, obs, env) -> TransformedEnv:
+    """The batched env of these groups (`TrainConfig.env_groups`), with the episode bookkeeping
+    the collector and the statistics read (init flags, step counts, episode returns)."""
+    env = make_env(fish, sim, task, reward, obs, env)
     return TransformedEnv(env, Compose(InitTracker(), StepCounter(), RewardSum()))
 
 

@@ -41,8 +41,7 @@ from torch.nn import functional as F
 
 from fishrl.agents.checkpoint import CheckpointError, load_policy
 from fishrl.agents.networks import make_actor, policy_spec_for, speed_command_of
-from fishrl.collect import make_train_env
-from fishrl.config import TrainConfig
+from fishrl.config import AgentConfig, DistillConfig
 from fishrl.config.observation import STATE_EXTRA_FIELDS, VECTOR_FIELDS
 from fishrl.learner import LEARNERS, Learner
 from fishrl.replay import tensor_bytes
@@ -294,14 +293,15 @@ class DistillLearner(Learner):
 
     unit = "round"
 
-    def __init__(self, cfg: TrainConfig, run_dir: Path) -> None:
-        d = self.d = cfg.distill
+    reads = ("seed", "distill", "agent", "task")
+
+    def __init__(self, env, run_dir: Path, *, seed: int, distill: DistillConfig, agent: AgentConfig, task) -> None:
+        d = self.d = distill
         assert d.teacher is not None, "make_learner picks this learner only with distill.teacher set"
-        self.env = make_train_env(cfg)
-        self.env.set_seed(cfg.seed)
-        width = self.env.observation_spec["state"].shape[-1]
-        self.teacher = make_teacher(d, width, speed_command_of(cfg.task))
-        self.spec = policy_spec_for(self.env, cfg.agent.actor)
+        self.env = env
+        width = env.observation_spec["state"].shape[-1]
+        self.teacher = make_teacher(d, width, speed_command_of(task))
+        self.spec = policy_spec_for(env, agent.actor)
         self.actor = make_actor(self.spec)
         self.student = self.actor.module
         self.keys = list(self.actor.in_keys)
@@ -309,7 +309,7 @@ class DistillLearner(Learner):
         params = list(self.student.parameters()) + (list(self.head.parameters()) if self.head is not None else [])
         self.optimizer = torch.optim.Adam(params, lr=d.lr)
         self.data = Aggregate(d.dataset_size)
-        self.g = torch.Generator().manual_seed(cfg.seed)
+        self.g = torch.Generator().manual_seed(seed)
         self.total = d.iterations
 
     def rows(self) -> int:
@@ -369,8 +369,14 @@ class DistillLearner(Learner):
             state.pending["distill/dataset_frames"] = [float(len(self.data))]
             yield True
 
-    def validation_due(self, state: TrainState, done: bool) -> bool:
+    def validation_due(self, state: TrainState, done: bool, interval: int) -> bool:
         return True  # every round: its student is what the round bought
+
+    def log_due(self, state: TrainState, finished: bool, interval: int) -> bool:
+        return True  # a row a round
+
+    def checkpoint_due(self, state: TrainState, interval: int) -> bool:
+        return True  # a round is minutes of work: none is lost
 
     def state_dict(self) -> dict[str, Any]:
         return {

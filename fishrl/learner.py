@@ -2,12 +2,14 @@
 experience into a policy, plugged into the loop that owns the run's life (its files, log,
 validation, kept policies, checkpoints and card).
 
-A learner builds its env, actor and (if it has one) replay buffer from the config, does one unit
-of work per step of `steps()` (a collected batch and its updates; a DAgger round), says when the
-run is done and which hooks are due, and hands the checkpoint what it must restore
-(`state_dict` / `load_state_dict`). It is registered where it is defined (`@LEARNERS.add("name")`);
-the loop (`fishrl.train.make_learner`) imports `PLUG_INS` and picks one by `learner_name`. A new
-algorithm is one module with one such class.
+A learner names the fields of the config it reads (`reads`: its groups, `cfg.agent`, and plain
+values such as `seed`); the loop builds the training env and hands the learner that env, the run
+folder and those fields, never the whole config. From them it builds its actor and (if it has one)
+replay buffer, does one unit of work per step of `steps()` (a collected batch and its updates; a
+DAgger round), says when the run is done and which hooks are due, and hands the checkpoint what it
+must restore (`state_dict` / `load_state_dict`). It is registered where it is defined
+(`@LEARNERS.add("name")`); the loop (`fishrl.train.make_learner`) imports `PLUG_INS` and picks one
+by `learner_name`. A new algorithm is one module with one such class.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, ClassVar
 
-from fishrl.config import TrainConfig
+from fishrl.config import DistillConfig
 from fishrl.registry import Registry
 from fishrl.run.state import TrainState
 
@@ -25,9 +27,9 @@ LEARNERS: Registry[type[Learner]] = Registry("learner", "distill.teacher picks d
 PLUG_INS = ("fishrl.rl", "fishrl.distill")  # the modules that define the shipped learners
 
 
-def learner_name(cfg: TrainConfig) -> str:
+def learner_name(distill: DistillConfig) -> str:
     """`distill` with a teacher to learn from (`distill.teacher`), else `rl` (`agent.algorithm`)."""
-    return "distill" if cfg.distill.teacher is not None else "rl"
+    return "distill" if distill.teacher is not None else "rl"
 
 
 class Learner(abc.ABC):
@@ -37,6 +39,7 @@ class Learner(abc.ABC):
     (the progress bar's)."""
 
     name: ClassVar[str]
+    reads: ClassVar[tuple[str, ...]]  # the config's fields the loop hands `__init__` by name
     unit: ClassVar[str] = "frames"
     env: Any
     actor: Any
@@ -47,8 +50,9 @@ class Learner(abc.ABC):
     total: int
 
     @abc.abstractmethod
-    def __init__(self, cfg: TrainConfig, run_dir: Path) -> None:
-        """Build the env, the actor and the learner's data from `cfg` (a memmap buffer under `run_dir`)."""
+    def __init__(self, env, run_dir: Path, **fields: Any) -> None:
+        """Build the actor and the learner's data for `env` (seeded) from the config's `fields`
+        (those `reads` names; a memmap buffer under `run_dir`)."""
 
     @abc.abstractmethod
     def steps(self, state: TrainState, stop) -> Iterator[bool]:
@@ -67,14 +71,20 @@ class Learner(abc.ABC):
     def start(self, state: TrainState) -> None:  # noqa: B027 - a hook most learners need not fill
         """Called once after the restore, before the first step."""
 
-    def validation_due(self, state: TrainState, done: bool) -> bool:
-        return False
+    def validation_due(self, state: TrainState, done: bool, interval: int) -> bool:
+        """Every `interval` frames (`validation.interval_frames`; 0: never), and the last policy too
+        (policy_best is chosen among all)."""
+        frames, last = state.counters["frames"], state.last["val"]
+        due = frames - last >= interval or (done and last < frames)
+        return bool(interval and state.counters["updates"] and due)
 
-    def log_due(self, state: TrainState, finished: bool) -> bool:
-        return True
+    def log_due(self, state: TrainState, finished: bool, interval: int) -> bool:
+        """Every `interval` frames (`logger.interval_frames`) and at the end."""
+        return state.counters["frames"] - state.last["log"] >= interval or finished
 
-    def checkpoint_due(self, state: TrainState) -> bool:
-        return True
+    def checkpoint_due(self, state: TrainState, interval: int) -> bool:
+        """Every `interval` frames (`checkpoint.interval_frames`; a stop and the end checkpoint anyway)."""
+        return state.counters["frames"] - state.last["ckpt"] >= interval
 
     def rows(self) -> int:
         """What the learner's data holds (card.json's `buffer_rows_at_start`)."""

@@ -17,8 +17,8 @@ import torch
 
 from fishrl.agents import make_agent
 from fishrl.agents.base import Agent, noise_scale_buffers
-from fishrl.collect import Collection, make_train_env
-from fishrl.config import AgentConfig, TrainConfig, resolve_device
+from fishrl.collect import Collection
+from fishrl.config import AgentConfig, BufferConfig, CollectorConfig, resolve_device
 from fishrl.learner import LEARNERS, Learner
 from fishrl.replay import make_replay_buffer, tensor_bytes
 from fishrl.run.state import TrainState
@@ -32,41 +32,43 @@ class OffPolicyLearner(Learner):
     """`agent.algorithm` from its own experience: what the checkpoint holds of it is the losses'
     networks and targets, the optimizers and the exploration noise (the buffer in its own file)."""
 
-    def __init__(self, cfg: TrainConfig, run_dir: Path) -> None:
-        self.cfg = cfg
-        self.env = make_train_env(cfg)
-        self.env.set_seed(cfg.seed)
-        self.device = resolve_device(cfg.device)
-        self.agent: Agent = make_agent(self.env, cfg.agent, self.device)
+    reads = ("device", "agent", "buffer", "collector")
+
+    def __init__(
+        self, env, run_dir: Path, *, device: str, agent: AgentConfig, buffer: BufferConfig, collector: CollectorConfig
+    ) -> None:
+        self.env, self.agent_cfg, self.collector_cfg = env, agent, collector
+        self.device = resolve_device(device)
+        self.agent: Agent = make_agent(env, agent, self.device)
         self.actor, self.spec = self.agent.actor, self.agent.spec
-        pixels = "pixels" in self.env.observation_spec.keys()
-        self.buffer = make_replay_buffer(cfg.buffer, run_dir, self.device, pixels=pixels)
+        pixels = "pixels" in env.observation_spec.keys()
+        self.buffer = make_replay_buffer(buffer, run_dir, self.device, pixels=pixels)
         self.collection = Collection(  # its batches where the buffer is
-            cfg.collector,
-            self.env,
+            collector,
+            env,
             self.agent,
             self.device,
             self.buffer.storage.device,
-            cfg.agent.n_steps,
-            cfg.agent.gamma,
+            agent.n_steps,
+            agent.gamma,
         )
         self.keys = self.collection.keys  # what a stored transition holds (the memmap's size on disk)
-        self.total = cfg.collector.total_frames
+        self.total = collector.total_frames
 
     def start(self, state: TrainState) -> None:
         self.collection.start(state.counters["frames"])
-        self.anneal_lr = lr_annealer(self.agent, self.cfg.agent)
+        self.anneal_lr = lr_annealer(self.agent, self.agent_cfg)
         self.anneal_lr(state.counters["frames"])
-        a = self.cfg.agent
+        a = self.agent_cfg
         self.step_fn = make_update(self.agent, a.reward_scale, a.compile, state.counters["updates"])
 
     def done(self, counters: dict) -> bool:
-        c = self.cfg.collector
+        c = self.collector_cfg
         enough = c.total_episodes is not None and counters["episodes"] >= c.total_episodes
         return counters["frames"] >= c.total_frames or enough
 
     def steps(self, state: TrainState, stop) -> Iterator[bool]:
-        a, counters, timers, buffer = self.cfg.agent, state.counters, state.timers, self.buffer
+        a, counters, timers, buffer = self.agent_cfg, state.counters, state.timers, self.buffer
         t0 = time.perf_counter()
         for data in self.collection:
             timers["collect"] += time.perf_counter() - t0
@@ -78,7 +80,7 @@ class OffPolicyLearner(Learner):
             for k, v in stats.items():
                 state.pending.setdefault(k, []).append(v)
             t1 = time.perf_counter()
-            if counters["frames"] >= self.cfg.collector.init_random_frames and len(buffer) >= a.batch_size:
+            if counters["frames"] >= self.collector_cfg.init_random_frames and len(buffer) >= a.batch_size:
                 state.update_debt += data.numel() * a.utd_ratio
                 n = int(state.update_debt)
                 state.update_debt -= n
@@ -95,18 +97,6 @@ class OffPolicyLearner(Learner):
             timers["update"] += time.perf_counter() - t1
             yield True
             t0 = time.perf_counter()
-
-    def validation_due(self, state: TrainState, done: bool) -> bool:
-        """Every `validation.interval_frames`, and the last policy too (policy_best is chosen among all)."""
-        interval, frames, last = self.cfg.validation.interval_frames, state.counters["frames"], state.last["val"]
-        due = frames - last >= interval or (done and last < frames)
-        return bool(interval and state.counters["updates"] and due)
-
-    def log_due(self, state: TrainState, finished: bool) -> bool:
-        return state.counters["frames"] - state.last["log"] >= self.cfg.logger.interval_frames or finished
-
-    def checkpoint_due(self, state: TrainState) -> bool:
-        return state.counters["frames"] - state.last["ckpt"] >= self.cfg.checkpoint.interval_frames
 
     def state_dict(self) -> dict[str, Any]:
         agent = self.agent
@@ -125,7 +115,7 @@ class OffPolicyLearner(Learner):
             optim.load_state_dict(state["optimizers"][name])
         if agent.noise is not None:
             agent.noise.load_state_dict(state["noise"])
-        apply_settings(agent, self.cfg.agent)
+        apply_settings(agent, self.agent_cfg)
 
     def state_bytes(self) -> int:
         return 5 * tensor_bytes(self.agent.loss.state_dict().values())  # nets, targets, Adam's two moments, policy.pt

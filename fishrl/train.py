@@ -1,11 +1,13 @@
 """`fishrl-train`: the one training loop, in the shape of TorchRL's sota-implementations.
 
-The loop owns the run's life: it builds the learner (`fishrl.learner`: DDPG, TD3 or SAC in
-`fishrl.rl`, DAgger in `fishrl.distill`), restores it (`resume.Checkpointer`), writes config.yaml
-and command.txt, then steps the learner and runs the hooks it says are due: validation
-(`eval.validation.validate_policy`) with the kept policies, the metrics row (`tracking`), the
-checkpoint; at the end, final_metrics.json and the card (`cards`). `train_state.TrainState` is
-the loop's own state; `runs` the signals, lock and Hydra job.
+The loop owns the run's life: it builds the training env and the learner (`fishrl.learner`: DDPG,
+TD3 or SAC in `fishrl.rl`, DAgger in `fishrl.distill`), restores it (`run.checkpoint.Checkpointer`),
+writes config.yaml and command.txt, then steps the learner and runs the hooks it says are due:
+validation (`eval.validation.validate_policy`) with the kept policies, the metrics row
+(`run.tracking`), the checkpoint; at the end, final_metrics.json and the card (`run.card`).
+`run.state.TrainState` is the loop's own state; `run.signals`, `run.folder` and `run.job` the
+signals, the lock and the Hydra job. The loop, the CLI and the preflight are the only code handed
+the whole `TrainConfig`: every other part gets its groups or plain values.
 
     fishrl-train experiment=debug                    # seconds
     fishrl-train experiment=fast_yaw                 # ~11 min on a 2-core CPU
@@ -32,6 +34,7 @@ import torch
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
+from fishrl.collect import make_train_env
 from fishrl.config import TrainConfig, device_name, typed
 from fishrl.eval.metrics import targets_met, validation_score
 from fishrl.eval.validation import validate_policy
@@ -41,7 +44,7 @@ from fishrl.run.checkpoint import Checkpointer, seed_everything
 from fishrl.run.files import to_json
 from fishrl.run.folder import RunLock
 from fishrl.run.job import hydra_job
-from fishrl.run.preflight import check_run, check_train
+from fishrl.run.preflight import check_run, check_train, run_signature
 from fishrl.run.signals import JobStopped, StopOnSignal, StopRequested
 from fishrl.run.state import TrainState
 from fishrl.run.tracking import CurvePlotter, MetricsLog, close_tracker, make_tracker, plain_torchrl_logs
@@ -51,7 +54,7 @@ log = logging.getLogger(__name__)
 
 def train(cfg: TrainConfig | DictConfig, run_dir: str | Path) -> dict[str, Any]:
     """Train per `cfg` into `run_dir` (one process per folder) -> the final metrics. The learner
-    (`fishrl.learner.make_learner`): `agent.algorithm` by RL, or DAgger with `distill.teacher`."""
+    (`make_learner`): `agent.algorithm` by RL, or DAgger with `distill.teacher`."""
     cfg = cfg if isinstance(cfg, TrainConfig) else typed(cfg, "train")  # every value, before any work
     check_run(cfg)  # and what this machine has (the GPU, the memory), and the teachers it reads
     with RunLock(Path(run_dir)):
@@ -84,9 +87,12 @@ def learners() -> dict[str, type[Learner]]:
 
 
 def make_learner(cfg: TrainConfig, run_dir: Path) -> Learner:
-    """The learner `cfg` asks for (`learner.learner_name`)."""
-    learners()
-    return LEARNERS[learner_name(cfg)](cfg, run_dir)
+    """The learner `cfg` asks for (`learner.learner_name`), on the training env (seeded here) and
+    handed the fields of the config it reads (its `reads`), not the whole config."""
+    cls = learners()[learner_name(cfg.distill)]
+    env = make_train_env(**cfg.env_groups())
+    env.set_seed(cfg.seed)
+    return cls(env, run_dir, **{field: getattr(cfg, field) for field in cls.reads})
 
 
 def run_about(cfg: TrainConfig) -> RunAbout:
@@ -113,7 +119,7 @@ def run_loop(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
     keep_freed_memory()
     seed_everything(cfg.seed)
     learner = make_learner(cfg, run_dir)
-    checkpointer = Checkpointer(cfg, run_dir, learner)
+    checkpointer = Checkpointer(run_dir, learner, cfg.buffer, cfg.resume, run_signature(cfg), cfg.problem())
     state = checkpointer.restore()  # a refused resume raises here, before the run's files are written
     (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.structured(cfg)))
     (run_dir / "command.txt").write_text(" ".join(sys.argv) + "\n")
@@ -141,7 +147,7 @@ def run_loop(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
         for whole in () if done_already else learner.steps(state, stop):
             done = learner.done(counters)
             summary = None
-            if whole and learner.validation_due(state, done):
+            if whole and learner.validation_due(state, done, cfg.validation.interval_frames):
                 t2 = time.perf_counter()
                 try:
                     with stop.interruptible():  # a stop ends a validation, however long it swims
@@ -158,13 +164,15 @@ def run_loop(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             at = learner.progress(counters)
             bar.set_postfix(fps=f"{fps:.0f}", ep_reward=f"{latest_reward:.3g}", updates=counters["updates"])
             finished = done or stop.requested
-            if whole and learner.log_due(state, done):  # a stop keeps its partial row's data in the checkpoint:
+            if whole and learner.log_due(
+                state, done, cfg.logger.interval_frames
+            ):  # a stop keeps its partial row's data in the checkpoint:
                 # the resumed run logs on an uninterrupted run's frames
                 row = {**log_row(state.pending, counters, timers, fps), "time/wall_s": wall_s()}
                 metrics_log.log(row, counters["frames"])
                 state.pending, last["log"] = {}, counters["frames"]
                 plot_curve()  # at most every logger.plot_interval_s; the end draws it below
-            if learner.checkpoint_due(state) or finished:
+            if learner.checkpoint_due(state, cfg.checkpoint.interval_frames) or finished:
                 checkpointer.save(state, wall_s())
                 last["ckpt"] = counters["frames"]
             if finished:

@@ -128,15 +128,17 @@ def test_a_module_over_400_lines_says_in_its_docstring_why_it_is_one():
 
 def test_the_one_loop_enters_its_checkpoints_at_two_names_and_knows_no_learner():
     """train.py is the one loop: run/checkpoint.py's parts sit behind `seed_everything` + `Checkpointer`,
-    and it builds its learner from the registry alone (no collection, agent, buffer or DAgger
-    import: those are the learners'); distill.py keeps the DAgger maths, without a file write."""
+    and it builds the training env and its learner from the registry alone (no collection, agent,
+    buffer or DAgger import: those are the learners'); distill.py keeps the DAgger maths, without a
+    file write."""
     used: dict[str, set[str]] = {}
     for node in ast.walk(ast.parse((ROOT / "train.py").read_text())):
         if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("fishrl."):
             used.setdefault(node.module, set()).update(a.name for a in node.names)
     assert used["fishrl.run.checkpoint"] == {"Checkpointer", "seed_everything"}
     assert used["fishrl.learner"] == {"LEARNERS", "PLUG_INS", "Learner", "learner_name"}
-    assert not {"fishrl.collect", "fishrl.rl", "fishrl.distill", "fishrl.agents", "fishrl.replay"} & set(used)
+    assert used["fishrl.collect"] == {"make_train_env"}
+    assert not {"fishrl.rl", "fishrl.distill", "fishrl.agents", "fishrl.replay"} & set(used)
     distill = (ROOT / "distill.py").read_text()
     assert not [word for word in ("open(", "write_text", "to_csv", "save_policy", "FORMAT") if word in distill]
 
@@ -147,19 +149,6 @@ def test_every_shipped_learner_is_registered_where_it_is_defined():
 
     where = {name: cls.__module__ for name, cls in learners().items()}
     assert where == {"rl": "fishrl.rl", "distill": "fishrl.distill"}
-
-
-def test_following_cfg_from_the_train_command_enters_few_modules():
-    """`tools/cfg_flow.py` follows the config (the TrainConfig and its nodes, by type) from
-    fishrl-train's job through every call that passes it on, into every registered learner:
-    <= 30 module entries."""
-    got = load_tool("cfg_flow").count()
-    entries = set(got["entries"])
-    assert ("fishrl.rl", "fishrl.collect", "make_train_env") in entries  # the counter follows cfg
-    assert ("fishrl.distill", "fishrl.collect", "make_train_env") in entries  # ... into both learners
-    assert ("fishrl.collect", "fishrl.envs.factory", "make_env") in entries  # ... and cfg.env on
-    assert ("fishrl.eval.validation", "fishrl.eval.suites", "yaw_grid") in entries  # ... through validation
-    assert len(got["entries"]) <= 30, len(got["entries"])
 
 
 @pytest.mark.slow
@@ -173,14 +162,18 @@ def test_following_cfg_from_the_train_command_enters_few_modules():
     ],
     ids=["ddpg", "distill"],
 )
-def test_a_training_run_hands_its_config_to_few_modules(overrides, monkeypatch):
+def test_a_training_run_hands_the_whole_config_only_to_the_preflight_and_its_groups_to_few_modules(
+    overrides, monkeypatch
+):
     """The call-by-call walk of the config in a short run of each learner (`cfg_flow.trace`: the
-    very config objects, method calls included): <= 30 stops in other modules, <= 8 climbs back up
-    to a higher layer."""
+    very config objects, method calls included): the loop hands the whole `TrainConfig` to the
+    preflight alone (the learners, the env, the checkpointer get groups or plain values), and its
+    groups make <= 30 stops in other modules with <= 8 climbs back up to a higher layer."""
     monkeypatch.chdir(ROOT.parent)  # the distilled preset names its teacher from the repository root
     got = load_tool("cfg_flow").trace([*overrides, "progress_bar=false", "torch_threads=1"])
+    assert {callee for _, callee, _ in got["whole"]} == {"fishrl.run.preflight"}, got["whole"]
     walked = {m for _, m, _ in got["entries"]}
-    assert {"fishrl.collect", "fishrl.run.checkpoint"} <= walked  # it was walked
+    assert {"fishrl.collect", "fishrl.run.checkpoint", "fishrl.envs.factory"} <= walked  # it was walked
     assert "fishrl.run.card" not in walked  # the card gets what the run is (`run_about`), not the config
     assert len(got["entries"]) <= 30 and len(got["ups"]) <= 8, (len(got["entries"]), len(got["ups"]))
 

@@ -16,7 +16,7 @@ GAMMA = 0.9
 
 def _agent_and_env(*overrides: str):
     cfg = typed(compose_config("train", "experiment=debug", "obs=state", *overrides), "train")
-    env = make_train_env(cfg)
+    env = make_train_env(**cfg.env_groups())
     return cfg, env, make_agent(env, cfg.agent)
 
 

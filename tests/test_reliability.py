@@ -245,7 +245,7 @@ def test_a_sweep_or_a_named_config_is_checked_before_hydra_too(tmp_path, capsys,
 
 def test_the_learner_refuses_nan_losses_and_says_where_from():
     cfg = typed(compose_cfg("train", "experiment=debug", "obs=state"), "train")
-    env = make_train_env(cfg)
+    env = make_train_env(**cfg.env_groups())
     agent = make_ddpg_agent(env, cfg.agent)
     td = env.rollout(4, break_when_any_done=False).reshape(-1)
     good = td.select(
@@ -530,12 +530,13 @@ def test_a_second_process_on_a_run_folder_is_refused_and_a_killed_ones_lock_dies
 
 def _restore_into_fresh_agent(run_dir, cfg):
     """A new DDPG learner for `cfg`, restored from `run_dir`'s checkpoint as a resume does -> (agent, counters)."""
-    from fishrl.rl import OffPolicyLearner
-    from fishrl.run.checkpoint import load_resume_state, model_signature, restore_training_state
+    from fishrl.run.checkpoint import load_resume_state, restore_training_state
+    from fishrl.run.preflight import run_signature
+    from fishrl.train import make_learner
 
-    learner = OffPolicyLearner(cfg, run_dir)
+    learner = make_learner(cfg, run_dir)
     counters, _, _ = restore_training_state(
-        load_resume_state(str(run_dir), run_dir), learner, cfg.buffer, model_signature(cfg)
+        load_resume_state(str(run_dir), run_dir), learner, cfg.buffer, run_signature(cfg)
     )
     return learner.agent, counters
 

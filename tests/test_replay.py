@@ -158,7 +158,7 @@ def test_the_training_collector_s_batches_link_step_to_step_and_read_back_exactl
     from fishrl.replay import make_replay_buffer
 
     cfg = typed(compose_config("train", "experiment=debug", "obs.size=16", "obs.rho=0.9", "env.num_envs=4"), "train")
-    env = make_train_env(cfg)
+    env = make_train_env(**cfg.env_groups())
     buffer = make_replay_buffer(cfg.buffer, tmp_path, pixels=True)
     assert isinstance(buffer, FrameOnceBuffer)
     collector = make_collector(

@@ -16,9 +16,9 @@ ROOT = Path(__file__).resolve().parents[1]
     [
         ("sweeps/run_label.py", [], "the following arguments are required: run_dir"),
         ("sweeps/gait_front.py", ["--gaits", "-5"], "--gaits -5: give a number of gaits >= 1"),
-        ("tools/cfg_flow.py", ["--package", "/nonexistent"], "not a fishrl/ package folder"),
+        ("tools/cfg_flow.py", ["experiment=nonexistent"], "there is no conf/experiment/nonexistent.yaml"),
     ],
-    ids=["run_label_no_args", "gait_front_negative", "cfg_flow_no_package"],
+    ids=["run_label_no_args", "gait_front_negative", "cfg_flow_unknown_preset"],
 )
 def test_a_bad_argument_is_a_usage_error_not_a_traceback(script, args, said):
     result = subprocess.run([sys.executable, str(ROOT / script), *args], capture_output=True, text=True, timeout=300)

@@ -44,7 +44,7 @@ def options(group: str) -> list[str]:
 def instantiate_parts(cfg) -> None:
     cfg = typed(cfg, "train")
     assert isinstance(cfg, TrainConfig)
-    env = make_train_env(cfg)
+    env = make_train_env(**cfg.env_groups())
     agent = make_ddpg_agent(env, cfg.agent)
     td = env.reset()
     assert agent.actor(td)["action"].shape == (env.batch_size[0], 2)
@@ -91,7 +91,7 @@ def test_debug_run_writes_its_artefacts(tmp_path):
     # the policy loads without Hydra and acts within the bounds
     actor, spec, meta = load_policy(tmp_path / "checkpoints" / "policy.pt")
     assert spec.obs_mode == "pixels" and meta["frames"] == 96
-    env = make_train_env(typed(train_cfg("experiment=debug"), "train"))
+    env = make_train_env(**typed(train_cfg("experiment=debug"), "train").env_groups())
     action = actor(env.reset())["action"]
     assert action.shape == (2, 2) and action.abs().max() <= 25.0
 
@@ -323,15 +323,15 @@ def test_resume_refuses_another_model_config(tmp_path):
 
 def test_resume_signature_names_the_algorithm_the_n_steps_and_the_learner():
     """A checkpoint resumes only into the algorithm, the n-step rows and the learner that wrote it."""
-    from fishrl.run.checkpoint import model_signature
+    from fishrl.run.preflight import run_signature
 
     sig = {
-        a: model_signature(typed(train_cfg("experiment=debug", f"agent={a}"), "train")) for a in ("ddpg", "td3", "sac")
+        a: run_signature(typed(train_cfg("experiment=debug", f"agent={a}"), "train")) for a in ("ddpg", "td3", "sac")
     }
     assert set(sig["ddpg"]) == {"obs", "actor", "critic", "algorithm", "n_steps", "learner"}
     assert [sig[a]["algorithm"] for a in sig] == ["ddpg", "td3", "sac"] and sig["ddpg"]["learner"] == "rl"
     assert sig["td3"] != sig["sac"] != sig["ddpg"]
-    three = model_signature(typed(train_cfg("experiment=debug", "agent.n_steps=3"), "train"))
+    three = run_signature(typed(train_cfg("experiment=debug", "agent.n_steps=3"), "train"))
     assert three["n_steps"] == 3 and three != sig["ddpg"]
 
 
@@ -421,7 +421,7 @@ def _textbook_cnn(net, pixels):
 def test_actor_cnn_features_equal_the_textbook_cnn_values_and_gradients():
     torch.manual_seed(0)
     net = ActorNet(6, 128, ActorConfig(), 1.0)
-    env = make_train_env(typed(train_cfg("experiment=debug", "obs=pixels", "env.num_envs=8"), "train"))
+    env = make_train_env(**typed(train_cfg("experiment=debug", "obs=pixels", "env.num_envs=8"), "train").env_groups())
     rendered = env.rollout(4, break_when_any_done=False)["pixels"].reshape(-1, 1, 128, 128)  # flat: many ties
     noise = torch.randint(0, 256, (8, 1, 128, 128), dtype=torch.uint8)
     for pixels in (rendered, noise):
@@ -438,7 +438,7 @@ def test_actor_cnn_features_equal_the_textbook_cnn_values_and_gradients():
 def test_the_collector_acts_with_the_updated_weights_with_or_without_a_copy():
     """The weight sync is skipped only when the collector holds the optimizer's own tensors."""
     cfg = typed(train_cfg("experiment=debug", "env.num_envs=2"), "train")
-    env = make_train_env(cfg)
+    env = make_train_env(**cfg.env_groups())
     agent = make_ddpg_agent(env, cfg.agent)
     td = env.reset()
 
@@ -485,7 +485,7 @@ def test_the_buffer_draws_what_torchrls_storage_draws(tmp_path, storage, monkeyp
     ours = make_replay_buffer(cfg.buffer, tmp_path)._storage
     theirs = LazyMemmapStorage(12, scratch_dir=tmp_path / "theirs") if storage == "memmap" else LazyTensorStorage(12)
     assert type(ours) is not type(theirs)
-    env = make_train_env(cfg)
+    env = make_train_env(**cfg.env_groups())
     written = 0
     for fill in (7, 9):  # 7 of 12, then 16: wrapped
         data = env.rollout(fill, break_when_any_done=False).reshape(-1)
@@ -511,7 +511,7 @@ def test_update_moves_everything_as_the_textbook_step_eager_and_compiled(experim
     Adam.step -> SoftUpdate.step does, for pixels with the textbook CNN; a second compiled agent in
     the same process (another reward scale) must get its own graph, not the first one's constants."""
     cfg = typed(train_cfg(f"experiment={experiment}", "env.num_envs=2"), "train")
-    env = make_train_env(cfg)
+    env = make_train_env(**cfg.env_groups())
     agent_cfg = cfg.agent
 
     def fresh_agent():
@@ -563,7 +563,7 @@ def test_annealed_learning_rates_reach_the_compiled_update():
     cfg = typed(
         train_cfg("experiment=debug", "obs=state", "agent.lr_end=0.1", "agent.lr_annealing_frames=100"), "train"
     )
-    env = make_train_env(cfg)
+    env = make_train_env(**cfg.env_groups())
     frames = [0, 50, 100, 200]  # shares 1, 0.55, 0.1, 0.1
 
     def fresh_agent():
@@ -663,7 +663,7 @@ def test_td3_and_sac_updates_move_everything_as_their_textbook_steps(algorithm):
     TorchRL's own recipe does, eager and compiled (the compiled graph drawing its random numbers
     as eager does: inductor's fallback_random)."""
     cfg = typed(train_cfg("experiment=ablations/yaw_hold", f"agent={algorithm}", "env.num_envs=2"), "train")
-    env = make_train_env(cfg)
+    env = make_train_env(**cfg.env_groups())
 
     def fresh_agent():
         torch.manual_seed(0)
@@ -743,7 +743,7 @@ def test_td3_and_sac_train_checkpoint_resume_and_evaluate(tmp_path, caplog, algo
     assert spec.head == ("tanh_normal" if algorithm == "sac" else "deterministic")
     if algorithm == "sac":
         cfg = typed(train_cfg("experiment=debug", "agent=sac"), "train")
-        env = make_train_env(cfg)
+        env = make_train_env(**cfg.env_groups())
         agent = make_agent(env, cfg.agent)
         td = env.rollout(3, break_when_any_done=False)
         with set_exploration_type(ExplorationType.DETERMINISTIC):

@@ -133,7 +133,6 @@ from fishrl.config.train import (  # noqa: F401
     TrainConfig,
     ValidationConfig,
     problem_changes,
-    run_problem,
 )
 from fishrl.errors import ConfigError  # noqa: F401 - where the config errors came from before
 

@@ -1,5 +1,5 @@
 """`fishrl-train`'s top-level schema and the training loop's groups (collector, buffer, logger,
-checkpoint, validation, distill), and the problem record a resume must match (`run_problem`).
+checkpoint, validation, distill), and the problem record a resume must match (`TrainConfig.problem`).
 
 Long because `TrainConfig` checks values across its groups (the buffer against the batch, n-step
 returns against the collected batch, the image against the network), and those checks need every
@@ -340,6 +340,26 @@ class TrainConfig:
     """Where the networks, the replay buffer and the update run: cpu | cuda | auto (cuda when
     present). The physics and rendering stay on the CPU; images cross as uint8."""
 
+    def problem(self) -> dict:
+        """What a run learns to solve, which a resume must not change: the fish and its simulation, the
+        reward, what the policy sees, the task and the episodes (their length and randomisation). A
+        checkpoint records it (`problem`) so that a resume with other values is refused (the buffer
+        would mix rewards, and config.yaml and card.json would describe the whole run so)."""
+        problem = {k: asdict(getattr(self, k)) for k in ("fish", "sim", "reward", "obs", "task")}
+        problem["env"] = {"t_total": self.env.t_total, "randomize": dict(self.env.randomize)}
+        return json.loads(json.dumps(problem))
+
+    def env_groups(self) -> dict[str, Any]:
+        """The groups the training env is built from: `collect.make_train_env(**cfg.env_groups())`."""
+        return {
+            "fish": self.fish,
+            "sim": self.sim,
+            "task": self.task,
+            "reward": self.reward,
+            "obs": self.obs,
+            "env": self.env,
+        }
+
     def __post_init__(self) -> None:
         if self.device not in DEVICES and not self.device.startswith("cuda:"):
             raise ConfigError(f"device = {self.device!r} is unknown; choose one of {DEVICES} (or cuda:N).")
@@ -413,18 +433,8 @@ def _never_updates(cfg: TrainConfig) -> str | None:
     return None
 
 
-def run_problem(cfg: TrainConfig) -> dict:
-    """What a run learns to solve, which a resume must not change: the fish and its simulation, the
-    reward, what the policy sees, the task and the episodes (their length and randomisation). A
-    checkpoint records it (`problem`) so that a resume with other values is refused (the buffer
-    would mix rewards, and config.yaml and card.json would describe the whole run so)."""
-    problem = {k: asdict(getattr(cfg, k)) for k in ("fish", "sim", "reward", "obs", "task")}
-    problem["env"] = {"t_total": cfg.env.t_total, "randomize": dict(cfg.env.randomize)}
-    return json.loads(json.dumps(problem))
-
-
 def problem_changes(saved: dict, now: dict, prefix: str = "") -> list[str]:
-    """The dotted keys where two `run_problem` records differ, as `key: saved -> now`."""
+    """The dotted keys where two `TrainConfig.problem` records differ, as `key: saved -> now`."""
     changes = []
     for key in sorted(set(saved) | set(now)):
         a, b = saved.get(key), now.get(key)

@@ -25,7 +25,7 @@ import numpy as np
 import torch
 
 from fishrl.agents.checkpoint import STATE_FORMAT, CheckpointError, atomic_save, safe_load, save_policy, validated_path
-from fishrl.config import BufferConfig, TrainConfig, problem_changes, run_problem
+from fishrl.config import AgentConfig, BufferConfig, DistillConfig, ObsConfig, problem_changes
 from fishrl.learner import Learner, learner_name
 from fishrl.replay import tensor_bytes
 from fishrl.run.files import free_bytes
@@ -70,13 +70,16 @@ def set_rng_state(state: dict) -> None:
     random.setstate((3, tuple(json.loads(state["python"])), None))
 
 
-def model_signature(cfg: TrainConfig) -> dict:
+def model_signature(obs: ObsConfig, agent: AgentConfig, distill: DistillConfig) -> dict:
     """What a checkpoint must match to be resumed: the networks and what they see, the algorithm,
-    the n of the buffer's n-step rows, and the learner (DAgger's state is not RL's)."""
+    the n of the buffer's n-step rows, and the learner (`learner_name(distill)`: DAgger's state is
+    not RL's)."""
     sig: dict[str, Any] = {
-        k: dataclasses.asdict(getattr(c, k)) for c, k in ((cfg, "obs"), (cfg.agent, "actor"), (cfg.agent, "critic"))
+        "obs": dataclasses.asdict(obs),
+        "actor": dataclasses.asdict(agent.actor),
+        "critic": dataclasses.asdict(agent.critic),
     }
-    sig.update(algorithm=cfg.agent.algorithm, n_steps=cfg.agent.n_steps, learner=learner_name(cfg))
+    sig.update(algorithm=agent.algorithm, n_steps=agent.n_steps, learner=learner_name(distill))
     return json.loads(json.dumps(sig))
 
 
@@ -336,25 +339,28 @@ class Checkpointer:
     `save_validated`: the kept policies. A memmap buffer's disk space is checked when it is built,
     before any work."""
 
-    def __init__(self, cfg: TrainConfig, run_dir: Path, learner: Learner) -> None:
-        self.cfg, self.run_dir, self.learner = cfg, run_dir, learner
+    def __init__(
+        self, run_dir: Path, learner: Learner, buffer: BufferConfig, resume: str | None, signature: dict, problem: dict
+    ) -> None:
+        """`signature` (`model_signature`) and `problem` (`TrainConfig.problem`): what this command
+        trains, which a resumed checkpoint must match and each new one records."""
+        self.run_dir, self.learner, self.buffer_cfg, self.resume = run_dir, learner, buffer, resume
+        self.signature, self.problem = signature, problem
         self.ckpt_dir = run_dir / "checkpoints"
-        self.signature = model_signature(cfg)
-        self.memmap = learner.buffer is not None and cfg.buffer.storage == "memmap"
+        self.memmap = learner.buffer is not None and buffer.storage == "memmap"
         self.resumed = False
         self.per_transition = 0
         if self.memmap:
             fake = learner.env.fake_tensordict().select(*learner.keys, strict=False)
             self.per_transition = tensor_bytes(fake.values(True, True))
-            require_memmap_space(cfg.buffer, run_dir, self.per_transition)
+            require_memmap_space(buffer, run_dir, self.per_transition)
 
     def restore(self) -> TrainState:
-        cfg = self.cfg
-        loaded = load_resume_state(cfg.resume, self.run_dir) if cfg.resume else None
+        loaded = load_resume_state(self.resume, self.run_dir) if self.resume else None
         if loaded is None:
             return TrainState.resumed(TrainState().counters, {}, {})
         counters, best, loop = restore_training_state(
-            loaded, self.learner, cfg.buffer, self.signature, run_problem(cfg)
+            loaded, self.learner, self.buffer_cfg, self.signature, self.problem
         )
         self.resumed = True
         return TrainState.resumed(counters, best, loop)
@@ -363,8 +369,8 @@ class Checkpointer:
         """What a policy checkpoint records of the run: its frames, task, fish and folder."""
         return {
             "frames": state.counters["frames"],
-            "task": dataclasses.asdict(self.cfg.task),
-            "fish": dataclasses.asdict(self.cfg.fish),  # fishrl-eval refuses another fish unless asked
+            "task": self.problem["task"],
+            "fish": self.problem["fish"],  # fishrl-eval refuses another fish unless asked
             "run_dir": str(self.run_dir),
         }
 
@@ -380,13 +386,13 @@ class Checkpointer:
         save_policy(path, self.learner.actor, self.learner.spec, meta)
 
     def save(self, state: TrainState, wall_s: float) -> None:
-        buffer, cfg = self.learner.buffer, self.cfg
-        reserve = (cfg.buffer.size - len(buffer)) * self.per_transition if self.memmap else 0  # a memmap still growing
+        buffer, buffer_cfg = self.learner.buffer, self.buffer_cfg
+        reserve = (buffer_cfg.size - len(buffer)) * self.per_transition if self.memmap else 0  # a memmap still growing
         saved = {
             "counters": state.counters,
             "best": state.best,
             "signature": self.signature,
-            "problem": run_problem(cfg),
+            "problem": self.problem,
             "loop": state.loop(wall_s),
         }
-        save_checkpoint(self.ckpt_dir, self.learner, cfg.buffer, saved, reserve, self.policy_meta(state))
+        save_checkpoint(self.ckpt_dir, self.learner, buffer_cfg, saved, reserve, self.policy_meta(state))

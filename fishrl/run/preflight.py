@@ -15,7 +15,7 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
-from fishrl.config import EvalConfig, TrainConfig, run_problem, typed
+from fishrl.config import EvalConfig, TrainConfig, typed
 from fishrl.config.machine import check_memory, gpu_memory_bytes, resolve_device
 from fishrl.errors import CheckpointError, ConfigError
 
@@ -184,16 +184,23 @@ def check_objective(cfg: TrainConfig) -> None:
 def check_resumable(cfg: TrainConfig, run_dir: Path) -> None:
     """Refuse `cfg.resume` before the run folder is touched: every checkpoint generation unreadable,
     counters that are not counts, another model (obs, networks, algorithm, learner), or another
-    problem (`run_problem`: fish, simulation, reward, obs, task, episodes) than the checkpoint's."""
+    problem (`TrainConfig.problem`: fish, simulation, reward, obs, task, episodes) than the checkpoint's."""
     if not cfg.resume:
         return
-    from fishrl.run.checkpoint import check_state, load_resume_state, model_signature
+    from fishrl.run.checkpoint import check_state, load_resume_state
 
     loaded = load_resume_state(cfg.resume, run_dir)
     if loaded is None:  # resume=auto with no checkpoint yet: a fresh start
         return
     state, path = loaded
     try:
-        check_state(state, path, model_signature(cfg), run_problem(cfg))
+        check_state(state, path, run_signature(cfg), cfg.problem())
     except (KeyError, TypeError, ValueError) as err:  # as the restore names a torn state
         raise CheckpointError(f"{path} has the training-state format tag but not its contents ({err!r}).") from None
+
+
+def run_signature(cfg: TrainConfig) -> dict:
+    """The model a run trains, which its checkpoints record (`run.checkpoint.model_signature`)."""
+    from fishrl.run.checkpoint import model_signature
+
+    return model_signature(cfg.obs, cfg.agent, cfg.distill)
