@@ -32,8 +32,9 @@ import torch
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
-from fishrl.config import ConfigError, FishParams, SimConfig, typed
+from fishrl.config import FishParams, SimConfig, typed
 from fishrl.config.design import DesignConfig, DesignStudyConfig, GaitConfig
+from fishrl.errors import ConfigError
 from fishrl.physics.muscle import heating_voltages, muscle_voltages
 from fishrl.physics.simulator import FishSimulator
 from fishrl.physics.state import IDX, rest_state

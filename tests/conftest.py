@@ -1,5 +1,6 @@
-"""Shared test set-up: one torch thread (fast on small CPUs), the tests folder on sys.path, and the
-one way tests compose a command's config (`compose_config`, also the `compose` fixture)."""
+"""Shared test set-up: one torch thread (fast on small CPUs), the tests folder on sys.path, the
+one way tests compose a command's config (`compose_config`, also the `compose` fixture), and a
+short training subprocess to kill, stop and resume (`debug_train_cmd`, `checkpoint_frames`)."""
 
 import sys
 from pathlib import Path
@@ -14,6 +15,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 torch.set_num_threads(1)
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
+BIN = Path(sys.executable).parent  # the venv's console scripts (fishrl-train, ...)
 
 
 def load_tool(name: str):
@@ -53,3 +55,29 @@ def pytest_collection_modifyitems(config, items):
 def compose():
     """`compose("train", "experiment=debug", ...)`: `compose_config` as a fixture."""
     return compose_config
+
+
+def debug_train_cmd(
+    run_dir: Path, *extra: str, obs: str = "state", frames: int = 320, checkpoint_every: int = 16, log_every: int = 8
+) -> list[str]:
+    """`fishrl-train experiment=debug` into `run_dir` as a subprocess: a few hundred frames,
+    checkpointed and logged often, so a test can kill, stop and resume it."""
+    return [
+        str(BIN / "fishrl-train"),
+        "experiment=debug",
+        f"obs={obs}",
+        f"collector.total_frames={frames}",
+        f"checkpoint.interval_frames={checkpoint_every}",
+        f"logger.interval_frames={log_every}",
+        "progress_bar=false",
+        f"hydra.run.dir={run_dir}",
+        *extra,
+    ]
+
+
+def checkpoint_frames(run_dir: Path) -> int:
+    """The frames of `run_dir`'s latest training state (0 while it is absent or mid-write)."""
+    try:
+        return int(torch.load(run_dir / "checkpoints" / "training_state.pt", weights_only=True)["counters"]["frames"])
+    except Exception:  # noqa: BLE001 - mid-write or absent
+        return 0

@@ -236,6 +236,29 @@ def test_the_layout_page_names_every_package_and_top_level_module():
     assert len(packages) >= 8 and [name for name in packages + modules if name not in page] == []
 
 
+# what a test module not named for a module of fishrl/ or a script of tools/ holds (docs/testing.md)
+TEST_CONCEPTS = {
+    "architecture": "the package's shape: imports, layers, who gets the config, this map",
+    "presets": "conf/experiment/: every preset composes, names today's presets",
+    "release": "the wheel and the sdist a release ships",
+    "docs_site": "the MkDocs site builds and its links resolve",
+    "sweeps": "sweeps/: the recipes end to end on tiny settings",
+    "slurm": "sweeps on a real one-node SLURM cluster and a Ray cluster",
+    "scripts": "the scripts of sweeps/ and tools/: a bad argument is a usage error",
+}
+
+
+def test_every_test_module_is_named_for_the_module_it_tests_or_a_named_concept():
+    """tests/test_<name>.py holds the tests of fishrl's module or package <name> (any depth), of
+    tools/<name>.py, or of a concept in TEST_CONCEPTS: the name says where a new test goes."""
+    modules = {p.stem for p in ROOT.rglob("*.py")} | {p.parent.name for p in ROOT.rglob("__init__.py")}
+    tools = {p.stem for p in (ROOT.parent / "tools").glob("*.py")}
+    names = [p.stem.removeprefix("test_") for p in sorted((ROOT.parent / "tests").glob("test_*.py"))]
+    assert len(names) > 30 and [n for n in names if n not in modules | tools | set(TEST_CONCEPTS)] == []
+    page = (ROOT.parent / "docs" / "testing.md").read_text()
+    assert [c for c in TEST_CONCEPTS if f"`test_{c}.py`" not in page] == []
+
+
 def test_no_code_outside_a_suites_registration_asks_which_suite_it_is():
     """Each suite owns its case names, video titles, path, summary and figure (`eval.suites.Suite`):
     the evaluation, its CLI and validation never compare a suite's name."""

@@ -9,7 +9,8 @@ from tensordict import TensorDict
 
 from fishrl.agents import make_agent
 from fishrl.collect import Collection, make_train_env
-from fishrl.config import ConfigError, typed
+from fishrl.config import typed
+from fishrl.errors import ConfigError
 
 GAMMA = 0.9
 
@@ -98,3 +99,23 @@ def test_a_run_with_n_step_returns_trains_and_resumes(tmp_path):
     assert first["updates"] > 0 and set(steps.unique().tolist()) == {1, 2, 3, 4}
     final = train(typed(compose_config("train", *over, f"resume={tmp_path}"), "train"), tmp_path)
     assert final["frames"] == 96 and final["updates"] > first["updates"]
+
+
+def test_train_success_does_not_count_episodes_a_fault_ended():
+    from fishrl.collect import batch_stats
+    from fishrl.reward import TERMS
+
+    n = 4
+    fault = torch.tensor([True, True, False, False])
+    info = {f"reward_{t}": torch.zeros(n) for t in TERMS} | {"physics_fault": fault}
+    nxt = {
+        "done": torch.ones(n, 1, dtype=torch.bool),
+        "terminated": torch.tensor([[True], [True], [True], [False]]),
+        "reward": torch.zeros(n, 1),
+        "episode_reward": torch.zeros(n, 1),
+        "step_count": torch.ones(n, 1),
+        "info": info,
+    }
+    stats = batch_stats(TensorDict({"next": nxt}, batch_size=[n]))
+    assert stats["train/success"] == 0.25  # the one episode that ended on its target, not the two faults
+    assert stats["train/physics_faults"] == 2

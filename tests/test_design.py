@@ -14,9 +14,10 @@ import pandas as pd
 import pytest
 from conftest import compose_config
 
-from fishrl.config import ConfigError, FishParams, SimConfig, typed
+from fishrl.config import FishParams, SimConfig, typed
 from fishrl.config.design import DesignConfig, GaitConfig
 from fishrl.design import design_job, measure, pareto, study
+from fishrl.errors import ConfigError
 
 ROOT = Path(__file__).resolve().parents[1]
 TRIALS = ROOT / "docs" / "design" / "trials.csv"

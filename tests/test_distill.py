@@ -11,8 +11,9 @@ import torch
 from conftest import compose_config
 
 from fishrl.agents import CheckpointError, load_policy
-from fishrl.config import ConfigError, typed
+from fishrl.config import typed
 from fishrl.distill import Aggregate, fit, load_teacher
+from fishrl.errors import ConfigError
 from fishrl.run.preflight import check_teachers
 from fishrl.run.signals import StopOnSignal
 from fishrl.train import train

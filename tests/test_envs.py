@@ -434,3 +434,36 @@ def test_domain_randomization_per_fish_in_range_seeded_and_in_the_physics():
         a.step(torch.tensor([[25.0, 0.0]]).expand(16, 2))
     turned = (a.state[:, 2] - th0).abs()[torch.argsort(a.randomizer.factors[:, 0])]
     assert (turned[1:] < turned[:-1]).all(), turned  # heavier turns slower, fish by fish
+
+
+# ------------------------------------------------------------------ the gym env: copies and bounds
+def test_the_gym_env_survives_pickle_and_deepcopy_and_the_copy_steps_as_the_original():
+    import copy
+    import pickle
+
+    import gymnasium as gym
+
+    import fishrl.envs  # noqa: F401 - registers the ids
+
+    env = gym.make("fishrl/FishYaw-v0", obs="state")
+    env.reset(seed=3)
+    action = np.array([10.0, -5.0], dtype=np.float32)
+    for clone in (copy.deepcopy(env), pickle.loads(pickle.dumps(env))):
+        mine, theirs = copy.deepcopy(env).step(action)[0], clone.step(action)[0]
+        np.testing.assert_array_equal(mine, theirs)
+
+
+def test_the_gym_env_refuses_non_finite_targets_and_poses_instead_of_returning_nan_observations():
+    import gymnasium as gym
+
+    import fishrl.envs  # noqa: F401 - registers the ids
+    from fishrl.errors import ConfigError
+
+    with pytest.raises(ConfigError, match=r"task.target_deg = nan"):
+        gym.make("fishrl/FishYaw-v0", obs="state", task={"target_deg": float("nan")})
+    env = gym.make("fishrl/FishYaw-v0", obs="state")
+    with pytest.raises(ConfigError, match=r"reset option theta_star = inf must be a finite angle"):
+        env.reset(options={"theta_star": float("inf")})
+    way = gym.make("fishrl/FishWaypoints-v0", obs="state")
+    with pytest.raises(ConfigError, match=r"reset option pose = \[nan, 0.0, 0.0\]: x and y must be finite"):
+        way.reset(options={"pose": [float("nan"), 0.0, 0.0]})

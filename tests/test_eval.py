@@ -16,12 +16,13 @@ import pandas as pd
 import pytest
 import torch
 from conftest import compose_config
+from tensordict import TensorDict
 
 from fishrl.agents import CheckpointError
-from fishrl.config import ConfigError
-from fishrl.eval.metrics import grid_targets_deg, settling_metrics, yaw_grid_summary
+from fishrl.errors import ConfigError, RunFileError
+from fishrl.eval.metrics import grid_targets_deg, settling_metrics, validation_score, yaw_grid_summary
 from fishrl.eval.policies import baseline_policy
-from fishrl.eval.suites import yaw_grid
+from fishrl.eval.suites import line, waypoints, yaw_grid, yaw_manoeuvre
 from fishrl.eval_cli import run_eval
 from fishrl.figures import make_figures
 
@@ -177,7 +178,6 @@ def test_label_card_names_a_policy_from_its_runs_card_and_refuses_a_run_without_
     """label=card (one fishrl-eval multirun over many runs, as reproduce.sh does): the label says
     the experiment, the observation where the name does not, the reward, the ending and the seed;
     a run without a readable card is refused, naming the file, before the policy is loaded."""
-    from fishrl.errors import RunFileError
     from fishrl.run.card import card_label
 
     run = tmp_path / "run"
@@ -522,3 +522,33 @@ def test_an_evaluation_into_a_folder_with_an_earlier_render_removes_that_render(
         run_eval(eval_cfg("policy=baseline", "eval=yaw_manoeuvre", "eval.duration_s=2"), out)
     assert not (out / "yaw_manoeuvre.gif").exists() and not (out / "yaw_manoeuvre.mp4").exists()
     assert (out / "yaw_grid.gif").exists() and "showed the earlier evaluation" in caplog.text  # another suite's stays
+
+
+# ------------------------------------------------------------------ a physics fault is a failure
+def _nan_policy(td: TensorDict) -> torch.Tensor:
+    """What a policy with NaN weights (or the baseline with v_max = nan) emits."""
+    return torch.full((td.batch_size[0], 2), float("nan"))
+
+
+def test_a_physics_fault_is_never_scored_as_a_settled_manoeuvre():
+    table, roll = yaw_manoeuvre(baseline_policy(v_max=float("nan")), duration_s=5.0)
+    assert roll.faulted.all()
+    row = table.iloc[0]
+    assert row.faulted and not row.settled and math.isnan(row.settling_time_s) and math.isnan(row.sse_mean_deg)
+
+
+def test_a_faulted_grid_target_reads_as_failed_in_the_table_the_summary_and_the_validation_score():
+    table, _ = yaw_grid(_nan_policy, duration_s=5.0, step_deg=90.0, hold_window_s=2.0)
+    assert table.faulted.all() and not table.settled.any()
+    assert np.isinf(table.mean_abs_error_deg).all() and np.isinf(table.last_abs_max_deg).all()
+    summary = yaw_grid_summary(table)
+    assert summary["faulted"] == len(table) and summary["settled"] == 0 and summary["held_5deg_last"] == 0
+    assert validation_score(summary) == -math.inf
+    assert validation_score(summary, "hold") == -math.inf
+
+
+def test_a_faulted_line_start_is_the_worst_and_a_faulted_route_stops_counting_at_the_fault():
+    lines, _ = line(_nan_policy, duration_s=5.0)
+    assert lines.faulted.all() and np.isinf(lines.final_abs_cte_cm).all()
+    route, roll = waypoints(_nan_policy, duration_s=5.0)
+    assert roll.faulted.all() and route.empty

@@ -4,9 +4,13 @@ figure is written whole or not at all."""
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
+import forkcli
 import matplotlib.figure
+import numpy as np
+import pandas as pd
 import pytest
 from conftest import compose_config
 
@@ -97,8 +101,6 @@ def test_figures_into_a_named_folder_leave_no_log_folder_and_no_log_among_them(r
     outputs/figures/<time>/ folder holding a log of its own."""
     import sys
 
-    import forkcli
-
     out = tmp_path / "figs"
     cmd = [str(Path(sys.executable).parent / "fishrl-figures"), f"results=[{result}]", f"out={out}"]
     done = forkcli.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
@@ -134,7 +136,6 @@ def test_validation_curves_pool_the_seeds_of_a_configuration_and_never_two_confi
 def test_fig8_marks_each_configurations_unsettled_targets_in_its_own_colour(tmp_path, monkeypatch):
     """Every configuration's "not settled" was the same red x at one height: two configurations'
     marks could not be told apart, and one hid the other."""
-    import numpy as np
     import pandas as pd
 
     import fishrl.figures as figures
@@ -152,3 +153,30 @@ def test_fig8_marks_each_configurations_unsettled_targets_in_its_own_colour(tmp_
     a, b = lines["a: not settled"], lines["b: not settled"]
     assert a.get_color() == lines["a"].get_color() != b.get_color() == lines["b"].get_color()
     assert a.get_ydata()[0] != b.get_ydata()[0]  # at 90 deg both: one above the other
+
+
+# ------------------------------------------------------------------ fishrl-figures with nothing to draw
+def test_fishrl_figures_with_nothing_to_draw_exits_2_and_has_its_own_help(monkeypatch, capsys):
+    from fishrl.cli import figures
+
+    for argv in ([], ["out=somewhere"]):
+        monkeypatch.setattr(sys, "argv", ["fishrl-figures", *argv])
+        with pytest.raises(SystemExit) as info:
+            figures()
+        assert info.value.code == 2 and "nothing to draw" in capsys.readouterr().err
+    monkeypatch.setattr(sys, "argv", ["fishrl-figures", "--help"])
+    with pytest.raises(SystemExit) as info:
+        figures()
+    page = capsys.readouterr().out
+    assert (
+        info.value.code == 0
+        and "results" in page
+        and "never docs/" not in page
+        and "default: this command's own" in page
+    )
+
+
+def test_fishrl_figures_default_output_is_not_the_committed_docs_folder():
+    from omegaconf import OmegaConf
+
+    assert OmegaConf.load(Path(__file__).resolve().parents[1] / "conf" / "figures.yaml").out is None

@@ -232,3 +232,19 @@ def test_the_disk_check_counts_every_tensor_of_a_stored_transition():
     buffer.extend(TensorDict(step, batch_size=[3]))
     # float32 obs, float64 action, next: obs, reward, done; and the int64 "index" the buffer adds
     assert transition_bytes(buffer) == 11 * 4 + 2 * 8 + (11 * 4 + 4 + 1) + 8
+
+
+# ------------------------------------------------------------------ the saved buffer
+def test_a_partly_filled_buffer_is_saved_as_its_transitions_not_its_whole_storage(tmp_path):
+    from fishrl.config import BufferConfig
+    from fishrl.replay import make_replay_buffer
+    from fishrl.run.checkpoint import load_buffer, save_buffer
+
+    buffer = make_replay_buffer(BufferConfig(size=1000), tmp_path)
+    frames = TensorDict({"pixels": torch.ones(10, 64, 64, dtype=torch.uint8)}, batch_size=[10])
+    buffer.extend(frames)
+    path = save_buffer(tmp_path, buffer, frames=10)
+    assert path.stat().st_size < 3 * 10 * 64 * 64  # ~41 KB of images, not the 4 MB storage
+    again = make_replay_buffer(BufferConfig(size=1000), tmp_path)
+    assert load_buffer(tmp_path, again, frames=10) and len(again) == 10
+    assert torch.equal(again.storage[:10]["pixels"], frames["pixels"])

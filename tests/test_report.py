@@ -99,3 +99,20 @@ def test_one_bad_job_marks_its_report_row_and_the_report_goes_on(tmp_path):
     empty.mkdir()
     out = _report(empty)
     assert out.returncode == 2 and "holds no Hydra job folders" in out.stderr and "Traceback" not in out.stderr
+
+
+# ------------------------------------------------------------------ status files and the report
+def test_a_crafted_status_file_reads_as_no_status_and_a_torn_final_metrics_marks_its_report_row(tmp_path):
+    from fishrl.report import collect
+    from fishrl.run.folder import read_status
+
+    for n, final in enumerate(['{"frames": 32, "train/updates": 24}', '{"frames": 3']):
+        job = tmp_path / str(n)
+        (job / ".hydra").mkdir(parents=True)
+        (job / ".hydra" / "overrides.yaml").write_text(f"- seed={n}\n")
+        (job / "status.json").write_text("[1, 2]" if n else '{"status": "complete"}')
+        (job / "final_metrics.json").write_text(final)
+    assert read_status(tmp_path / "1") == {}
+    jobs = collect(tmp_path).set_index("job")
+    assert jobs.loc["0", "frames"] == 32 and jobs.loc["0", "error"] == ""
+    assert jobs.loc["1", "status"] == "unknown" and "unreadable final_metrics.json" in jobs.loc["1", "error"]

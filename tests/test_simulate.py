@@ -14,6 +14,7 @@ import pytest
 from conftest import compose_config
 
 import fishrl.simulate as simulate_module
+from fishrl.cli import check_before_run
 from fishrl.config import typed
 from fishrl.errors import ConfigError, PhysicsError
 from fishrl.simulate import CSV_COLUMNS, run
@@ -263,10 +264,20 @@ def test_the_disk_check_bounds_the_widest_rows_not_the_average(tmp_path, monkeyp
 
 
 def test_an_input_file_that_does_not_exist_is_refused_before_the_run_folder(tmp_path, capsys):
-    from fishrl.cli import check_before_run
 
     run_dir = tmp_path / "run"
     with pytest.raises(SystemExit) as info:
         check_before_run("simulate", ["input=file", f"input.path={tmp_path / 'nope.csv'}", f"hydra.run.dir={run_dir}"])
     assert info.value.code == 2 and "nope.csv' is not a file" in capsys.readouterr().err
     assert not run_dir.exists()
+
+
+def test_simulate_refuses_an_unwritable_out_before_simulating(tmp_path, monkeypatch):
+    import fishrl.simulate as simulate
+
+    blocker = tmp_path / "a_file"  # a file where a folder would have to be (root may write anywhere)
+    blocker.write_text("x")
+    cfg = compose_config("simulate", f"out={blocker / 'deeper' / 'x.csv'}", "duration=1000")
+    monkeypatch.setattr(simulate, "FishSimulator", lambda *a, **k: pytest.fail("simulated before refusing"))
+    with pytest.raises(ConfigError, match="cannot write there"):
+        simulate.run(cfg, tmp_path)  # refused before 1000 s of physics, not after

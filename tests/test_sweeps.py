@@ -4,8 +4,10 @@ resumes, and the sweep scripts (reproduce, figures, failed jobs, shipping a run,
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import forkcli
@@ -29,7 +31,6 @@ def _run(cmd: list[str], cwd: Path, timeout: int = 1800) -> subprocess.Completed
 
 def _run_sweep_script(script: str, *args: str, cwd: Path, timeout: int = 1800, **env: str):
     """`bash sweeps/<script> args...` with this venv's commands first on PATH (and `env` added)."""
-    import os
 
     env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}", **env}
     cmd = ["bash", str(ROOT / "sweeps" / script), *args]
@@ -90,10 +91,8 @@ def ray_cluster():
     """A one-node Ray cluster as `ray start --head` makes one (its own port and temp folder, so it
     neither meets nor stops another Ray on this machine); yields its address and its session folder,
     and is stopped after the test."""
-    import os
     import shutil
     import tempfile
-    import time
 
     if not _installed("hydra_plugins.hydra_ray_launcher"):
         pytest.skip("the optional [ray] extra is not installed (make venv installs it)")
@@ -129,7 +128,6 @@ def test_ray_cluster_runs_a_two_seed_sweep_reported_as_a_local_one(tmp_path, ray
     """hydra/launcher=ray_cluster joins a running cluster (address=auto, here through RAY_ADDRESS):
     the jobs run in the cluster's workers (their logs are in its session folder) and the sweep's
     folders and report are a local sweep's."""
-    import os
 
     address, session = ray_cluster
     sweep = tmp_path / "sweep"
@@ -441,3 +439,15 @@ def test_score_rounds_checks_every_run_folder_before_scoring_any(tmp_path):
     )
     assert done.returncode != 0 and f"{bad}: needs" in done.stderr and "keep_each=true" in done.stderr
     assert not (good / "rounds.csv").exists()
+
+
+def test_an_optional_plugin_whose_namespace_is_absent_counts_as_not_installed(monkeypatch):
+    import importlib.util
+
+    import test_sweeps
+
+    def absent(name, *args):
+        raise ModuleNotFoundError(f"No module named {name.split('.')[0]!r}")
+
+    monkeypatch.setattr(importlib.util, "find_spec", absent)
+    assert test_sweeps._installed("hydra_plugins.hydra_ray_launcher") is False

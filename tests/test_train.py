@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import copy
 import json
+import os
+import signal
+import sys
+import time
 from pathlib import Path
 
 import forkcli
@@ -19,11 +23,14 @@ from omegaconf import open_dict
 from fishrl.agents import CheckpointError, load_policy, make_agent
 from fishrl.agents.ddpg import make_ddpg_agent
 from fishrl.agents.networks import ActorNet
+from fishrl.cli import check_before_run
 from fishrl.collect import make_collector, make_train_env, policy_weight_sync, transition_keys
-from fishrl.config import ActorConfig, ConfigError, TrainConfig, typed
+from fishrl.config import ActorConfig, TrainConfig, typed
+from fishrl.errors import ConfigError
 from fishrl.eval.metrics import validation_score, yaw_grid_summary
 from fishrl.eval.policies import actor_policy
 from fishrl.eval.suites import yaw_grid
+from fishrl.eval_cli import run_eval
 from fishrl.replay import make_replay_buffer
 from fishrl.train import train
 from fishrl.update import lr_annealer, make_update
@@ -98,7 +105,7 @@ def test_debug_run_writes_its_artefacts(tmp_path):
 
 @pytest.mark.slow
 def test_a_policy_trained_with_the_temperatures_is_evaluated_with_them_and_refused_without(tmp_path):
-    from fishrl.config import ConfigError
+    from fishrl.errors import ConfigError
     from fishrl.eval_cli import run_eval
 
     cfg = train_cfg("experiment=debug", "obs=state", "obs.temperatures=true", "collector.total_frames=32")
@@ -152,8 +159,6 @@ def test_a_stop_signal_ends_a_validation_at_once_and_the_run_checkpoints(tmp_pat
     """validation.interval_frames=16 validation.duration_s=1e12 stayed in validation and logged
     SIGTERM without acting on it: the duration is bounded as eval.duration_s is, and a signal
     during a validation (here one that would never end) abandons it and stops the run."""
-    import os
-    import signal
     import time
 
     import fishrl.train as train_module
@@ -270,7 +275,6 @@ def test_killed_and_resumed_run_ends_like_a_straight_one(tmp_path):
 def test_a_resumed_runs_wall_time_counts_every_sitting(tmp_path):
     """card.json's wall_s is the training time of all sittings: the checkpoint carries the time so
     far (here set to 1000 s by hand), and the resumed sitting adds its own."""
-    import time
 
     first = train(train_cfg("experiment=debug", "collector.total_frames=48", "buffer.checkpoint=false"), tmp_path)
     path = tmp_path / "checkpoints" / "training_state.pt"
@@ -767,7 +771,6 @@ def test_a_gpu_runs_config_builds_here_and_the_preflight_refuses_it_before_any_f
     """Configs are data: the typed config of a GPU run with a GPU-sized buffer (~150 GB of images)
     builds on this CPU machine (a login node) without error; fishrl-train refuses it at the
     preflight, before Hydra makes the run folder."""
-    from fishrl.cli import check_before_run
 
     gpu_run = ["experiment=hold_pixels", "device=cuda", "buffer.size=4500000", "collector.total_frames=5000000"]
     cfg = typed(train_cfg(*gpu_run), "train")
@@ -852,7 +855,6 @@ def test_an_mlflow_sweep_lands_in_one_store_with_flat_params_and_the_logged_scal
     """Two seeds of a multirun share the sweep's SQLite store; each run's params are one per config
     key (agent.lr_actor, ...), and its last logged loss/critic is the one in its metrics.csv."""
     mlflow = pytest.importorskip("mlflow")
-    import sys
 
     sweep = tmp_path / "sweep"
     cmd = [
@@ -914,3 +916,39 @@ def test_a_checkpoints_sittings_reach_the_card_only_as_plain_records():
     saved = [{"started": "now", "frames_at_start": 0, "commit": None}, {"x": object()}, "text", {1: 2}, {"y": [1]}]
     assert TrainState.resumed(counters, {}, {"sittings": saved}).sittings == [saved[0]]
     assert TrainState.resumed(counters, {}, {"sittings": "not a list"}).sittings == []
+
+
+@pytest.mark.slow
+def test_same_seed_gives_identical_eval_tables_and_training_metrics(tmp_path):
+    a = train(compose_config("train", "experiment=debug", "collector.total_frames=48"), tmp_path / "a")
+    b = train(compose_config("train", "experiment=debug", "collector.total_frames=48"), tmp_path / "b")
+    ma, mb = (pd.read_csv(tmp_path / d / "metrics.csv") for d in ("a", "b"))
+    keep = [c for c in ma.columns if not c.startswith("time/")]
+    pd.testing.assert_frame_equal(ma[keep], mb[keep])
+    assert a["frames"] == b["frames"]
+    policy = tmp_path / "a" / "checkpoints" / "policy.pt"
+    for suite in ("yaw_grid", "yaw_manoeuvre"):
+        ea = run_eval(
+            compose_config("evaluate", f"policy={policy}", f"eval={suite}", "eval.duration_s=10"), tmp_path / "e1"
+        )
+        eb = run_eval(
+            compose_config("evaluate", f"policy={policy}", f"eval={suite}", "eval.duration_s=10"), tmp_path / "e2"
+        )
+        pd.testing.assert_frame_equal(ea, eb)
+        assert (tmp_path / "e1" / f"{suite}_trajectories.csv").read_bytes() == (
+            tmp_path / "e2" / f"{suite}_trajectories.csv"
+        ).read_bytes()
+
+
+@pytest.mark.slow
+def test_physics_fault_in_training_is_contained(tmp_path):
+    final = train(
+        compose_config(
+            "train", "experiment=debug", "obs=state", "fish.J_z=1e-30", "fish.K_M=0.0", "collector.total_frames=48"
+        ),
+        tmp_path,
+    )
+    metrics = pd.read_csv(tmp_path / "metrics.csv")
+    assert metrics["train/physics_faults"].sum() > 0
+    assert torch.isfinite(torch.tensor(metrics["loss/critic"].dropna().to_numpy())).all()
+    assert final["frames"] == 48

@@ -12,7 +12,8 @@ import pytest
 import torch
 from conftest import compose_config
 
-from fishrl.config import ConfigError, typed
+from fishrl.config import typed
+from fishrl.errors import ConfigError
 from fishrl.eval.metrics import yaw_grid_summary
 
 

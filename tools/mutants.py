@@ -57,11 +57,13 @@ MODULES: dict[str, list[list[str]]] = {
     "fishrl/run/checkpoint.py": [
         [
             "tests/test_train.py",
-            "tests/test_reliability.py",
+            "tests/test_checkpoint.py",
+            "tests/test_rl.py",
+            "tests/test_cli.py",
             "-k",
             "(resume or corrupt or generation or disk) and not sigkill and not joblib",
         ],
-        ["tests/test_reliability.py", "-k", "sigkill or joblib"],
+        ["tests/test_checkpoint.py", "tests/test_signals.py", "-k", "sigkill or joblib"],
     ],
     "fishrl/eval": [
         ["tests/test_eval.py", "tests/test_validation.py", "tests/test_metrics.py", "-m", "not slow"],

@@ -1,5 +1,5 @@
 """Run-folder mutants: apply one edit that restores an old behaviour, run the test that
-holds it (tests/test_run_folders.py), restore the file; prints RED (the test caught it) or GREEN.
+holds it (by name, in `HELD_IN`), restore the file; prints RED (the test caught it) or GREEN.
     python tools/round3_mutants.py [INDEX ...]
 """
 
@@ -8,6 +8,11 @@ import subprocess
 import sys
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
+# the test modules of the mutated modules, where each mutant's test lives
+HELD_IN = [
+    f"tests/test_{name}.py"
+    for name in ("envs", "eval", "collect", "tracking", "folder", "policies", "checkpoint", "figures", "sweeps")
+]
 MUTANTS = [
     (
         "fishrl/physics/params.py",
@@ -80,7 +85,7 @@ for i, (f, old, new, k) in enumerate(MUTANTS):
                 "pytest",
                 "-q",
                 "-x",
-                "tests/test_run_folders.py",
+                *HELD_IN,
                 "-k",
                 k,
                 "-p",
@@ -91,6 +96,7 @@ for i, (f, old, new, k) in enumerate(MUTANTS):
             text=True,
         )
         last = r.stdout.strip().splitlines()[-1]
-        print(f"{i} {k}: {'RED' if r.returncode else 'GREEN (mutant survived!)'} | {last}", flush=True)
+        verdict = {0: "GREEN (mutant survived!)", 1: "RED"}.get(r.returncode, f"ERROR (pytest exit {r.returncode})")
+        print(f"{i} {k}: {verdict} | {last}", flush=True)
     finally:
         p.write_text(text)

@@ -134,7 +134,6 @@ from fishrl.config.train import (  # noqa: F401
     ValidationConfig,
     problem_changes,
 )
-from fishrl.errors import ConfigError  # noqa: F401 - where the config errors came from before
 
 __all__ = [n for n, v in dict(globals()).items() if not n.startswith("_") and not isinstance(v, types.ModuleType)]
 __all__.remove("annotations")
