@@ -276,4 +276,21 @@ def test_a_training_state_with_counters_that_are_not_counts_is_refused_naming_it
     with pytest.raises(CheckpointError, match=rf"{tmp_path}.*not its contents \(KeyError"):
         from fishrl.run.checkpoint import restore_training_state
 
-        restore_training_state(({"format": "x"}, tmp_path), None, None, {})
+        restore_training_state(({"format": "x"}, tmp_path), None, None, {}, {})
+
+
+@pytest.mark.parametrize("problem", ["missing", [1, 2]], ids=["no_problem", "a_list"])
+def test_a_training_state_without_its_problem_record_is_torn_not_resumed_unchecked(tmp_path, problem):
+    """Every training state records the problem it was trained on (`TrainConfig.problem`): one
+    without it, or with something else in its place, is refused naming the file, not resumed with
+    the check skipped."""
+    from fishrl.agents import CheckpointError
+    from fishrl.run.checkpoint import check_state
+
+    state = {"counters": {"frames": 48, "updates": 40}, "signature": {"a": 1}}
+    if problem != "missing":
+        state["problem"] = problem
+    now = {"fish": {"M_f": 1}}
+    assert check_state({**state, "problem": now}, tmp_path, {"a": 1}, now) == state["counters"]
+    with pytest.raises(CheckpointError, match=rf"{tmp_path} holds no record of the problem"):
+        check_state(state, tmp_path, {"a": 1}, now)

@@ -84,14 +84,17 @@ def test_no_checkpoint_at_all_is_a_fresh_start_and_a_missing_path_is_refused(tmp
 
 
 @pytest.mark.slow
-def test_a_checkpoint_records_its_problem_and_one_without_the_record_is_still_resumed(tmp_path):
+def test_a_checkpoint_records_its_problem_and_one_without_the_record_is_refused_before_the_folder(tmp_path):
     train(compose_cfg("train", *DEBUG), tmp_path)
     path = tmp_path / "checkpoints" / "training_state.pt"
     state = torch.load(path, weights_only=True)
     assert state["problem"]["fish"]["J_z"] > 0 and state["problem"]["reward"]["Q"]
-    del state["problem"]  # as written before the record was kept
+    del state["problem"]
     torch.save(state, path)
-    check_train(compose_cfg("train", *DEBUG, "fish.J_z=0.02", "resume=auto"), tmp_path)  # nothing to compare
+    before = {f: f.stat().st_mtime_ns for f in tmp_path.rglob("*") if f.is_file()}
+    with pytest.raises(CheckpointError, match="holds no record of the problem"):
+        check_train(compose_cfg("train", *DEBUG, "resume=auto"), tmp_path)  # not resumed unchecked
+    assert {f: f.stat().st_mtime_ns for f in tmp_path.rglob("*") if f.is_file()} == before
 
 
 @pytest.mark.slow

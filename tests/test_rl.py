@@ -18,7 +18,7 @@ def _restore_into_fresh_agent(run_dir, cfg):
 
     learner = make_learner(cfg, run_dir)
     counters, _, _ = restore_training_state(
-        load_resume_state(str(run_dir), run_dir), learner, cfg.buffer, run_signature(cfg)
+        load_resume_state(str(run_dir), run_dir), learner, cfg.buffer, run_signature(cfg), cfg.problem()
     )
     return learner.agent, counters
 

@@ -93,9 +93,15 @@ def check_signature(state: dict, path: Path, signature: dict) -> None:
 
 
 def check_problem(state: dict, path: Path, problem: dict) -> None:
-    """The checkpoint's `problem` against this command's (older checkpoints have none: not compared)."""
+    """The checkpoint's `problem` against this command's; a state without that record is refused."""
     saved = state.get("problem")
-    changes = problem_changes(saved, problem) if isinstance(saved, dict) and saved else []
+    if not isinstance(saved, dict):
+        raise CheckpointError(
+            f"{path} holds no record of the problem it was trained on (fish, simulation, reward, observation, "
+            "task, episodes), which a resume must match: it is torn or was written without one. Train into "
+            "another folder (hydra.run.dir=...). Nothing was changed."
+        )
+    changes = problem_changes(saved, problem)
     if changes:
         shown = "; ".join(changes[:6]) + (f"; and {len(changes) - 6} more" if len(changes) > 6 else "")
         raise CheckpointError(
@@ -272,7 +278,7 @@ def restore_training_state(
     learner: Learner,
     buffer_cfg: BufferConfig,
     signature: dict,
-    problem: dict | None = None,
+    problem: dict,
 ) -> tuple[dict, dict, dict]:
     """Put a loaded training state back into the learner, RNGs, env and buffer -> (counters, best,
     the loop's bookkeeping); with `problem`, the checkpoint's must be the same. A file with the
@@ -303,13 +309,12 @@ def check_counters(counters: dict, path: Path) -> dict:
     return dict(counters)
 
 
-def check_state(state: dict, path: Path, signature: dict, problem: dict | None = None) -> dict:
+def check_state(state: dict, path: Path, signature: dict, problem: dict) -> dict:
     """What an RL training state must hold to be resumed by this command -> its counters: counts,
-    this model's signature and (with `problem`) this problem; a missing field raises as it is."""
+    this model's signature and this problem; a missing field raises as it is."""
     counters = check_counters(dict(state["counters"]), path)
     check_signature(state, path, signature)
-    if problem is not None:
-        check_problem(state, path, problem)
+    check_problem(state, path, problem)
     return counters
 
 
