@@ -3,12 +3,14 @@
 y = [theta, omega, alpha, v_total], y_e = y* - y with the heading error wrapped to (-pi, pi].
 R weighs the four muscle voltages [V1, V2, V3, V4] (SPEC default, `effort_on: voltages`) or the two
 inputs [u1, u2] (`effort_on: inputs`, then R has two entries). `heading_abs` > 0 adds
--eta * heading_abs * abs(theta_e) to the heading term (beyond the paper; 0 by default).
+-eta * heading_abs * abs(theta_e) to the heading term, and `hold_bonus` > 0 adds +eta * hold_bonus
+while abs(theta_e) < hold_deg (both beyond the paper; 0 by default).
 """
 
 from __future__ import annotations
 
 import functools
+import math
 import operator
 
 import torch
@@ -36,11 +38,12 @@ class LQRReward:
         inputs: torch.Tensor,
     ) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
         """Errors are y* - y per output `(B,)`; volts `(B, 4)` and inputs `(B, 2)` in V."""
-        eta = self.cfg.eta
+        eta, c = self.cfg.eta, self.cfg
+        error = heading_error.double()
         effort_vec = volts if self.cfg.effort_on == "voltages" else inputs
         terms = {
-            "heading": -eta
-            * (self.q[0] * heading_error.double() ** 2 + self.cfg.heading_abs * heading_error.double().abs()),
+            "heading": -eta * (self.q[0] * error**2 + c.heading_abs * error.abs())
+            + eta * c.hold_bonus * (error.abs() < math.radians(c.hold_deg)).double(),
             "yaw_rate": -eta * self.q[1] * omega_error.double() ** 2,
             "angle_of_attack": -eta * self.q[2] * alpha_error.double() ** 2,
             "speed": -eta * self.q[3] * speed_error.double() ** 2,

@@ -141,6 +141,23 @@ def test_reward_terms_and_eq_22():
         assert torch.equal(t3[name], terms[name])
 
 
+def test_the_hold_bonus_pays_eta_times_its_weight_inside_its_band_and_nothing_outside():
+    """reward.hold_bonus adds +eta * hold_bonus to the heading term while abs(theta_e) < hold_deg,
+    on either side of the target; 0 leaves Eq 22 bit for bit."""
+    import math
+
+    err = torch.tensor([0.0, math.radians(2.9), -math.radians(2.9), math.radians(3.1), -2.0], dtype=torch.float64)
+    zero, volts, u = torch.zeros(5), torch.zeros(5, 4), torch.zeros(5, 2)
+    plain, plain_terms = LQRReward(RewardConfig(heading_abs=8.0))(err, zero, zero, zero, volts, u)
+    cfg = RewardConfig(heading_abs=8.0, hold_bonus=6.0, hold_deg=3.0)
+    total, terms = LQRReward(cfg)(err, zero, zero, zero, volts, u)
+    inside = torch.tensor([1.0, 1.0, 1.0, 0.0, 0.0], dtype=torch.float64)
+    torch.testing.assert_close(terms["heading"], plain_terms["heading"] + cfg.eta * 6.0 * inside, rtol=1e-12, atol=0)
+    torch.testing.assert_close(total, plain + cfg.eta * 6.0 * inside, rtol=1e-12, atol=0)
+    unset, _ = LQRReward(RewardConfig(heading_abs=8.0, hold_deg=3.0))(err, zero, zero, zero, volts, u)
+    assert torch.equal(unset, plain)
+
+
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
@@ -150,6 +167,9 @@ def test_reward_terms_and_eq_22():
         ({"effort_on": "power"}, "reward.effort_on"),
         ({"eta": 0.0}, "eta = 0.0 must be > 0"),
         ({"heading_abs": -1.0}, "reward.heading_abs = -1.0 must be a finite number >= 0"),
+        ({"hold_bonus": -1.0}, r"reward.hold_bonus = -1.0 must be >= 0"),
+        ({"hold_deg": 0.0}, r"reward.hold_deg = 0.0 > 0"),
+        ({"hold_bonus": float("nan")}, r"reward.hold_bonus = nan"),
     ],
 )
 def test_bad_reward_config(kwargs, message):

@@ -27,6 +27,11 @@ class RewardConfig:
     """Weight of an added -eta * heading_abs * abs(theta_e) (rad) in the heading term; 0: Eq 22 as
     printed. Beyond the paper: near the target theta_e^2 vanishes (3 deg: 0.003 rad^2), so the
     quadratic term barely pays for the last degrees; abs(theta_e) pays for them at a constant rate."""
+    hold_bonus: float = 0.0
+    """Weight of an added +eta * hold_bonus while abs(theta_e) < hold_deg, in the heading term; 0:
+    Eq 22 as printed. Beyond the paper: pays for being within the hold target's band itself."""
+    hold_deg: float = 5.0
+    """The band of `hold_bonus` (deg): the hold target's 5 deg."""
 
     def __post_init__(self) -> None:
         if self.effort_on not in EFFORT_ON:
@@ -43,6 +48,11 @@ class RewardConfig:
             )
         if not (_finite(self.heading_abs) and self.heading_abs >= 0):
             raise ConfigError(f"reward.heading_abs = {self.heading_abs!r} must be a finite number >= 0 (0: Eq 22).")
+        if not (_finite(self.hold_bonus) and self.hold_bonus >= 0 and _finite(self.hold_deg) and self.hold_deg > 0):
+            raise ConfigError(
+                f"reward.hold_bonus = {self.hold_bonus!r} must be >= 0 (0: Eq 22) and reward.hold_deg = "
+                f"{self.hold_deg!r} > 0, both finite."
+            )
         if not all(_finite(v) for v in [self.eta, *self.Q, *self.R]):
             raise ConfigError(
                 f"reward: eta = {self.eta}, Q = {list(self.Q)} and R = {list(self.R)} must be finite numbers."
