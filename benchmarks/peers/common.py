@@ -1,10 +1,10 @@
 """What the peers share with fishrl's own run: the hold preset's env and reward, and its test.
 
-`hold_env()` is `fishrl/FishYaw-v0` with `experiment=hold`'s fish, physics, task, reward and 60 s
-episodes, its actions rescaled to +-1 and its rewards scaled by the preset's `agent.reward_scale`
-(1e5; fishrl scales them inside its loss): what an off-the-shelf agent expects. `test_grid()` is
-`fishrl-eval eval=yaw_grid` (36 targets, 60 s) on a policy of such an agent, scored by the hold
-targets fishrl's own runs are held to.
+`hold_env()` is `fishrl/FishYaw-v0` with `experiment=hold_fast`'s fish, physics, task, reward (the
+hold band's bonus among it) and 60 s episodes, its actions rescaled to +-1 and its rewards scaled
+by the preset's `agent.reward_scale` (1e5; fishrl scales them inside its loss): what an
+off-the-shelf agent expects. `test_grid()` is `fishrl-eval eval=yaw_grid` (36 targets, 60 s) on a
+policy of such an agent, scored by the hold targets fishrl's own runs are held to.
 """
 
 from __future__ import annotations
@@ -24,8 +24,9 @@ REPO = Path(__file__).resolve().parents[2]
 
 @functools.cache
 def hold_config():
-    """`experiment=hold` as fishrl-train composes it (the typed config), also from inside another
-    Hydra app (TorchRL's script): its global Hydra is set aside while this one composes."""
+    """`experiment=hold_fast` (fishrl's side of the race) as fishrl-train composes it (the typed
+    config), also from inside another Hydra app (TorchRL's script): its global Hydra is set aside
+    while this one composes."""
     from hydra import compose, initialize_config_dir
     from hydra.core.global_hydra import GlobalHydra
     from hydra.initialize import get_gh_backup, restore_gh_from_backup
@@ -36,7 +37,7 @@ def hold_config():
     GlobalHydra.instance().clear()
     try:
         with initialize_config_dir(str(REPO / "conf"), version_base=None):
-            return typed(compose("train", overrides=["experiment=hold"]), "train")
+            return typed(compose("train", overrides=["experiment=hold_fast"]), "train")
     finally:
         restore_gh_from_backup(outer)
 

@@ -69,6 +69,8 @@ reward:
   - 0.0
   effort_on: voltages
   heading_abs: 8.0
+  hold_bonus: 6.0
+  hold_deg: 3.0
 obs:
   mode: state
   size: 128
@@ -85,6 +87,12 @@ obs:
     nose: 0.9
     tail_fin: 0.6
     points: 96
+  camera:
+    frame: ego
+    rho: 4.0
+    trail_steps: 10
+    ray_cm: 15.0
+    lag_steps: 1
   temperatures: false
 env:
   num_envs: 16
@@ -113,7 +121,7 @@ agent:
     dt: 1.0
     eps_init: 1.0
     eps_end: 0.1
-    annealing_frames: 90000
+    annealing_frames: 70000
   gamma: 0.99
   tau: 0.005
   lr_actor: 0.001
@@ -156,6 +164,10 @@ logger:
   wandb_mode: offline
 checkpoint:
   interval_frames: 50000
+cluster:
+  time_limit_min: 10
+  mem_gb: 4
+  array_parallelism: 16
 validation:
   interval_frames: 2500
   step_deg: 10.0
