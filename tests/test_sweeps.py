@@ -291,7 +291,7 @@ def test_agent_seed_recipe_trains_both_teachers_then_their_student_and_goes_on_w
     cards = {stage: json.loads((out / stage / "card.json").read_text()) for stage in ("hold", "go", "student")}
     assert all(card["seed"] == 3 for card in cards.values())
     presets = [cards[s]["experiment"] for s in ("hold", "go", "student")]
-    assert presets == ["hold", "ablations/agent_commanded", "agent_pixels"]
+    assert presets == ["hold_fast", "ablations/agent_commanded", "agent_pixels"]
     student = cards["student"]
     assert student["obs"] == "pixels"
     assert student["hold_teacher"]["policy"] == str(out / "hold" / "checkpoints" / "policy_best.pt")
