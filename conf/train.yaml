@@ -43,8 +43,8 @@ hydra:
         debug             seconds: the pixel pipeline end to end on tiny settings (CI)
         hold              recommended: reach any heading and hold it within 5 deg (obs=state, ~15 min
                           here; the hold reward + an abs(theta_e) term of weight 8)
-        hold_fast         hold in 100k frames (~1 min here): higher learning rates, 3-step returns,
-                          validation every 2.5k frames; holds in some seeds, not all
+        hold_fast         hold in 100k frames (~75 s here): higher learning rates, 3-step returns, a
+                          reward for the hold band (reward.hold_bonus); holds in 5 of 5 seeds
         hold_pixels       hold from the image (the paper's obs=pixels and CNN actor; DDPG, ~2 h here)
         hold_pixels_distilled  the same CNN actor taught by the shipped hold policy of its seed
                           (DAgger on its actions, fishrl/distill.py; 17-21 min here, seeds 0-4)
@@ -54,6 +54,8 @@ hydra:
                           camera frame, the vector only the command; no sensor; beyond the paper)
         agent             the paper's one agent for Figs 7-10: hold + path_follow's speed term and
                           moving targets, validated on hold + waypoints + line together
+        agent_rl          the one agent by RL alone: hold and go episodes, the hold band's bonus
+                          (DDPG on the state, ~7 min here)
         path_follow       a yaw policy for waypoints and lines: moving targets, pays for speed (~15 min)
         paper             Table 1 as printed (pixels, 300 s episodes, 5000 episodes; ~1.5 h here)
         fast_yaw          ~11 min here: the paper's reward from the joint angles (obs=state), 16 fish
