@@ -27,6 +27,7 @@ class LQRReward:
         self.cfg = cfg or RewardConfig()
         self.q = torch.tensor(self.cfg.Q, dtype=torch.float64)
         self.r = torch.tensor(self.cfg.R, dtype=torch.float64)
+        self.hold_band = math.radians(self.cfg.hold_deg)  # rad: where `hold_bonus` pays
 
     def __call__(
         self,
@@ -38,12 +39,12 @@ class LQRReward:
         inputs: torch.Tensor,
     ) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
         """Errors are y* - y per output `(B,)`; volts `(B, 4)` and inputs `(B, 2)` in V."""
-        eta, c = self.cfg.eta, self.cfg
+        cfg, eta = self.cfg, self.cfg.eta
         error = heading_error.double()
-        effort_vec = volts if self.cfg.effort_on == "voltages" else inputs
+        effort_vec = volts if cfg.effort_on == "voltages" else inputs
         terms = {
-            "heading": -eta * (self.q[0] * error**2 + c.heading_abs * error.abs())
-            + eta * c.hold_bonus * (error.abs() < math.radians(c.hold_deg)).double(),
+            "heading": -eta * (self.q[0] * error**2 + cfg.heading_abs * error.abs())
+            + eta * cfg.hold_bonus * (error.abs() < self.hold_band).double(),
             "yaw_rate": -eta * self.q[1] * omega_error.double() ** 2,
             "angle_of_attack": -eta * self.q[2] * alpha_error.double() ** 2,
             "speed": -eta * self.q[3] * speed_error.double() ** 2,

@@ -164,10 +164,9 @@ def run_loop(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
             at = learner.progress(counters)
             bar.set_postfix(fps=f"{fps:.0f}", ep_reward=f"{latest_reward:.3g}", updates=counters["updates"])
             finished = done or stop.requested
-            if whole and learner.log_due(
-                state, done, cfg.logger.interval_frames
-            ):  # a stop keeps its partial row's data in the checkpoint:
-                # the resumed run logs on an uninterrupted run's frames
+            # a stop keeps its partial row's data in the checkpoint: the resumed run logs on an
+            # uninterrupted run's frames
+            if whole and learner.log_due(state, done, cfg.logger.interval_frames):
                 row = {**log_row(state.pending, counters, timers, fps), "time/wall_s": wall_s()}
                 metrics_log.log(row, counters["frames"])
                 state.pending, last["log"] = {}, counters["frames"]

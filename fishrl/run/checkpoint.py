@@ -281,9 +281,9 @@ def restore_training_state(
     problem: dict,
 ) -> tuple[dict, dict, dict]:
     """Put a loaded training state back into the learner, RNGs, env and buffer -> (counters, best,
-    the loop's bookkeeping); with `problem`, the checkpoint's must be the same. A file with the
-    right format tag but torn or crafted contents (a missing field, a counter that is not a count)
-    is a `CheckpointError` naming it."""
+    the loop's bookkeeping); the checkpoint's signature and problem must be this command's. A file
+    with the right format tag but torn or crafted contents (a missing field, a counter that is not a
+    count) is a `CheckpointError` naming it."""
     state, path = loaded
     try:
         return _restore(state, path, learner, buffer_cfg, signature, problem)
