@@ -1,8 +1,11 @@
 """Shared test set-up: one torch thread (fast on small CPUs), the tests folder on sys.path, the
 one way tests compose a command's config (`compose_config`, also the `compose` fixture), and a
-short training subprocess to kill, stop and resume (`debug_train_cmd`, `checkpoint_frames`)."""
+short training subprocess to kill, stop and resume (`debug_train_cmd`, `checkpoint_frames`), and
+the one way a test waits for a process to reach a point (`wait_for`)."""
 
+import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -81,3 +84,23 @@ def checkpoint_frames(run_dir: Path) -> int:
         return int(torch.load(run_dir / "checkpoints" / "training_state.pt", weights_only=True)["counters"]["frames"])
     except Exception:  # noqa: BLE001 - mid-write or absent
         return 0
+
+
+def wait_for(
+    ready, *, proc: subprocess.Popen | None = None, timeout: float = 900.0, every: float = 0.05, what: str | None = None
+):
+    """Poll `ready()` until it returns something true, and return that. Fails when `timeout` s pass
+    first or, given `proc`, when that process ends first: the run it watches was too short to catch
+    in the act, so the test would otherwise check nothing. `what` (else `ready`'s docstring) names
+    what it waits for in the failure."""
+    what = what or ready.__doc__ or "the condition"
+    deadline = time.monotonic() + timeout
+    while True:
+        found = ready()
+        if proc is not None and proc.poll() is not None:  # ended, with or without reaching it
+            raise AssertionError(f"the process ended (exit {proc.returncode}) before {what}; make its run longer")
+        if found:
+            return found
+        if time.monotonic() > deadline:
+            raise AssertionError(f"timed out after {timeout:.0f} s waiting for {what}")
+        time.sleep(every)

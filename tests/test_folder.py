@@ -5,11 +5,10 @@ from __future__ import annotations
 import os
 import signal
 import subprocess
-import time
 
 import forkcli
 import pytest
-from conftest import compose_config, debug_train_cmd
+from conftest import compose_config, debug_train_cmd, wait_for
 
 from fishrl.errors import RunFileError
 from fishrl.run.folder import RunLock, refuse_links
@@ -29,10 +28,12 @@ def test_a_second_process_on_a_run_folder_is_refused_and_a_killed_ones_lock_dies
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
-    deadline = time.time() + 900
-    while not (run_dir / "metrics.csv").exists() and time.time() < deadline and proc.poll() is None:
-        time.sleep(0.2)
-    assert proc.poll() is None
+
+    def logging() -> bool:
+        """the run's first metrics row"""
+        return (run_dir / "metrics.csv").exists()
+
+    wait_for(logging, proc=proc)
     status_before = (run_dir / "status.json").read_text()
     with pytest.raises(RunLocked, match=rf"{run_dir} is in use by another training process \(pid {proc.pid}\)"):
         train(compose_config("train", "experiment=debug", "resume=auto"), run_dir)

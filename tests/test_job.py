@@ -6,13 +6,12 @@ from __future__ import annotations
 import json
 import signal
 import subprocess
-import time
 from pathlib import Path
 
 import forkcli
 import pandas as pd
 import pytest
-from conftest import checkpoint_frames, debug_train_cmd
+from conftest import checkpoint_frames, debug_train_cmd, wait_for
 
 from fishrl.run.folder import RunLock
 
@@ -40,10 +39,12 @@ def test_a_refused_second_trainer_leaves_the_live_runs_hydra_files_alone(tmp_pat
 # ------------------------------------------------------------------ resume keeps its word
 def _stop_with_sigterm(cmd: list[str], cwd: Path, run: Path, at_frames: int = 48) -> int:
     proc = forkcli.popen(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 900
-    while checkpoint_frames(run) < at_frames and proc.poll() is None and time.time() < deadline:
-        time.sleep(0.02)
-    assert proc.poll() is None, "the run ended before the signal; make it longer"
+
+    def checkpointed() -> bool:
+        """a checkpoint at the signal's frames"""
+        return checkpoint_frames(run) >= at_frames
+
+    wait_for(checkpointed, proc=proc, every=0.02)
     proc.send_signal(signal.SIGTERM)
     proc.wait(timeout=360)
     assert json.loads((run / "status.json").read_text())["status"] == "stopped"

@@ -14,7 +14,7 @@ import forkcli
 import pandas as pd
 import pytest
 import torch
-from conftest import BIN, checkpoint_frames, debug_train_cmd
+from conftest import BIN, checkpoint_frames, debug_train_cmd, wait_for
 
 
 def _logged_rows(run_dir: Path) -> int:
@@ -37,10 +37,7 @@ def test_sigterm_checkpoints_and_exits_cleanly(tmp_path):
         stderr=subprocess.PIPE,
         text=True,
     )
-    deadline = time.time() + 900
-    while not _logged_rows(run_dir) and proc.poll() is None and time.time() < deadline:
-        time.sleep(0.2)
-    assert proc.poll() is None, "the run ended before the signal"
+    wait_for(lambda: _logged_rows(run_dir), proc=proc, every=0.2, what="the first metrics row")
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=360)
     assert proc.returncode == 0, err[-2000:]
@@ -99,10 +96,12 @@ def test_killing_a_joblib_sweeps_parent_stops_its_workers_which_checkpoint_and_r
     time.sleep(1.5)  # longer than the watchdog's poll: it sees the parent gone as soon as it wakes
     for pid in workers:
         os.kill(pid, signal.SIGCONT)
-    deadline = time.time() + 120
-    while any(map(_alive, workers)) and time.time() < deadline:
-        time.sleep(0.2)
-    assert not any(map(_alive, workers)), "orphaned workers still training"
+
+    def ended() -> bool:
+        """the orphaned workers to end"""
+        return not any(map(_alive, workers))
+
+    wait_for(ended, timeout=120, every=0.2)
     for job in jobs:
         assert json.loads((job / "status.json").read_text())["status"] == "stopped"
         assert checkpoint_frames(job) > 0
@@ -129,10 +128,7 @@ def _signal_a_long_evaluation(out: Path, sig: signal.Signals, returncode: int | 
     its stderr); with `returncode`, the exit code it must end with."""
     cmd = [str(BIN / "fishrl-eval"), "policy=baseline", "eval=yaw_grid", "eval.duration_s=3600", f"hydra.run.dir={out}"]
     proc = forkcli.popen(cmd, cwd=out.parent, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 900
-    while not (out / "status.json").exists() and proc.poll() is None and time.time() < deadline:
-        time.sleep(0.05)
-    assert proc.poll() is None, "the evaluation ended before the signal"
+    wait_for((out / "status.json").exists, proc=proc, what="the evaluation's status.json")
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=360)
     assert returncode is None or proc.returncode == returncode, err[-2000:]
@@ -162,10 +158,7 @@ def test_ctrl_c_stops_a_whole_multirun_and_the_stopped_job_says_so(tmp_path):
     cmd = [str(BIN / "fishrl-train"), "-m", "experiment=debug", "obs=state", "seed=0,1"]
     cmd += ["collector.total_frames=100000", "progress_bar=false", f"hydra.sweep.dir={sweep}"]
     proc = forkcli.popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 900
-    while not list(sweep.glob("0_*/metrics.csv")) and proc.poll() is None and time.time() < deadline:
-        time.sleep(0.05)
-    assert proc.poll() is None, "the sweep ended before the signal"
+    wait_for(lambda: list(sweep.glob("0_*/metrics.csv")), proc=proc, what="the first job's metrics")
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=360)
     assert proc.returncode != 0, err[-2000:]

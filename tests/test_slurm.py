@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from conftest import wait_for
 
 ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
@@ -91,18 +92,6 @@ def test_slurm_sweep_of_two_seeds_runs_as_jobs_and_is_reported_as_a_local_one(sl
     assert "(n = 2)" in table and "_seed0" not in table.split("\n")[2]  # one column: the seeds pooled
 
 
-def _wait_for(what, timeout: float = 300.0, every: float = 0.5):
-    import time
-
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        found = what()
-        if found:
-            return found
-        time.sleep(every)
-    raise AssertionError(f"timed out after {timeout:.0f} s waiting for {what.__doc__}")
-
-
 @pytest.mark.slow
 @pytest.mark.cluster
 def test_slurm_requeue_mid_run_resumes_in_its_folder_and_the_sweep_waits_for_it(slurm, tmp_path):
@@ -121,7 +110,7 @@ def test_slurm_requeue_mid_run_resumes_in_its_folder_and_the_sweep_waits_for_it(
             logs = list(sweep.glob("*/metrics.csv"))
             return logs[0].parent if logs and len(logs[0].read_text().splitlines()) > 50 else None
 
-        run = _wait_for(logging_rows)
+        run = wait_for(logging_rows, timeout=300, every=0.5)
         job = _job_id(sweep)
         subprocess.run(["scontrol", "requeue", job], check=True, timeout=60)
 
@@ -129,7 +118,7 @@ def test_slurm_requeue_mid_run_resumes_in_its_folder_and_the_sweep_waits_for_it(
             """the job's checkpoint at SLURM's SIGTERM"""
             return json.loads((run / "status.json").read_text())["status"] == "stopped"
 
-        _wait_for(stopped)
+        wait_for(stopped, timeout=300, every=0.5)
         _start_pending_now(job)
         out, _ = sweep_run.communicate(timeout=600)
     finally:
@@ -158,7 +147,7 @@ def _start_pending_now(job: str) -> None:
         state = subprocess.run(["squeue", "-h", "-j", job, "-o", "%T"], capture_output=True, text=True, timeout=60)
         return state.stdout.strip() == "PENDING"
 
-    _wait_for(pending)
+    wait_for(pending, timeout=300, every=0.5)
     subprocess.run(["scontrol", "update", f"JobId={job}", "StartTime=now"], check=True, timeout=60)
 
 
@@ -181,7 +170,7 @@ def test_slurm_time_limit_warning_checkpoints_and_the_job_comes_back_to_its_fold
             found = list(sweep.glob("*/status.json"))
             return found and json.loads(found[0].read_text())["status"] == "stopped" and found[0].parent
 
-        run = _wait_for(stopped, timeout=180)
+        run = wait_for(stopped, timeout=180, every=0.5)
         job = _job_id(sweep)
         _start_pending_now(job)
         subprocess.run(["scontrol", "update", f"JobId={job}", "TimeLimit=10"], check=True, timeout=60)

@@ -12,7 +12,7 @@ import time
 import forkcli
 import pandas as pd
 import pytest
-from conftest import checkpoint_frames, compose_config, debug_train_cmd
+from conftest import checkpoint_frames, compose_config, debug_train_cmd, wait_for
 
 from fishrl.errors import RunFileError
 from fishrl.run.tracking import MetricsLog
@@ -78,9 +78,8 @@ def test_sigkill_loop_during_metrics_writes_then_the_same_command_finishes_with_
     rng = random.Random(0)
     for target in (64, 128, 192):  # of 320 frames
         proc = forkcli.popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        deadline = time.time() + 900
-        while checkpoint_frames(run_dir) < target and proc.poll() is None and time.time() < deadline:
-            time.sleep(0.01)
+        reached = lambda at=target: checkpoint_frames(run_dir) >= at  # noqa: E731 - bound now, called at once
+        wait_for(reached, proc=proc, every=0.01, what=f"a checkpoint at {target} frames")
         time.sleep(rng.uniform(0.0, 0.1))
         os.kill(proc.pid, signal.SIGSTOP)
         assert proc.poll() is None and checkpoint_frames(run_dir) < 320, "the run ended before its kill"
