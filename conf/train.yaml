@@ -70,6 +70,7 @@ hydra:
         the state policy of its seed); agent_commanded_distilled (one actor taught by two teachers:
         the hold preset's policy in hold episodes, agent_commanded's in go episodes) and
         agent_commanded_distilled_pixels_fast (the CNN actor taught by the same two);
+        agent_rl_bonus_in_hold (agent_rl with the hold band's bonus in hold episodes only);
         hold_pixels_fast (the first fast pixel route: a 64 x 64 head, 10 rounds) and
         hold_pixels_fast_wide (a 256 x 256 head, 10 rounds; hold_pixels_distilled runs it 20);
         hold_pixels_1m (hold_pixels over 1M frames, every validated actor kept; ~4.5 h a seed here,

@@ -179,6 +179,35 @@ def test_reward_terms_sum_to_the_reward():
     assert (nxt["reward"] < 0).all()
 
 
+def test_the_env_pays_the_hold_bonus_by_each_fishs_commanded_speed():
+    """reward.hold_bonus_max_speed = 0 with a speed command: the bonus in the hold fish's reward
+    (v* = 0) and not in the go fish's, read from the task's v* each step."""
+    commanded = {
+        "name": "yaw",
+        "terminate_on_target": False,
+        "terminate_on_speed": False,
+        "speed_command": {"enabled": True},
+    }
+    band = {"hold_bonus": 6.0, "hold_deg": 180.0}  # every heading is inside: the bonus is all the difference
+
+    def heading_terms(**reward):
+        core = make_core(task=commanded, reward=reward, obs={"mode": "state"}, env={"num_envs": 16})
+        core.seed(3)
+        core.reset()
+        info = core.step(torch.zeros(16, 2))["info"]
+        return info["reward_heading"].double(), core.task.speed_target.clone()
+
+    plain, v_star = heading_terms()
+    hold_only, _ = heading_terms(**band, hold_bonus_max_speed=0.0)
+    everywhere, _ = heading_terms(**band)
+    assert 0 < int((v_star == 0).sum()) < 16  # both kinds of episode in the batch
+    eta = 1.212e-7
+    torch.testing.assert_close(hold_only - plain, 6.0 * eta * (v_star == 0).double(), rtol=1e-4, atol=1e-12)
+    torch.testing.assert_close(
+        everywhere - plain, torch.full((16,), 6.0 * eta, dtype=torch.float64), rtol=1e-4, atol=1e-12
+    )
+
+
 def test_same_seed_same_trajectory_different_seed_different():
     def rollout(seed):
         env = make_env(obs={"mode": "state"}, env={"num_envs": 3})

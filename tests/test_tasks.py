@@ -156,6 +156,13 @@ def test_the_hold_bonus_pays_eta_times_its_weight_inside_its_band_and_nothing_ou
     torch.testing.assert_close(total, plain + cfg.eta * 6.0 * inside, rtol=1e-12, atol=0)
     unset, _ = LQRReward(RewardConfig(heading_abs=8.0, hold_deg=3.0))(err, zero, zero, zero, volts, u)
     assert torch.equal(unset, plain)
+    # hold_bonus_max_speed = 0: the bonus pays where v* = 0 (hold episodes) and not where v* = 2 (go)
+    v_star = torch.tensor([0.0, 2.0, 0.0, 0.0, 0.0], dtype=torch.float64)
+    hold_only = RewardConfig(heading_abs=8.0, hold_bonus=6.0, hold_deg=3.0, hold_bonus_max_speed=0.0)
+    total, _ = LQRReward(hold_only)(err, zero, zero, zero, volts, u, v_star)
+    torch.testing.assert_close(total, plain + cfg.eta * 6.0 * inside * (v_star == 0), rtol=1e-12, atol=0)
+    everywhere, _ = LQRReward(cfg)(err, zero, zero, zero, volts, u, v_star)  # inf: v* is not read
+    torch.testing.assert_close(everywhere, plain + cfg.eta * 6.0 * inside, rtol=1e-12, atol=0)
 
 
 @pytest.mark.parametrize(
@@ -170,6 +177,8 @@ def test_the_hold_bonus_pays_eta_times_its_weight_inside_its_band_and_nothing_ou
         ({"hold_bonus": -1.0}, r"reward.hold_bonus = -1.0 must be >= 0"),
         ({"hold_deg": 0.0}, r"reward.hold_deg = 0.0 > 0"),
         ({"hold_bonus": float("nan")}, r"reward.hold_bonus = nan"),
+        ({"hold_bonus_max_speed": -1.0}, r"reward.hold_bonus_max_speed = -1.0 must be a speed >= 0 cm/s"),
+        ({"hold_bonus_max_speed": float("nan")}, r"reward.hold_bonus_max_speed = nan"),
     ],
 )
 def test_bad_reward_config(kwargs, message):

@@ -32,6 +32,10 @@ class RewardConfig:
     Eq 22 as printed. Beyond the paper: pays for being within the hold target's band itself."""
     hold_deg: float = 5.0
     """The band of `hold_bonus` (deg): the hold target's 5 deg."""
+    hold_bonus_max_speed: float = float("inf")
+    """`hold_bonus` pays only while the commanded speed v* is at most this (cm/s); inf: at every v*.
+    0 with a speed command pays it in hold episodes only, so that in a go episode holding the
+    heading does not pay as much as swimming (`experiment=ablations/agent_rl_bonus_in_hold`)."""
 
     def __post_init__(self) -> None:
         if self.effort_on not in EFFORT_ON:
@@ -52,6 +56,11 @@ class RewardConfig:
             raise ConfigError(
                 f"reward.hold_bonus = {self.hold_bonus!r} must be >= 0 (0: Eq 22) and reward.hold_deg = "
                 f"{self.hold_deg!r} > 0, both finite."
+            )
+        if not self.hold_bonus_max_speed >= 0:  # inf allowed, NaN and negatives not
+            raise ConfigError(
+                f"reward.hold_bonus_max_speed = {self.hold_bonus_max_speed!r} must be a speed >= 0 cm/s "
+                "(inf: the bonus pays at every commanded speed)."
             )
         if not all(_finite(v) for v in [self.eta, *self.Q, *self.R]):
             raise ConfigError(

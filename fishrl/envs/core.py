@@ -132,6 +132,7 @@ class FishCore:
             self.task.speed_target - out.speed.double(),
             volts,
             clipped,
+            self.task.speed_target,
         )
         reward = torch.where(bad, torch.zeros_like(reward), reward)
         self.terminated = self.task.terminated(heading_error, out.speed.double()) | bad
