@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
 # A new seed of the one agent from nothing, in one command: the hold teacher (experiment=hold_fast), the
-# go teacher (experiment=ablations/agent_commanded), then the student (STUDENT, agent_pixels by
-# default; ablations/agent_commanded_distilled from state) taught by those two of the same seed,
-# each stage in its own folder under OUT. The same command again goes on: a finished stage is
-# skipped (its folder says complete), a stopped one resumes from its checkpoint.
-#   bash sweeps/agent_seed.sh SEED [OUT=outputs/agent_seed<SEED>] [STUDENT=agent_pixels]
+# go teacher (experiment=ablations/agent_commanded), then the student (STUDENT: the state agent,
+# ablations/agent_commanded_distilled, by default) taught by those two of the same seed, each stage
+# in its own folder under OUT. The same command again goes on: a finished stage is skipped (its
+# folder says complete), a stopped one resumes from its checkpoint.
+#   bash sweeps/agent_seed.sh SEED [OUT=outputs/agent_seed<SEED>] [STUDENT=ablations/agent_commanded_distilled]
 # OVERRIDES="..." is added to every stage's command line (the test runs it on debug=default).
-# Here (2 cores, each stage alone on its core): the hold teacher ~75 s, the go teacher ~20 min, the
-# state student ~4 min (docs/reproduction.md, "One agent").
+# Here (2 cores): 11-19 min a seed, each card's wall_s plus its teachers' 643-1,148 s over seeds 5-9,
+# every one-agent target met in each (docs/reproduction.md, "A new seed from nothing"). STUDENT=agent_pixels
+# teaches the image agent instead; taught by hold_fast's policies it met every target in 1 seed of 4.
 set -euo pipefail
 seed="${1:?usage: agent_seed.sh SEED [OUT] [STUDENT]}"
-out="${2:-outputs/agent_seed$seed}"; student="${3:-agent_pixels}"
+out="${2:-outputs/agent_seed$seed}"; student="${3:-ablations/agent_commanded_distilled}"
 read -r -a extra <<< "${OVERRIDES:-}"
 stage() {  # stage NAME OVERRIDES...: one fishrl-train into $out/NAME
   local name=$1; shift

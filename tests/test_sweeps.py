@@ -283,10 +283,11 @@ AGENT_SEED_TINY = (
 @pytest.mark.slow
 def test_agent_seed_recipe_trains_both_teachers_then_their_student_and_goes_on_where_it_stopped(tmp_path):
     """sweeps/agent_seed.sh: a new seed of the one agent from nothing, the hold and go teachers of
-    that seed, then the pixel student taught by exactly those two (its card names them); the same
-    command again trains nothing, and with the student's folder gone trains the student alone."""
+    that seed, then the student named (here the pixel one) taught by exactly those two (its card
+    names them); the same command again trains nothing, and with the student's folder gone trains
+    the student alone, the state one when none is named."""
     out = tmp_path / "seed3"
-    result = _run_sweep_script("agent_seed.sh", "3", str(out), cwd=tmp_path, OVERRIDES=AGENT_SEED_TINY)
+    result = _run_sweep_script("agent_seed.sh", "3", str(out), "agent_pixels", cwd=tmp_path, OVERRIDES=AGENT_SEED_TINY)
     assert result.returncode == 0, result.stderr[-3000:]
     cards = {stage: json.loads((out / stage / "card.json").read_text()) for stage in ("hold", "go", "student")}
     assert all(card["seed"] == 3 for card in cards.values())
@@ -298,7 +299,7 @@ def test_agent_seed_recipe_trains_both_teachers_then_their_student_and_goes_on_w
     assert student["teacher"]["policy"] == str(out / "go" / "checkpoints" / "policy_best.pt")
     kept = {stage: (out / stage / "checkpoints" / "policy_best.pt").stat().st_mtime_ns for stage in cards}
 
-    again = _run_sweep_script("agent_seed.sh", "3", str(out), cwd=tmp_path, OVERRIDES=AGENT_SEED_TINY)
+    again = _run_sweep_script("agent_seed.sh", "3", str(out), "agent_pixels", cwd=tmp_path, OVERRIDES=AGENT_SEED_TINY)
     assert again.returncode == 0, again.stderr[-3000:]
     assert (again.stdout + again.stderr).count("nothing to train") == 3
     assert {s: (out / s / "checkpoints" / "policy_best.pt").stat().st_mtime_ns for s in cards} == kept
@@ -308,7 +309,9 @@ def test_agent_seed_recipe_trains_both_teachers_then_their_student_and_goes_on_w
     shutil.rmtree(out / "student")
     third = _run_sweep_script("agent_seed.sh", "3", str(out), cwd=tmp_path, OVERRIDES=AGENT_SEED_TINY)
     assert third.returncode == 0, third.stderr[-3000:]
-    assert (third.stdout + third.stderr).count("nothing to train") == 2 and (out / "student" / "card.json").exists()
+    assert (third.stdout + third.stderr).count("nothing to train") == 2
+    default = json.loads((out / "student" / "card.json").read_text())
+    assert default["experiment"] == "ablations/agent_commanded_distilled" and default["obs"] == "state"
 
 
 @pytest.mark.slow
