@@ -10,3 +10,5 @@ defaults:
 name: agent_rl_bonus_in_hold
 reward:
   hold_bonus_max_speed: 0.0
+# Five seeds (docs/runs/agent_rl/agent_rl_bonus_in_hold_seed*, 365-451 s each): every seed holds and
+# swims (seed 4 too); every one-agent target in 4 of 5, seed 2 ending one line start 2.69 cm off.
