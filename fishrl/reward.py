@@ -46,7 +46,9 @@ class LQRReward:
         error = heading_error.double()
         effort_vec = volts if cfg.effort_on == "voltages" else inputs
         in_band = error.abs() < self.hold_band
-        if speed_target is not None and cfg.hold_bonus_max_speed < math.inf:
+        if cfg.hold_bonus_max_speed < math.inf:  # without v* the bonus would pay everywhere, unasked
+            if speed_target is None:
+                raise ValueError("reward.hold_bonus_max_speed is set: pass speed_target, the commanded v* (cm/s)")
             in_band &= speed_target <= cfg.hold_bonus_max_speed
         terms = {
             "heading": -eta * (self.q[0] * error**2 + cfg.heading_abs * error.abs())

@@ -6,9 +6,10 @@
 # folder says complete), a stopped one resumes from its checkpoint.
 #   bash sweeps/agent_seed.sh SEED [OUT=outputs/agent_seed<SEED>] [STUDENT=ablations/agent_commanded_distilled]
 # OVERRIDES="..." is added to every stage's command line (the test runs it on debug=default).
-# Here (2 cores): 11-19 min a seed; the student card's wall_s plus its teachers' 661-1,061 s over seeds 5-9,
-# every one-agent target met in each (docs/reproduction.md, "A new seed from nothing"). STUDENT=agent_pixels
-# teaches the image agent instead; taught by hold_fast's policies it met every target in 1 seed of 4.
+# Here (2 cores): 11-19 min a seed; the student card's wall_s plus its teachers' 661-1,061 s over
+# seeds 5-9, every one-agent target met in each (docs/reproduction.md, "A new seed from nothing").
+# STUDENT=agent_pixels teaches the image agent instead; taught by hold_fast's policies it met every
+# target in 1 seed of 4.
 set -euo pipefail
 seed="${1:?usage: agent_seed.sh SEED [OUT] [STUDENT]}"
 out="${2:-outputs/agent_seed$seed}"; student="${3:-ablations/agent_commanded_distilled}"

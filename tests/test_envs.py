@@ -10,6 +10,7 @@ from gymnasium.utils.env_checker import check_env
 from torchrl.envs.utils import check_env_specs
 
 import fishrl.envs
+from fishrl.config import RewardConfig
 from fishrl.envs.factory import make_core, make_env
 from fishrl.reward import TERMS
 
@@ -201,7 +202,7 @@ def test_the_env_pays_the_hold_bonus_by_each_fishs_commanded_speed():
     hold_only, _ = heading_terms(**band, hold_bonus_max_speed=0.0)
     everywhere, _ = heading_terms(**band)
     assert 0 < int((v_star == 0).sum()) < 16  # both kinds of episode in the batch
-    eta = 1.212e-7
+    eta = RewardConfig().eta
     torch.testing.assert_close(hold_only - plain, 6.0 * eta * (v_star == 0).double(), rtol=1e-4, atol=1e-12)
     torch.testing.assert_close(
         everywhere - plain, torch.full((16,), 6.0 * eta, dtype=torch.float64), rtol=1e-4, atol=1e-12

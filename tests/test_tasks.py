@@ -162,6 +162,8 @@ def test_the_hold_bonus_pays_eta_times_its_weight_inside_its_band_and_nothing_ou
     total, _ = LQRReward(hold_only)(err, zero, zero, zero, volts, u, v_star)
     torch.testing.assert_close(total, plain + cfg.eta * 6.0 * inside * (v_star == 0), rtol=1e-12, atol=0)
     everywhere, _ = LQRReward(cfg)(err, zero, zero, zero, volts, u, v_star)  # inf: v* is not read
+    with pytest.raises(ValueError, match="pass speed_target"):  # never the bonus everywhere, silently
+        LQRReward(hold_only)(err, zero, zero, zero, volts, u)
     torch.testing.assert_close(everywhere, plain + cfg.eta * 6.0 * inside, rtol=1e-12, atol=0)
 
 
