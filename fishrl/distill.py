@@ -12,7 +12,8 @@ Each round: run the batched env for `frames_per_iteration` frames, each fish's a
 teacher's with probability beta (x `beta_decay` per round) and the student's otherwise (plus
 optional noise); label every visited step with the teacher's noise-free action on the privileged
 `state`; aggregate; `updates_per_iteration` Adam steps of the mean squared action error (in units
-of V_max) on draws from the aggregate; validate the student (`cfg.validation`) -> policy_best.pt;
+of V_max) on draws from the aggregate (optionally averaging the weights, `distill.average`);
+validate the student (`cfg.validation`) -> policy_best.pt;
 checkpoint. With `distill.hold_teacher` (a commanded-speed student, `task.speed_command`), two
 teachers label: that one the hold episodes, `teacher` the go episodes (`CommandedTeachers`), so
 one actor learns the behaviours that DDPG found only in two policies. A resumed run restores the
@@ -20,11 +21,14 @@ student, Adam, the aggregate, the counters and the RNGs exactly, and every round
 afresh, so a resumed run collects what a straight one does.
 
 The maths only: the run's files, log, validation, kept policies, checkpoints and card are the one
-loop's (`fishrl.train`), which steps `DistillLearner` a round at a time.
+loop's (`fishrl.train`), which steps `DistillLearner` a round at a time. Long because DAgger is one
+algorithm whose parts only it uses: its teachers, its aggregate, the round's collection, the fit
+and the learner that steps them.
 """
 
 from __future__ import annotations
 
+import copy
 import functools
 import logging
 import math
@@ -245,11 +249,15 @@ def fit(
     lr=None,
     aux: tuple[JointsHead, float] | None = None,
     hold: tuple[float, float] = (1.0, 10.0),
+    average: tuple[nn.Module, float] | None = None,
 ) -> tuple[list[float], list[float]]:
     """Up to `updates` Adam steps of the action error (`action_error`, weighted by `hold`), plus
     `weight` x the head's error with `aux = (head, weight)`; stops early on a signal (the caller
     records how many ran). `lr(i)`: the learning rate of the i-th of these steps (None: the
-    optimizer's own). Returns each step's action loss and auxiliary loss (empty without `aux`)."""
+    optimizer's own). With `average = (averaged, decay)`, each step moves `averaged`'s weights
+    towards `student`'s by 1 - decay (a Tensor.lerp_ a parameter: torch's AveragedModel would wrap
+    the saved actor in another module). Returns each step's action loss and auxiliary loss (empty
+    without `aux`)."""
     student.train()
     losses, aux_losses = [], []
     for i in range(updates):
@@ -273,6 +281,11 @@ def fit(
         optimizer.zero_grad(set_to_none=True)
         total.backward()
         optimizer.step()
+        if average is not None:
+            averaged, decay = average
+            with torch.no_grad():
+                for a, p in zip(averaged.parameters(), student.parameters(), strict=True):
+                    a.lerp_(p, 1.0 - decay)
         losses.append(loss.detach().item())
     student.eval()
     return losses, aux_losses
@@ -289,7 +302,8 @@ def learning_rate(d, done: int, i: int) -> float:
 class DistillLearner(Learner):
     """DAgger per `cfg.distill`: a step is a round (collect under the beta-mixture, aggregate, fit);
     every whole round is validated, logged and checkpointed. What the checkpoint holds of it: the
-    student, Adam, the aggregate, the auxiliary head and the sampling generator."""
+    student, Adam, the aggregate, the auxiliary head and the sampling generator (and with
+    `distill.average`, the weights Adam steps, `online`, beside their average, the student)."""
 
     unit = "round"
 
@@ -303,10 +317,11 @@ class DistillLearner(Learner):
         self.teacher = make_teacher(d, width, speed_command_of(task))
         self.spec = policy_spec_for(env, agent.actor)
         self.actor = make_actor(self.spec)
-        self.student = self.actor.module
+        self.student = self.actor.module  # what acts, is validated and is saved
+        self.online = copy.deepcopy(self.student) if d.average > 0 else self.student  # what Adam steps
         self.keys = list(self.actor.in_keys)
         self.head = JointsHead(self.student.feature_dim) if d.aux_weight > 0 else None
-        params = list(self.student.parameters()) + (list(self.head.parameters()) if self.head is not None else [])
+        params = list(self.online.parameters()) + (list(self.head.parameters()) if self.head is not None else [])
         self.optimizer = torch.optim.Adam(params, lr=d.lr)
         self.data = Aggregate(d.dataset_size)
         self.g = torch.Generator().manual_seed(seed)
@@ -351,9 +366,10 @@ class DistillLearner(Learner):
             lr = functools.partial(learning_rate, d, counters["updates"])
             aux = (head, d.aux_weight) if head is not None else None
             hold = (d.hold_weight, d.hold_deg)
+            average = (self.student, d.average) if self.online is not self.student else None
             losses, aux_losses = fit(
-                self.student, self.optimizer, self.data, self.keys, todo, d.batch_size, v_max, self.g, stop,
-                lr, aux, hold,
+                self.online, self.optimizer, self.data, self.keys, todo, d.batch_size, v_max, self.g, stop,
+                lr, aux, hold, average,
             )  # fmt: skip
             counters["updates"] += len(losses)
             state.pending.setdefault("distill/loss", []).extend(losses)  # a resumed round logs all its steps
@@ -381,6 +397,7 @@ class DistillLearner(Learner):
     def state_dict(self) -> dict[str, Any]:
         return {
             "student": self.student.state_dict(),
+            "online": self.online.state_dict() if self.online is not self.student else None,
             "optimizer": self.optimizer.state_dict(),
             "data": self.data.state_dict(),
             "aux_head": self.head.state_dict() if self.head is not None else None,
@@ -389,6 +406,8 @@ class DistillLearner(Learner):
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self.student.load_state_dict(state["student"])
+        if self.online is not self.student:  # a run saved without averaging starts its copy from the student
+            self.online.load_state_dict(state.get("online") or state["student"])
         self.optimizer.load_state_dict(state["optimizer"])
         self.data.load_state_dict(state["data"])
         if self.head is not None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import copy
 import json
 import shutil
 
@@ -97,8 +98,9 @@ class StopAtCall:
 def test_a_stopped_distillation_resumed_ends_where_a_straight_one_does(tmp_path, monkeypatch, at):
     """Stopped at the start of round 2, or after its first step (3 steps a round), then resumed with
     the same command: the same weights, learning rates and metrics rows as a straight run (the
-    auxiliary head on, so its weights, scale and losses are restored too)."""
-    run = ("distill.iterations=3", "distill.aux_weight=1")
+    auxiliary head and the weights' average on, so the head's weights, scale and losses and the
+    weights Adam steps beside their average are restored too)."""
+    run = ("distill.iterations=3", "distill.aux_weight=1", "distill.average=0.5")
     train(tiny(*run), tmp_path / "straight")
     with monkeypatch.context() as patch:
         patch.setattr("fishrl.train.StopOnSignal", lambda: StopAtCall(at))
@@ -150,6 +152,36 @@ def test_fitting_brings_the_students_action_error_down():
     with StopOnSignal() as stop:
         losses, aux_losses = fit(net, torch.optim.Adam(net.parameters(), lr=3e-3), data, keys, 300, 32, 25.0, g, stop)
     assert len(losses) == 300 and error() < before / 4 and aux_losses == []
+
+
+def test_the_averaged_student_follows_adams_weights_by_one_minus_the_decay_a_step():
+    """distill.average: after each Adam step the averaged weights move towards the stepped ones by
+    1 - decay, and the stepped ones are Adam's alone (the average does not feed back)."""
+    torch.manual_seed(0)
+    from fishrl.agents.networks import ActorNet
+    from fishrl.config import ActorConfig
+
+    online = ActorNet(3, 32, ActorConfig(conv_channels=2, hidden=[16]), v_max=25.0)
+    averaged = copy.deepcopy(online)
+    plain = copy.deepcopy(online)
+    g = torch.Generator().manual_seed(0)
+    data = Aggregate(16)
+    data.add({
+        "pixels": torch.randint(0, 256, (16, 1, 32, 32), dtype=torch.uint8, generator=g),
+        "observation": torch.randn(16, 3, generator=g),
+        "target": torch.randn(16, 2, generator=g),
+    })  # fmt: skip
+    keys = ["pixels", "observation"]
+    start = [p.detach().clone() for p in averaged.parameters()]
+    with StopOnSignal() as stop:
+        fit(online, torch.optim.Adam(online.parameters(), lr=1e-2), data, keys, 1, 8, 25.0,
+            torch.Generator().manual_seed(1), stop, average=(averaged, 0.75))  # fmt: skip
+        fit(plain, torch.optim.Adam(plain.parameters(), lr=1e-2), data, keys, 1, 8, 25.0,
+            torch.Generator().manual_seed(1), stop)  # fmt: skip
+    for a, p, q, s in zip(averaged.parameters(), online.parameters(), plain.parameters(), start, strict=True):
+        assert torch.equal(p, q)  # Adam's step is the same with or without an average beside it
+        assert torch.allclose(a, s + 0.25 * (p - s))
+    assert not all(torch.equal(a, p) for a, p in zip(averaged.parameters(), online.parameters(), strict=True))
 
 
 def test_the_auxiliary_head_learns_to_read_the_joints_off_the_image():

@@ -181,6 +181,12 @@ class DistillConfig:
     exact near the target."""
     hold_deg: float = 10.0
     """The band (deg of abs(theta_e)) in which `hold_weight` applies."""
+    average: float = 0.0
+    """Decay of an exponential moving average of the student's weights, updated after every Adam
+    step (Polyak averaging): the average is the student that acts, is validated and is saved, and
+    Adam steps a copy. Why: a round's student differs from the next by the last steps' noise, and
+    the closed-loop hold (the swing after settling) is sensitive to it; 0.999 averages about the
+    last 1,000 steps. 0: off (the student is Adam's own weights)."""
     aux_weight: float = 0.0
     """Weight of an auxiliary loss beside the action error: a linear head on the CNN's features
     predicts the joint angles and rates the image draws (psi1, psi1_dot, psi2, psi2_dot, each in
@@ -204,6 +210,8 @@ class DistillConfig:
             raise ConfigError(f"distill.hold_weight = {self.hold_weight!r} must be a finite number > 0 (1: plain MSE).")
         if not (_finite(self.hold_deg) and 0 < self.hold_deg <= 180):
             raise ConfigError(f"distill.hold_deg = {self.hold_deg!r} must be in (0, 180] (deg).")
+        if not (_finite(self.average) and 0.0 <= self.average < 1.0):
+            raise ConfigError(f"distill.average = {self.average!r} must be in [0, 1) (0: off; 0.999: ~1,000 steps).")
         if not (_finite(self.aux_weight) and self.aux_weight >= 0):
             raise ConfigError(f"distill.aux_weight = {self.aux_weight!r} must be a finite number >= 0 (0: off).")
         if self.dataset_size < self.frames_per_iteration:
