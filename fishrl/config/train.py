@@ -184,9 +184,9 @@ class DistillConfig:
     average: float = 0.0
     """Decay of an exponential moving average of the student's weights, updated after every Adam
     step (Polyak averaging): the average is the student that acts, is validated and is saved, and
-    Adam steps a copy. Why: a round's student differs from the next by the last steps' noise, and
-    the closed-loop hold (the swing after settling) is sensitive to it; 0.999 averages about the
-    last 1,000 steps. 0: off (the student is Adam's own weights)."""
+    Adam steps a copy. Why: a round's student differs from the next by the last steps' noise,
+    which the average smooths; 0.999 averages about the last 1,000 steps. 0: off (the student is
+    Adam's own weights). A resume may switch it on: the copy then starts from the student."""
     aux_weight: float = 0.0
     """Weight of an auxiliary loss beside the action error: a linear head on the CNN's features
     predicts the joint angles and rates the image draws (psi1, psi1_dot, psi2, psi2_dot, each in
