@@ -444,6 +444,28 @@ def test_score_rounds_checks_every_run_folder_before_scoring_any(tmp_path):
     assert not (good / "rounds.csv").exists()
 
 
+def test_hold_margin_passes_the_first_teacher_that_leaves_room_under_the_swing_target(capsys):
+    """sweeps/hold_margin.py on two shipped hold teachers: hold_fast's seed 3, which swings past 10 deg
+    at 33 of the 72 validation targets, is over the quarter; its retrain at seed 103 (7 of 72) is
+    within, so `--first` names it; a missing path stops the script before any policy is scored."""
+    import runpy
+
+    main = runpy.run_path(str(ROOT / "sweeps" / "hold_margin.py"))["main"]
+    runs = ROOT / "docs" / "runs" / "hold_fast"
+    over, within = (str(runs / f"hold_fast_seed{s}" / "checkpoints" / "policy_best.pt") for s in (3, 103))
+
+    assert main([over, within]) == 1
+    lines = capsys.readouterr().out.splitlines()
+    assert "at 33 of 72" in lines[0] and lines[0].endswith("held 71") and ": over;" in lines[0]
+    assert "at 7 of 72" in lines[1] and ": within;" in lines[1]
+    assert main(["--first", over, within]) == 0 and capsys.readouterr().out.strip() == within
+    assert main(["--first", over]) == 1 and not capsys.readouterr().out
+    assert main(["--first", "--max-share", "0.5", over]) == 0 and capsys.readouterr().out.strip() == over
+    with pytest.raises(SystemExit) as gone:
+        main([within, "none.pt"])
+    assert gone.value.code == 2 and "none.pt" in capsys.readouterr().err
+
+
 def test_an_optional_plugin_whose_namespace_is_absent_counts_as_not_installed(monkeypatch):
     import importlib.util
 
