@@ -1,14 +1,17 @@
-"""Does a hold teacher leave its student room under the swing target? The share of a validation
-grid's targets the teacher swings past 10 deg after settling, against a ceiling:
+"""Does a hold teacher leave its student room under the hold targets? Two shares of a validation
+grid's targets, each against a ceiling: those the teacher swings past 10 deg after settling, and
+those where its largest abs(theta_e) over the last 30 s is beyond 4 deg:
 
     python sweeps/hold_margin.py POLICY [POLICY ...]            # one line each; exit 1 if any is over
-    python sweeps/hold_margin.py --first POLICY [POLICY ...]    # the first within it, on stdout
+    python sweeps/hold_margin.py --first POLICY [POLICY ...]    # the first within both, on stdout
 
-Why: the median swing of a grid is <= 10 deg exactly when at most half its targets swing past
-10 deg, and a student swings past it at more targets than its teacher, never fewer in the runs
-measured: up to 9 of 36 more for the pixel agent (docs/reproduction.md, "One agent"). So a teacher
-that swings past 10 deg at more than a quarter of the targets (`--max-share 0.25`, half minus that
-quarter) leaves its student no margin. The grid is the pixel agent's validation grid (72 targets,
+Why: a student swings and wanders more than its teacher, never less in the runs measured
+(docs/reproduction.md, "One agent"). The median swing is <= 10 deg exactly when at most half the
+targets swing past 10 deg, and the pixel students swung past it at up to 9 of 36 targets more than
+their teachers: so at most a quarter (`--max-swinging 0.25`). The hold target is within 5 deg over
+the last 30 s, and every teacher whose pixel student held 36 of 36 was within 4 deg at every
+target, where one beyond 4 deg at 10 of 72 taught a student that held 28: so at most 1 in 20
+beyond 4 deg (`--max-loose 0.05`). The grid is the pixel agent's validation grid (72 targets,
 -177.5..177.5 deg at 5 deg, 60 s each, from theta = 0), none of them the test grid's, so choosing a
 teacher never looks at the test targets. ~2 s a policy on one thread."""
 
@@ -20,50 +23,47 @@ from pathlib import Path
 
 import torch
 
-from fishrl.eval.metrics import yaw_grid_summary
 from fishrl.eval.policies import policy_from_checkpoint
 from fishrl.eval.suites import yaw_grid
 
-STEP_DEG, OFFSET_DEG, SWING_DEG = 5.0, 2.5, 10.0
+STEP_DEG, OFFSET_DEG = 5.0, 2.5  # the pixel agent's validation grid
+SWING_DEG, LOOSE_DEG = 10.0, 4.0  # the swing target; one degree inside the hold target's 5
 
 
-def swing_share(policy_path: Path) -> dict[str, float]:
-    """The policy on the validation grid: the share of targets it swings past 10 deg (a target
-    never settled counts as one), its median swing and how many targets it holds."""
+def margins(policy_path: Path) -> dict[str, float]:
+    """The policy on the validation grid: the shares of its targets that swing past 10 deg (one
+    never settled counts) and that end looser than 4 deg over the last 30 s."""
     policy, obs = policy_from_checkpoint(policy_path)
     table, _ = yaw_grid(policy, obs, step_deg=STEP_DEG, offset_deg=OFFSET_DEG)
     swinging = (~table.settled.astype(bool)) | (table.sse_abs_max_deg > SWING_DEG)
-    summary = yaw_grid_summary(table)
-    return {
-        "swinging": int(swinging.sum()),
-        "targets": len(table),
-        "share": float(swinging.mean()),
-        "median_swing_deg": summary["median_swing_deg"],
-        "held_5deg_last": summary["held_5deg_last"],
-    }
+    loose = table.last_abs_max_deg > LOOSE_DEG
+    return {"targets": len(table), "swinging": int(swinging.sum()), "loose": int(loose.sum())}
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("policies", nargs="+", type=Path, metavar="POLICY", help="policy checkpoints (.pt)")
-    parser.add_argument("--max-share", type=float, default=0.25, help="the ceiling on the share swinging (0.25)")
-    parser.add_argument("--first", action="store_true", help="print the first policy within the ceiling, in order")
+    parser.add_argument("--max-swinging", type=float, default=0.25, help="ceiling on the share past 10 deg (0.25)")
+    parser.add_argument("--max-loose", type=float, default=0.05, help="ceiling on the share beyond 4 deg (0.05)")
+    parser.add_argument("--first", action="store_true", help="print the first policy within both, in order")
     args = parser.parse_args(argv)
     missing = [str(p) for p in args.policies if not p.is_file()]
     if missing:  # every path checked before any is scored
         parser.error(f"no policy checkpoint at {', '.join(missing)}")
-    if not 0.0 <= args.max_share <= 1.0:
-        parser.error(f"--max-share {args.max_share} must be in [0, 1]")
+    for name in ("max_swinging", "max_loose"):
+        if not 0.0 <= getattr(args, name) <= 1.0:
+            parser.error(f"--{name.replace('_', '-')} {getattr(args, name)} must be in [0, 1]")
     torch.set_num_threads(1)
     over = 0
     for path in args.policies:
-        m = swing_share(path)
-        within = m["share"] <= args.max_share
+        m = margins(path)
+        n = m["targets"]
+        within = m["swinging"] <= args.max_swinging * n and m["loose"] <= args.max_loose * n
         over += not within
         print(
-            f"{path}: swings past {SWING_DEG:g} deg at {m['swinging']} of {m['targets']} validation targets "
-            f"({m['share']:.0%}, ceiling {args.max_share:.0%}): {'within' if within else 'over'}; "
-            f"median swing {m['median_swing_deg']:.1f} deg, held {m['held_5deg_last']:.0f}",
+            f"{path}: of {n} validation targets, past {SWING_DEG:g} deg at {m['swinging']} "
+            f"(ceiling {args.max_swinging:.0%}), beyond {LOOSE_DEG:g} deg in the last 30 s at {m['loose']} "
+            f"(ceiling {args.max_loose:.0%}): {'within' if within else 'over'}",
             file=sys.stderr if args.first else sys.stdout,
             flush=True,
         )
@@ -71,7 +71,7 @@ def main(argv: list[str] | None = None) -> int:
             print(path)
             return 0
     if args.first:
-        print(f"error: none of the {len(args.policies)} policies is within the ceiling", file=sys.stderr)
+        print(f"error: none of the {len(args.policies)} policies is within both ceilings", file=sys.stderr)
         return 1
     return 1 if over else 0
 

@@ -444,23 +444,28 @@ def test_score_rounds_checks_every_run_folder_before_scoring_any(tmp_path):
     assert not (good / "rounds.csv").exists()
 
 
-def test_hold_margin_passes_the_first_teacher_that_leaves_room_under_the_swing_target(capsys):
-    """sweeps/hold_margin.py on two shipped hold teachers: hold_fast's seed 3, which swings past 10 deg
-    at 33 of the 72 validation targets, is over the quarter; its retrain at seed 103 (7 of 72) is
-    within, so `--first` names it; a missing path stops the script before any policy is scored."""
+def test_hold_margin_passes_the_first_teacher_that_leaves_room_under_both_hold_targets(capsys):
+    """sweeps/hold_margin.py on three shipped hold teachers of one seed, hold_fast's seed 3 and its
+    retrains at 103 and 303: the first swings past 10 deg at 33 of the 72 validation targets, the
+    second ends beyond 4 deg at 10, each over one ceiling (and within the other, raised); the third
+    is within both, so `--first` names it; a missing path stops the script before any is scored."""
     import runpy
 
     main = runpy.run_path(str(ROOT / "sweeps" / "hold_margin.py"))["main"]
     runs = ROOT / "docs" / "runs" / "hold_fast"
-    over, within = (str(runs / f"hold_fast_seed{s}" / "checkpoints" / "policy_best.pt") for s in (3, 103))
+    swings, loose, within = (str(runs / f"hold_fast_seed{s}" / "checkpoints" / "policy_best.pt") for s in (3, 103, 303))
 
-    assert main([over, within]) == 1
+    assert main([swings, loose, within]) == 1
     lines = capsys.readouterr().out.splitlines()
-    assert "at 33 of 72" in lines[0] and lines[0].endswith("held 71") and ": over;" in lines[0]
-    assert "at 7 of 72" in lines[1] and ": within;" in lines[1]
-    assert main(["--first", over, within]) == 0 and capsys.readouterr().out.strip() == within
-    assert main(["--first", over]) == 1 and not capsys.readouterr().out
-    assert main(["--first", "--max-share", "0.5", over]) == 0 and capsys.readouterr().out.strip() == over
+    assert "past 10 deg at 33 " in lines[0] and "beyond 4 deg in the last 30 s at 5 " in lines[0]
+    assert "past 10 deg at 7 " in lines[1] and "at 10 (ceiling 5%)" in lines[1]
+    assert [line.rsplit(": ", 1)[1] for line in lines] == ["over", "over", "within"]
+    assert main(["--first", swings, loose, within]) == 0 and capsys.readouterr().out.strip() == within
+    assert main(["--first", swings, loose]) == 1 and not capsys.readouterr().out
+    assert main(["--max-loose", "0.1", swings]) == 1 and main(["--max-swinging", "0.5", swings]) == 1
+    assert main(["--max-swinging", "0.5", "--max-loose", "0.1", swings]) == 0
+    assert main(["--max-loose", "0.2", loose]) == 0
+    capsys.readouterr()
     with pytest.raises(SystemExit) as gone:
         main([within, "none.pt"])
     assert gone.value.code == 2 and "none.pt" in capsys.readouterr().err
