@@ -90,6 +90,26 @@ def test_the_fast_pixel_route_is_the_wide_head_over_twenty_rounds():
     assert route["agent"]["actor"]["hidden"] == [256, 256] and route["obs"]["mode"] == "pixels"
 
 
+def test_the_image_agent_with_fast_hold_teachers_is_the_command_its_shipped_seeds_ran():
+    """`agent_pixels_hold_fast` is agent_pixels with the keys its five shipped seeds had on the
+    command line; each seed's hold teacher is hold_fast's of that seed, or where that one is over
+    sweeps/hold_margin.py's ceilings a retrain at seed + 100, + 200, ..., given on the command line."""
+    cards = sorted((ROOT / "docs" / "runs" / "agent").glob("agent_pixels_hold_fast_seed*/card.json"))
+    assert len(cards) == 5
+    for card_path in cards:
+        card = json.loads(card_path.read_text())
+        seed, keys = card["seed"], [o for o in card["overrides"] if not o.startswith(("experiment=", *RUN_ONLY))]
+        ran = _composed("experiment=agent_pixels", f"seed={seed}", *keys)
+        retrains = {
+            f"distill.hold_teacher=docs/runs/hold_fast/hold_fast_seed{seed + k}/checkpoints/policy_best.pt"
+            for k in range(100, 1000, 100)
+        }
+        preset = _composed("experiment=agent_pixels_hold_fast", f"seed={seed}", *[k for k in keys if k in retrains])
+        preset["distill"]["hold_teacher"] = preset["distill"]["hold_teacher"].replace("${seed}", str(seed))
+        assert ran.pop("name") == "agent_pixels" and preset.pop("name") == "agent_pixels_hold_fast"
+        assert preset == ran, card_path
+
+
 def _differences(saved, now, path: str = "") -> list[str]:
     """Where `now` differs from `saved` on `saved`'s keys (keys added since are not differences)."""
     if isinstance(saved, dict) and isinstance(now, dict):
