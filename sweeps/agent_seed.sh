@@ -8,8 +8,8 @@
 # OVERRIDES="..." is added to every stage's command line (the test runs it on debug=default).
 # Here (2 cores): 11-19 min a seed; the student card's wall_s plus its teachers' 661-1,061 s over
 # seeds 5-9, every one-agent target met in each (docs/reproduction.md, "A new seed from nothing").
-# STUDENT=agent_pixels teaches the image agent instead; taught by hold_fast's policies it met every
-# target in 1 seed of 4.
+# STUDENT=agent_pixels_hold_fast teaches the image agent instead (~25-41 min more). This script does
+# not check the hold teacher; sweeps/hold_margin.py does (docs/reproduction.md, "One agent").
 set -euo pipefail
 seed="${1:?usage: agent_seed.sh SEED [OUT] [STUDENT]}"
 out="${2:-outputs/agent_seed$seed}"; student="${3:-ablations/agent_commanded_distilled}"
