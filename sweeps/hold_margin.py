@@ -30,7 +30,7 @@ STEP_DEG, OFFSET_DEG = 5.0, 2.5  # the pixel agent's validation grid
 SWING_DEG, LOOSE_DEG = 10.0, 4.0  # the swing target; one degree inside the hold target's 5
 
 
-def margins(policy_path: Path) -> dict[str, float]:
+def margins(policy_path: Path) -> dict[str, int]:
     """The policy on the validation grid: the shares of its targets that swing past 10 deg (one
     never settled counts) and that end looser than 4 deg over the last 30 s."""
     policy, obs = policy_from_checkpoint(policy_path)

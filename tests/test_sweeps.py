@@ -446,9 +446,10 @@ def test_score_rounds_checks_every_run_folder_before_scoring_any(tmp_path):
 
 def test_hold_margin_passes_the_first_teacher_that_leaves_room_under_both_hold_targets(capsys):
     """sweeps/hold_margin.py on three shipped hold teachers of one seed, hold_fast's seed 3 and its
-    retrains at 103 and 303: the first swings past 10 deg at 33 of the 72 validation targets, the
-    second ends beyond 4 deg at 10, each over one ceiling (and within the other, raised); the third
-    is within both, so `--first` names it; a missing path stops the script before any is scored."""
+    retrains at 103 and 303: seed 3 is over both ceilings (33 of the 72 validation targets past
+    10 deg, 5 beyond 4 deg) and passes only with both raised; 103 is over the second alone (10
+    beyond 4 deg); 303 is within both, so `--first` names it; a missing path stops the script
+    before any policy is scored."""
     import runpy
 
     main = runpy.run_path(str(ROOT / "sweeps" / "hold_margin.py"))["main"]
