@@ -11,9 +11,10 @@ targets swing past 10 deg, and the pixel students swung past it at up to 9 of 36
 their teachers: so at most a quarter (`--max-swinging 0.25`). The hold target is within 5 deg over
 the last 30 s, and every teacher whose pixel student held 36 of 36 was within 4 deg at every
 target, where one beyond 4 deg at 10 of 72 taught a student that held 28: so at most 1 in 20
-beyond 4 deg (`--max-loose 0.05`). The grid is the pixel agent's validation grid (72 targets,
--177.5..177.5 deg at 5 deg, 60 s each, from theta = 0), none of them the test grid's, so choosing a
-teacher never looks at the test targets. ~2 s a policy on one thread."""
+beyond 4 deg (`--max-loose 0.05`). The grid is the student's own validation grid, read from
+experiment=agent_pixels_hold_fast with its fish and simulator (72 targets, -177.5..177.5 deg at
+5 deg, 60 s each, from theta = 0), none of them the test grid's, so choosing a teacher never looks
+at the test targets. ~2 s a policy on one thread."""
 
 from __future__ import annotations
 
@@ -23,18 +24,30 @@ from pathlib import Path
 
 import torch
 
+from fishrl.cli import load_config
 from fishrl.eval.policies import policy_from_checkpoint
 from fishrl.eval.suites import yaw_grid
 
-STEP_DEG, OFFSET_DEG = 5.0, 2.5  # the pixel agent's validation grid
+STUDENT = "agent_pixels_hold_fast"  # the preset whose validation grid, fish and sim check its teachers
 SWING_DEG, LOOSE_DEG = 10.0, 4.0  # the swing target; one degree inside the hold target's 5
 
 
-def margins(policy_path: Path) -> dict[str, int]:
-    """The policy on the validation grid: the shares of its targets that swing past 10 deg (one
-    never settled counts) and that end looser than 4 deg over the last 30 s."""
+def margins(policy_path: Path, student) -> dict[str, int]:
+    """The policy on the student's validation grid (`student`: its typed fishrl-train config): the
+    counts of targets that swing past 10 deg (one never settled counts) and that end looser than
+    4 deg over the last 30 s."""
     policy, obs = policy_from_checkpoint(policy_path)
-    table, _ = yaw_grid(policy, obs, step_deg=STEP_DEG, offset_deg=OFFSET_DEG)
+    val = student.validation
+    table, _ = yaw_grid(
+        policy,
+        obs,
+        student.fish,
+        student.sim,
+        val.duration_s,
+        val.step_deg,
+        student.task.threshold_deg,
+        offset_deg=val.offset_deg,
+    )
     swinging = (~table.settled.astype(bool)) | (table.sse_abs_max_deg > SWING_DEG)
     loose = table.last_abs_max_deg > LOOSE_DEG
     return {"targets": len(table), "swinging": int(swinging.sum()), "loose": int(loose.sum())}
@@ -54,9 +67,10 @@ def main(argv: list[str] | None = None) -> int:
         if not 0.0 <= getattr(args, name) <= 1.0:
             parser.error(f"--{name.replace('_', '-')} {getattr(args, name)} must be in [0, 1]")
     torch.set_num_threads(1)
+    student = load_config("train", [f"experiment={STUDENT}"])[1]
     over = 0
     for path in args.policies:
-        m = margins(path)
+        m = margins(path, student)
         n = m["targets"]
         within = m["swinging"] <= args.max_swinging * n and m["loose"] <= args.max_loose * n
         over += not within
