@@ -51,7 +51,7 @@ hydra:
         agent_pixels      the one agent from the image: the CNN actor taught by the hold and go
                           policies of its seed (DAgger, 20 rounds, ~10 min here)
         agent_pixels_hold_fast  agent_pixels taught by hold_fast's hold policy of its seed, 2,000
-                          Adam steps a round (25-41 min here); every target in 5 of 5 seeds
+                          Adam steps a round (21-26 min here); every target in 5 of 5 seeds
         agent_camera      the one agent from images alone (obs=camera: the body image and an overhead
                           camera frame, the vector only the command; no sensor; beyond the paper)
         agent             the paper's one agent for Figs 7-10: hold + path_follow's speed term and

@@ -8,7 +8,7 @@
 # OVERRIDES="..." is added to every stage's command line (the test runs it on debug=default).
 # Here (2 cores): 11-19 min a seed; the student card's wall_s plus its teachers' 661-1,061 s over
 # seeds 5-9, every one-agent target met in each (docs/reproduction.md, "A new seed from nothing").
-# STUDENT=agent_pixels_hold_fast teaches the image agent instead (~25-41 min more). This script does
+# STUDENT=agent_pixels_hold_fast teaches the image agent instead (~21-26 min more). This script does
 # not check the hold teacher; sweeps/hold_margin.py does (docs/reproduction.md, "One agent").
 set -euo pipefail
 seed="${1:?usage: agent_seed.sh SEED [OUT] [STUDENT]}"

@@ -234,7 +234,7 @@ distill:
   aux_weight: 0.0
 name: agent_pixels
 seed: 3
-torch_threads: 1
+torch_threads: 2
 skip_completed: true
 progress_bar: false
 resume: null

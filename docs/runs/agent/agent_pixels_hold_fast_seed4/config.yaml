@@ -234,8 +234,8 @@ distill:
   aux_weight: 0.0
 name: agent_pixels
 seed: 4
-torch_threads: 1
+torch_threads: 2
 skip_completed: true
 progress_bar: false
-resume: auto
+resume: null
 device: cpu
